@@ -1,0 +1,31 @@
+#include "scene/transform.h"
+
+namespace lancer::scene {
+
+Sphere Translated(const Sphere& s, const Vec3& by) { return {s.center + by, s.radius, s.material}; }
+Sphere Rotated(const Sphere& s, const Mat3& r) { return {r * s.center, s.radius, s.material}; }
+Sphere Scaled(const Sphere& s, double f) { return {s.center * f, s.radius * f, s.material}; }
+
+// n.(p - by) = shift  <=>  n.p = shift + n.by
+Plane Translated(const Plane& p, const Vec3& by) {
+  return {p.normal, p.shift + Dot(p.normal, by), p.material};
+}
+Plane Rotated(const Plane& p, const Mat3& r) { return {r * p.normal, p.shift, p.material}; }
+// n.(p / f) = shift  <=>  n.p = f * shift
+Plane Scaled(const Plane& p, double f) { return {p.normal, p.shift * f, p.material}; }
+
+Box Translated(const Box& b, const Vec3& by) {
+  return {b.center + by, b.lengths, b.orientation, b.material};
+}
+Box Rotated(const Box& b, const Mat3& r) {
+  return {r * b.center, b.lengths, r * b.orientation, b.material};
+}
+Box Scaled(const Box& b, double f) {
+  return {b.center * f, b.lengths * f, b.orientation, b.material};
+}
+
+Light Translated(const Light& l, const Vec3&) { return l; }
+Light Rotated(const Light& l, const Mat3& r) { return {r * l.direction, l.intensity}; }
+Light Scaled(const Light& l, double) { return l; }
+
+}  // namespace lancer::scene

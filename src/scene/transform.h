@@ -1,0 +1,28 @@
+#pragma once
+
+#include "geometry/rotation.h"
+#include "geometry/vec3.h"
+#include "scene/scene.h"
+
+// The language's similarities, baked into world-space shapes: translate by a vector, rotate
+// about the world origin, scale (homothety of ratio f > 0) about the world origin.
+namespace lancer::scene {
+
+Sphere Translated(const Sphere& s, const Vec3& by);
+Sphere Rotated(const Sphere& s, const Mat3& r);
+Sphere Scaled(const Sphere& s, double f);
+
+Plane Translated(const Plane& p, const Vec3& by);
+Plane Rotated(const Plane& p, const Mat3& r);
+Plane Scaled(const Plane& p, double f);
+
+Box Translated(const Box& b, const Vec3& by);
+Box Rotated(const Box& b, const Mat3& r);
+Box Scaled(const Box& b, double f);
+
+// A light is at infinity: only rotation changes it (its direction).
+Light Translated(const Light& l, const Vec3& by);
+Light Rotated(const Light& l, const Mat3& r);
+Light Scaled(const Light& l, double f);
+
+}  // namespace lancer::scene
