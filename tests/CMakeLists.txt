@@ -1,5 +1,9 @@
-# File tests: every scene under tests/scenes carries its expectations inline.
-add_test(NAME scene_files
-  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/run_scene_tests.py
-          --lancer $<TARGET_FILE:lancer> --root ${CMAKE_CURRENT_SOURCE_DIR}/scenes
-          --catalogue ${CMAKE_SOURCE_DIR}/docs/language.md)
+# File tests: every scene under tests/scenes carries its expectations inline
+# (see tests/scene_files_test.cpp); golden images live in tests/golden.
+file(GLOB file_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+if(file_tests)
+  add_executable(file_tests ${file_tests})
+  target_link_libraries(file_tests PRIVATE lancer_cli GTest::gtest_main)
+  gtest_discover_tests(file_tests DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "LANCER_SOURCE_DIR=${CMAKE_SOURCE_DIR};LANCER_BINARY=$<TARGET_FILE:lancer>")
+endif()
