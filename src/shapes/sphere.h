@@ -1,0 +1,45 @@
+#pragma once
+
+#include <cmath>
+#include <utility>
+
+#include "geometry/vec3.h"
+#include "shapes/ray.h"
+
+namespace lancer::shapes {
+
+struct Sphere {
+  Vec3 center;
+  double radius = 1;
+};
+
+// Smallest t in (t_min, t_max) where the ray meets the sphere's surface, else kNoHit. From
+// inside the sphere this is the far side. Uses the discriminant form of Ray Tracing Gems
+// ch. 7, which stays accurate for small spheres far from the ray origin.
+inline double IntersectSphere(const Sphere& sphere, const Ray& ray, double t_min, double t_max) {
+  const Vec3 f = ray.origin - sphere.center;
+  const double a = Dot(ray.direction, ray.direction);
+  const double b = Dot(f, ray.direction);
+  // l: from the centre to the point of the line closest to it.
+  const Vec3 l = f - ray.direction * (b / a);
+  const double r2 = sphere.radius * sphere.radius;
+  const double discriminant = a * (r2 - Dot(l, l));
+  if (discriminant < 0) return kNoHit;
+  const double c = Dot(f, f) - r2;
+  const double q = -(b + std::copysign(std::sqrt(discriminant), b));
+  double t0 = q / a;
+  double t1 = q != 0 ? c / q : t0;
+  if (t0 > t1) std::swap(t0, t1);
+  if (t0 > t_min && t0 < t_max) return t0;
+  if (t1 > t_min && t1 < t_max) return t1;
+  return kNoHit;
+}
+
+// Outward unit normal at a point on the surface.
+inline Vec3 SphereNormal(const Sphere& sphere, const Vec3& point) {
+  return (point - sphere.center) / sphere.radius;
+}
+
+Bounds SphereBounds(const Sphere& sphere);
+
+}  // namespace lancer::shapes
