@@ -1,0 +1,64 @@
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "accel/bvh.h"
+#include "geometry/vec3.h"
+#include "shapes/box.h"
+#include "shapes/plane.h"
+#include "shapes/ray.h"
+#include "shapes/sphere.h"
+
+namespace lancer::accel {
+
+enum class ShapeKind : std::uint8_t { kSphere, kBox, kPlane };
+
+// The closest surface a ray meets.
+struct Hit {
+  double t = shapes::kNoHit;
+  Vec3 normal;  // outward unit geometric normal (for planes: the plane's own normal)
+  ShapeKind kind = ShapeKind::kSphere;
+  std::uint32_t index = 0;  // into the span of that kind given to the constructor
+};
+
+// A sphere as the accelerator stores it: 16 bytes, centre and radius in float.
+struct PackedSphere {
+  float x, y, z, radius;
+};
+
+// All the shapes of a scene, ready for ray queries: one BVH over the spheres, one over the
+// boxes, and the planes (unbounded) tested one by one.
+class Accelerator {
+ public:
+  Accelerator() = default;
+  // Spheres are stored in float: the accelerator's spheres are the given ones rounded to float
+  // (centre and radius), and every query answers for those.
+  Accelerator(std::span<const shapes::Sphere> spheres, std::span<const shapes::Box> boxes,
+              std::span<const shapes::Plane> planes, const BuildOptions& options);
+
+  // The closest hit with t in (t_min, t_max), or false.
+  bool Intersect(const shapes::Ray& ray, double t_min, double t_max, Hit* hit) const;
+  // Whether any shape is hit with t in (t_min, t_max).
+  bool Occluded(const shapes::Ray& ray, double t_min, double t_max) const;
+
+  // The sphere as it is intersected (after rounding to float).
+  shapes::Sphere StoredSphere(std::uint32_t index) const;
+  // Bytes held by the BVHs and shape arrays.
+  std::size_t MemoryBytes() const;
+  const Bvh& sphere_bvh() const { return sphere_bvh_; }
+
+ private:
+  Bvh sphere_bvh_;
+  std::vector<PackedSphere> spheres_;  // leaf order
+  Bvh box_bvh_;
+  std::vector<shapes::Box> boxes_;  // leaf order
+  std::vector<shapes::Plane> planes_;
+};
+
+// The sphere rounded to float, as the accelerator stores it.
+PackedSphere Pack(const shapes::Sphere& sphere);
+inline shapes::Sphere Unpack(const PackedSphere& s) { return {{s.x, s.y, s.z}, s.radius}; }
+
+}  // namespace lancer::accel
