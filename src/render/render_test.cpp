@@ -1,0 +1,318 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "render/camera.h"
+#include "render/renderer.h"
+#include "render/tracer.h"
+
+namespace lancer::render {
+namespace {
+
+void ExpectVecNear(const Vec3& actual, const Vec3& expected, double tolerance = 1e-12) {
+  EXPECT_NEAR(actual.x, expected.x, tolerance);
+  EXPECT_NEAR(actual.y, expected.y, tolerance);
+  EXPECT_NEAR(actual.z, expected.z, tolerance);
+}
+
+scene::Material Matte(const Vec3& colour, double kd = 1.0) {
+  scene::Material m;
+  m.color = colour;
+  m.kd = kd;
+  return m;
+}
+
+TEST(Camera, CentreOfTheImageLooksAlongZ) {
+  const scene::Camera camera;
+  const shapes::Ray ray = CameraRay(camera, 800, 600, 400, 300, 0.5, 0.5);
+  ExpectVecNear(ray.origin, {0, 0, 0});
+  ExpectVecNear(ray.direction, {0, 0, 1});
+}
+
+TEST(Camera, LeftAndRightEdgesAreAtHalfTheHorizontalAngle) {
+  scene::Camera camera;
+  camera.angle = 1.2;
+  const shapes::Ray left = CameraRay(camera, 800, 600, 0, 300, 0.5, 0.5);
+  EXPECT_NEAR(std::atan2(left.direction.x, left.direction.z), -0.6, 1e-12);
+  EXPECT_NEAR(left.direction.y, 0, 1e-12);
+  const shapes::Ray right = CameraRay(camera, 800, 600, 800, 300, 0.5, 0.5);
+  EXPECT_NEAR(std::atan2(right.direction.x, right.direction.z), 0.6, 1e-12);
+}
+
+TEST(Camera, VerticalFieldFollowsTheAspectRatioAndTopRowIsUp) {
+  scene::Camera camera;
+  camera.angle = std::numbers::pi / 2;  // tan(angle / 2) = 1
+  const shapes::Ray top = CameraRay(camera, 800, 400, 400, 0, 0.5, 0.5);
+  EXPECT_NEAR(top.direction.y / top.direction.z, 0.5, 1e-12);
+  const shapes::Ray corner = CameraRay(camera, 800, 400, 800, 400, 0.5, 0.5);
+  EXPECT_NEAR(corner.direction.x / corner.direction.z, 1, 1e-12);
+  EXPECT_NEAR(corner.direction.y / corner.direction.z, -0.5, 1e-12);
+}
+
+TEST(Camera, ThinLensRaysOfOnePixelMeetAtTheFocusDistance) {
+  scene::Camera camera;
+  camera.aperture = 0.5;
+  camera.distance = 7;
+  const shapes::Ray pinhole = CameraRay({.distance = 7, .angle = 0.8, .aperture = 0}, 100, 80,
+                                        30.5, 20.5, 0, 0);
+  const Vec3 focus = pinhole.At(7 / pinhole.direction.z);
+  for (double u : {0.1, 0.5, 0.9}) {
+    for (double v : {0.2, 0.7}) {
+      const shapes::Ray ray = CameraRay(camera, 100, 80, 30.5, 20.5, u, v);
+      EXPECT_NEAR(ray.origin.z, 0, 1e-12);
+      EXPECT_LE(Length(ray.origin), 0.25 + 1e-12);
+      ExpectVecNear(ray.At((7 - ray.origin.z) / ray.direction.z), focus, 1e-9);
+    }
+  }
+}
+
+TEST(Camera, PinholeIgnoresTheFocusDistance) {
+  const shapes::Ray a = CameraRay({.distance = 1, .angle = 0.8, .aperture = 0}, 64, 48, 3, 5, 0.1, 0.9);
+  const shapes::Ray b = CameraRay({.distance = 9, .angle = 0.8, .aperture = 0}, 64, 48, 3, 5, 0.7, 0.2);
+  ExpectVecNear(a.direction, b.direction, 0);
+}
+
+TEST(Sampling, SquareCountsUseTheCentresOfAGrid) {
+  double u, v;
+  SampleOffset(0, 1, &u, &v);
+  EXPECT_EQ(u, 0.5);
+  EXPECT_EQ(v, 0.5);
+  SampleOffset(0, 4, &u, &v);
+  EXPECT_EQ(u, 0.25);
+  EXPECT_EQ(v, 0.25);
+  SampleOffset(3, 4, &u, &v);
+  EXPECT_EQ(u, 0.75);
+  EXPECT_EQ(v, 0.75);
+  SampleOffset(5, 9, &u, &v);
+  EXPECT_DOUBLE_EQ(u, 2.5 / 3);
+  EXPECT_DOUBLE_EQ(v, 1.5 / 3);
+}
+
+TEST(Sampling, OtherCountsStayInsideThePixelAndDiffer) {
+  for (int count : {2, 3, 5, 8}) {
+    std::vector<std::pair<double, double>> seen;
+    for (int i = 0; i < count; ++i) {
+      double u, v;
+      SampleOffset(i, count, &u, &v);
+      EXPECT_GE(u, 0);
+      EXPECT_LT(u, 1);
+      EXPECT_GE(v, 0);
+      EXPECT_LT(v, 1);
+      for (const auto& [pu, pv] : seen) EXPECT_TRUE(pu != u || pv != v);
+      seen.push_back({u, v});
+    }
+  }
+}
+
+TEST(Shading, LightContributionIsDiffusePlusPhongHighlight) {
+  scene::Material material;
+  material.kd = 0.6;
+  material.ks = 0.5;
+  material.phong = 10;
+  material.color = {1, 0.5, 0.25};
+  const double s = std::sqrt(0.5);
+  // N.L = s, R = (-s, 0, -s), R.V = s, so the highlight is 0.5 * s^10 = 0.5 / 32.
+  const Vec3 c = LightContribution(material, {0, 0, -1}, {s, 0, -s}, {0, 0, -1}, {1, 1, 0.5});
+  ExpectVecNear(c, {0.6 * s + 0.015625, 0.3 * s + 0.015625, (0.15 * s + 0.015625) * 0.5});
+}
+
+TEST(Shading, NoHighlightWhenTheMirrorDirectionFacesAway) {
+  scene::Material material;
+  material.kd = 0;
+  material.ks = 1;
+  material.phong = 3;
+  const double s = std::sqrt(0.5);
+  // R = (s, 0, -s)... viewed from V = (-s, 0, -s)... R.V = 0.
+  ExpectVecNear(LightContribution(material, {0, 0, -1}, {-s, 0, -s}, {-s, 0, -s}, {1, 1, 1}),
+                {0, 0, 0});
+}
+
+// One sphere straight ahead, lit from behind the camera.
+scene::Scene OneSphere(double ks = 0, double reflect = 0) {
+  scene::Scene scene;
+  scene.ambient = {0.1, 0.2, 0.3};
+  scene::Material m = Matte({1, 0.5, 0.25}, 0.6);
+  m.ks = ks;
+  m.reflect = reflect;
+  m.phong = 20;
+  scene.materials = {m};
+  scene.spheres = {{{0, 0, 5}, 1, 0}};
+  scene.lights = {{{0, 0, 1}, {1, 1, 1}}};
+  return scene;
+}
+
+TEST(Tracer, FacingPointIsAmbientPlusDiffusePlusHighlight) {
+  const scene::Scene scene = OneSphere(0.3);
+  const Tracer tracer(scene, 1);
+  std::uint64_t rays = 0;
+  const Vec3 c = tracer.Trace({{0, 0, 0}, {0, 0, 1}}, 5, &rays);
+  // N = L = V: diffuse 0.6 * C, highlight 0.3 (R.V = 1); 0.1 + 0.6 + 0.3 = 1 saturates red.
+  ExpectVecNear(c, {1, 0.2 * 0.5 + 0.3 + 0.3, 0.3 * 0.25 + 0.15 + 0.3});
+  EXPECT_EQ(rays, 2u);  // primary and shadow
+}
+
+TEST(Tracer, MissIsBlack) {
+  const scene::Scene scene = OneSphere();
+  const Tracer tracer(scene, 1);
+  std::uint64_t rays = 0;
+  ExpectVecNear(tracer.Trace({{0, 0, 0}, {0, 1, 0}}, 5, &rays), {0, 0, 0});
+}
+
+TEST(Tracer, LightBehindTheSurfaceLeavesOnlyAmbient) {
+  scene::Scene scene = OneSphere();
+  scene.lights[0].direction = {0, 0, -1};
+  const Tracer tracer(scene, 1);
+  std::uint64_t rays = 0;
+  ExpectVecNear(tracer.Trace({{0, 0, 0}, {0, 0, 1}}, 5, &rays), {0.1, 0.1, 0.075});
+}
+
+TEST(Tracer, ShapeBetweenPointAndLightCastsAShadow) {
+  scene::Scene scene = OneSphere();
+  // A floor under the sphere, lit from straight above: the point below the sphere is shadowed,
+  // a point beside it is lit.
+  scene.planes = {{{0, 1, 0}, -2, 0}};
+  scene.lights = {{{0, -1, 0}, {1, 1, 1}}};
+  const Tracer tracer(scene, 1);
+  std::uint64_t rays = 0;
+  const Vec3 below = tracer.Trace({{0, 0, 0}, Normalize({0, -2, 5})}, 0, &rays);
+  ExpectVecNear(below, {0.1, 0.1, 0.075});
+  const Vec3 beside = tracer.Trace({{0, 0, 0}, Normalize({3, -2, 5})}, 0, &rays);
+  ExpectVecNear(beside, {0.7, 0.4, 0.225});
+}
+
+TEST(Tracer, PlaneIsLitFromEitherSide) {
+  scene::Scene scene;
+  scene.ambient = {0, 0, 0};
+  scene.materials = {Matte({1, 1, 1})};
+  scene.planes = {{{0, 0, 1}, 10, 0}};  // normal pointing away from the viewer
+  scene.lights = {{Normalize({0, 0, 1}), {0.5, 0.5, 0.5}}};
+  const Tracer tracer(scene, 1);
+  std::uint64_t rays = 0;
+  ExpectVecNear(tracer.Trace({{0, 0, 0}, {0, 0, 1}}, 0, &rays), {0.5, 0.5, 0.5});
+}
+
+TEST(Tracer, ReflectionDepthZeroShowsNoMirrorImage) {
+  // A mirror wall at z = 10 facing the camera and a red sphere behind the camera.
+  scene::Scene scene;
+  scene.ambient = {0.2, 0.2, 0.2};
+  scene::Material mirror = Matte({0, 0, 1}, 0);
+  mirror.reflect = 0.5;
+  scene.materials = {mirror, Matte({1, 0, 0}, 0)};
+  scene.planes = {{{0, 0, -1}, -10, 0}};
+  scene.spheres = {{{0, 0, -5}, 1, 1}};
+  const Tracer tracer(scene, 1);
+  std::uint64_t rays = 0;
+  const shapes::Ray ray{{0, 0, 0}, {0, 0, 1}};
+  ExpectVecNear(tracer.Trace(ray, 0, &rays), {0, 0, 0.2});
+  EXPECT_EQ(rays, 1u);
+  rays = 0;
+  ExpectVecNear(tracer.Trace(ray, 1, &rays), {0.5 * 0.2, 0, 0.2});
+  EXPECT_EQ(rays, 2u);
+}
+
+TEST(Tracer, LargeCoordinatesDoNotSelfShadow) {
+  // Annex A magnitudes: every visible point of a sphere 5000 away, lit from the camera, gets
+  // exactly its Lambert term (no acne from shadow rays hitting their own surface).
+  scene::Scene scene;
+  scene.ambient = {0, 0, 0};
+  scene.materials = {Matte({1, 1, 1})};
+  scene.spheres = {{{0, 0, 5000}, 1000, 0}};
+  scene.lights = {{{0, 0, 1}, {1, 1, 1}}};
+  const Tracer tracer(scene, 1);
+  const accel::Accelerator& accelerator = tracer.accelerator();
+  int lit = 0;
+  for (int j = 0; j < 60; ++j) {
+    for (int i = 0; i < 80; ++i) {
+      const shapes::Ray ray = CameraRay(scene.camera, 80, 60, i + 0.5, j + 0.5, 0.5, 0.5);
+      accel::Hit hit;
+      if (!accelerator.Intersect(ray, 0, shapes::kNoHit, &hit)) continue;
+      std::uint64_t rays = 0;
+      const Vec3 c = tracer.Trace(ray, 3, &rays);
+      EXPECT_NEAR(c.x, -hit.normal.z, 1e-9) << i << "," << j;
+      ++lit;
+    }
+  }
+  EXPECT_GT(lit, 1000);
+}
+
+scene::Scene BusyScene() {
+  scene::Scene scene;
+  scene.ambient = {0.1, 0.1, 0.1};
+  scene::Material shiny = Matte({0.9, 0.3, 0.2}, 0.7);
+  shiny.ks = 0.4;
+  shiny.reflect = 0.4;
+  shiny.phong = 30;
+  scene.materials = {shiny, Matte({0.3, 0.8, 0.3}, 0.8), Matte({0.8, 0.8, 0.9})};
+  for (int i = 0; i < 40; ++i) {
+    scene.spheres.push_back(
+        {{-4 + (i % 8) * 1.1, -1 + (i / 8) * 0.9, 8.0 + (i % 3)}, 0.45, static_cast<std::uint32_t>(i % 2)});
+  }
+  scene.boxes.push_back({{1, -1.5, 7}, {1, 0.5, 2}, RotationXYZ({0.3, 0.5, 0.1}), 0});
+  scene.planes = {{{0, 1, 0}, -2, 2}};
+  scene.lights = {{Normalize({-1, -2, 1}), {0.8, 0.8, 0.8}}, {Normalize({1, -1, 0.5}), {0.3, 0.3, 0.5}}};
+  return scene;
+}
+
+TEST(Renderer, ImageIsByteIdenticalForOneTwoAndThreeThreads) {
+  scene::Scene scene = BusyScene();
+  scene.camera.aperture = 0.1;
+  scene.camera.distance = 8;
+  RenderOptions options{.width = 97, .height = 61, .samples_per_pixel = 3, .threads = 1, .depth = 3};
+  const Image one = Render(scene, options, nullptr, {}, nullptr);
+  ASSERT_EQ(one.rgb.size(), 97u * 61 * 3);
+  for (int threads : {2, 3}) {
+    options.threads = threads;
+    const Image many = Render(scene, options, nullptr, {}, nullptr);
+    EXPECT_EQ(many.rgb, one.rgb) << threads << " threads";
+  }
+}
+
+TEST(Renderer, CountsPrimaryShadowAndReflectionRays) {
+  scene::Scene scene = OneSphere();
+  RenderStats stats;
+  Render(scene, {.width = 40, .height = 30, .samples_per_pixel = 1, .threads = 2, .depth = 0},
+         &stats, {}, nullptr);
+  // Every pixel traces a primary ray; each hit on the sphere adds one shadow ray.
+  EXPECT_GT(stats.rays, 40u * 30);
+  scene.lights.clear();
+  Render(scene, {.width = 40, .height = 30, .samples_per_pixel = 4, .threads = 2, .depth = 0},
+         &stats, {}, nullptr);
+  EXPECT_EQ(stats.rays, 40u * 30 * 4);
+  EXPECT_GE(stats.render_seconds, 0);
+}
+
+TEST(Renderer, ProgressRisesToOneAtMostAHundredTimes) {
+  std::vector<double> reports;
+  Render(BusyScene(), {.width = 300, .height = 200, .samples_per_pixel = 1, .threads = 3, .depth = 1},
+         nullptr, [&](double f) { reports.push_back(f); }, nullptr);
+  ASSERT_FALSE(reports.empty());
+  EXPECT_LE(reports.size(), 101u);
+  for (std::size_t i = 1; i < reports.size(); ++i) EXPECT_GT(reports[i], reports[i - 1]);
+  EXPECT_EQ(reports.back(), 1.0);
+}
+
+TEST(Renderer, CancelledRenderReturnsAnEmptyImage) {
+  std::atomic<bool> cancel{false};
+  const Image image = Render(BusyScene(), {.width = 400, .height = 300, .threads = 2}, nullptr,
+                             [&](double f) {
+                               if (f >= 0.1) cancel = true;
+                             },
+                             &cancel);
+  EXPECT_EQ(image.width, 0);
+  EXPECT_TRUE(image.rgb.empty());
+}
+
+TEST(Renderer, CentrePixelOfAFacingSphereHasTheShadedColour) {
+  const Image image = Render(OneSphere(), {.width = 41, .height = 31, .samples_per_pixel = 1}, nullptr, {}, nullptr);
+  const std::uint8_t* centre = &image.rgb[(15 * 41 + 20) * 3];
+  // 0.1 + 0.6, 0.2 * 0.5 + 0.3, 0.3 * 0.25 + 0.15.
+  EXPECT_EQ(centre[0], 179);  // round(255 * 0.7) = 178.5 -> 179
+  EXPECT_EQ(centre[1], 102);
+  EXPECT_EQ(centre[2], 57);
+  EXPECT_EQ(image.rgb[0], 0);  // corner: background
+}
+
+}  // namespace
+}  // namespace lancer::render

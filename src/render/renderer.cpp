@@ -1,0 +1,115 @@
+#include "render/renderer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+
+#include "base/parallel.h"
+#include "base/timer.h"
+#include "render/camera.h"
+#include "render/tracer.h"
+
+namespace lancer::render {
+namespace {
+
+constexpr int kTileSize = 16;
+
+// Hands progress to the caller from one thread at a time, once per percent.
+class ProgressReporter {
+ public:
+  ProgressReporter(const std::function<void(double)>& progress, int total)
+      : progress_(progress), total_(total) {}
+
+  void TileDone() {
+    if (!progress_) return;
+    const int done = done_.fetch_add(1) + 1;
+    const int percent = static_cast<int>(100LL * done / total_);
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (percent <= reported_) return;
+    reported_ = percent;
+    progress_(static_cast<double>(percent) / 100);
+  }
+
+ private:
+  const std::function<void(double)>& progress_;
+  const int total_;
+  std::atomic<int> done_{0};
+  std::mutex mutex_;
+  int reported_ = 0;
+};
+
+std::uint8_t ToByte(double c) {
+  return static_cast<std::uint8_t>(std::lround(255 * std::clamp(c, 0.0, 1.0)));
+}
+
+}  // namespace
+
+Image Render(const scene::Scene& scene, const RenderOptions& options, RenderStats* stats,
+             const std::function<void(double)>& progress, const std::atomic<bool>* cancel) {
+  const int threads = options.threads > 0 ? options.threads : HardwareThreads();
+  const int width = std::max(options.width, 1), height = std::max(options.height, 1);
+  const int samples = std::max(options.samples_per_pixel, 1);
+  const int depth = std::max(options.depth, 0);
+
+  Stopwatch build_watch;
+  const Tracer tracer(scene, threads);
+  const double build_seconds = build_watch.Seconds();
+
+  Stopwatch render_watch;
+  Image image;
+  image.width = width;
+  image.height = height;
+  image.rgb.assign(static_cast<std::size_t>(width) * height * 3, 0);
+  const int tiles_x = (width + kTileSize - 1) / kTileSize;
+  const int tiles_y = (height + kTileSize - 1) / kTileSize;
+  const int tile_count = tiles_x * tiles_y;
+  std::atomic<int> next_tile{0};
+  std::atomic<std::uint64_t> total_rays{0};
+  ProgressReporter reporter(progress, tile_count);
+  const bool lens = scene.camera.aperture > 0;
+
+  RunOnThreads(std::min(threads, tile_count), [&](int) {
+    std::uint64_t rays = 0;
+    for (;;) {
+      if (cancel != nullptr && cancel->load(std::memory_order_relaxed)) break;
+      const int tile = next_tile.fetch_add(1);
+      if (tile >= tile_count) break;
+      const int x0 = tile % tiles_x * kTileSize, y0 = tile / tiles_x * kTileSize;
+      const int x1 = std::min(x0 + kTileSize, width), y1 = std::min(y0 + kTileSize, height);
+      for (int j = y0; j < y1; ++j) {
+        for (int i = x0; i < x1; ++i) {
+          Vec3 sum;
+          for (int s = 0; s < samples; ++s) {
+            double u, v;
+            SampleOffset(s, samples, &u, &v);
+            double lens_u = 0.5, lens_v = 0.5;
+            if (lens) {
+              lens_u = HashToUnit(i, j, s, 0);
+              lens_v = HashToUnit(i, j, s, 1);
+            }
+            const shapes::Ray ray =
+                CameraRay(scene.camera, width, height, i + u, j + v, lens_u, lens_v);
+            sum += tracer.Trace(ray, depth, &rays);
+          }
+          sum *= 1.0 / samples;
+          std::uint8_t* pixel = &image.rgb[(static_cast<std::size_t>(j) * width + i) * 3];
+          pixel[0] = ToByte(sum.x);
+          pixel[1] = ToByte(sum.y);
+          pixel[2] = ToByte(sum.z);
+        }
+      }
+      reporter.TileDone();
+    }
+    total_rays.fetch_add(rays);
+  });
+
+  if (stats != nullptr) {
+    stats->build_seconds = build_seconds;
+    stats->render_seconds = render_watch.Seconds();
+    stats->rays = total_rays.load();
+  }
+  if (cancel != nullptr && cancel->load()) return Image{};
+  return image;
+}
+
+}  // namespace lancer::render

@@ -1,0 +1,41 @@
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "scene/scene.h"
+
+namespace lancer::render {
+
+struct RenderOptions {
+  int width = 800;
+  int height = 600;
+  // 4 = a 2x2 stratified grid per pixel: enough to smooth silhouettes and shadow edges at four
+  // times the cost of one ray per pixel (1 reproduces POV-Ray without antialiasing).
+  int samples_per_pixel = 4;
+  int threads = 0;  // 0 = all hardware threads
+  int depth = 5;    // reflection bounces after the primary ray; 0 = no reflection
+};
+
+// 8-bit RGB pixels, row-major, top row first.
+struct Image {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> rgb;
+};
+
+struct RenderStats {
+  double build_seconds = 0;   // building the BVHs
+  double render_seconds = 0;  // tracing the image
+  std::uint64_t rays = 0;     // all rays traced: primary, shadow, reflection
+};
+
+// Renders the scene. progress (may be empty) is called with the fraction done in [0,1], from one
+// thread at a time, at most ~100 times. cancel (may be null): when it becomes true, workers stop
+// early and Render returns an empty Image. stats may be null. The image is the same byte for
+// byte whatever options.threads is.
+Image Render(const scene::Scene& scene, const RenderOptions& options, RenderStats* stats,
+             const std::function<void(double)>& progress, const std::atomic<bool>* cancel);
+
+}  // namespace lancer::render

@@ -1,0 +1,88 @@
+#include "render/tracer.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace lancer::render {
+namespace {
+
+double MaxAbs(const Vec3& v) { return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)}); }
+
+accel::Accelerator BuildAccelerator(const scene::Scene& scene, int threads) {
+  std::vector<shapes::Sphere> spheres;
+  spheres.reserve(scene.spheres.size());
+  for (const scene::Sphere& s : scene.spheres) spheres.push_back({s.center, s.radius});
+  std::vector<shapes::Box> boxes;
+  boxes.reserve(scene.boxes.size());
+  for (const scene::Box& b : scene.boxes) boxes.push_back({b.center, b.lengths * 0.5, b.orientation});
+  std::vector<shapes::Plane> planes;
+  planes.reserve(scene.planes.size());
+  for (const scene::Plane& p : scene.planes) planes.push_back({p.normal, p.shift});
+  return accel::Accelerator(spheres, boxes, planes, {.max_leaf_size = 4, .threads = threads});
+}
+
+}  // namespace
+
+Vec3 Saturate(const Vec3& c) {
+  return {std::clamp(c.x, 0.0, 1.0), std::clamp(c.y, 0.0, 1.0), std::clamp(c.z, 0.0, 1.0)};
+}
+
+Vec3 LightContribution(const scene::Material& material, const Vec3& normal, const Vec3& to_light,
+                       const Vec3& to_eye, const Vec3& intensity) {
+  const double n_dot_l = Dot(normal, to_light);
+  const Vec3 mirrored = normal * (2 * n_dot_l) - to_light;
+  const double r_dot_v = std::max(0.0, Dot(mirrored, to_eye));
+  const double highlight = material.ks > 0 ? material.ks * std::pow(r_dot_v, material.phong) : 0;
+  const Vec3 diffuse = material.color * (material.kd * std::max(0.0, n_dot_l));
+  return intensity * (diffuse + Vec3{highlight, highlight, highlight});
+}
+
+double SurfaceOffset(const Vec3& origin, const Vec3& point) {
+  // Double rounding of a hit point is ~1e-16 of these magnitudes; 1e-9 leaves a wide margin
+  // and stays far below anything visible (5e-6 at the coordinates ~5000 of Annex A).
+  return 1e-9 * std::max({MaxAbs(origin), MaxAbs(point), 1e-3});
+}
+
+Tracer::Tracer(const scene::Scene& scene, int build_threads)
+    : scene_(scene), accelerator_(BuildAccelerator(scene, build_threads)) {}
+
+const scene::Material& Tracer::MaterialOf(const accel::Hit& hit) const {
+  scene::MaterialId id = 0;
+  switch (hit.kind) {
+    case accel::ShapeKind::kSphere: id = scene_.spheres[hit.index].material; break;
+    case accel::ShapeKind::kBox: id = scene_.boxes[hit.index].material; break;
+    case accel::ShapeKind::kPlane: id = scene_.planes[hit.index].material; break;
+  }
+  return id < scene_.materials.size() ? scene_.materials[id] : default_material_;
+}
+
+Vec3 Tracer::Trace(const shapes::Ray& ray, int depth, std::uint64_t* rays) const {
+  ++*rays;
+  accel::Hit hit;
+  if (!accelerator_.Intersect(ray, 0, shapes::kNoHit, &hit)) return {0, 0, 0};
+  const scene::Material& material = MaterialOf(hit);
+  const Vec3 direction = Normalize(ray.direction);
+  const Vec3 point = ray.At(hit.t);
+  // Both sides of every surface are lit: use the normal on the viewer's side.
+  const Vec3 normal = Dot(hit.normal, direction) > 0 ? -hit.normal : hit.normal;
+  const Vec3 to_eye = -direction;
+  // Offset along the normal so that secondary rays cannot hit this surface again.
+  const Vec3 origin = point + normal * SurfaceOffset(ray.origin, point);
+
+  Vec3 colour = scene_.ambient * material.color;
+  for (const scene::Light& light : scene_.lights) {
+    const Vec3 to_light = -light.direction;
+    // A light behind the surface is blocked by the surface itself.
+    if (Dot(normal, to_light) <= 0) continue;
+    ++*rays;
+    if (accelerator_.Occluded({origin, to_light}, 0, shapes::kNoHit)) continue;
+    colour += LightContribution(material, normal, to_light, to_eye, light.intensity);
+  }
+  if (depth > 0 && material.reflect > 0) {
+    const Vec3 mirror = direction - normal * (2 * Dot(direction, normal));
+    colour += Trace({origin, mirror}, depth - 1, rays) * material.reflect;
+  }
+  return Saturate(colour);
+}
+
+}  // namespace lancer::render
