@@ -1,0 +1,25 @@
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "render/renderer.h"
+
+namespace lancer::render {
+
+// Writes PNG (libpng) or binary PPM (P6) chosen by the extension of path (.png/.ppm,
+// case-insensitive); any other extension is an error. Atomic: writes a temporary file in the
+// same folder, fsyncs, then renames over path; on any failure removes the temporary and leaves
+// an existing file at path untouched. Returns an error message ("cannot write 'out.png':
+// Permission denied") or std::nullopt. Calls from several threads are serialised.
+std::optional<std::string> WriteImage(const std::string& path, const Image& image);
+
+// Async-signal-safe: removes the temporary file of a write in progress, if any (the CLI's
+// SIGINT/SIGTERM handler calls it before re-raising).
+void RemoveTemporaryOnSignal();
+
+// Reads a PNG or PPM (P6, maxval 255), chosen by the file's contents. On failure returns
+// std::nullopt and, when error is not null, sets *error ("cannot read 'a.png': ...").
+std::optional<Image> ReadImage(const std::string& path, std::string* error);
+
+}  // namespace lancer::render

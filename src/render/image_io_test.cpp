@@ -1,0 +1,161 @@
+#include <gtest/gtest.h>
+
+#include <dirent.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "render/image_io.h"
+
+namespace lancer::render {
+namespace {
+
+// A fresh directory under the test's temporary folder.
+std::string MakeDirectory(const std::string& name) {
+  const char* base = std::getenv("TEST_TMPDIR");
+  std::string path = std::string(base != nullptr ? base : "/tmp") + "/lancer_image_io_" + name +
+                     "_" + std::to_string(getpid());
+  mkdir(path.c_str(), 0755);
+  return path;
+}
+
+std::vector<std::string> ListDirectory(const std::string& path) {
+  std::vector<std::string> names;
+  if (DIR* dir = opendir(path.c_str())) {
+    while (dirent* entry = readdir(dir)) {
+      const std::string name = entry->d_name;
+      if (name != "." && name != "..") names.push_back(name);
+    }
+    closedir(dir);
+  }
+  return names;
+}
+
+std::string Contents(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return buffer.str();
+}
+
+Image Gradient(int width, int height) {
+  Image image{width, height, std::vector<std::uint8_t>(static_cast<std::size_t>(width) * height * 3)};
+  for (int j = 0; j < height; ++j)
+    for (int i = 0; i < width; ++i) {
+      std::uint8_t* p = &image.rgb[(static_cast<std::size_t>(j) * width + i) * 3];
+      p[0] = static_cast<std::uint8_t>(i * 7);
+      p[1] = static_cast<std::uint8_t>(j * 13);
+      p[2] = static_cast<std::uint8_t>(i * j);
+    }
+  return image;
+}
+
+TEST(ImageIo, PngRoundTripsExactly) {
+  const std::string dir = MakeDirectory("png");
+  const Image image = Gradient(37, 23);
+  ASSERT_EQ(WriteImage(dir + "/a.png", image), std::nullopt);
+  std::string error;
+  const std::optional<Image> back = ReadImage(dir + "/a.png", &error);
+  ASSERT_TRUE(back.has_value()) << error;
+  EXPECT_EQ(back->width, 37);
+  EXPECT_EQ(back->height, 23);
+  EXPECT_EQ(back->rgb, image.rgb);
+  EXPECT_EQ(ListDirectory(dir), std::vector<std::string>{"a.png"});
+}
+
+TEST(ImageIo, PpmRoundTripsExactlyAndHasAP6Header) {
+  const std::string dir = MakeDirectory("ppm");
+  const Image image = Gradient(5, 3);
+  ASSERT_EQ(WriteImage(dir + "/a.PPM", image), std::nullopt);
+  EXPECT_EQ(Contents(dir + "/a.PPM").substr(0, 11), "P6\n5 3\n255\n");
+  std::string error;
+  const std::optional<Image> back = ReadImage(dir + "/a.PPM", &error);
+  ASSERT_TRUE(back.has_value()) << error;
+  EXPECT_EQ(back->rgb, image.rgb);
+}
+
+TEST(ImageIo, ExtensionIsCaseInsensitive) {
+  const std::string dir = MakeDirectory("case");
+  ASSERT_EQ(WriteImage(dir + "/b.PnG", Gradient(4, 4)), std::nullopt);
+  EXPECT_TRUE(ReadImage(dir + "/b.PnG", nullptr).has_value());
+}
+
+TEST(ImageIo, UnknownExtensionIsAnError) {
+  const std::string dir = MakeDirectory("ext");
+  EXPECT_EQ(WriteImage(dir + "/c.jpg", Gradient(4, 4)),
+            "cannot write '" + dir + "/c.jpg': unsupported extension '.jpg' (expected .png or .ppm)");
+  EXPECT_EQ(WriteImage(dir + "/c", Gradient(4, 4)),
+            "cannot write '" + dir + "/c': no extension (expected .png or .ppm)");
+  EXPECT_TRUE(ListDirectory(dir).empty());
+}
+
+TEST(ImageIo, MissingDirectoryIsReportedWithTheSystemReason) {
+  const std::string dir = MakeDirectory("missing");
+  EXPECT_EQ(WriteImage(dir + "/no/such/d.png", Gradient(4, 4)),
+            "cannot write '" + dir + "/no/such/d.png': No such file or directory");
+  EXPECT_TRUE(ListDirectory(dir).empty());
+}
+
+TEST(ImageIo, FailedWriteLeavesTheExistingFileUntouchedAndNoTemporary) {
+  const std::string dir = MakeDirectory("atomic");
+  const std::string path = dir + "/e.png";
+  ASSERT_EQ(WriteImage(path, Gradient(8, 8)), std::nullopt);
+  const std::string before = Contents(path);
+  // A pixel buffer of the wrong size is refused before anything is written.
+  const Image broken{8, 8, std::vector<std::uint8_t>(10)};
+  EXPECT_NE(WriteImage(path, broken), std::nullopt);
+  EXPECT_EQ(Contents(path), before);
+  EXPECT_EQ(ListDirectory(dir), std::vector<std::string>{"e.png"});
+}
+
+TEST(ImageIo, FailedRenameRemovesTheTemporary) {
+  const std::string dir = MakeDirectory("rename");
+  // The target is a non-empty directory, so the final rename fails after the temporary is
+  // fully written.
+  const std::string target = dir + "/f.png";
+  mkdir(target.c_str(), 0755);
+  std::ofstream(target + "/keep") << "x";
+  const std::optional<std::string> error = WriteImage(target, Gradient(8, 8));
+  ASSERT_NE(error, std::nullopt);
+  EXPECT_EQ(error->rfind("cannot write '" + target + "': ", 0), 0u) << *error;
+  EXPECT_EQ(ListDirectory(dir), std::vector<std::string>{"f.png"});
+  EXPECT_EQ(ListDirectory(target), std::vector<std::string>{"keep"});
+}
+
+TEST(ImageIo, SuccessfulWriteReplacesTheOldFile) {
+  const std::string dir = MakeDirectory("replace");
+  const std::string path = dir + "/g.ppm";
+  ASSERT_EQ(WriteImage(path, Gradient(2, 2)), std::nullopt);
+  ASSERT_EQ(WriteImage(path, Gradient(3, 1)), std::nullopt);
+  const std::optional<Image> back = ReadImage(path, nullptr);
+  ASSERT_TRUE(back.has_value());
+  EXPECT_EQ(back->width, 3);
+  struct stat info;
+  ASSERT_EQ(stat(path.c_str(), &info), 0);
+  EXPECT_EQ(info.st_mode & 0777, 0644u);
+}
+
+TEST(ImageIo, RemoveTemporaryOnSignalWithoutAWriteIsHarmless) {
+  RemoveTemporaryOnSignal();
+  RemoveTemporaryOnSignal();
+}
+
+TEST(ImageIo, ReadingGarbageOrAMissingFileFailsWithAMessage) {
+  const std::string dir = MakeDirectory("read");
+  std::string error;
+  EXPECT_FALSE(ReadImage(dir + "/none.png", &error).has_value());
+  EXPECT_EQ(error, "cannot read '" + dir + "/none.png': No such file or directory");
+  std::ofstream(dir + "/junk.png") << "hello";
+  EXPECT_FALSE(ReadImage(dir + "/junk.png", &error).has_value());
+  EXPECT_EQ(error, "cannot read '" + dir + "/junk.png': not a PNG or binary PPM (P6) file");
+  std::ofstream(dir + "/short.ppm") << "P6\n4 4\n255\nabc";
+  EXPECT_FALSE(ReadImage(dir + "/short.ppm", &error).has_value());
+  EXPECT_EQ(error, "cannot read '" + dir + "/short.ppm': truncated PPM pixel data");
+}
+
+}  // namespace
+}  // namespace lancer::render
