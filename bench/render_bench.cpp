@@ -1,0 +1,115 @@
+// Micro-benchmarks of the renderer half: shape kernels, BVH build, BVH traversal.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "accel/accelerator.h"
+#include "accel/bvh.h"
+#include "geometry/rotation.h"
+#include "shapes/box.h"
+#include "shapes/plane.h"
+#include "shapes/sphere.h"
+
+namespace {
+
+using namespace lancer;
+
+std::vector<shapes::Ray> RandomRays(int count, double spread, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-spread, spread);
+  std::vector<shapes::Ray> rays;
+  for (int i = 0; i < count; ++i) rays.push_back({{0, 0, 0}, Normalize({u(rng), u(rng), 1})});
+  return rays;
+}
+
+// Random rays from the origin into a cube of random spheres in front of it.
+std::vector<shapes::Sphere> RandomSpheres(int count, unsigned seed) {
+  std::mt19937 rng(seed);
+  const double extent = std::cbrt(static_cast<double>(count));
+  std::uniform_real_distribution<double> u(-extent, extent);
+  std::vector<shapes::Sphere> spheres;
+  spheres.reserve(count);
+  for (int i = 0; i < count; ++i) spheres.push_back({{u(rng), u(rng), 2 * extent + u(rng)}, 0.25});
+  return spheres;
+}
+
+void BM_RaySphere(benchmark::State& state) {
+  const std::vector<shapes::Ray> rays = RandomRays(1024, 0.3, 1);
+  const shapes::Sphere sphere{{0, 0, 10}, 2};
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(shapes::IntersectSphere(sphere, rays[i++ & 1023], 0, shapes::kNoHit));
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_RaySphere);
+
+void BM_RayBox(benchmark::State& state) {
+  const std::vector<shapes::Ray> rays = RandomRays(1024, 0.3, 2);
+  const shapes::Box box{{0, 0, 10}, {1, 2, 1.5}, RotationXYZ({0.3, 0.4, 0.5})};
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(shapes::IntersectBox(box, rays[i++ & 1023], 0, shapes::kNoHit));
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_RayBox);
+
+void BM_RayPlane(benchmark::State& state) {
+  const std::vector<shapes::Ray> rays = RandomRays(1024, 1, 3);
+  const shapes::Plane plane{Normalize({0.1, 1, 0.2}), -1};
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(shapes::IntersectPlane(plane, rays[i++ & 1023], 0, shapes::kNoHit));
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_RayPlane);
+
+// Args: sphere count, build threads.
+void BM_BuildSpheres(benchmark::State& state) {
+  const std::vector<shapes::Sphere> spheres = RandomSpheres(static_cast<int>(state.range(0)), 4);
+  for (auto _ : state) {
+    const accel::Accelerator accelerator(
+        spheres, {}, {}, {.max_leaf_size = 4, .threads = static_cast<int>(state.range(1))});
+    benchmark::DoNotOptimize(accelerator.MemoryBytes());
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+BENCHMARK(BM_BuildSpheres)
+    ->ArgsProduct({{1000, 100000, 1000000}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// Args: sphere count. One thread, rays from the origin through the cloud of spheres.
+void BM_ClosestHit(benchmark::State& state) {
+  const std::vector<shapes::Sphere> spheres = RandomSpheres(static_cast<int>(state.range(0)), 5);
+  const accel::Accelerator accelerator(spheres, {}, {}, {});
+  const std::vector<shapes::Ray> rays = RandomRays(1 << 16, 0.45, 6);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    accel::Hit hit;
+    benchmark::DoNotOptimize(
+        accelerator.Intersect(rays[i++ & 0xFFFF], 0, shapes::kNoHit, &hit));
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_ClosestHit)->Arg(1000)->Arg(100000)->Arg(1000000);
+
+void BM_AnyHit(benchmark::State& state) {
+  const std::vector<shapes::Sphere> spheres = RandomSpheres(static_cast<int>(state.range(0)), 5);
+  const accel::Accelerator accelerator(spheres, {}, {}, {});
+  const std::vector<shapes::Ray> rays = RandomRays(1 << 16, 0.45, 6);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(accelerator.Occluded(rays[i++ & 0xFFFF], 0, shapes::kNoHit));
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_AnyHit)->Arg(1000)->Arg(100000)->Arg(1000000);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,139 @@
+#pragma once
+
+#include <cstdint>
+
+#include "lang/source.h"
+#include "lang/token.h"
+#include "lang/value.h"
+
+// The abstract syntax tree. Nodes live in an Arena (trivially destructible, no owning
+// pointers); the checker fills in the fields marked "checked".
+namespace lancer::lang {
+
+// A run of arena-allocated items.
+template <typename T>
+struct List {
+  T* items = nullptr;
+  std::uint32_t size = 0;
+  T* begin() const { return items; }
+  T* end() const { return items + size; }
+  T& operator[](std::uint32_t i) const { return items[i]; }
+};
+
+// Where a name's value lives at run time.
+struct Slot {
+  enum class Scope : std::uint8_t { kNone, kGlobal, kLocal } scope = Scope::kNone;
+  std::uint32_t index = 0;
+};
+
+enum class ExprKind : std::uint8_t {
+  kInteger, kFloat, kBool, kPi, kName, kUnary, kBinary, kCall, kObject, kTransform,
+  kError,  // what the parser leaves where an expression could not be parsed
+};
+
+// Built-in functions and operators share one numbering for the evaluator.
+enum class Operator : std::uint8_t {
+  kNegate, kNot,
+  kAdd, kSubtract, kMultiply, kDivide,
+  kEqual, kNotEqual, kLess, kLessEqual, kGreater, kGreaterEqual,
+  kAnd, kOr,
+};
+
+enum class ObjectKind : std::uint8_t { kSphere, kPlane, kBox, kLight, kCamera };
+enum class TransformKind : std::uint8_t { kTranslate, kRotate, kScale };
+
+struct Expr {
+  ExprKind kind;
+  Type type = Type::kError;         // checked
+  Span span;
+  const Value* constant = nullptr;  // checked: the value, when known before running
+};
+
+struct IntegerExpr : Expr { std::int64_t value; };
+struct FloatExpr : Expr { double value; };
+struct BoolExpr : Expr { bool value; };
+struct NameExpr : Expr {
+  Symbol name;
+  Slot slot;  // checked
+};
+struct UnaryExpr : Expr {
+  Operator op;
+  Span op_span;
+  Expr* operand;
+};
+struct BinaryExpr : Expr {
+  Operator op;
+  Span op_span;
+  Expr* left;
+  Expr* right;
+};
+struct ProcDecl;
+struct CallExpr : Expr {
+  Symbol name;
+  Span name_span;
+  List<Expr*> arguments;
+  ProcDecl* procedure = nullptr;  // checked, for a call statement
+};
+
+// One `name value, value…` line of a block.
+struct Property {
+  Symbol name;
+  Span name_span;
+  List<Expr*> values;
+};
+struct ObjectExpr : Expr {
+  ObjectKind object;
+  Span keyword_span;
+  List<Property> properties;
+};
+struct TransformExpr : Expr {
+  TransformKind transform;
+  Span keyword_span;
+  Expr* target;
+  List<Expr*> by;
+};
+
+enum class StmtKind : std::uint8_t { kLet, kPut, kCall, kIf, kAmbient, kCamera };
+
+struct Stmt {
+  StmtKind kind;
+  Span span;
+};
+struct LetStmt : Stmt {
+  Symbol name;
+  Span name_span;
+  Expr* value;
+  Slot slot;  // checked
+};
+struct PutStmt : Stmt { Expr* value; };
+struct CallStmt : Stmt { CallExpr* call; };
+struct IfStmt : Stmt {
+  Expr* condition;
+  List<Stmt*> then_branch;
+  List<Stmt*> else_branch;
+};
+struct AmbientStmt : Stmt { List<Expr*> values; };
+struct CameraStmt : Stmt { ObjectExpr* block; };
+
+struct Parameter {
+  Type type;
+  Symbol name;
+  Span name_span;
+  Span type_span;
+};
+struct ProcDecl {
+  Symbol name;
+  Span span;       // the whole definition
+  Span name_span;
+  List<Parameter> parameters;
+  List<Stmt*> body;
+  std::uint32_t frame_size = 0;  // checked: parameters and lets of one activation
+};
+
+// What the parser hands over for each top-level item: a definition or a statement.
+struct TopLevel {
+  ProcDecl* procedure = nullptr;
+  Stmt* statement = nullptr;
+};
+
+}  // namespace lancer::lang

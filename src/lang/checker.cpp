@@ -1,0 +1,580 @@
+#include "lang/checker.h"
+
+#include "lang/operations.h"
+#include "lang/properties.h"
+
+namespace lancer::lang {
+namespace {
+
+std::string Quoted(std::string_view name) { return "'" + std::string(name) + "'"; }
+
+}  // namespace
+
+Checker::Checker(const Interner& interner, DiagnosticSink& sink) : interner_(interner), sink_(sink) {}
+
+Diagnostic& Checker::Report(DiagnosticKind kind, Span span, std::string message) {
+  return sink_.Error(kind, span, std::move(message));
+}
+
+const Value* Checker::Constant(Value value) {
+  pool_->push_back(std::move(value));
+  return &pool_->back();
+}
+
+void Checker::Bind(Symbol name, Span span, Type type, const Value* constant, Slot& slot) {
+  if (in_procedure_) {
+    slot = {Slot::Scope::kLocal, frame_size_++};
+  } else {
+    slot = {Slot::Scope::kGlobal, global_count_++};
+  }
+  if (constant) {
+    binding_constants_.push_back(*constant);
+    constant = &binding_constants_.back();
+  }
+  std::vector<Binding>& stack = bindings_[name];
+  const Binding binding{name, type, slot, span, constant, depth_};
+  if (!stack.empty() && stack.back().depth == depth_) {
+    // A new 'let' of a name in the same scope shadows the old one for good.
+    stack.back() = binding;
+  } else {
+    stack.push_back(binding);
+    undo_.emplace_back(name, depth_);
+  }
+}
+
+void Checker::LeaveScope() {
+  while (!undo_.empty() && undo_.back().second == depth_) {
+    bindings_[undo_.back().first].pop_back();
+    undo_.pop_back();
+  }
+  --depth_;
+}
+
+const Checker::Binding* Checker::Lookup(Symbol name) const {
+  const auto it = bindings_.find(name);
+  if (it == bindings_.end() || it->second.empty()) return nullptr;
+  return &it->second.back();
+}
+
+std::string Checker::Suggest(Symbol name, bool variables, bool procedures) {
+  // Suggestions cost a scan of every name: keep a file with thousands of errors fast.
+  if (suggestions_left_ <= 0) return "";
+  --suggestions_left_;
+  std::vector<std::string_view> names;
+  if (variables) {
+    for (const auto& [symbol, stack] : bindings_) {
+      if (!stack.empty()) names.push_back(interner_.Name(symbol));
+    }
+  }
+  if (procedures) {
+    for (const auto& [symbol, info] : procedures_) names.push_back(interner_.Name(symbol));
+    for (Symbol s = kFirstFunction; s < kWellKnownCount; ++s) names.push_back(interner_.Name(s));
+  }
+  const std::string_view close = ClosestName(interner_.Name(name), names);
+  return close.empty() ? "" : "; did you mean '" + std::string(close) + "'?";
+}
+
+void Checker::CheckProcedure(ProcDecl* procedure, ConstantPool& constants) {
+  pool_ = &constants;
+  const std::string_view name = interner_.Name(procedure->name);
+  if (IsBuiltinFunction(procedure->name)) {
+    Report(DiagnosticKind::BuiltinRedefined, procedure->name_span,
+           Quoted(name) + " is a built-in function and cannot be redefined");
+  } else if (auto it = procedures_.find(procedure->name); it != procedures_.end()) {
+    Report(DiagnosticKind::DuplicateProcedure, procedure->name_span,
+           "procedure " + Quoted(name) + " is defined twice")
+        .notes.push_back({it->second.decl->name_span, "first defined here"});
+  } else {
+    procedures_.emplace(procedure->name, ProcInfo{procedure});
+  }
+  in_procedure_ = true;
+  frame_size_ = 0;
+  EnterScope();
+  for (std::uint32_t i = 0; i < procedure->parameters.size; ++i) {
+    Parameter& parameter = procedure->parameters[i];
+    for (std::uint32_t j = 0; j < i; ++j) {
+      if (procedure->parameters[j].name == parameter.name) {
+        Report(DiagnosticKind::DuplicateParameter, parameter.name_span,
+               "parameter " + Quoted(interner_.Name(parameter.name)) + " appears twice in " + Quoted(name));
+        break;
+      }
+    }
+    Slot slot;
+    Bind(parameter.name, parameter.name_span, parameter.type, nullptr, slot);
+  }
+  // Parameters live in their own scope so that a 'let' in the body may shadow one.
+  EnterScope();
+  CheckBlock(procedure->body);
+  LeaveScope();
+  LeaveScope();
+  procedure->frame_size = frame_size_;
+  in_procedure_ = false;
+}
+
+void Checker::CheckTopLevel(Stmt* statement, ConstantPool& constants) {
+  pool_ = &constants;
+  if (statement->kind == StmtKind::kAmbient || statement->kind == StmtKind::kCamera) {
+    const bool camera = statement->kind == StmtKind::kCamera;
+    Span& first = camera ? camera_span_ : ambient_span_;
+    bool& seen = camera ? has_camera_ : has_ambient_;
+    if (seen) {
+      Report(DiagnosticKind::DuplicateGlobal, {statement->span.begin, statement->span.begin + (camera ? 6u : 7u)},
+             std::string("the ") + (camera ? "camera" : "ambient light") + " is set twice")
+          .notes.push_back({first, "first set here"});
+    }
+    seen = true;
+    first = {statement->span.begin, statement->span.begin + (camera ? 6u : 7u)};
+  }
+  CheckStatement(statement);
+}
+
+void Checker::CheckBlock(List<Stmt*> statements) {
+  for (Stmt* statement : statements) CheckStatement(statement);
+}
+
+void Checker::CheckStatement(Stmt* statement) {
+  switch (statement->kind) {
+    case StmtKind::kLet: {
+      auto* let = static_cast<LetStmt*>(statement);
+      const Type type = CheckExpr(let->value);
+      Bind(let->name, let->name_span, type == Type::kVoid ? Type::kError : type, let->value->constant,
+           let->slot);
+      return;
+    }
+    case StmtKind::kPut: {
+      auto* put = static_cast<PutStmt*>(statement);
+      const Type type = CheckExpr(put->value);
+      if (type != Type::kObject && type != Type::kError && type != Type::kVoid) {
+        Report(DiagnosticKind::ObjectExpected, put->value->span,
+               std::string("'put' needs an object, found '") + TypeName(type) + "'");
+      }
+      return;
+    }
+    case StmtKind::kCall:
+      CheckCallStatement(static_cast<CallStmt*>(statement)->call);
+      return;
+    case StmtKind::kIf: {
+      auto* branch = static_cast<IfStmt*>(statement);
+      const Type type = CheckExpr(branch->condition);
+      if (type != Type::kBool && type != Type::kError && type != Type::kVoid) {
+        Report(DiagnosticKind::ConditionType, branch->condition->span,
+               std::string("the condition of 'if' must be a 'booleen', found '") + TypeName(type) + "'");
+      }
+      EnterScope();
+      CheckBlock(branch->then_branch);
+      LeaveScope();
+      EnterScope();
+      CheckBlock(branch->else_branch);
+      LeaveScope();
+      return;
+    }
+    case StmtKind::kAmbient: {
+      auto* ambient = static_cast<AmbientStmt*>(statement);
+      if (ambient->values.size != 1 && ambient->values.size != 3) {
+        Report(DiagnosticKind::WrongValueCount, ambient->span,
+               "'ambient' takes 1 value (white) or 3 (r, g, b), found " + std::to_string(ambient->values.size));
+      }
+      if (CheckNumbers(ambient->values, "'ambient'")) {
+        for (Expr* value : ambient->values) {
+          if (!value->constant) continue;
+          if (auto error = CheckAmbientValue(value->constant->AsNumber())) {
+            Report(error->kind, value->span, error->message);
+          }
+        }
+      }
+      return;
+    }
+    case StmtKind::kCamera:
+      CheckObject(static_cast<CameraStmt*>(statement)->block);
+      return;
+  }
+}
+
+bool Checker::CheckNumbers(List<Expr*> values, const std::string& what) {
+  bool all_numbers = true;
+  for (Expr* value : values) {
+    const Type type = CheckExpr(value);
+    if (type == Type::kVoid) {
+      all_numbers = false;
+    } else if (!IsNumeric(type)) {
+      Report(DiagnosticKind::PropertyType, value->span,
+             what + " needs a number, found '" + TypeName(type) + "'");
+      all_numbers = false;
+    }
+  }
+  return all_numbers;
+}
+
+void Checker::CheckCallStatement(CallExpr* call) {
+  for (Expr* argument : call->arguments) CheckExpr(argument);
+  call->type = Type::kVoid;
+  const std::string name = Quoted(interner_.Name(call->name));
+  if (IsBuiltinFunction(call->name)) {
+    Report(DiagnosticKind::FunctionAsStatement, call->name_span,
+           name + " is a function: its value would be lost here; use it in an expression");
+    return;
+  }
+  const auto it = procedures_.find(call->name);
+  if (it == procedures_.end()) {
+    forward_calls_.push_back({call, true});
+    return;
+  }
+  CheckProcedureArguments(call, *it->second.decl);
+}
+
+void Checker::CheckProcedureArguments(CallExpr* call, const ProcDecl& procedure) {
+  call->procedure = const_cast<ProcDecl*>(&procedure);
+  const std::string name = Quoted(interner_.Name(call->name));
+  if (call->arguments.size != procedure.parameters.size) {
+    const auto plural = [](std::uint32_t n) {
+      return std::to_string(n) + (n == 1 ? " argument" : " arguments");
+    };
+    Report(DiagnosticKind::WrongArgumentCount, call->span,
+           name + " takes " + plural(procedure.parameters.size) + ", found " + std::to_string(call->arguments.size))
+        .notes.push_back({procedure.name_span, name + " is defined here"});
+    return;
+  }
+  for (std::uint32_t i = 0; i < call->arguments.size; ++i) {
+    const Parameter& parameter = procedure.parameters[i];
+    const Type found = call->arguments[i]->type;
+    if (found == Type::kVoid || Accepts(parameter.type, found)) continue;
+    Report(DiagnosticKind::ArgumentType, call->arguments[i]->span,
+           "argument " + std::to_string(i + 1) + " of " + name + " must be '" + TypeName(parameter.type) +
+               "', found '" + TypeName(found) + "'")
+        .notes.push_back({parameter.name_span, "parameter '" + std::string(interner_.Name(parameter.name)) +
+                                             "' is declared here"});
+  }
+}
+
+void Checker::Finish() {
+  for (const ForwardCall& forward : forward_calls_) {
+    CallExpr* call = forward.call;
+    const std::string name = Quoted(interner_.Name(call->name));
+    const auto it = procedures_.find(call->name);
+    if (it == procedures_.end()) {
+      if (forward.is_statement) {
+        std::string message = "unknown procedure " + name + Suggest(call->name, false, true);
+        Report(DiagnosticKind::UnknownProcedure, call->name_span, std::move(message));
+      } else {
+        Report(DiagnosticKind::UnknownFunction, call->name_span,
+               "unknown function " + name + Suggest(call->name, false, true));
+      }
+    } else if (!forward.is_statement) {
+      Report(DiagnosticKind::ProcedureHasNoValue, call->span,
+             "procedure " + name + " has no value; only functions such as 'sin' can be used in expressions");
+    } else {
+      CheckProcedureArguments(call, *it->second.decl);
+    }
+  }
+}
+
+Type Checker::CheckExpr(Expr* expr) {
+  switch (expr->kind) {
+    case ExprKind::kInteger:
+      expr->type = Type::kInt;
+      expr->constant = Constant(Value::Int(static_cast<IntegerExpr*>(expr)->value));
+      break;
+    case ExprKind::kFloat:
+      expr->type = Type::kFloat;
+      expr->constant = Constant(Value::Float(static_cast<FloatExpr*>(expr)->value));
+      break;
+    case ExprKind::kBool:
+      expr->type = Type::kBool;
+      expr->constant = Constant(Value::Bool(static_cast<BoolExpr*>(expr)->value));
+      break;
+    case ExprKind::kError:
+      expr->type = Type::kError;
+      break;
+    case ExprKind::kPi:
+      expr->type = Type::kFloat;
+      expr->constant = Constant(Value::Float(3.14159265358979323846));
+      break;
+    case ExprKind::kName: return CheckName(static_cast<NameExpr*>(expr));
+    case ExprKind::kUnary: return CheckUnary(static_cast<UnaryExpr*>(expr));
+    case ExprKind::kBinary: return CheckBinary(static_cast<BinaryExpr*>(expr));
+    case ExprKind::kCall: return CheckCall(static_cast<CallExpr*>(expr));
+    case ExprKind::kObject: return CheckObject(static_cast<ObjectExpr*>(expr));
+    case ExprKind::kTransform: return CheckTransform(static_cast<TransformExpr*>(expr));
+  }
+  return expr->type;
+}
+
+Type Checker::CheckName(NameExpr* name) {
+  const Binding* binding = Lookup(name->name);
+  if (!binding) {
+    std::string message = "unknown variable " + Quoted(interner_.Name(name->name));
+    if (procedures_.count(name->name)) {
+      message += "; " + Quoted(interner_.Name(name->name)) + " is a procedure, and procedures are not values";
+    } else {
+      message += Suggest(name->name, true, false);
+    }
+    Report(DiagnosticKind::UnknownVariable, name->span, std::move(message));
+    name->type = Type::kError;
+    return name->type;
+  }
+  name->slot = binding->slot;
+  name->type = binding->type;
+  name->constant = binding->constant;
+  return name->type;
+}
+
+Type Checker::CheckUnary(UnaryExpr* unary) {
+  const Type operand = CheckExpr(unary->operand);
+  const bool is_not = unary->op == Operator::kNot;
+  if (operand == Type::kError || operand == Type::kVoid) {
+    unary->type = is_not ? Type::kBool : Type::kError;
+    return unary->type;
+  }
+  if (is_not ? operand != Type::kBool : !IsNumeric(operand)) {
+    Report(DiagnosticKind::OperandType, unary->span,
+           "operator " + OperatorSpelling(unary->op) + " needs " + (is_not ? "a 'booleen'" : "a number") +
+               ", found '" + TypeName(operand) + "'");
+    unary->type = is_not ? Type::kBool : Type::kError;
+    return unary->type;
+  }
+  unary->type = operand;
+  if (unary->operand->constant) {
+    Value result;
+    if (auto error = ApplyUnary(unary->op, *unary->operand->constant, result)) {
+      Report(error->kind, unary->span, error->message);
+    } else {
+      unary->constant = Constant(result);
+    }
+  }
+  return unary->type;
+}
+
+Type Checker::CheckBinary(BinaryExpr* binary) {
+  const Type left = CheckExpr(binary->left);
+  const Type right = CheckExpr(binary->right);
+  const Operator op = binary->op;
+  const bool logical = op == Operator::kAnd || op == Operator::kOr;
+  const bool comparison = op >= Operator::kEqual && op <= Operator::kGreaterEqual;
+  const bool equality = op == Operator::kEqual || op == Operator::kNotEqual;
+  Type result;
+  if (logical || comparison) {
+    result = Type::kBool;
+  } else if (op == Operator::kDivide) {
+    result = Type::kFloat;
+  } else {
+    result = left == Type::kInt && right == Type::kInt ? Type::kInt : Type::kFloat;
+  }
+  binary->type = result;
+  const bool unknown = left == Type::kError || right == Type::kError || left == Type::kVoid || right == Type::kVoid;
+  if (unknown) {
+    if (!logical && !comparison) binary->type = Type::kError;
+    return binary->type;
+  }
+  bool fits;
+  const char* needs;
+  if (logical) {
+    fits = left == Type::kBool && right == Type::kBool;
+    needs = "two 'booleen' values";
+  } else if (equality) {
+    fits = (IsNumeric(left) && IsNumeric(right)) || (left == Type::kBool && right == Type::kBool);
+    needs = "two numbers or two 'booleen' values";
+  } else {
+    fits = IsNumeric(left) && IsNumeric(right);
+    needs = "numbers";
+  }
+  if (!fits) {
+    Report(DiagnosticKind::OperandType, binary->op_span,
+           "operator " + OperatorSpelling(op) + " needs " + needs + ", found '" + TypeName(left) +
+               "' and '" + TypeName(right) + "'");
+    if (!logical && !comparison) binary->type = Type::kError;
+    return binary->type;
+  }
+  if (binary->left->constant && binary->right->constant) {
+    Value value;
+    if (auto error = ApplyBinary(op, *binary->left->constant, *binary->right->constant, value)) {
+      Report(error->kind, binary->span, error->message);
+    } else {
+      binary->constant = Constant(value);
+    }
+  }
+  return binary->type;
+}
+
+Type Checker::CheckCall(CallExpr* call) {
+  std::vector<Type> types;
+  bool all_constant = true;
+  for (Expr* argument : call->arguments) {
+    types.push_back(CheckExpr(argument));
+    all_constant = all_constant && argument->constant;
+  }
+  call->type = Type::kError;
+  const std::string name = Quoted(interner_.Name(call->name));
+  if (!IsBuiltinFunction(call->name)) {
+    const auto it = procedures_.find(call->name);
+    if (it != procedures_.end()) {
+      Report(DiagnosticKind::ProcedureHasNoValue, call->span,
+             "procedure " + name + " has no value; only functions such as 'sin' can be used in expressions");
+    } else {
+      forward_calls_.push_back({call, false});
+    }
+    return call->type;
+  }
+  const int arity = BuiltinArity(call->name);
+  if (static_cast<int>(call->arguments.size) != arity) {
+    Report(DiagnosticKind::WrongArgumentCount, call->span,
+           name + " takes " + std::to_string(arity) + (arity == 1 ? " argument" : " arguments") + ", found " +
+               std::to_string(call->arguments.size));
+    return call->type;
+  }
+  for (std::uint32_t i = 0; i < call->arguments.size; ++i) {
+    if (types[i] == Type::kError || types[i] == Type::kVoid) return call->type;
+    if (!IsNumeric(types[i])) {
+      Report(DiagnosticKind::ArgumentType, call->arguments[i]->span,
+             "argument " + std::to_string(i + 1) + " of " + name + " must be a number, found '" +
+                 TypeName(types[i]) + "'");
+      return call->type;
+    }
+  }
+  call->type = BuiltinResultType(call->name, types);
+  if (all_constant) {
+    std::vector<Value> values;
+    for (Expr* argument : call->arguments) values.push_back(*argument->constant);
+    Value result;
+    if (auto error = CallBuiltin(call->name, interner_, values, result)) {
+      Report(error->kind, call->span, error->message);
+    } else {
+      call->constant = Constant(result);
+    }
+  }
+  return call->type;
+}
+
+Type Checker::CheckObject(ObjectExpr* object) {
+  const ObjectKind kind = object->object;
+  object->type = kind == ObjectKind::kCamera ? Type::kVoid : Type::kObject;
+  bool all_constant = true;
+  bool valid = true;
+  std::vector<PropertyValues> values;
+  for (std::uint32_t i = 0; i < object->properties.size; ++i) {
+    Property& property = object->properties[i];
+    const PropertySpec& spec = *FindProperty(kind, property.name);
+    const std::string name = Quoted(interner_.Name(property.name));
+    // 'color' and 'colour' are one property.
+    const auto same = [](Symbol a, Symbol b) {
+      const auto norm = [](Symbol s) { return s == kSymColour ? Symbol{kSymColor} : s; };
+      return norm(a) == norm(b);
+    };
+    for (std::uint32_t j = 0; j < i; ++j) {
+      if (same(object->properties[j].name, property.name)) {
+        Report(DiagnosticKind::DuplicateProperty, property.name_span,
+               "property " + name + " is given twice in '" + ObjectKindName(kind) + "'")
+            .notes.push_back({object->properties[j].name_span, "first given here"});
+        valid = false;
+        break;
+      }
+    }
+    if (property.values.size == 0) {
+      valid = false;  // the parser reported the missing value
+      continue;
+    }
+    if (property.values.size < spec.min_values || property.values.size > spec.max_values) {
+      std::string expected = std::to_string(spec.min_values);
+      if (spec.max_values != spec.min_values) expected += " or " + std::to_string(spec.max_values);
+      Report(DiagnosticKind::WrongValueCount,
+             Join(property.name_span, property.values[property.values.size - 1]->span),
+             name + " takes " + expected + (spec.max_values == 1 ? " value" : " values") + ", found " +
+                 std::to_string(property.values.size));
+      for (Expr* value : property.values) CheckExpr(value);
+      valid = false;
+      continue;
+    }
+    if (!CheckNumbers(property.values, name)) {
+      valid = false;
+      continue;
+    }
+    PropertyValues checked{property.name, static_cast<std::uint8_t>(property.values.size), {0, 0, 0}};
+    for (std::uint32_t k = 0; k < property.values.size; ++k) {
+      Expr* value = property.values[k];
+      if (!value->constant) {
+        all_constant = false;
+        continue;
+      }
+      checked.values[k] = value->constant->AsNumber();
+      if (auto error = CheckPropertyValue(kind, property.name, interner_, checked.values[k])) {
+        Report(error->kind, value->span, error->message);
+        valid = false;
+      }
+    }
+    values.push_back(checked);
+  }
+  for (const PropertySpec& spec : PropertiesOf(kind)) {
+    if (!spec.required) continue;
+    bool given = false;
+    for (const Property& property : object->properties) given = given || property.name == spec.name;
+    if (!given) {
+      Report(DiagnosticKind::MissingProperty, object->keyword_span,
+             std::string("'") + ObjectKindName(kind) + "' needs a '" + std::string(interner_.Name(spec.name)) + "'");
+      valid = false;
+    }
+  }
+  if (!valid) {
+    object->type = kind == ObjectKind::kCamera ? Type::kVoid : Type::kError;
+    return object->type;
+  }
+  if (all_constant && kind != ObjectKind::kCamera) {
+    object->constant = Constant(Value::Obj(std::make_shared<const Object>(BuildObject(kind, values))));
+  }
+  return object->type;
+}
+
+Type Checker::CheckTransform(TransformExpr* transform) {
+  const char* name = transform->transform == TransformKind::kTranslate ? "'translate'"
+                     : transform->transform == TransformKind::kRotate  ? "'rotate'"
+                                                                       : "'scale'";
+  const Type target = CheckExpr(transform->target);
+  transform->type = Type::kObject;
+  bool valid = true;
+  if (target != Type::kObject) {
+    if (target != Type::kError && target != Type::kVoid) {
+      Report(DiagnosticKind::ObjectExpected, transform->target->span,
+             std::string(name) + " needs an object, found '" + TypeName(target) + "'");
+    }
+    valid = false;
+  }
+  const std::uint32_t expected = transform->transform == TransformKind::kScale ? 1 : 3;
+  if (transform->by.size != expected) {
+    if (transform->by.size > 0) {
+      Report(DiagnosticKind::WrongValueCount,
+             Join(transform->by[0]->span, transform->by[transform->by.size - 1]->span),
+             std::string(name) + " takes " + std::to_string(expected) +
+                 (expected == 1 ? " value after 'by'" : " values after 'by'") + ", found " +
+                 std::to_string(transform->by.size));
+    }
+    for (Expr* value : transform->by) CheckExpr(value);
+    transform->type = Type::kError;
+    return transform->type;
+  }
+  if (!CheckNumbers(transform->by, std::string(name))) valid = false;
+  bool all_constant = valid && transform->target->constant;
+  double by[3] = {0, 0, 0};
+  for (std::uint32_t k = 0; valid && k < transform->by.size; ++k) {
+    Expr* value = transform->by[k];
+    if (!value->constant) {
+      all_constant = false;
+      continue;
+    }
+    by[k] = value->constant->AsNumber();
+    if (transform->transform == TransformKind::kScale) {
+      if (auto error = CheckScaleFactor(by[k])) {
+        Report(error->kind, value->span, error->message);
+        valid = false;
+      }
+    }
+  }
+  if (!valid) {
+    transform->type = target == Type::kObject ? Type::kObject : Type::kError;
+    return transform->type;
+  }
+  if (all_constant) {
+    transform->constant = Constant(Value::Obj(std::make_shared<const Object>(
+        ApplyTransform(transform->transform, *transform->target->constant->object, {by, expected}))));
+  }
+  return transform->type;
+}
+
+}  // namespace lancer::lang

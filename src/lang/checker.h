@@ -1,0 +1,91 @@
+#pragma once
+
+#include <deque>
+#include <unordered_map>
+#include <vector>
+
+#include "lang/ast.h"
+#include "lang/diagnostic.h"
+#include "lang/interner.h"
+#include "lang/limits.h"
+
+namespace lancer::lang {
+
+// Constants found while checking one top-level item; they live as long as its nodes.
+using ConstantPool = std::deque<Value>;
+
+// Static checks before anything runs: resolves every name (lexical scopes), types every
+// expression, folds constant expressions and checks their ranges. Calls to procedures that
+// are defined further down are checked when the file ends (Finish).
+class Checker {
+ public:
+  Checker(const Interner& interner, DiagnosticSink& sink);
+
+  void CheckProcedure(ProcDecl* procedure, ConstantPool& constants);
+  void CheckTopLevel(Stmt* statement, ConstantPool& constants);
+  // Resolves calls to procedures defined after them; reports those still unknown.
+  void Finish();
+
+  // True once some call waits for a later definition: what follows cannot run yet.
+  bool has_forward_calls() const { return !forward_calls_.empty(); }
+  std::size_t forward_call_count() const { return forward_calls_.size(); }
+  std::uint32_t global_count() const { return global_count_; }
+
+ private:
+  struct Binding {
+    Symbol name;
+    Type type;
+    Slot slot;
+    Span span;
+    const Value* constant;  // in constants_, or nullptr
+    std::uint32_t depth;    // scope depth that made it
+  };
+  struct ProcInfo {
+    ProcDecl* decl;
+  };
+  struct ForwardCall {
+    CallExpr* call;
+    bool is_statement;
+  };
+
+  void CheckBlock(List<Stmt*> statements);
+  void CheckStatement(Stmt* statement);
+  void CheckCallStatement(CallExpr* call);
+  void CheckProcedureArguments(CallExpr* call, const ProcDecl& procedure);
+  Type CheckExpr(Expr* expr);
+  Type CheckName(NameExpr* name);
+  Type CheckUnary(UnaryExpr* unary);
+  Type CheckBinary(BinaryExpr* binary);
+  Type CheckCall(CallExpr* call);
+  Type CheckObject(ObjectExpr* object);
+  Type CheckTransform(TransformExpr* transform);
+  // Checks the values of a property or an ambient: numbers, and their range when constant.
+  bool CheckNumbers(List<Expr*> values, const std::string& what);
+
+  void Bind(Symbol name, Span span, Type type, const Value* constant, Slot& slot);
+  void EnterScope() { ++depth_; }
+  void LeaveScope();
+  const Binding* Lookup(Symbol name) const;
+  std::string Suggest(Symbol name, bool variables, bool procedures);
+  const Value* Constant(Value value);
+  Diagnostic& Report(DiagnosticKind kind, Span span, std::string message);
+
+  const Interner& interner_;
+  DiagnosticSink& sink_;
+  ConstantPool* pool_ = nullptr;           // the current item's constants
+  std::deque<Value> binding_constants_;  // constants of bindings, which outlive their item
+  // Visible bindings, innermost last, per name; undo_ records what each scope added.
+  std::unordered_map<Symbol, std::vector<Binding>> bindings_;
+  std::vector<std::pair<Symbol, std::uint32_t>> undo_;
+  std::unordered_map<Symbol, ProcInfo> procedures_;
+  std::vector<ForwardCall> forward_calls_;
+  std::uint32_t depth_ = 0;
+  bool in_procedure_ = false;
+  std::uint32_t frame_size_ = 0;
+  std::uint32_t global_count_ = 0;
+  Span ambient_span_, camera_span_;
+  bool has_ambient_ = false, has_camera_ = false;
+  int suggestions_left_ = 100;
+};
+
+}  // namespace lancer::lang

@@ -1,0 +1,199 @@
+#include "lang/diagnostic.h"
+
+#include <algorithm>
+#include <cstdio>
+
+namespace lancer::lang {
+namespace {
+
+constexpr std::string_view kNames[] = {
+#define X(name, text) text,
+#include "lang/diagnostic_kinds.def"
+#undef X
+};
+
+const char* kBold = "\033[1m";
+const char* kRed = "\033[1;31m";
+const char* kCyan = "\033[1;36m";
+const char* kGreen = "\033[1;32m";
+const char* kReset = "\033[0m";
+
+bool IsContinuationByte(char c) { return (static_cast<unsigned char>(c) & 0xC0) == 0x80; }
+
+// Appends the source line of `span` and a ^~~ underline under it.
+void AppendExcerpt(const SourceFile& source, Span span, bool color, std::string& out) {
+  const LineColumn start = source.Locate(span.begin);
+  const std::string_view line = source.Line(start.line);
+  char number[32];
+  std::snprintf(number, sizeof number, "%5d", start.line);
+  out += number;
+  out += " | ";
+  // Control characters would garble the terminal: show them as '?'.
+  for (char c : line) out += (static_cast<unsigned char>(c) < 0x20 && c != '\t') ? '?' : c;
+  out += "\n      | ";
+  // Offset of the line's first byte, so the underline can copy tabs from the prefix.
+  const std::uint32_t line_begin = static_cast<std::uint32_t>(line.data() - source.text().data());
+  const std::uint32_t line_end = line_begin + static_cast<std::uint32_t>(line.size());
+  for (std::uint32_t i = line_begin; i < span.begin && i < line_end; ++i) {
+    if (IsContinuationByte(source.text()[i])) continue;
+    out += source.text()[i] == '\t' ? '\t' : ' ';
+  }
+  if (color) out += kGreen;
+  out += '^';
+  const std::uint32_t stop = std::min(span.end, line_end);
+  for (std::uint32_t i = span.begin + 1; i < stop; ++i) {
+    if (!IsContinuationByte(source.text()[i])) out += '~';
+  }
+  if (color) out += kReset;
+  out += '\n';
+}
+
+void AppendHeader(const SourceFile& source, Span span, const char* label, const char* label_color,
+                  const std::string& message, bool color, std::string& out) {
+  const LineColumn at = source.Locate(span.begin);
+  if (color) out += kBold;
+  out += source.name();
+  out += ':' + std::to_string(at.line) + ':' + std::to_string(at.column) + ": ";
+  if (color) out += label_color;
+  out += label;
+  if (color) {
+    out += kReset;
+    out += kBold;
+  }
+  out += ' ';
+  out += message;
+  if (color) out += kReset;
+  out += '\n';
+}
+
+void AppendJsonString(std::string_view text, std::string& out) {
+  out += '"';
+  for (char c : text) {
+    switch (c) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\t': out += "\\t"; break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          char escaped[8];
+          std::snprintf(escaped, sizeof escaped, "\\u%04x", c);
+          out += escaped;
+        } else {
+          out += c;
+        }
+    }
+  }
+  out += '"';
+}
+
+void AppendJsonLocation(const SourceFile& source, Span span, std::string& out) {
+  const LineColumn begin = source.Locate(span.begin);
+  const LineColumn end = source.Locate(span.end);
+  out += "\"line\":" + std::to_string(begin.line) + ",\"column\":" + std::to_string(begin.column) +
+         ",\"end_line\":" + std::to_string(end.line) + ",\"end_column\":" +
+         std::to_string(end.column) + ",\"begin\":" + std::to_string(span.begin) +
+         ",\"end\":" + std::to_string(span.end);
+}
+
+}  // namespace
+
+std::string_view KindName(DiagnosticKind kind) { return kNames[static_cast<int>(kind)]; }
+
+const std::vector<DiagnosticKind>& AllKinds() {
+  static const std::vector<DiagnosticKind> kinds = [] {
+    std::vector<DiagnosticKind> all;
+    for (std::size_t i = 0; i < std::size(kNames); ++i) all.push_back(static_cast<DiagnosticKind>(i));
+    return all;
+  }();
+  return kinds;
+}
+
+Diagnostic& DiagnosticSink::Error(DiagnosticKind kind, Span span, std::string message) {
+  ++error_count_;
+  diagnostics_.push_back({kind, Severity::Error, span, std::move(message), {}});
+  return diagnostics_.back();
+}
+
+std::vector<Diagnostic> DiagnosticSink::TakeSorted() {
+  std::stable_sort(diagnostics_.begin(), diagnostics_.end(),
+                   [](const Diagnostic& a, const Diagnostic& b) { return a.span.begin < b.span.begin; });
+  error_count_ = 0;
+  return std::move(diagnostics_);
+}
+
+std::string RenderText(const SourceFile& source, const std::vector<Diagnostic>& diagnostics,
+                       bool color) {
+  std::string out;
+  for (const Diagnostic& d : diagnostics) {
+    const bool error = d.severity == Severity::Error;
+    AppendHeader(source, d.span, error ? "error:" : "warning:", error ? kRed : kCyan, d.message,
+                 color, out);
+    AppendExcerpt(source, d.span, color, out);
+    for (const Note& note : d.notes) {
+      AppendHeader(source, note.span, "note:", kCyan, note.message, color, out);
+      AppendExcerpt(source, note.span, color, out);
+    }
+  }
+  return out;
+}
+
+void AppendJson(const SourceFile& source, const std::vector<Diagnostic>& diagnostics,
+                std::string& out, bool& first) {
+  for (const Diagnostic& d : diagnostics) {
+    if (!first) out += ",\n";
+    first = false;
+    out += "{\"file\":";
+    AppendJsonString(source.name(), out);
+    out += ",\"severity\":";
+    out += d.severity == Severity::Error ? "\"error\"" : "\"warning\"";
+    out += ",\"kind\":";
+    AppendJsonString(KindName(d.kind), out);
+    out += ",\"message\":";
+    AppendJsonString(d.message, out);
+    out += ',';
+    AppendJsonLocation(source, d.span, out);
+    out += ",\"notes\":[";
+    for (std::size_t i = 0; i < d.notes.size(); ++i) {
+      if (i) out += ',';
+      out += "{\"message\":";
+      AppendJsonString(d.notes[i].message, out);
+      out += ',';
+      AppendJsonLocation(source, d.notes[i].span, out);
+      out += '}';
+    }
+    out += "]}";
+  }
+}
+
+std::string_view ClosestName(std::string_view name, const std::vector<std::string_view>& candidates) {
+  std::string_view best;
+  std::size_t best_distance = std::max<std::size_t>(1, name.size() / 3);
+  ++best_distance;  // strictly below the threshold counts
+  std::vector<std::size_t> row;
+  for (std::string_view candidate : candidates) {
+    if (candidate == name) continue;
+    const std::size_t n = candidate.size();
+    if ((n > name.size() ? n - name.size() : name.size() - n) >= best_distance) continue;
+    // Levenshtein distance, one row at a time.
+    row.resize(n + 1);
+    for (std::size_t j = 0; j <= n; ++j) row[j] = j;
+    for (std::size_t i = 1; i <= name.size(); ++i) {
+      std::size_t diagonal = row[0];
+      row[0] = i;
+      for (std::size_t j = 1; j <= n; ++j) {
+        const std::size_t above = row[j];
+        const std::size_t cost = name[i - 1] == candidate[j - 1] ? 0 : 1;
+        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + cost});
+        diagonal = above;
+      }
+    }
+    if (row[n] < best_distance) {
+      best_distance = row[n];
+      best = candidate;
+    }
+  }
+  return best;
+}
+
+}  // namespace lancer::lang

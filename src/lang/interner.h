@@ -1,0 +1,44 @@
+#pragma once
+
+#include <deque>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+#include <vector>
+
+#include "lang/token.h"
+
+namespace lancer::lang {
+
+// Names the language knows; interned first so that their symbols are these constants.
+enum WellKnown : Symbol {
+  // Properties.
+  kSymCenter, kSymRadius, kSymRotation, kSymShift, kSymLength, kSymKd, kSymKs, kSymPhong,
+  kSymColor, kSymColour, kSymReflect, kSymIntensity, kSymDistance, kSymAngle, kSymAperture,
+  // Type names (French and English).
+  kSymObjet, kSymObject, kSymFlottant, kSymFloat, kSymEntier, kSymInt, kSymBooleen, kSymBool,
+  // Built-in functions.
+  kSymSin, kSymCos, kSymTan, kSymAsin, kSymAcos, kSymAtan, kSymAtan2, kSymSqrt, kSymAbs,
+  kSymMin, kSymMax, kSymFloor, kSymCeil, kSymRound, kSymPow, kSymExp, kSymLog,
+  kWellKnownCount
+};
+inline constexpr Symbol kFirstFunction = kSymSin;
+inline constexpr Symbol kFirstType = kSymObjet;
+inline constexpr Symbol kFirstProperty = kSymCenter;
+
+// Maps identifier text to small integers and back. Names are copied: the interner outlives
+// the source text.
+class Interner {
+ public:
+  Interner();
+  Symbol Intern(std::string_view text);
+  std::string_view Name(Symbol symbol) const { return names_[symbol]; }
+  std::size_t size() const { return names_.size(); }
+
+ private:
+  std::deque<std::string> storage_;
+  std::vector<std::string_view> names_;
+  std::unordered_map<std::string_view, Symbol> symbols_;
+};
+
+}  // namespace lancer::lang

@@ -1,0 +1,274 @@
+#include "lang/interpreter.h"
+
+#include <cstring>
+
+#include "lang/operations.h"
+#include "lang/properties.h"
+
+namespace lancer::lang {
+namespace {
+
+// How many calls on the way to a run-time error get a note of their own.
+constexpr std::size_t kInnermostCallNotes = 3;
+
+}  // namespace
+
+Interpreter::Interpreter(const Interner& interner, const Limits& limits, scene::Scene& scene)
+    : interner_(interner), limits_(limits), scene_(scene) {}
+
+std::size_t Interpreter::MaterialHash::operator()(const scene::Material& m) const {
+  const double fields[] = {m.kd, m.ks, m.phong, m.reflect, m.color.x, m.color.y, m.color.z};
+  std::size_t hash = 1469598103934665603ull;
+  for (double field : fields) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &field, sizeof bits);
+    hash = (hash ^ bits) * 1099511628211ull;
+    hash ^= hash >> 29;
+  }
+  return hash;
+}
+
+void Interpreter::Fail(DiagnosticKind kind, Span span, std::string message) {
+  Failure failure{{kind, Severity::Error, span, std::move(message), {}}};
+  // Innermost calls first, then the outermost one, which the user wrote at the top level.
+  const std::size_t depth = calls_.size();
+  for (std::size_t i = 0; i < depth && i < kInnermostCallNotes; ++i) {
+    const CallExpr& call = *calls_[depth - 1 - i];
+    failure.diagnostic.notes.push_back(
+        {call.span, "in this call to '" + std::string(interner_.Name(call.name)) + "'"});
+  }
+  if (depth > kInnermostCallNotes) {
+    const CallExpr& outermost = *calls_.front();
+    const std::size_t hidden = depth - kInnermostCallNotes - 1;
+    std::string message = "in this call to '" + std::string(interner_.Name(outermost.name)) + "'";
+    if (hidden > 0) {
+      message += " (" + std::to_string(hidden) + (hidden == 1 ? " call" : " calls") + " in between not shown)";
+    }
+    failure.diagnostic.notes.push_back({outermost.span, std::move(message)});
+  }
+  throw failure;
+}
+
+void Interpreter::Step(Span span) {
+  if (++steps_ > limits_.max_steps) {
+    Fail(DiagnosticKind::TooManySteps, span,
+         "the scene ran for more than " + std::to_string(limits_.max_steps) +
+             " steps; is a recursion missing its base case? (raise the limit with --max-steps)");
+  }
+}
+
+std::optional<Diagnostic> Interpreter::Run(const Stmt& statement) {
+  try {
+    Execute(statement);
+  } catch (Failure& failure) {
+    calls_.clear();
+    stack_.clear();
+    frame_base_ = 0;
+    return std::move(failure.diagnostic);
+  }
+  return std::nullopt;
+}
+
+Value& Interpreter::SlotValue(const Slot& slot) {
+  if (slot.scope == Slot::Scope::kLocal) return stack_[frame_base_ + slot.index];
+  if (slot.index >= globals_.size()) globals_.resize(slot.index + 1);
+  return globals_[slot.index];
+}
+
+void Interpreter::ExecuteBlock(List<Stmt*> statements) {
+  for (const Stmt* statement : statements) Execute(*statement);
+}
+
+void Interpreter::Execute(const Stmt& statement) {
+  Step(statement.span);
+  switch (statement.kind) {
+    case StmtKind::kLet: {
+      const auto& let = static_cast<const LetStmt&>(statement);
+      Value value = Evaluate(*let.value);
+      SlotValue(let.slot) = std::move(value);
+      return;
+    }
+    case StmtKind::kPut: {
+      const auto& put = static_cast<const PutStmt&>(statement);
+      const Value value = Evaluate(*put.value);
+      Put(*value.object, put.value->span);
+      return;
+    }
+    case StmtKind::kCall:
+      Call(*static_cast<const CallStmt&>(statement).call);
+      return;
+    case StmtKind::kIf: {
+      const auto& branch = static_cast<const IfStmt&>(statement);
+      ExecuteBlock(Evaluate(*branch.condition).boolean ? branch.then_branch : branch.else_branch);
+      return;
+    }
+    case StmtKind::kAmbient: {
+      const auto& ambient = static_cast<const AmbientStmt&>(statement);
+      double values[3];
+      for (std::uint32_t i = 0; i < ambient.values.size; ++i) {
+        values[i] = EvaluateNumber(*ambient.values[i]);
+        if (auto error = CheckAmbientValue(values[i])) Fail(error->kind, ambient.values[i]->span, error->message);
+      }
+      scene_.ambient = ambient.values.size == 3 ? Vec3{values[0], values[1], values[2]}
+                                                : Vec3{values[0], values[0], values[0]};
+      return;
+    }
+    case StmtKind::kCamera:
+      EvaluateCamera(*static_cast<const CameraStmt&>(statement).block);
+      return;
+  }
+}
+
+void Interpreter::Call(const CallExpr& call) {
+  const ProcDecl& procedure = *call.procedure;
+  if (calls_.size() >= limits_.max_recursion_depth) {
+    Fail(DiagnosticKind::RecursionTooDeep, call.span,
+         "more than " + std::to_string(limits_.max_recursion_depth) +
+             " calls in progress at once; is a recursion missing its base case? (raise the limit with "
+             "--max-recursion)");
+  }
+  const std::size_t base = stack_.size();
+  // Arguments are evaluated in the caller's frame, then become the callee's first slots.
+  stack_.resize(base + procedure.frame_size);
+  for (std::uint32_t i = 0; i < call.arguments.size; ++i) {
+    Value argument = Evaluate(*call.arguments[i]);
+    if (procedure.parameters[i].type == Type::kFloat && argument.type == Type::kInt) {
+      argument = Value::Float(static_cast<double>(argument.integer));
+    }
+    stack_[base + i] = std::move(argument);
+  }
+  const std::size_t saved_base = frame_base_;
+  frame_base_ = base;
+  calls_.push_back(&call);
+  ExecuteBlock(procedure.body);
+  calls_.pop_back();
+  frame_base_ = saved_base;
+  stack_.resize(base);
+}
+
+scene::MaterialId Interpreter::Intern(const scene::Material& material) {
+  const auto [it, added] = materials_.try_emplace(material, static_cast<scene::MaterialId>(scene_.materials.size()));
+  if (added) scene_.materials.push_back(material);
+  return it->second;
+}
+
+void Interpreter::Put(const Object& object, Span span) {
+  if (++objects_ > limits_.max_objects) {
+    Fail(DiagnosticKind::TooManyObjects, span,
+         "the scene puts more than " + std::to_string(limits_.max_objects) +
+             " objects (raise the limit with --max-objects)");
+  }
+  std::visit(
+      [&](const auto& shape) {
+        using T = std::decay_t<decltype(shape)>;
+        if constexpr (std::is_same_v<T, scene::Light>) {
+          scene_.lights.push_back(shape);
+        } else {
+          T placed = shape;
+          placed.material = Intern(object.material);
+          if constexpr (std::is_same_v<T, scene::Sphere>) scene_.spheres.push_back(placed);
+          if constexpr (std::is_same_v<T, scene::Plane>) scene_.planes.push_back(placed);
+          if constexpr (std::is_same_v<T, scene::Box>) scene_.boxes.push_back(placed);
+        }
+      },
+      object.shape);
+}
+
+Value Interpreter::Evaluate(const Expr& expr) {
+  if (expr.constant) return *expr.constant;
+  switch (expr.kind) {
+    case ExprKind::kName: {
+      const auto& name = static_cast<const NameExpr&>(expr);
+      const Value& value = SlotValue(name.slot);
+      if (value.type == Type::kError) {
+        Fail(DiagnosticKind::UsedBeforeDefinition, expr.span,
+             "'" + std::string(interner_.Name(name.name)) +
+                 "' is used before its 'let' has run: a procedure called above a top-level 'let' "
+                 "cannot use it yet");
+      }
+      return value;
+    }
+    case ExprKind::kUnary: {
+      const auto& unary = static_cast<const UnaryExpr&>(expr);
+      Value result;
+      if (auto error = ApplyUnary(unary.op, Evaluate(*unary.operand), result)) {
+        Fail(error->kind, expr.span, error->message);
+      }
+      return result;
+    }
+    case ExprKind::kBinary: {
+      const auto& binary = static_cast<const BinaryExpr&>(expr);
+      const Value left = Evaluate(*binary.left);
+      // 'and' and 'or' evaluate their right operand only when it decides.
+      if (binary.op == Operator::kAnd && !left.boolean) return Value::Bool(false);
+      if (binary.op == Operator::kOr && left.boolean) return Value::Bool(true);
+      Value result;
+      if (auto error = ApplyBinary(binary.op, left, Evaluate(*binary.right), result)) {
+        Fail(error->kind, expr.span, error->message);
+      }
+      return result;
+    }
+    case ExprKind::kCall: {
+      const auto& call = static_cast<const CallExpr&>(expr);
+      Value arguments[2];
+      for (std::uint32_t i = 0; i < call.arguments.size; ++i) arguments[i] = Evaluate(*call.arguments[i]);
+      Value result;
+      if (auto error = CallBuiltin(call.name, interner_, {arguments, call.arguments.size}, result)) {
+        Fail(error->kind, expr.span, error->message);
+      }
+      return result;
+    }
+    case ExprKind::kObject: return EvaluateObject(static_cast<const ObjectExpr&>(expr));
+    case ExprKind::kTransform: return EvaluateTransform(static_cast<const TransformExpr&>(expr));
+    default: break;
+  }
+  // Literals are always constant; kError never reaches a run (the checker reported it).
+  Fail(DiagnosticKind::ExpectedExpression, expr.span, "internal error: unchecked expression");
+}
+
+Value Interpreter::EvaluateObject(const ObjectExpr& object) {
+  PropertyValues values[16];
+  std::uint32_t count = 0;
+  for (const Property& property : object.properties) {
+    PropertyValues& out = values[count++];
+    out.name = property.name;
+    out.count = static_cast<std::uint8_t>(property.values.size);
+    for (std::uint32_t k = 0; k < property.values.size; ++k) {
+      out.values[k] = EvaluateNumber(*property.values[k]);
+      if (auto error = CheckPropertyValue(object.object, property.name, interner_, out.values[k])) {
+        Fail(error->kind, property.values[k]->span, error->message);
+      }
+    }
+  }
+  return Value::Obj(std::make_shared<const Object>(BuildObject(object.object, {values, count})));
+}
+
+void Interpreter::EvaluateCamera(const ObjectExpr& object) {
+  PropertyValues values[16];
+  std::uint32_t count = 0;
+  for (const Property& property : object.properties) {
+    PropertyValues& out = values[count++];
+    out.name = property.name;
+    out.count = 1;
+    out.values[0] = EvaluateNumber(*property.values[0]);
+    if (auto error = CheckPropertyValue(ObjectKind::kCamera, property.name, interner_, out.values[0])) {
+      Fail(error->kind, property.values[0]->span, error->message);
+    }
+  }
+  scene_.camera = BuildCamera({values, count});
+}
+
+Value Interpreter::EvaluateTransform(const TransformExpr& transform) {
+  const Value target = Evaluate(*transform.target);
+  double by[3] = {0, 0, 0};
+  for (std::uint32_t k = 0; k < transform.by.size; ++k) {
+    by[k] = EvaluateNumber(*transform.by[k]);
+    if (transform.transform == TransformKind::kScale) {
+      if (auto error = CheckScaleFactor(by[k])) Fail(error->kind, transform.by[k]->span, error->message);
+    }
+  }
+  return Value::Obj(std::make_shared<const Object>(
+      ApplyTransform(transform.transform, *target.object, {by, transform.by.size})));
+}
+
+}  // namespace lancer::lang

@@ -1,0 +1,60 @@
+#pragma once
+
+#include <optional>
+#include <unordered_map>
+#include <vector>
+
+#include "lang/ast.h"
+#include "lang/diagnostic.h"
+#include "lang/interner.h"
+#include "lang/limits.h"
+#include "scene/scene.h"
+
+namespace lancer::lang {
+
+// Runs checked statements and builds the scene: a tree-walking evaluator over the AST, with
+// values in slots the checker assigned. Each procedure activation is a frame on one stack.
+class Interpreter {
+ public:
+  Interpreter(const Interner& interner, const Limits& limits, scene::Scene& scene);
+
+  // Runs one top-level statement. A run-time error ends the run: it comes back as a
+  // diagnostic with a note for the calls on the way to it.
+  std::optional<Diagnostic> Run(const Stmt& statement);
+
+ private:
+  struct Failure {
+    Diagnostic diagnostic;
+  };
+  [[noreturn]] void Fail(DiagnosticKind kind, Span span, std::string message);
+  void Step(Span span);
+
+  void Execute(const Stmt& statement);
+  void ExecuteBlock(List<Stmt*> statements);
+  void Call(const CallExpr& call);
+  void Put(const Object& object, Span span);
+  Value Evaluate(const Expr& expr);
+  double EvaluateNumber(const Expr& expr) { return Evaluate(expr).AsNumber(); }
+  Value EvaluateObject(const ObjectExpr& object);
+  void EvaluateCamera(const ObjectExpr& object);
+  Value EvaluateTransform(const TransformExpr& transform);
+  Value& SlotValue(const Slot& slot);
+  scene::MaterialId Intern(const scene::Material& material);
+
+  const Interner& interner_;
+  const Limits& limits_;
+  scene::Scene& scene_;
+  std::vector<Value> globals_;
+  std::vector<Value> stack_;
+  std::size_t frame_base_ = 0;
+  std::vector<const CallExpr*> calls_;  // the calls in progress, outermost first
+  std::uint64_t steps_ = 0;
+  std::uint64_t objects_ = 0;
+
+  struct MaterialHash {
+    std::size_t operator()(const scene::Material& m) const;
+  };
+  std::unordered_map<scene::Material, scene::MaterialId, MaterialHash> materials_;
+};
+
+}  // namespace lancer::lang

@@ -1,0 +1,36 @@
+#pragma once
+
+#include <cstddef>
+#include <string_view>
+
+#include "lang/diagnostic.h"
+#include "lang/interner.h"
+#include "lang/token.h"
+
+namespace lancer::lang {
+
+// Turns source text into tokens on demand. A malformed token is reported to the sink and
+// returned as kError, and lexing goes on after it.
+class Lexer {
+ public:
+  Lexer(std::string_view text, Interner& interner, DiagnosticSink& sink,
+        std::size_t max_identifier_length);
+
+  Token Next();
+
+ private:
+  Token Make(TokenKind kind, std::uint32_t begin);
+  Token Error(DiagnosticKind kind, std::uint32_t begin, std::string message);
+  Token LexNumber(std::uint32_t begin);
+  Token LexIdentifier(std::uint32_t begin);
+  // Length of the valid UTF-8 sequence at pos_ (0 when invalid).
+  std::size_t Utf8Length() const;
+
+  std::string_view text_;
+  std::uint32_t pos_ = 0;
+  Interner& interner_;
+  DiagnosticSink& sink_;
+  std::size_t max_identifier_length_;
+};
+
+}  // namespace lancer::lang

@@ -1,0 +1,103 @@
+#include "lang/load_scene.h"
+
+#include <memory>
+
+#include "base/arena.h"
+#include "base/big_stack.h"
+#include "lang/checker.h"
+#include "lang/interpreter.h"
+#include "lang/parser.h"
+
+namespace lancer::lang {
+namespace {
+
+// Stack reserved per procedure call in progress and per level of syntactic nesting: a
+// generous bound on the interpreter's and the parser's frames (measured: well under half).
+constexpr std::size_t kStackPerCall = 1024;
+constexpr std::size_t kStackPerNesting = 2048;
+constexpr std::size_t kBaseStack = std::size_t{16} << 20;
+
+void Load(const SourceFile& source, const Limits& limits, LoadResult& result) {
+  DiagnosticSink sink;
+  Interner interner;
+  scene::Scene scene;
+  Parser parser(source.text(), interner, sink, limits);
+  Checker checker(interner, sink);
+  Interpreter interpreter(interner, limits, scene);
+
+  // Items that ran are forgotten: their nodes live in `scratch`, reset after each. Items
+  // that must wait (or that later checks point into) move to `kept`.
+  Arena scratch, kept;
+  auto scratch_constants = std::make_unique<ConstantPool>();
+  std::vector<std::unique_ptr<ConstantPool>> kept_constants;
+  std::vector<const Stmt*> waiting;
+  std::optional<Diagnostic> failure;
+  const auto keep = [&] {
+    scratch.GiveBlocksTo(kept);
+    kept_constants.push_back(std::move(scratch_constants));
+    scratch_constants = std::make_unique<ConstantPool>();
+  };
+
+  parser.SetArena(&scratch);
+  TopLevel item;
+  while (parser.Next(item)) {
+    if (item.procedure) {
+      checker.CheckProcedure(item.procedure, *scratch_constants);
+      keep();
+      continue;
+    }
+    const std::size_t forward_calls = checker.forward_call_count();
+    checker.CheckTopLevel(item.statement, *scratch_constants);
+    const bool clean = sink.error_count() == 0 && !failure;
+    if (clean && !checker.has_forward_calls()) {
+      failure = interpreter.Run(*item.statement);
+      scratch.Reset();
+      scratch_constants->clear();
+    } else if (clean) {
+      waiting.push_back(item.statement);
+      keep();
+    } else if (checker.forward_call_count() != forward_calls) {
+      keep();  // Finish() will look at its calls
+    } else {
+      scratch.Reset();
+      scratch_constants->clear();
+    }
+  }
+  checker.Finish();
+  if (sink.error_count() == 0 && !failure) {
+    for (const Stmt* statement : waiting) {
+      failure = interpreter.Run(*statement);
+      if (failure) break;
+    }
+  }
+  if (failure) {
+    Diagnostic& reported = sink.Error(failure->kind, failure->span, failure->message);
+    reported.notes = std::move(failure->notes);
+  }
+  if (sink.error_count() == 0) result.scene = std::move(scene);
+  result.diagnostics = sink.TakeSorted();
+}
+
+}  // namespace
+
+LoadResult LoadScene(const SourceFile& source, const Limits& limits) {
+  LoadResult result;
+  if (source.text().size() > limits.max_file_bytes || source.text().size() >= 0xFFFFFFFFu) {
+    result.diagnostics.push_back({DiagnosticKind::FileTooLarge, Severity::Error, {0, 0},
+                                  "the file is " + std::to_string(source.text().size()) +
+                                      " bytes, more than the limit of " + std::to_string(limits.max_file_bytes),
+                                  {}});
+    return result;
+  }
+  const std::size_t stack = kBaseStack + limits.max_recursion_depth * kStackPerCall +
+                            limits.max_nesting * kStackPerNesting;
+  if (!RunWithStack(stack, [&] { Load(source, limits, result); })) {
+    result.diagnostics.push_back({DiagnosticKind::RecursionTooDeep, Severity::Error, {0, 0},
+                                  "cannot reserve a stack of " + std::to_string(stack >> 20) +
+                                      " MiB for the recursion and nesting limits; lower --max-recursion",
+                                  {}});
+  }
+  return result;
+}
+
+}  // namespace lancer::lang

@@ -1,0 +1,54 @@
+#pragma once
+
+#include <optional>
+#include <span>
+#include <string>
+
+#include "lang/ast.h"
+#include "lang/diagnostic.h"
+#include "lang/interner.h"
+#include "lang/value.h"
+#include "scene/scene.h"
+
+// The language's operations on values, shared by the checker (to fold constants) and the
+// interpreter (to run), so that both agree to the bit and report the same errors.
+namespace lancer::lang {
+
+struct EvalError {
+  DiagnosticKind kind;
+  std::string message;
+};
+
+// Built-in function signatures: argument count and result type for given argument types
+// (kError when the argument types do not fit).
+bool IsBuiltinFunction(Symbol name);
+int BuiltinArity(Symbol name);
+Type BuiltinResultType(Symbol name, std::span<const Type> arguments);
+
+std::optional<EvalError> ApplyUnary(Operator op, const Value& operand, Value& result);
+std::optional<EvalError> ApplyBinary(Operator op, const Value& left, const Value& right, Value& result);
+std::optional<EvalError> CallBuiltin(Symbol name, const Interner& interner,
+                                     std::span<const Value> arguments, Value& result);
+// The spelling of an operator in messages: "'+'", "'and'".
+std::string OperatorSpelling(Operator op);
+
+// The allowed range of one value of a property; nullopt when `value` fits.
+std::optional<EvalError> CheckPropertyValue(ObjectKind kind, Symbol property, const Interner& interner,
+                                            double value);
+std::optional<EvalError> CheckAmbientValue(double value);
+std::optional<EvalError> CheckScaleFactor(double value);
+
+// One property with its values already evaluated and checked.
+struct PropertyValues {
+  Symbol name;
+  std::uint8_t count;
+  double values[3];
+};
+
+// Builds a shape or light from checked property values (texture defaults apply).
+Object BuildObject(ObjectKind kind, std::span<const PropertyValues> properties);
+scene::Camera BuildCamera(std::span<const PropertyValues> properties);
+// Applies a transformation to an object; `by` holds 3 values (1 for scale), checked.
+Object ApplyTransform(TransformKind kind, const Object& object, std::span<const double> by);
+
+}  // namespace lancer::lang

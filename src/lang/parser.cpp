@@ -1,0 +1,665 @@
+#include "lang/parser.h"
+
+#include "lang/properties.h"
+
+namespace lancer::lang {
+namespace {
+
+// Binary operators by precedence (higher binds tighter), as in Lua's table.
+struct BinaryInfo {
+  Operator op;
+  int precedence;
+};
+
+bool BinaryOf(TokenKind kind, BinaryInfo& info) {
+  switch (kind) {
+    case TokenKind::kOr: case TokenKind::kPipePipe: info = {Operator::kOr, 1}; return true;
+    case TokenKind::kAnd: case TokenKind::kAmpAmp: info = {Operator::kAnd, 2}; return true;
+    case TokenKind::kEqual: info = {Operator::kEqual, 3}; return true;
+    case TokenKind::kNotEqual: info = {Operator::kNotEqual, 3}; return true;
+    case TokenKind::kLess: info = {Operator::kLess, 3}; return true;
+    case TokenKind::kLessEqual: info = {Operator::kLessEqual, 3}; return true;
+    case TokenKind::kGreater: info = {Operator::kGreater, 3}; return true;
+    case TokenKind::kGreaterEqual: info = {Operator::kGreaterEqual, 3}; return true;
+    case TokenKind::kPlus: info = {Operator::kAdd, 4}; return true;
+    case TokenKind::kMinus: info = {Operator::kSubtract, 4}; return true;
+    case TokenKind::kStar: info = {Operator::kMultiply, 5}; return true;
+    case TokenKind::kSlash: info = {Operator::kDivide, 5}; return true;
+    default: return false;
+  }
+}
+
+bool StartsStatement(TokenKind kind) {
+  switch (kind) {
+    case TokenKind::kLet: case TokenKind::kPut: case TokenKind::kIf: case TokenKind::kProc:
+    case TokenKind::kAmbient: case TokenKind::kCamera:
+      return true;
+    default:
+      return false;
+  }
+}
+
+// Tokens that open a block closed by 'end'.
+bool OpensBlock(TokenKind kind) {
+  switch (kind) {
+    case TokenKind::kSphere: case TokenKind::kPlane: case TokenKind::kBox: case TokenKind::kLight:
+    case TokenKind::kTranslate: case TokenKind::kRotate: case TokenKind::kScale:
+    case TokenKind::kIf: case TokenKind::kCamera: case TokenKind::kProc:
+      return true;
+    default:
+      return false;
+  }
+}
+
+}  // namespace
+
+Parser::Parser(std::string_view text, Interner& interner, DiagnosticSink& sink, const Limits& limits)
+    : lexer_(text, interner, sink, limits.max_identifier_length),
+      interner_(interner),
+      sink_(sink),
+      limits_(limits),
+      text_(text) {
+  current_ = lexer_.Next();
+  next_ = lexer_.Next();
+}
+
+void Parser::Advance() {
+  previous_end_ = current_.span.end;
+  current_ = next_;
+  next_ = lexer_.Next();
+  // The lexer has reported a malformed token already: stay quiet until resynchronised.
+  if (current_.kind == TokenKind::kError) panic_ = true;
+}
+
+bool Parser::Match(TokenKind kind) {
+  if (!Check(kind)) return false;
+  Advance();
+  return true;
+}
+
+bool Parser::Expect(TokenKind kind, const char* context) {
+  if (Match(kind)) return true;
+  ErrorExpected(TokenKindSpelling(kind), context);
+  return false;
+}
+
+bool Parser::AtLineStart() const {
+  for (std::uint32_t i = current_.span.begin; i > previous_end_; --i) {
+    if (text_[i - 1] == '\n') return true;
+  }
+  return previous_end_ == 0;
+}
+
+Diagnostic* Parser::ErrorAt(DiagnosticKind kind, Span span, std::string message) {
+  if (panic_) return nullptr;
+  panic_ = true;
+  return &sink_.Error(kind, span, std::move(message));
+}
+
+std::string Parser::Describe(const Token& token) const {
+  switch (token.kind) {
+    case TokenKind::kIdentifier:
+      return "identifier '" + std::string(interner_.Name(token.symbol)) + "'";
+    case TokenKind::kInteger: case TokenKind::kFloat: {
+      const std::string_view text = text_.substr(token.span.begin, token.span.end - token.span.begin);
+      return "number '" + std::string(text.substr(0, 40)) + "'";
+    }
+    default:
+      return std::string(TokenKindSpelling(token.kind));
+  }
+}
+
+Diagnostic* Parser::ErrorExpected(std::string_view what, const char* context) {
+  std::string message = "expected " + std::string(what);
+  if (context && *context) message += std::string(" ") + context;
+  message += ", found " + Describe(current_);
+  return ErrorAt(DiagnosticKind::ExpectedToken, current_.span, std::move(message));
+}
+
+void Parser::UnclosedBlock(Span opener, std::string_view name) {
+  if (panic_) return;
+  // Only error paths count lines, so a plain scan is fine.
+  int line = 1;
+  for (std::uint32_t i = 0; i < opener.begin; ++i) line += text_[i] == '\n';
+  Diagnostic* error = ErrorAt(DiagnosticKind::UnclosedBlock, current_.span,
+                              "expected 'end' to close '" + std::string(name) + "' from line " +
+                                  std::to_string(line) + ", found " + Describe(current_));
+  if (error) error->notes.push_back({opener, "'" + std::string(name) + "' opened here"});
+}
+
+bool Parser::Enter() {
+  if (++depth_ <= limits_.max_nesting) return true;
+  if (!nesting_reported_) {
+    nesting_reported_ = true;
+    panic_ = false;
+    ErrorAt(DiagnosticKind::NestingTooDeep, current_.span,
+            "nesting is deeper than the limit of " + std::to_string(limits_.max_nesting) +
+                " (set it with --max-nesting)");
+  }
+  panic_ = true;
+  return false;
+}
+
+// Skips tokens up to a plausible start of the next statement, stepping over whole blocks.
+void Parser::Synchronize() {
+  if (!panic_) return;
+  int blocks = 0;
+  while (!Check(TokenKind::kEof)) {
+    if (blocks == 0) {
+      if (StartsStatement(current_.kind) || Check(TokenKind::kEnd) || Check(TokenKind::kElse)) break;
+      if (Check(TokenKind::kIdentifier) && next_.kind == TokenKind::kLeftParen && AtLineStart()) break;
+    }
+    if (OpensBlock(current_.kind)) {
+      ++blocks;
+    } else if (Check(TokenKind::kEnd)) {
+      --blocks;
+    }
+    Advance();
+  }
+  panic_ = false;
+}
+
+template <typename T>
+List<T> Parser::ToList(const std::vector<T>& items) {
+  List<T> list;
+  list.size = static_cast<std::uint32_t>(items.size());
+  list.items = arena_->MakeArray<T>(items.size());
+  for (std::size_t i = 0; i < items.size(); ++i) list.items[i] = items[i];
+  return list;
+}
+
+bool Parser::Next(TopLevel& item) {
+  item = {};
+  while (!Check(TokenKind::kEof)) {
+    if (Check(TokenKind::kProc)) {
+      item.procedure = ParseProcedure();
+    } else if (Check(TokenKind::kEnd) || Check(TokenKind::kElse) || Check(TokenKind::kThen)) {
+      ErrorAt(DiagnosticKind::ExpectedStatement, current_.span,
+              Describe(current_) + " has no block to close here");
+      Advance();
+      Synchronize();
+      continue;
+    } else {
+      item.statement = ParseStatement(/*top_level=*/true);
+    }
+    Synchronize();
+    if (item.procedure || item.statement) return true;
+  }
+  return false;
+}
+
+// proc_decl -> "proc" IDENT "(" [ param { "," param } ] ")" { statement } "end"
+// param     -> TYPE IDENT
+ProcDecl* Parser::ParseProcedure() {
+  const Span opener = current_.span;
+  Advance();
+  ProcDecl* proc = arena_->Make<ProcDecl>();
+  if (IsReservedWord(current_.kind)) {
+    ErrorAt(DiagnosticKind::ReservedWord, current_.span,
+            Describe(current_) + " is a reserved word and cannot name a procedure");
+    return nullptr;
+  }
+  if (!Check(TokenKind::kIdentifier)) {
+    ErrorExpected("a procedure name", "after 'proc'");
+    return nullptr;
+  }
+  proc->name = current_.symbol;
+  proc->name_span = current_.span;
+  Advance();
+  if (!Expect(TokenKind::kLeftParen, "after the procedure name")) return nullptr;
+  std::vector<Parameter> parameters;
+  if (!Check(TokenKind::kRightParen)) {
+    do {
+      Parameter parameter{};
+      if (!Check(TokenKind::kIdentifier)) {
+        ErrorExpected("a parameter type ('objet', 'flottant', 'entier' or 'booleen')", "");
+        return nullptr;
+      }
+      const Symbol type = current_.symbol;
+      parameter.type_span = current_.span;
+      Advance();
+      if (Check(TokenKind::kComma) || Check(TokenKind::kRightParen)) {
+        ErrorAt(DiagnosticKind::ExpectedToken, parameter.type_span,
+                "parameter '" + std::string(interner_.Name(type)) +
+                    "' needs a type before its name, e.g. 'flottant " +
+                    std::string(interner_.Name(type)) + "'");
+        return nullptr;
+      }
+      switch (type) {
+        case kSymObjet: case kSymObject: parameter.type = Type::kObject; break;
+        case kSymFlottant: case kSymFloat: parameter.type = Type::kFloat; break;
+        case kSymEntier: case kSymInt: parameter.type = Type::kInt; break;
+        case kSymBooleen: case kSymBool: parameter.type = Type::kBool; break;
+        default: {
+          std::string message = "unknown type '" + std::string(interner_.Name(type)) + "'";
+          std::vector<std::string_view> names;
+          for (Symbol s = kFirstType; s < kFirstFunction; ++s) names.push_back(interner_.Name(s));
+          const std::string_view close = ClosestName(interner_.Name(type), names);
+          message += close.empty() ? "; the types are 'objet', 'flottant', 'entier' and 'booleen'"
+                                   : "; did you mean '" + std::string(close) + "'?";
+          // Reported, but parsing goes on: the type is simply unknown.
+          sink_.Error(DiagnosticKind::UnknownType, parameter.type_span, std::move(message));
+          parameter.type = Type::kError;
+        }
+      }
+      if (IsReservedWord(current_.kind)) {
+        ErrorAt(DiagnosticKind::ReservedWord, current_.span,
+                Describe(current_) + " is a reserved word and cannot name a parameter");
+        return nullptr;
+      }
+      if (!Check(TokenKind::kIdentifier)) {
+        ErrorExpected("a parameter name", "after its type");
+        return nullptr;
+      }
+      parameter.name = current_.symbol;
+      parameter.name_span = current_.span;
+      Advance();
+      parameters.push_back(parameter);
+    } while (Match(TokenKind::kComma));
+  }
+  if (!Expect(TokenKind::kRightParen, "after the parameters")) return nullptr;
+  proc->parameters = ToList(parameters);
+  proc->body = ParseBlockBody(opener, "proc", /*top_level=*/false, /*allow_else=*/false);
+  proc->span = {opener.begin, previous_end_};
+  return proc;
+}
+
+// Statements up to the 'end' (or 'else', when allowed) that closes the block opened at
+// `opener`; consumes that 'end' but not an 'else'.
+List<Stmt*> Parser::ParseBlockBody(Span opener, std::string_view name, bool top_level, bool allow_else) {
+  std::vector<Stmt*> body;
+  if (!Enter()) {
+    Leave();
+    return {};
+  }
+  for (;;) {
+    if (Match(TokenKind::kEnd)) break;
+    if (allow_else && Check(TokenKind::kElse)) break;
+    if (Check(TokenKind::kEof) || Check(TokenKind::kProc) ||
+        (Check(TokenKind::kElse) && !allow_else)) {
+      if (Check(TokenKind::kElse)) {
+        ErrorAt(DiagnosticKind::ExpectedStatement, current_.span,
+                "'else' without a matching 'if' in this '" + std::string(name) + "'");
+        Advance();
+        Synchronize();
+        continue;
+      }
+      UnclosedBlock(opener, name);
+      break;
+    }
+    if (Stmt* statement = ParseStatement(top_level)) body.push_back(statement);
+    Synchronize();
+  }
+  Leave();
+  return ToList(body);
+}
+
+// statement -> "let" IDENT "=" expr | "put" expr | IDENT "(" args ")"
+//            | "if" expr "then" { statement } [ "else" { statement } ] "end"
+//            | "ambient" expr { "," expr } | "camera" { property } "end"
+Stmt* Parser::ParseStatement(bool top_level) {
+  const Span start = current_.span;
+  switch (current_.kind) {
+    case TokenKind::kLet: {
+      Advance();
+      auto* let = Node<LetStmt>(StmtKind::kLet, start);
+      if (IsReservedWord(current_.kind)) {
+        ErrorAt(DiagnosticKind::ReservedWord, current_.span,
+                Describe(current_) + " is a reserved word and cannot name a variable");
+        return nullptr;
+      }
+      if (!Check(TokenKind::kIdentifier)) {
+        ErrorExpected("a variable name", "after 'let'");
+        return nullptr;
+      }
+      let->name = current_.symbol;
+      let->name_span = current_.span;
+      Advance();
+      if (!Expect(TokenKind::kAssign, "after the variable name")) return nullptr;
+      let->value = ParseExpression();
+      let->span = {start.begin, previous_end_};
+      return let;
+    }
+    case TokenKind::kPut: {
+      Advance();
+      auto* put = Node<PutStmt>(StmtKind::kPut, start);
+      put->value = ParseExpression();
+      put->span = {start.begin, previous_end_};
+      return put;
+    }
+    case TokenKind::kIf: {
+      Advance();
+      auto* statement = Node<IfStmt>(StmtKind::kIf, start);
+      statement->condition = ParseExpression();
+      if (!Expect(TokenKind::kThen, "after the condition of 'if'")) return nullptr;
+      statement->then_branch = ParseBlockBody(start, "if", top_level, /*allow_else=*/true);
+      if (Match(TokenKind::kElse)) {
+        statement->else_branch = ParseBlockBody(start, "if", top_level, /*allow_else=*/false);
+      }
+      statement->span = {start.begin, previous_end_};
+      return statement;
+    }
+    case TokenKind::kAmbient: case TokenKind::kCamera: {
+      const bool is_camera = Check(TokenKind::kCamera);
+      if (!top_level) {
+        sink_.Error(DiagnosticKind::MisplacedDefinition, start,
+                    std::string("'") + (is_camera ? "camera" : "ambient") +
+                        "' may only appear at the top level of a file, outside procedures and 'if'");
+      }
+      Advance();
+      Stmt* statement;
+      if (is_camera) {
+        auto* camera = Node<CameraStmt>(StmtKind::kCamera, start);
+        camera->block = static_cast<ObjectExpr*>(ParseObject(ObjectKind::kCamera));
+        if (camera->block->kind != ExprKind::kObject) return nullptr;
+        camera->block->keyword_span = start;
+        statement = camera;
+      } else {
+        auto* ambient = Node<AmbientStmt>(StmtKind::kAmbient, start);
+        ambient->values = ParseValueList();
+        statement = ambient;
+      }
+      statement->span = {start.begin, previous_end_};
+      return top_level ? statement : nullptr;
+    }
+    case TokenKind::kIdentifier: {
+      if (next_.kind == TokenKind::kLeftParen) {
+        auto* call = Node<CallStmt>(StmtKind::kCall, start);
+        call->call = static_cast<CallExpr*>(ParsePrimary());
+        if (call->call->kind != ExprKind::kCall) return nullptr;
+        call->span = call->call->span;
+        return call;
+      }
+      const std::string name(interner_.Name(current_.symbol));
+      if (next_.kind == TokenKind::kAssign) {
+        ErrorAt(DiagnosticKind::ExpectedStatement, current_.span,
+                "expected a statement, found '" + name + " ='; a binding is written 'let " + name + " = …'");
+      } else {
+        ErrorAt(DiagnosticKind::ExpectedStatement, current_.span,
+                "expected a statement, found identifier '" + name +
+                    "'; to place an object write 'put " + name + "', to call a procedure '" + name + "(…)'");
+      }
+      return nullptr;
+    }
+    default:
+      if (!panic_ && current_.kind != TokenKind::kError) {
+        ErrorAt(DiagnosticKind::ExpectedStatement, current_.span,
+                "expected a statement ('let', 'put', 'if', a procedure call…), found " + Describe(current_));
+      }
+      panic_ = true;
+      Advance();
+      return nullptr;
+  }
+}
+
+// A stand-in for an expression that could not be parsed; its kError type silences the checker.
+Expr* Parser::ErrorExpr(Span span) { return Node<Expr>(ExprKind::kError, span); }
+
+Expr* Parser::ParseExpression() {
+  if (!Enter()) {
+    Leave();
+    return ErrorExpr(current_.span);
+  }
+  Expr* expr = ParseBinary(1);
+  Leave();
+  return expr;
+}
+
+// binary -> unary { OP unary }, by precedence climbing; comparisons do not chain.
+Expr* Parser::ParseBinary(int min_precedence) {
+  Expr* left = ParseUnary();
+  BinaryInfo info;
+  while (BinaryOf(current_.kind, info) && info.precedence >= min_precedence) {
+    const Span op_span = current_.span;
+    Advance();
+    if (!Enter()) {
+      Leave();
+      return ErrorExpr(op_span);
+    }
+    Expr* right = ParseBinary(info.precedence + 1);
+    Leave();
+    auto* binary = Node<BinaryExpr>(ExprKind::kBinary, Join(left->span, right->span));
+    binary->op = info.op;
+    binary->op_span = op_span;
+    binary->left = left;
+    binary->right = right;
+    left = binary;
+    if (info.precedence == 3 && BinaryOf(current_.kind, info) && info.precedence == 3) {
+      ErrorAt(DiagnosticKind::ExpectedToken, current_.span,
+              "comparisons do not chain: write 'a < b and b < c'");
+    }
+  }
+  return left;
+}
+
+// unary -> ( "-" | "not" | "!" ) unary | primary
+Expr* Parser::ParseUnary() {
+  if (Check(TokenKind::kMinus) || Check(TokenKind::kNot) || Check(TokenKind::kBang)) {
+    const Span op_span = current_.span;
+    const Operator op = Check(TokenKind::kMinus) ? Operator::kNegate : Operator::kNot;
+    Advance();
+    if (!Enter()) {
+      Leave();
+      return ErrorExpr(op_span);
+    }
+    Expr* operand = ParseUnary();
+    Leave();
+    auto* unary = Node<UnaryExpr>(ExprKind::kUnary, Join(op_span, operand->span));
+    unary->op = op;
+    unary->op_span = op_span;
+    unary->operand = operand;
+    return unary;
+  }
+  return ParsePrimary();
+}
+
+// primary -> INTEGER | FLOAT | "true" | "false" | "pi" | IDENT [ "(" args ")" ] | "(" expr ")"
+//          | object | transform
+Expr* Parser::ParsePrimary() {
+  const Token token = current_;
+  switch (token.kind) {
+    case TokenKind::kInteger: {
+      Advance();
+      auto* literal = Node<IntegerExpr>(ExprKind::kInteger, token.span);
+      literal->value = token.integer;
+      return literal;
+    }
+    case TokenKind::kFloat: {
+      Advance();
+      auto* literal = Node<FloatExpr>(ExprKind::kFloat, token.span);
+      literal->value = token.number;
+      return literal;
+    }
+    case TokenKind::kTrue: case TokenKind::kFalse: {
+      Advance();
+      auto* literal = Node<BoolExpr>(ExprKind::kBool, token.span);
+      literal->value = token.kind == TokenKind::kTrue;
+      return literal;
+    }
+    case TokenKind::kPi:
+      Advance();
+      return Node<Expr>(ExprKind::kPi, token.span);
+    case TokenKind::kIdentifier: {
+      Advance();
+      if (Check(TokenKind::kLeftParen)) {
+        auto* call = Node<CallExpr>(ExprKind::kCall, token.span);
+        call->name = token.symbol;
+        call->name_span = token.span;
+        call->arguments = ParseArguments();
+        call->span = {token.span.begin, previous_end_};
+        return call;
+      }
+      auto* name = Node<NameExpr>(ExprKind::kName, token.span);
+      name->name = token.symbol;
+      return name;
+    }
+    case TokenKind::kLeftParen: {
+      Advance();
+      Expr* inner = ParseExpression();
+      if (!Check(TokenKind::kRightParen)) {
+        if (Diagnostic* error = ErrorExpected("')'", "")) {
+          error->notes.push_back({token.span, "to match this '('"});
+        }
+        return inner;
+      }
+      Advance();
+      return inner;
+    }
+    case TokenKind::kSphere: return ParseObject(ObjectKind::kSphere);
+    case TokenKind::kPlane: return ParseObject(ObjectKind::kPlane);
+    case TokenKind::kBox: return ParseObject(ObjectKind::kBox);
+    case TokenKind::kLight: return ParseObject(ObjectKind::kLight);
+    case TokenKind::kTranslate: return ParseTransform(TransformKind::kTranslate);
+    case TokenKind::kRotate: return ParseTransform(TransformKind::kRotate);
+    case TokenKind::kScale: return ParseTransform(TransformKind::kScale);
+    default:
+      if (token.kind != TokenKind::kError) {
+        ErrorAt(DiagnosticKind::ExpectedExpression, token.span,
+                "expected an expression, found " + Describe(token));
+      }
+      panic_ = true;
+      return ErrorExpr(token.span);
+  }
+}
+
+// args -> "(" [ expr { "," expr } ] ")"
+List<Expr*> Parser::ParseArguments() {
+  const Span open = current_.span;
+  Advance();
+  std::vector<Expr*> arguments;
+  if (!Check(TokenKind::kRightParen)) {
+    do {
+      arguments.push_back(ParseExpression());
+      if (panic_) return ToList(arguments);
+    } while (Match(TokenKind::kComma));
+  }
+  if (!Check(TokenKind::kRightParen)) {
+    if (Diagnostic* error = ErrorExpected("',' or ')'", "in the arguments")) {
+      error->notes.push_back({open, "to match this '('"});
+    }
+    return ToList(arguments);
+  }
+  Advance();
+  return ToList(arguments);
+}
+
+// values -> expr { "," expr }
+List<Expr*> Parser::ParseValueList() {
+  std::vector<Expr*> values;
+  do {
+    values.push_back(ParseExpression());
+  } while (!panic_ && Match(TokenKind::kComma));
+  return ToList(values);
+}
+
+// object   -> ( "sphere" | "plane" | "box" | "light" | "camera" ) { property } "end"
+// property -> IDENT expr { "," expr }
+Expr* Parser::ParseObject(ObjectKind kind) {
+  const Span opener = current_.span;
+  const bool is_camera = kind == ObjectKind::kCamera;
+  if (!is_camera) Advance();
+  auto* object = Node<ObjectExpr>(ExprKind::kObject, opener);
+  object->object = kind;
+  object->keyword_span = opener;
+  if (!Enter()) {
+    Leave();
+    return ErrorExpr(opener);
+  }
+  std::vector<Property> properties;
+  for (;;) {
+    if (Match(TokenKind::kEnd)) break;
+    if (Check(TokenKind::kIdentifier)) {
+      Property property{current_.symbol, current_.span, {}};
+      const bool known = FindProperty(kind, property.name) != nullptr;
+      if (!known && !panic_) {
+        std::vector<std::string_view> names;
+        for (const PropertySpec& spec : PropertiesOf(kind)) names.push_back(interner_.Name(spec.name));
+        const std::string_view close = ClosestName(interner_.Name(property.name), names);
+        std::string message = "unknown property '" + std::string(interner_.Name(property.name)) +
+                              "' in '" + ObjectKindName(kind) + "'";
+        if (!close.empty()) {
+          message += "; did you mean '" + std::string(close) + "'?";
+        } else {
+          message += "; it takes";
+          for (std::size_t i = 0; i < names.size(); ++i) {
+            message += (i == 0 ? " '" : (i + 1 == names.size() ? "' and '" : "', '"));
+            message += names[i];
+          }
+          message += "'";
+        }
+        sink_.Error(DiagnosticKind::UnknownProperty, property.name_span, std::move(message));
+      }
+      Advance();
+      if (Check(TokenKind::kEnd) || (Check(TokenKind::kIdentifier) && FindProperty(kind, current_.symbol))) {
+        if (known) {
+          ErrorAt(DiagnosticKind::ExpectedExpression, current_.span,
+                  "expected a value for '" + std::string(interner_.Name(property.name)) +
+                      "', found " + Describe(current_));
+        }
+      } else {
+        property.values = ParseValueList();
+      }
+      if (known) properties.push_back(property);
+      if (panic_) {
+        // Recover inside the block: skip to its next property or its 'end'.
+        int blocks = 0;
+        while (!Check(TokenKind::kEof)) {
+          if (blocks == 0 && (Check(TokenKind::kEnd) || StartsStatement(current_.kind) ||
+                              (Check(TokenKind::kIdentifier) && FindProperty(kind, current_.symbol)))) {
+            break;
+          }
+          if (OpensBlock(current_.kind)) ++blocks;
+          if (Check(TokenKind::kEnd)) --blocks;
+          Advance();
+        }
+        panic_ = false;
+      }
+      continue;
+    }
+    if (Check(TokenKind::kEof) || StartsStatement(current_.kind) || Check(TokenKind::kElse)) {
+      UnclosedBlock(opener, ObjectKindName(kind));
+      break;
+    }
+    ErrorExpected("a property of '" + std::string(ObjectKindName(kind)) + "' or 'end'", "");
+    Advance();
+    while (!Check(TokenKind::kEof) && !Check(TokenKind::kEnd) && !StartsStatement(current_.kind) &&
+           !(Check(TokenKind::kIdentifier) && FindProperty(kind, current_.symbol))) {
+      Advance();
+    }
+    panic_ = false;
+  }
+  Leave();
+  object->properties = ToList(properties);
+  object->span = {opener.begin, previous_end_};
+  return object;
+}
+
+// transform -> ( "translate" | "rotate" | "scale" ) expr "by" expr { "," expr } "end"
+Expr* Parser::ParseTransform(TransformKind kind) {
+  const Span opener = current_.span;
+  const char* name = kind == TransformKind::kTranslate ? "translate"
+                     : kind == TransformKind::kRotate  ? "rotate"
+                                                       : "scale";
+  Advance();
+  auto* transform = Node<TransformExpr>(ExprKind::kTransform, opener);
+  transform->transform = kind;
+  transform->keyword_span = opener;
+  if (!Enter()) {
+    Leave();
+    return ErrorExpr(opener);
+  }
+  transform->target = ParseExpression();
+  if (!panic_) {
+    if (Match(TokenKind::kBy)) {
+      transform->by = ParseValueList();
+      if (!panic_ && !Match(TokenKind::kEnd)) UnclosedBlock(opener, name);
+    } else {
+      ErrorExpected("'by'", (std::string("after the object of '") + name + "'").c_str());
+    }
+  }
+  Leave();
+  transform->span = {opener.begin, previous_end_};
+  return transform;
+}
+
+}  // namespace lancer::lang

@@ -1,0 +1,82 @@
+#pragma once
+
+#include <vector>
+
+#include "base/arena.h"
+#include "lang/ast.h"
+#include "lang/diagnostic.h"
+#include "lang/interner.h"
+#include "lang/lexer.h"
+#include "lang/limits.h"
+
+namespace lancer::lang {
+
+// Recursive-descent parser with panic-mode recovery: after a syntax error it reports nothing
+// more until it has resynchronised at a statement boundary, so one mistake gives one message.
+// It hands out one top-level item at a time, so a caller can run and forget each statement.
+class Parser {
+ public:
+  Parser(std::string_view text, Interner& interner, DiagnosticSink& sink, const Limits& limits);
+
+  // Nodes of the following items are allocated in `arena`.
+  void SetArena(Arena* arena) { arena_ = arena; }
+  // Parses the next top-level item; false at the end of the file.
+  bool Next(TopLevel& item);
+
+ private:
+  // Token stream.
+  void Advance();
+  bool Check(TokenKind kind) const { return current_.kind == kind; }
+  bool Match(TokenKind kind);
+  bool Expect(TokenKind kind, const char* context);
+  bool AtLineStart() const;
+
+  // Diagnostics.
+  // Reports unless in panic mode; returns the diagnostic (for notes) or nullptr.
+  Diagnostic* ErrorAt(DiagnosticKind kind, Span span, std::string message);
+  Diagnostic* ErrorExpected(std::string_view what, const char* context);
+  std::string Describe(const Token& token) const;
+  void UnclosedBlock(Span opener, std::string_view name);
+  void Synchronize();
+  bool Enter();
+  void Leave() { --depth_; }
+
+  // Grammar.
+  ProcDecl* ParseProcedure();
+  Stmt* ParseStatement(bool top_level);
+  List<Stmt*> ParseBlockBody(Span opener, std::string_view name, bool top_level, bool allow_else);
+  Expr* ParseExpression();
+  Expr* ParseBinary(int min_precedence);
+  Expr* ParseUnary();
+  Expr* ParsePrimary();
+  Expr* ParseObject(ObjectKind kind);
+  Expr* ParseTransform(TransformKind kind);
+  List<Expr*> ParseValueList();
+  List<Expr*> ParseArguments();
+  Expr* ErrorExpr(Span span);
+
+  template <typename T>
+  List<T> ToList(const std::vector<T>& items);
+  template <typename T>
+  T* Node(auto kind, Span span) {
+    T* node = arena_->Make<T>();
+    node->kind = kind;
+    node->span = span;
+    return node;
+  }
+
+  Lexer lexer_;
+  Interner& interner_;
+  DiagnosticSink& sink_;
+  const Limits& limits_;
+  std::string_view text_;
+  Arena* arena_ = nullptr;
+  Token current_;
+  Token next_;
+  std::uint32_t previous_end_ = 0;
+  bool panic_ = false;
+  bool nesting_reported_ = false;
+  std::size_t depth_ = 0;
+};
+
+}  // namespace lancer::lang

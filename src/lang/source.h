@@ -1,0 +1,47 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace lancer::lang {
+
+// A half-open byte range [begin, end) in one source file.
+struct Span {
+  std::uint32_t begin = 0;
+  std::uint32_t end = 0;
+  friend bool operator==(const Span&, const Span&) = default;
+};
+
+// Joins two spans into the smallest span covering both.
+inline Span Join(Span a, Span b) { return {a.begin < b.begin ? a.begin : b.begin, a.end > b.end ? a.end : b.end}; }
+
+// 1-based line and column; the column counts UTF-8 code points.
+struct LineColumn {
+  int line = 1;
+  int column = 1;
+};
+
+// The text of a scene file and its name as the user gave it.
+class SourceFile {
+ public:
+  SourceFile(std::string name, std::string text);
+
+  const std::string& name() const { return name_; }
+  std::string_view text() const { return text_; }
+
+  // Line and column of a byte offset (computed on demand: only printing needs them).
+  LineColumn Locate(std::uint32_t offset) const;
+  // The text of a 1-based line, without its line break.
+  std::string_view Line(int line) const;
+
+ private:
+  void IndexLines() const;
+
+  std::string name_;
+  std::string text_;
+  mutable std::vector<std::uint32_t> line_starts_;
+};
+
+}  // namespace lancer::lang

@@ -1,0 +1,56 @@
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <variant>
+
+#include "scene/scene.h"
+
+namespace lancer::lang {
+
+// The static types of the language. kError marks an expression whose type is unknown
+// because of an earlier error (it is compatible with everything, so one mistake gives one
+// message). kVoid is the "type" of a procedure call.
+enum class Type : std::uint8_t { kError, kInt, kFloat, kBool, kObject, kVoid };
+
+// The language's name of a type: 'entier', 'flottant', 'booleen', 'objet'.
+const char* TypeName(Type type);
+// An 'entier' is accepted wherever a 'flottant' is expected, never the reverse.
+inline bool IsNumeric(Type t) { return t == Type::kInt || t == Type::kFloat || t == Type::kError; }
+inline bool Accepts(Type expected, Type found) {
+  return found == Type::kError || expected == Type::kError || found == expected ||
+         (expected == Type::kFloat && found == Type::kInt);
+}
+
+// An object value: a shape with its texture, or a light. Immutable once built.
+struct Object {
+  std::variant<scene::Sphere, scene::Plane, scene::Box, scene::Light> shape;
+  scene::Material material;
+};
+
+// A run-time (or constant) value.
+struct Value {
+  Type type = Type::kError;
+  union {
+    std::int64_t integer;
+    double number;
+    bool boolean;
+  };
+  std::shared_ptr<const Object> object;
+
+  Value() : integer(0) {}
+  static Value Int(std::int64_t v) { Value r; r.type = Type::kInt; r.integer = v; return r; }
+  static Value Float(double v) { Value r; r.type = Type::kFloat; r.number = v; return r; }
+  static Value Bool(bool v) { Value r; r.type = Type::kBool; r.boolean = v; return r; }
+  static Value Obj(std::shared_ptr<const Object> o) {
+    Value r; r.type = Type::kObject; r.object = std::move(o); return r;
+  }
+  // The numeric value as a double (entier or flottant).
+  double AsNumber() const { return type == Type::kInt ? static_cast<double>(integer) : number; }
+};
+
+// How a number reads in a message: integers as written, others with up to 6 significant digits.
+std::string FormatNumber(const Value& value);
+
+}  // namespace lancer::lang
