@@ -68,6 +68,7 @@ std::string Checker::Suggest(Symbol name, bool variables, bool procedures) {
   }
   if (procedures) {
     for (const auto& [symbol, info] : procedures_) names.push_back(interner_.Name(symbol));
+  } else if (!variables) {
     for (Symbol s = kFirstFunction; s < kWellKnownCount; ++s) names.push_back(interner_.Name(s));
   }
   const std::string_view close = ClosestName(interner_.Name(name), names);
@@ -257,7 +258,7 @@ void Checker::Finish() {
         Report(DiagnosticKind::UnknownProcedure, call->name_span, std::move(message));
       } else {
         Report(DiagnosticKind::UnknownFunction, call->name_span,
-               "unknown function " + name + Suggest(call->name, false, true));
+               "unknown function " + name + Suggest(call->name, false, false));
       }
     } else if (!forward.is_statement) {
       Report(DiagnosticKind::ProcedureHasNoValue, call->span,

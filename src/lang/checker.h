@@ -66,6 +66,7 @@ class Checker {
   void EnterScope() { ++depth_; }
   void LeaveScope();
   const Binding* Lookup(Symbol name) const;
+  // "; did you mean 'x'?" among visible variables, or procedures, or (neither) functions.
   std::string Suggest(Symbol name, bool variables, bool procedures);
   const Value* Constant(Value value);
   Diagnostic& Report(DiagnosticKind kind, Span span, std::string message);

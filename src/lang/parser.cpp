@@ -121,7 +121,9 @@ void Parser::UnclosedBlock(Span opener, std::string_view name) {
   // Only error paths count lines, so a plain scan is fine.
   int line = 1;
   for (std::uint32_t i = 0; i < opener.begin; ++i) line += text_[i] == '\n';
-  Diagnostic* error = ErrorAt(DiagnosticKind::UnclosedBlock, current_.span,
+  // At the end of the file, point just past the last token rather than at trailing blank lines.
+  const Span at = Check(TokenKind::kEof) ? Span{previous_end_, previous_end_} : current_.span;
+  Diagnostic* error = ErrorAt(DiagnosticKind::UnclosedBlock, at,
                               "expected 'end' to close '" + std::string(name) + "' from line " +
                                   std::to_string(line) + ", found " + Describe(current_));
   if (error) error->notes.push_back({opener, "'" + std::string(name) + "' opened here"});

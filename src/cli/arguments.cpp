@@ -1,0 +1,76 @@
+#include "cli/arguments.h"
+
+#include <charconv>
+
+namespace lancer::cli {
+
+bool Arguments::Flag(const std::string& name) {
+  if (Done() || Peek() != name) return false;
+  ++index_;
+  return true;
+}
+
+bool Arguments::Option(const std::string& name, std::string* value) {
+  if (Done()) return false;
+  const std::string& argument = Peek();
+  if (argument == name) {
+    ++index_;
+    if (Done()) {
+      Fail(name + " needs a value");
+      *value = "";
+      return true;
+    }
+    *value = arguments_[index_++];
+    return true;
+  }
+  if (argument.size() > name.size() && argument.compare(0, name.size(), name) == 0 &&
+      argument[name.size()] == '=') {
+    *value = argument.substr(name.size() + 1);
+    ++index_;
+    return true;
+  }
+  return false;
+}
+
+std::int64_t Arguments::Integer(const std::string& name, const std::string& text, std::int64_t min,
+                                std::int64_t max) {
+  std::int64_t value = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc() || end != text.data() + text.size() || text.empty()) {
+    Fail(name + " needs a whole number, found '" + text + "'");
+    return min;
+  }
+  if (value < min || value > max) {
+    Fail(name + " must be between " + std::to_string(min) + " and " + std::to_string(max) + ", found " + text);
+    return min;
+  }
+  return value;
+}
+
+bool Arguments::FrontEndOption(FrontEndOptions& options) {
+  std::string value;
+  constexpr std::int64_t kHuge = std::int64_t{1} << 62;
+  if (Option("--max-nesting", &value)) {
+    options.limits.max_nesting = static_cast<std::size_t>(Integer("--max-nesting", value, 1, 1'000'000));
+  } else if (Option("--max-recursion", &value)) {
+    options.limits.max_recursion_depth = static_cast<std::size_t>(Integer("--max-recursion", value, 1, 100'000'000));
+  } else if (Option("--max-steps", &value)) {
+    options.limits.max_steps = static_cast<std::uint64_t>(Integer("--max-steps", value, 1, kHuge));
+  } else if (Option("--max-objects", &value)) {
+    options.limits.max_objects = static_cast<std::uint64_t>(Integer("--max-objects", value, 0, kHuge));
+  } else if (Option("--color", &value)) {
+    if (value == "auto") options.color = lang::ColorMode::Auto;
+    else if (value == "always") options.color = lang::ColorMode::Always;
+    else if (value == "never") options.color = lang::ColorMode::Never;
+    else Fail("--color takes 'auto', 'always' or 'never', found '" + value + "'");
+  } else if (Option("--format", &value)) {
+    if (value == "json") options.json = true;
+    else if (value == "text") options.json = false;
+    else Fail("--format takes 'text' or 'json', found '" + value + "'");
+  } else {
+    return false;
+  }
+  return true;
+}
+
+}  // namespace lancer::cli

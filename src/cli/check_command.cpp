@@ -1,0 +1,74 @@
+#include <cstdio>
+
+#include "cli/arguments.h"
+#include "cli/cli.h"
+
+namespace lancer::cli {
+namespace {
+
+constexpr const char* kCheckUsage =
+    "usage: lancer check [options] FILE...\n"
+    "\n"
+    "Checks each scene file and reports every error in it; prints 'FILE: ok (N objects, M lights)'\n"
+    "for a correct one. Exit status: 0 all correct, 1 some scene has errors, 2 bad usage or an\n"
+    "unreadable file.\n"
+    "\n"
+    "options:\n"
+    "  --format=text|json     diagnostics as text on stderr (default) or a JSON array on stdout\n"
+    "  --color=auto|always|never\n"
+    "                         colour the diagnostics (auto: on a terminal, unless NO_COLOR is set)\n"
+    "  --max-nesting N        nesting depth of expressions and blocks (default 1000)\n"
+    "  --max-recursion N      procedure calls in progress at once (default 200000)\n"
+    "  --max-steps N          statements executed in all (default 300000000)\n"
+    "  --max-objects N        shapes and lights put into the scene (default 10000000)\n";
+
+}  // namespace
+
+int CheckCommand(const std::vector<std::string>& argument_list) {
+  Arguments arguments(argument_list);
+  FrontEndOptions options;
+  std::vector<std::string> files;
+  while (!arguments.Done()) {
+    if (arguments.Flag("--help") || arguments.Flag("-h")) {
+      std::fputs(kCheckUsage, stdout);
+      return kExitOk;
+    }
+    if (arguments.FrontEndOption(options)) continue;
+    if (arguments.Peek().size() > 1 && arguments.Peek()[0] == '-') {
+      arguments.Fail("unknown option '" + arguments.Peek() + "' (try 'lancer check --help')");
+      break;
+    }
+    files.push_back(arguments.Take());
+  }
+  if (arguments.error().empty() && files.empty()) arguments.Fail("no scene file given (try 'lancer check --help')");
+  if (!arguments.error().empty()) {
+    std::fprintf(stderr, "lancer check: %s\n", arguments.error().c_str());
+    return kExitUsage;
+  }
+  int status = kExitOk;
+  std::string json = "[";
+  bool first = true;
+  for (const std::string& path : files) {
+    std::string text, error;
+    if (!ReadFile(path, text, error)) {
+      std::fprintf(stderr, "lancer check: %s\n", error.c_str());
+      status = kExitUsage;
+      continue;
+    }
+    const lang::SourceFile source(path, std::move(text));
+    const lang::LoadResult result = lang::LoadScene(source, options.limits);
+    if (options.json) {
+      lang::AppendJson(source, result.diagnostics, json, first);
+    } else if (result.scene) {
+      std::printf("%s: ok (%zu objects, %zu lights)\n", path.c_str(), result.scene->ObjectCount(),
+                  result.scene->lights.size());
+    } else {
+      PrintDiagnostics(source, result.diagnostics, options);
+    }
+    if (!result.scene && status == kExitOk) status = kExitSceneError;
+  }
+  if (options.json) std::printf("%s]\n", json.c_str());
+  return status;
+}
+
+}  // namespace lancer::cli

@@ -1,0 +1,38 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "lang/diagnostic.h"
+#include "lang/limits.h"
+#include "lang/load_scene.h"
+
+namespace lancer::cli {
+
+// Exit codes, documented in README.md.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitSceneError = 1;
+inline constexpr int kExitUsage = 2;  // bad options, unreadable input, unwritable output
+
+// Entry point of the `lancer` binary.
+int Main(int argc, char** argv);
+
+// Options shared by the commands that read scenes.
+struct FrontEndOptions {
+  lang::Limits limits;
+  lang::ColorMode color = lang::ColorMode::Auto;
+  bool json = false;
+};
+
+// Reads a whole file; on failure returns false with a one-line reason ("no such file").
+bool ReadFile(const std::string& path, std::string& text, std::string& error);
+
+// Prints the diagnostics of one file to stderr (text) or appends them to `json`.
+void PrintDiagnostics(const lang::SourceFile& source, const std::vector<lang::Diagnostic>& diagnostics,
+                      const FrontEndOptions& options);
+
+// The commands: each takes the arguments after its name.
+int CheckCommand(const std::vector<std::string>& arguments);
+int RenderCommand(const std::vector<std::string>& arguments);
+
+}  // namespace lancer::cli
