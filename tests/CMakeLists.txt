@@ -4,6 +4,8 @@ file(GLOB file_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 if(file_tests)
   add_executable(file_tests ${file_tests})
   target_link_libraries(file_tests PRIVATE lancer_cli GTest::gtest_main)
-  gtest_discover_tests(file_tests DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "LANCER_SOURCE_DIR=${CMAKE_SOURCE_DIR};LANCER_BINARY=$<TARGET_FILE:lancer>")
+  target_compile_definitions(file_tests PRIVATE LANCER_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                                                LANCER_BINARY="$<TARGET_FILE:lancer>")
+  add_dependencies(file_tests lancer)
+  gtest_discover_tests(file_tests DISCOVERY_TIMEOUT 60)
 endif()

@@ -1,0 +1,204 @@
+// File tests: every .scn under tests/scenes states what `lancer check` must say about it,
+// in comments the runner reads:
+//   # expect: ok (N objects, M lights)        the scene is correct and builds this scene
+//   # expect-error: L:C message                one error, at line L, column C (in order)
+//   # expect-note: L:C message                 when present, the notes must match too (in order)
+//   # args: --max-steps 1000                   front-end limits to run with
+// With LANCER_UPDATE_EXPECTATIONS=1 the runner rewrites the expectations of failing files
+// in place (when a message is improved on purpose); review the diff before committing.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "cli/arguments.h"
+#include "cli/cli.h"
+#include "lang/diagnostic.h"
+#include "lang/load_scene.h"
+
+namespace lancer {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path SourceDir() { return LANCER_SOURCE_DIR; }
+
+std::string ReadText(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return buffer.str();
+}
+
+struct Expectations {
+  std::string ok;  // "ok (N objects, M lights)" or empty
+  std::vector<std::string> errors;
+  std::vector<std::string> notes;
+  std::vector<std::string> args;
+};
+
+// The text after `marker` on each line that has it.
+Expectations ReadExpectations(const std::string& text) {
+  Expectations expectations;
+  std::istringstream lines(text);
+  std::string line;
+  const auto after = [&](const std::string& marker, std::string& out) {
+    const std::size_t at = line.find(marker);
+    if (at == std::string::npos) return false;
+    out = line.substr(at + marker.size());
+    while (!out.empty() && (out.back() == '\r' || out.back() == ' ')) out.pop_back();
+    return true;
+  };
+  while (std::getline(lines, line)) {
+    std::string value;
+    if (after("# expect-error: ", value)) expectations.errors.push_back(value);
+    else if (after("# expect-note: ", value)) expectations.notes.push_back(value);
+    else if (after("# expect: ", value)) expectations.ok = value;
+    else if (after("# args: ", value)) {
+      std::istringstream words(value);
+      for (std::string word; words >> word;) expectations.args.push_back(word);
+    }
+  }
+  return expectations;
+}
+
+std::string At(const lang::SourceFile& source, lang::Span span, const std::string& message) {
+  const lang::LineColumn at = source.Locate(span.begin);
+  return std::to_string(at.line) + ":" + std::to_string(at.column) + " " + message;
+}
+
+struct Outcome {
+  std::string ok;
+  std::vector<std::string> errors;
+  std::vector<std::string> notes;
+  std::set<lang::DiagnosticKind> kinds;
+};
+
+Outcome Run(const fs::path& path, const Expectations& expectations) {
+  cli::Arguments arguments(expectations.args);
+  cli::FrontEndOptions options;
+  while (!arguments.Done()) {
+    EXPECT_TRUE(arguments.FrontEndOption(options)) << path << ": bad '# args:' " << arguments.Peek();
+    if (!arguments.error().empty() || arguments.Done()) break;
+  }
+  const lang::SourceFile source(path.filename().string(), ReadText(path));
+  const lang::LoadResult result = lang::LoadScene(source, options.limits);
+  Outcome outcome;
+  if (result.scene) {
+    outcome.ok = "ok (" + std::to_string(result.scene->ObjectCount()) + " objects, " +
+                 std::to_string(result.scene->lights.size()) + " lights)";
+  }
+  for (const lang::Diagnostic& d : result.diagnostics) {
+    outcome.errors.push_back(At(source, d.span, d.message));
+    outcome.kinds.insert(d.kind);
+    for (const lang::Note& note : d.notes) outcome.notes.push_back(At(source, note.span, note.message));
+  }
+  return outcome;
+}
+
+// Rewrites the expectation comments of a file in place, keeping every line where it is.
+void Rewrite(const fs::path& path, const Outcome& outcome, bool with_notes) {
+  std::istringstream lines(ReadText(path));
+  std::vector<std::string> out;
+  std::size_t error = 0, note = 0;
+  for (std::string line; std::getline(lines, line);) {
+    for (const std::string marker : {"# expect-error: ", "# expect-note: "}) {
+      const std::size_t at = line.find(marker);
+      if (at == std::string::npos) continue;
+      const bool is_error = marker[9] == 'e';
+      const std::vector<std::string>& actual = is_error ? outcome.errors : outcome.notes;
+      std::size_t& index = is_error ? error : note;
+      line = index < actual.size() ? line.substr(0, at) + marker + actual[index] : line.substr(0, at);
+      ++index;
+    }
+    out.push_back(line);
+  }
+  for (; error < outcome.errors.size(); ++error) out.push_back("# expect-error: " + outcome.errors[error]);
+  for (; with_notes && note < outcome.notes.size(); ++note) out.push_back("# expect-note: " + outcome.notes[note]);
+  std::ofstream file(path, std::ios::binary | std::ios::trunc);
+  for (const std::string& line : out) file << line << '\n';
+}
+
+std::vector<fs::path> Scenes(const std::string& folder) {
+  std::vector<fs::path> paths;
+  for (const auto& entry : fs::recursive_directory_iterator(SourceDir() / "tests" / "scenes" / folder)) {
+    if (entry.path().extension() == ".scn") paths.push_back(entry.path());
+  }
+  std::sort(paths.begin(), paths.end());
+  return paths;
+}
+
+std::set<lang::DiagnosticKind> RunFolder(const std::string& folder, bool must_fail) {
+  std::set<lang::DiagnosticKind> kinds;
+  const bool update = std::getenv("LANCER_UPDATE_EXPECTATIONS") != nullptr;
+  const std::vector<fs::path> paths = Scenes(folder);
+  EXPECT_FALSE(paths.empty());
+  for (const fs::path& path : paths) {
+    SCOPED_TRACE(path.string());
+    const Expectations expected = ReadExpectations(ReadText(path));
+    const Outcome actual = Run(path, expected);
+    kinds.insert(actual.kinds.begin(), actual.kinds.end());
+    if (must_fail) {
+      EXPECT_TRUE(expected.ok.empty()) << "an invalid scene cannot expect ok";
+      EXPECT_FALSE(expected.errors.empty()) << "an invalid scene must expect at least one error";
+    } else {
+      EXPECT_FALSE(expected.ok.empty()) << "a valid scene must say '# expect: ok (…)'";
+    }
+    const bool with_notes = !expected.notes.empty();
+    const bool matches = expected.ok == actual.ok && expected.errors == actual.errors &&
+                         (!with_notes || expected.notes == actual.notes);
+    if (!matches && update && must_fail) {
+      Rewrite(path, actual, with_notes);
+      continue;
+    }
+    EXPECT_EQ(expected.ok, actual.ok);
+    EXPECT_EQ(expected.errors, actual.errors);
+    if (with_notes) {
+      EXPECT_EQ(expected.notes, actual.notes);
+    }
+  }
+  return kinds;
+}
+
+TEST(SceneFiles, ValidScenesCheckAsExpected) { RunFolder("valid", /*must_fail=*/false); }
+
+TEST(SceneFiles, ExamplesAreValid) {
+  for (const auto& entry : fs::directory_iterator(SourceDir() / "examples")) {
+    if (entry.path().extension() != ".scn") continue;
+    SCOPED_TRACE(entry.path().string());
+    const lang::SourceFile source(entry.path().string(), ReadText(entry.path()));
+    const lang::LoadResult result = lang::LoadScene(source, {});
+    EXPECT_TRUE(result.scene.has_value()) << lang::RenderText(source, result.diagnostics, false);
+  }
+}
+
+// The catalogue names every diagnostic kind, in docs/language.md under headings
+// "### `kind-name`", and each one has an invalid scene that triggers it.
+TEST(SceneFiles, EveryCataloguedDiagnosticHasAScene) {
+  const std::set<lang::DiagnosticKind> triggered = RunFolder("invalid", /*must_fail=*/true);
+  const std::string doc = ReadText(SourceDir() / "docs" / "language.md");
+  std::set<std::string> documented;
+  std::istringstream lines(doc);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("### `", 0) == 0 && line.size() > 6 && line.back() == '`') {
+      documented.insert(line.substr(5, line.size() - 6));
+    }
+  }
+  for (lang::DiagnosticKind kind : lang::AllKinds()) {
+    const std::string name(lang::KindName(kind));
+    EXPECT_TRUE(documented.count(name)) << "docs/language.md does not document '" << name << "'";
+    EXPECT_TRUE(triggered.count(kind)) << "no scene in tests/scenes/invalid triggers '" << name << "'";
+    documented.erase(name);
+  }
+  for (const std::string& stale : documented) {
+    ADD_FAILURE() << "docs/language.md documents '" << stale << "', which Lancer never reports";
+  }
+}
+
+}  // namespace
+}  // namespace lancer
