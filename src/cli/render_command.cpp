@@ -1,12 +1,247 @@
-#include <cstdio>
+#include <sys/resource.h>
+#include <unistd.h>
 
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <string>
+
+#include "cli/arguments.h"
 #include "cli/cli.h"
+#include "render/image_io.h"
+#include "render/renderer.h"
 
 namespace lancer::cli {
+namespace {
 
-int RenderCommand(const std::vector<std::string>&) {
-  std::fprintf(stderr, "lancer render: not built yet\n");
-  return kExitUsage;
+constexpr const char* kRenderUsage =
+    "usage: lancer render SCENE [options]\n"
+    "\n"
+    "Renders SCENE to an image. Exit status: 0 rendered, 1 the scene has errors, 2 bad usage,\n"
+    "an unreadable scene or an unwritable output.\n"
+    "\n"
+    "options:\n"
+    "  -o, --output FILE      image to write, .png or .ppm (default: the scene's name with .png,\n"
+    "                         in the current folder); written atomically\n"
+    "  --width W, --height H  image size in pixels (default 800x600)\n"
+    "  --spp N                samples per pixel, stratified (default 4)\n"
+    "  --threads N            worker threads (default: all hardware threads)\n"
+    "  --depth N              mirror bounces after the primary ray (default 5; 0: none)\n"
+    "  --quiet                no progress bar and no summary line\n"
+    "  --stats[=json]         time of each phase, shapes, rays and peak memory; json: one\n"
+    "                         JSON object on the last line of stdout\n"
+    "  --max-pixels N         largest image accepted, width x height (default 100000000)\n"
+    "  --max-spp N            most samples per pixel accepted (default 4096)\n"
+    "  --color, --format, --max-nesting, --max-recursion, --max-steps, --max-objects\n"
+    "                         as for 'lancer check'\n";
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point since) {
+  return std::chrono::duration<double>(Clock::now() - since).count();
+}
+
+extern "C" void OnSignal(int signal_number) {
+  // Only async-signal-safe work: drop a half-written temporary, then die of the signal.
+  render::RemoveTemporaryOnSignal();
+  std::signal(signal_number, SIG_DFL);
+  std::raise(signal_number);
+}
+
+std::string DefaultOutput(const std::string& scene_path) {
+  std::string name = scene_path.substr(scene_path.find_last_of('/') + 1);
+  const std::size_t dot = name.find_last_of('.');
+  if (dot != std::string::npos && dot > 0) name.resize(dot);
+  return name + ".png";
+}
+
+bool HasImageExtension(const std::string& path) {
+  const std::size_t dot = path.find_last_of('.');
+  if (dot == std::string::npos || path.find('/', dot) != std::string::npos) return false;
+  std::string extension = path.substr(dot + 1);
+  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return extension == "png" || extension == "ppm";
+}
+
+// Fails early, before a long render, when the output folder cannot take the file.
+bool OutputFolderWritable(const std::string& path, std::string& error) {
+  const std::size_t slash = path.find_last_of('/');
+  const std::string folder = slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
+  if (::access(folder.c_str(), W_OK | X_OK) != 0) {
+    error = "cannot write '" + path + "': folder '" + folder + "' " +
+            (errno == ENOENT ? "does not exist" : "is not writable");
+    return false;
+  }
+  return true;
+}
+
+class ProgressBar {
+ public:
+  explicit ProgressBar(bool enabled) : enabled_(enabled), start_(Clock::now()) {}
+  void Update(double fraction) {
+    if (!enabled_) return;
+    const double elapsed = Seconds(start_);
+    const int filled = static_cast<int>(fraction * 30);
+    char bar[31];
+    for (int i = 0; i < 30; ++i) bar[i] = i < filled ? '#' : '.';
+    bar[30] = 0;
+    if (fraction > 0.01) {
+      std::fprintf(stderr, "\r[%s] %3d%%  elapsed %.1fs  left %.1fs ", bar, static_cast<int>(fraction * 100),
+                   elapsed, elapsed / fraction - elapsed);
+    } else {
+      std::fprintf(stderr, "\r[%s] %3d%%  elapsed %.1fs ", bar, static_cast<int>(fraction * 100), elapsed);
+    }
+  }
+  void Finish() {
+    if (enabled_) std::fprintf(stderr, "\r%60s\r", "");
+  }
+
+ private:
+  bool enabled_;
+  Clock::time_point start_;
+};
+
+}  // namespace
+
+int RenderCommand(const std::vector<std::string>& argument_list) {
+  Arguments arguments(argument_list);
+  FrontEndOptions front_end;
+  render::RenderOptions options;
+  std::string scene_path, output, value;
+  bool quiet = false, stats = false, stats_json = false;
+  std::int64_t max_pixels = 100'000'000, max_spp = 4096;
+  std::int64_t width = options.width, height = options.height, spp = options.samples_per_pixel;
+  while (!arguments.Done() && arguments.error().empty()) {
+    if (arguments.Flag("--help") || arguments.Flag("-h")) {
+      std::fputs(kRenderUsage, stdout);
+      return kExitOk;
+    }
+    if (arguments.FrontEndOption(front_end)) continue;
+    if (arguments.Option("-o", &output) || arguments.Option("--output", &output)) continue;
+    if (arguments.Option("--width", &value)) {
+      width = arguments.Integer("--width", value, 1, 1'000'000'000);
+    } else if (arguments.Option("--height", &value)) {
+      height = arguments.Integer("--height", value, 1, 1'000'000'000);
+    } else if (arguments.Option("--spp", &value)) {
+      spp = arguments.Integer("--spp", value, 1, 1'000'000'000);
+    } else if (arguments.Option("--threads", &value)) {
+      options.threads = static_cast<int>(arguments.Integer("--threads", value, 1, 1024));
+    } else if (arguments.Option("--depth", &value)) {
+      options.depth = static_cast<int>(arguments.Integer("--depth", value, 0, 100));
+    } else if (arguments.Option("--max-pixels", &value)) {
+      max_pixels = arguments.Integer("--max-pixels", value, 1, std::int64_t{1} << 40);
+    } else if (arguments.Option("--max-spp", &value)) {
+      max_spp = arguments.Integer("--max-spp", value, 1, 1'000'000'000);
+    } else if (arguments.Flag("--quiet") || arguments.Flag("-q")) {
+      quiet = true;
+    } else if (arguments.Flag("--stats")) {
+      stats = true;
+    } else if (arguments.Option("--stats", &value)) {
+      stats = true;
+      if (value == "json") stats_json = true;
+      else if (value != "text") arguments.Fail("--stats takes 'text' or 'json', found '" + value + "'");
+    } else if (arguments.Peek().size() > 1 && arguments.Peek()[0] == '-') {
+      arguments.Fail("unknown option '" + arguments.Peek() + "' (try 'lancer render --help')");
+    } else if (scene_path.empty()) {
+      scene_path = arguments.Take();
+    } else {
+      arguments.Fail("one scene at a time: unexpected '" + arguments.Peek() + "'");
+    }
+  }
+  if (arguments.error().empty() && scene_path.empty()) arguments.Fail("no scene file given (try 'lancer render --help')");
+  if (arguments.error().empty() && width * height > max_pixels) {
+    arguments.Fail("an image of " + std::to_string(width) + "x" + std::to_string(height) + " has more than " +
+                   std::to_string(max_pixels) + " pixels (raise the limit with --max-pixels)");
+  }
+  if (arguments.error().empty() && spp > max_spp) {
+    arguments.Fail("--spp " + std::to_string(spp) + " is more than " + std::to_string(max_spp) +
+                   " samples per pixel (raise the limit with --max-spp)");
+  }
+  if (output.empty() && !scene_path.empty()) output = DefaultOutput(scene_path);
+  if (arguments.error().empty() && !HasImageExtension(output)) {
+    arguments.Fail("cannot write '" + output + "': the image format is chosen by the extension, .png or .ppm");
+  }
+  std::string error;
+  if (arguments.error().empty() && !OutputFolderWritable(output, error)) arguments.Fail(error);
+  if (!arguments.error().empty()) {
+    std::fprintf(stderr, "lancer render: %s\n", arguments.error().c_str());
+    return kExitUsage;
+  }
+  options.width = static_cast<int>(width);
+  options.height = static_cast<int>(height);
+  options.samples_per_pixel = static_cast<int>(spp);
+
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+
+  const Clock::time_point load_start = Clock::now();
+  std::optional<scene::Scene> scene;
+  {
+    std::string text;
+    if (!ReadFile(scene_path, text, error)) {
+      std::fprintf(stderr, "lancer render: %s\n", error.c_str());
+      return kExitUsage;
+    }
+    // The source text is dropped here, before rendering: only diagnostics need it.
+    const lang::SourceFile source(scene_path, std::move(text));
+    lang::LoadResult result = lang::LoadScene(source, front_end.limits);
+    if (!result.scene) {
+      if (front_end.json) {
+        std::string json = "[";
+        bool first = true;
+        lang::AppendJson(source, result.diagnostics, json, first);
+        std::printf("%s]\n", json.c_str());
+      } else {
+        PrintDiagnostics(source, result.diagnostics, front_end);
+      }
+      return kExitSceneError;
+    }
+    scene = std::move(result.scene);
+  }
+  const double load_seconds = Seconds(load_start);
+
+  ProgressBar progress(!quiet && ::isatty(STDERR_FILENO));
+  render::RenderStats render_stats;
+  const render::Image image =
+      render::Render(*scene, options, &render_stats, [&](double fraction) { progress.Update(fraction); }, nullptr);
+  progress.Finish();
+
+  const Clock::time_point write_start = Clock::now();
+  if (auto write_error = render::WriteImage(output, image)) {
+    std::fprintf(stderr, "lancer render: %s\n", write_error->c_str());
+    return kExitUsage;
+  }
+  const double write_seconds = Seconds(write_start);
+  const double total = Seconds(load_start);
+  const double mrays = render_stats.render_seconds > 0 ? render_stats.rays / render_stats.render_seconds / 1e6 : 0;
+  if (!quiet) {
+    std::printf("%s: %dx%d, %d spp, %.2f s, %.1f Mrays/s\n", output.c_str(), options.width, options.height,
+                options.samples_per_pixel, total, mrays);
+  }
+  if (stats) {
+    struct rusage usage;
+    ::getrusage(RUSAGE_SELF, &usage);
+    const long long peak = static_cast<long long>(usage.ru_maxrss) * 1024;
+    const std::size_t shapes = scene->ObjectCount();
+    if (stats_json) {
+      std::printf(
+          "{\"load_seconds\":%.6f,\"build_seconds\":%.6f,\"render_seconds\":%.6f,\"write_seconds\":%.6f,"
+          "\"total_seconds\":%.6f,\"shapes\":%zu,\"lights\":%zu,\"rays\":%llu,\"peak_rss_bytes\":%lld,"
+          "\"width\":%d,\"height\":%d,\"spp\":%d}\n",
+          load_seconds, render_stats.build_seconds, render_stats.render_seconds, write_seconds, total, shapes,
+          scene->lights.size(), static_cast<unsigned long long>(render_stats.rays), peak, options.width,
+          options.height, options.samples_per_pixel);
+    } else {
+      std::printf("load     %8.3f s  (read, check, evaluate)\n", load_seconds);
+      std::printf("build    %8.3f s  (BVH)\n", render_stats.build_seconds);
+      std::printf("render   %8.3f s  (%.1f Mrays/s)\n", render_stats.render_seconds, mrays);
+      std::printf("write    %8.3f s\n", write_seconds);
+      std::printf("shapes   %8zu\nlights   %8zu\nrays     %8llu\npeak     %8.1f MiB\n", shapes,
+                  scene->lights.size(), static_cast<unsigned long long>(render_stats.rays), peak / 1048576.0);
+    }
+  }
+  return kExitOk;
 }
 
 }  // namespace lancer::cli
