@@ -177,17 +177,10 @@ void Interpreter::Put(const Object& object, Span span) {
 Value Interpreter::Evaluate(const Expr& expr) {
   if (expr.constant) return *expr.constant;
   switch (expr.kind) {
-    case ExprKind::kName: {
-      const auto& name = static_cast<const NameExpr&>(expr);
-      const Value& value = SlotValue(name.slot);
-      if (value.type == Type::kError) {
-        Fail(DiagnosticKind::UsedBeforeDefinition, expr.span,
-             "'" + std::string(interner_.Name(name.name)) +
-                 "' is used before its 'let' has run: a procedure called above a top-level 'let' "
-                 "cannot use it yet");
-      }
-      return value;
-    }
+    case ExprKind::kName:
+      // Only locals get here: every top-level value is known while checking, so a name bound
+      // at the top level always carries its constant.
+      return SlotValue(static_cast<const NameExpr&>(expr).slot);
     case ExprKind::kUnary: {
       const auto& unary = static_cast<const UnaryExpr&>(expr);
       Value result;
