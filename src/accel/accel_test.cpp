@@ -170,13 +170,13 @@ TEST(Bvh, EveryPrimitiveIsInExactlyOneLeafInsideItsAncestors) {
   while (!stack.empty()) {
     const Item item = stack.back();
     stack.pop_back();
-    const BvhNode& node = bvh.nodes()[item.node];
+    const BvhNode& node = bvh.nodes[item.node];
     ASSERT_LT(item.depth, kMaxDepth);
     if (node.count > 0) {
       EXPECT_LE(node.count, 4);
       for (std::uint32_t i = node.index; i < node.index + node.count; ++i) {
-        const Aabb& box = boxes[bvh.order()[i]];
-        ++seen[bvh.order()[i]];
+        const Aabb& box = boxes[bvh.order[i]];
+        ++seen[bvh.order[i]];
         for (int k = 0; k < 3; ++k) {
           EXPECT_LE(node.lo[k], box.lo[k]);
           EXPECT_GE(node.hi[k], box.hi[k]);
@@ -185,7 +185,7 @@ TEST(Bvh, EveryPrimitiveIsInExactlyOneLeafInsideItsAncestors) {
       continue;
     }
     for (std::uint32_t child : {item.node + 1, node.index}) {
-      const BvhNode& c = bvh.nodes()[child];
+      const BvhNode& c = bvh.nodes[child];
       for (int k = 0; k < 3; ++k) {
         EXPECT_LE(node.lo[k], c.lo[k]);
         EXPECT_GE(node.hi[k], c.hi[k]);

@@ -1,5 +1,8 @@
 #include "accel/accelerator.h"
 
+#include <emmintrin.h>
+
+#include <algorithm>
 #include <cmath>
 
 namespace lancer::accel {
@@ -27,6 +30,70 @@ Aabb ToAabb(const shapes::Bounds& b) {
 // The float bound to keep culling with after a hit at t: never below t.
 float Bound(double t) { return RoundUp(t); }
 
+constexpr int kBlock = 4;
+
+shapes::Sphere BlockSphere(const SphereBlock& block, int lane) {
+  return {{block.x[lane], block.y[lane], block.z[lane]}, block.radius[lane]};
+}
+
+// A ray broadcast for the SSE sphere prefilter.
+struct BlockRay {
+  __m128 ox, oy, oz, dx, dy, dz;
+  __m128 inverse_a;         // 1 / |d|^2
+  __m128 inverse_length;    // 1 / |d|
+  __m128 origin_magnitude;  // max |o_k|
+
+  explicit BlockRay(const shapes::Ray& ray) {
+    ox = _mm_set1_ps(static_cast<float>(ray.origin.x));
+    oy = _mm_set1_ps(static_cast<float>(ray.origin.y));
+    oz = _mm_set1_ps(static_cast<float>(ray.origin.z));
+    dx = _mm_set1_ps(static_cast<float>(ray.direction.x));
+    dy = _mm_set1_ps(static_cast<float>(ray.direction.y));
+    dz = _mm_set1_ps(static_cast<float>(ray.direction.z));
+    const double a = Dot(ray.direction, ray.direction);
+    inverse_a = _mm_set1_ps(static_cast<float>(1 / a));
+    inverse_length = _mm_set1_ps(static_cast<float>(1 / std::sqrt(a)));
+    origin_magnitude = _mm_set1_ps(static_cast<float>(
+        std::max({std::abs(ray.origin.x), std::abs(ray.origin.y), std::abs(ray.origin.z)})));
+  }
+};
+
+__m128 Abs(__m128 v) { return _mm_andnot_ps(_mm_set1_ps(-0.0f), v); }
+
+// Lanes whose sphere the ray may meet with t in [t_min, t_max]: a float test on a sphere
+// widened by more than float rounding can move it, so it never rejects a true hit; the
+// double test decides.
+int CandidateLanes(const SphereBlock& block, const BlockRay& ray, float t_min, float t_max) {
+  const __m128 x = _mm_load_ps(block.x), y = _mm_load_ps(block.y), z = _mm_load_ps(block.z);
+  const __m128 r = _mm_load_ps(block.radius);
+  const __m128 fx = _mm_sub_ps(ray.ox, x), fy = _mm_sub_ps(ray.oy, y), fz = _mm_sub_ps(ray.oz, z);
+  const __m128 b = _mm_add_ps(_mm_add_ps(_mm_mul_ps(fx, ray.dx), _mm_mul_ps(fy, ray.dy)),
+                              _mm_mul_ps(fz, ray.dz));
+  const __m128 s = _mm_mul_ps(b, ray.inverse_a);  // -t of the point closest to the centre
+  const __m128 lx = _mm_sub_ps(fx, _mm_mul_ps(ray.dx, s));
+  const __m128 ly = _mm_sub_ps(fy, _mm_mul_ps(ray.dy, s));
+  const __m128 lz = _mm_sub_ps(fz, _mm_mul_ps(ray.dz, s));
+  const __m128 ll =
+      _mm_add_ps(_mm_add_ps(_mm_mul_ps(lx, lx), _mm_mul_ps(ly, ly)), _mm_mul_ps(lz, lz));
+  const __m128 centre_magnitude = _mm_max_ps(_mm_max_ps(Abs(x), Abs(y)), Abs(z));
+  const __m128 widen =
+      _mm_add_ps(_mm_mul_ps(r, _mm_set1_ps(1e-4f)),
+                 _mm_mul_ps(_mm_add_ps(ray.origin_magnitude, centre_magnitude), _mm_set1_ps(1e-5f)));
+  const __m128 wide_r = _mm_add_ps(r, widen);
+  const __m128 discriminant = _mm_sub_ps(_mm_mul_ps(wide_r, wide_r), ll);
+  const __m128 half_chord =
+      _mm_sqrt_ps(_mm_mul_ps(_mm_max_ps(discriminant, _mm_setzero_ps()), ray.inverse_a));
+  const __m128 slack = _mm_add_ps(_mm_mul_ps(widen, ray.inverse_length),
+                                  _mm_mul_ps(Abs(s), _mm_set1_ps(1e-5f)));
+  const __m128 t_centre = _mm_sub_ps(_mm_setzero_ps(), s);
+  const __m128 t_near = _mm_sub_ps(_mm_sub_ps(t_centre, half_chord), slack);
+  const __m128 t_far = _mm_add_ps(_mm_add_ps(t_centre, half_chord), slack);
+  __m128 mask = _mm_cmpge_ps(discriminant, _mm_setzero_ps());
+  mask = _mm_and_ps(mask, _mm_cmpge_ps(t_far, _mm_set1_ps(t_min)));
+  mask = _mm_and_ps(mask, _mm_cmple_ps(t_near, _mm_set1_ps(t_max)));
+  return _mm_movemask_ps(mask);
+}
+
 }  // namespace
 
 PackedSphere Pack(const shapes::Sphere& sphere) {
@@ -38,34 +105,57 @@ Accelerator::Accelerator(std::span<const shapes::Sphere> spheres,
                          std::span<const shapes::Box> boxes,
                          std::span<const shapes::Plane> planes, const BuildOptions& options)
     : planes_(planes.begin(), planes.end()) {
-  {
-    std::vector<Aabb> bounds(spheres.size());
-    for (std::size_t i = 0; i < spheres.size(); ++i)
-      bounds[i] = ToAabb(shapes::SphereBounds(Unpack(Pack(spheres[i]))));
-    sphere_bvh_ = Bvh::Build(bounds, options);
+  if (!spheres.empty()) {
+    Bvh bvh;
+    {
+      LargeVector<Aabb> bounds(spheres.size());
+      for (std::size_t i = 0; i < spheres.size(); ++i)
+        bounds[i] = ToAabb(shapes::SphereBounds(Unpack(Pack(spheres[i]))));
+      BuildOptions sphere_options = options;
+      sphere_options.max_leaf_size = std::clamp(options.max_leaf_size, 1, kBlock);
+      sphere_options.leaf_block = kBlock;
+      bvh = Bvh::Build(bounds, sphere_options);
+    }
+    // One SIMD block per leaf; leaves are renumbered to point at their block.
+    std::size_t leaves = 0;
+    for (const BvhNode& node : bvh.nodes) leaves += node.count > 0;
+    blocks_.resize(leaves);
+    block_ids_.assign(leaves * kBlock, 0);
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    std::uint32_t next = 0;
+    for (BvhNode& node : bvh.nodes) {
+      if (node.count == 0) continue;
+      SphereBlock& block = blocks_[next];
+      for (int lane = 0; lane < kBlock; ++lane) {
+        if (lane < node.count) {
+          const std::uint32_t id = bvh.order[node.index + lane];
+          const PackedSphere s = Pack(spheres[id]);
+          block.x[lane] = s.x;
+          block.y[lane] = s.y;
+          block.z[lane] = s.z;
+          block.radius[lane] = s.radius;
+          block_ids_[next * kBlock + lane] = id;
+        } else {
+          block.x[lane] = block.y[lane] = block.z[lane] = block.radius[lane] = nan;
+        }
+      }
+      node.index = next++;
+    }
+    sphere_nodes_ = std::move(bvh.nodes);
   }
-  spheres_.resize(spheres.size());
-  for (std::size_t i = 0; i < spheres.size(); ++i)
-    spheres_[i] = Pack(spheres[sphere_bvh_.order()[i]]);
   {
-    std::vector<Aabb> bounds(boxes.size());
+    LargeVector<Aabb> bounds(boxes.size());
     for (std::size_t i = 0; i < boxes.size(); ++i) bounds[i] = ToAabb(shapes::BoxBounds(boxes[i]));
     box_bvh_ = Bvh::Build(bounds, options);
   }
   boxes_.resize(boxes.size());
-  for (std::size_t i = 0; i < boxes.size(); ++i) boxes_[i] = boxes[box_bvh_.order()[i]];
-}
-
-shapes::Sphere Accelerator::StoredSphere(std::uint32_t index) const {
-  for (std::size_t i = 0; i < spheres_.size(); ++i)
-    if (sphere_bvh_.order()[i] == index) return Unpack(spheres_[i]);
-  return {};
+  for (std::size_t i = 0; i < boxes.size(); ++i) boxes_[i] = boxes[box_bvh_.order[i]];
 }
 
 std::size_t Accelerator::MemoryBytes() const {
-  return sphere_bvh_.MemoryBytes() + spheres_.capacity() * sizeof(PackedSphere) +
-         box_bvh_.MemoryBytes() + boxes_.capacity() * sizeof(shapes::Box) +
-         planes_.capacity() * sizeof(shapes::Plane);
+  return sphere_nodes_.capacity() * sizeof(BvhNode) + blocks_.capacity() * sizeof(SphereBlock) +
+         block_ids_.capacity() * sizeof(std::uint32_t) + box_bvh_.MemoryBytes() +
+         boxes_.capacity() * sizeof(shapes::Box) + planes_.capacity() * sizeof(shapes::Plane);
 }
 
 bool Accelerator::Intersect(const shapes::Ray& ray, double t_min, double t_max, Hit* hit) const {
@@ -78,15 +168,20 @@ bool Accelerator::Intersect(const shapes::Ray& ray, double t_min, double t_max, 
   bool found = false;
   // Culling runs in float (widened); each candidate is decided in double.
   const float t_min_float = RoundDown(t_min);
-  if (!spheres_.empty()) {
-    TraverseClosest(sphere_bvh_.nodes().data(), traversal, t_min_float, Bound(closest),
-                    [&](std::uint32_t first, std::uint32_t count, float bound) {
-                      for (std::uint32_t i = first; i < first + count; ++i) {
-                        const double t =
-                            shapes::IntersectSphere(Unpack(spheres_[i]), ray, t_min, closest);
+  if (!sphere_nodes_.empty()) {
+    const BlockRay block_ray(ray);
+    TraverseClosest(sphere_nodes_.data(), traversal, t_min_float, Bound(closest),
+                    [&](std::uint32_t block_index, std::uint32_t, float bound) {
+                      const SphereBlock& block = blocks_[block_index];
+                      int lanes = CandidateLanes(block, block_ray, t_min_float, bound);
+                      while (lanes != 0) {
+                        const int lane = __builtin_ctz(lanes);
+                        lanes &= lanes - 1;
+                        const double t = shapes::IntersectSphere(BlockSphere(block, lane), ray,
+                                                                 t_min, closest);
                         if (t < closest) {
                           closest = t;
-                          closest_slot = i;
+                          closest_slot = block_index * kBlock + lane;
                           found = true;
                           bound = Bound(t);
                         }
@@ -95,7 +190,7 @@ bool Accelerator::Intersect(const shapes::Ray& ray, double t_min, double t_max, 
                     });
   }
   if (!boxes_.empty()) {
-    TraverseClosest(box_bvh_.nodes().data(), traversal, t_min_float, Bound(closest),
+    TraverseClosest(box_bvh_.nodes.data(), traversal, t_min_float, Bound(closest),
                     [&](std::uint32_t first, std::uint32_t count, float bound) {
                       for (std::uint32_t i = first; i < first + count; ++i) {
                         const double t = shapes::IntersectBox(boxes_[i], ray, t_min, closest);
@@ -125,11 +220,12 @@ bool Accelerator::Intersect(const shapes::Ray& ray, double t_min, double t_max, 
   const Vec3 point = ray.At(closest);
   switch (kind) {
     case ShapeKind::kSphere:
-      hit->index = sphere_bvh_.order()[closest_slot];
-      hit->normal = shapes::SphereNormal(Unpack(spheres_[closest_slot]), point);
+      hit->index = block_ids_[closest_slot];
+      hit->normal = shapes::SphereNormal(
+          BlockSphere(blocks_[closest_slot / kBlock], closest_slot % kBlock), point);
       break;
     case ShapeKind::kBox:
-      hit->index = box_bvh_.order()[closest_slot];
+      hit->index = box_bvh_.order[closest_slot];
       hit->normal = shapes::BoxNormal(boxes_[closest_slot], point);
       break;
     case ShapeKind::kPlane:
@@ -147,18 +243,25 @@ bool Accelerator::Occluded(const shapes::Ray& ray, double t_min, double t_max) c
   const double direction[3] = {ray.direction.x, ray.direction.y, ray.direction.z};
   const TraversalRay traversal(origin, direction);
   const float t_min_float = RoundDown(t_min), t_max_float = Bound(t_max);
-  if (!spheres_.empty() &&
-      TraverseAny(sphere_bvh_.nodes().data(), traversal, t_min_float, t_max_float,
-                  [&](std::uint32_t first, std::uint32_t count) {
-                    for (std::uint32_t i = first; i < first + count; ++i)
-                      if (shapes::IntersectSphere(Unpack(spheres_[i]), ray, t_min, t_max) !=
-                          shapes::kNoHit)
-                        return true;
-                    return false;
-                  }))
-    return true;
+  if (!sphere_nodes_.empty()) {
+    const BlockRay block_ray(ray);
+    if (TraverseAny(sphere_nodes_.data(), traversal, t_min_float, t_max_float,
+                    [&](std::uint32_t block_index, std::uint32_t) {
+                      const SphereBlock& block = blocks_[block_index];
+                      int lanes = CandidateLanes(block, block_ray, t_min_float, t_max_float);
+                      while (lanes != 0) {
+                        const int lane = __builtin_ctz(lanes);
+                        lanes &= lanes - 1;
+                        if (shapes::IntersectSphere(BlockSphere(block, lane), ray, t_min, t_max) !=
+                            shapes::kNoHit)
+                          return true;
+                      }
+                      return false;
+                    }))
+      return true;
+  }
   return !boxes_.empty() &&
-         TraverseAny(box_bvh_.nodes().data(), traversal, t_min_float, t_max_float,
+         TraverseAny(box_bvh_.nodes.data(), traversal, t_min_float, t_max_float,
                      [&](std::uint32_t first, std::uint32_t count) {
                        for (std::uint32_t i = first; i < first + count; ++i)
                          if (shapes::IntersectBox(boxes_[i], ray, t_min, t_max) != shapes::kNoHit)

@@ -23,9 +23,15 @@ struct Hit {
   std::uint32_t index = 0;  // into the span of that kind given to the constructor
 };
 
-// A sphere as the accelerator stores it: 16 bytes, centre and radius in float.
+// A sphere rounded to float: what the accelerator stores and intersects.
 struct PackedSphere {
   float x, y, z, radius;
+};
+
+// The spheres of one BVH leaf (up to 4) in SoA layout, one cache line, tested together with
+// SSE. Unused lanes hold NaN, which no test accepts.
+struct alignas(64) SphereBlock {
+  float x[4], y[4], z[4], radius[4];
 };
 
 // All the shapes of a scene, ready for ray queries: one BVH over the spheres, one over the
@@ -43,15 +49,15 @@ class Accelerator {
   // Whether any shape is hit with t in (t_min, t_max).
   bool Occluded(const shapes::Ray& ray, double t_min, double t_max) const;
 
-  // The sphere as it is intersected (after rounding to float).
-  shapes::Sphere StoredSphere(std::uint32_t index) const;
   // Bytes held by the BVHs and shape arrays.
   std::size_t MemoryBytes() const;
-  const Bvh& sphere_bvh() const { return sphere_bvh_; }
+  // The sphere BVH; its leaves' `index` is a position in the block array.
+  const LargeVector<BvhNode>& sphere_nodes() const { return sphere_nodes_; }
 
  private:
-  Bvh sphere_bvh_;
-  std::vector<PackedSphere> spheres_;  // leaf order
+  LargeVector<BvhNode> sphere_nodes_;
+  LargeVector<SphereBlock> blocks_;
+  LargeVector<std::uint32_t> block_ids_;  // 4 per block: indices of the input spheres
   Bvh box_bvh_;
   std::vector<shapes::Box> boxes_;  // leaf order
   std::vector<shapes::Plane> planes_;

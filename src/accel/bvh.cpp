@@ -1,6 +1,9 @@
 #include "accel/bvh.h"
 
+#include <emmintrin.h>
+
 #include <algorithm>
+#include <cstring>
 #include <thread>
 
 #include "base/parallel.h"
@@ -16,39 +19,55 @@ constexpr std::size_t kParallelThreshold = 4096;
 // SAH cost of one traversal step, relative to one primitive test.
 constexpr float kTraversalCost = 1.0f;
 
-struct PrimRef {
-  Aabb box;
-  std::uint32_t index;
-  float Centroid(int axis) const { return box.lo[axis] + box.hi[axis]; }
+// A primitive's box as two SSE registers; lane 3 of lo carries the primitive index, lane 3
+// of both is ignored by every bound computation.
+struct alignas(16) PrimRef {
+  __m128 lo, hi;
+  std::uint32_t Index() const { return static_cast<std::uint32_t>(_mm_cvtsi128_si32(_mm_castps_si128(_mm_shuffle_ps(lo, lo, 3)))); }
+  // Twice the centre. The index bits are masked off first: as a float they are a denormal,
+  // and arithmetic on denormals costs a microcode assist (it made the build ~5x slower).
+  __m128 Centroid() const {
+    const __m128 xyz = _mm_castsi128_ps(_mm_setr_epi32(-1, -1, -1, 0));
+    return _mm_add_ps(_mm_and_ps(lo, xyz), hi);
+  }
 };
 
-void Grow(Aabb& a, const Aabb& b) {
-  for (int k = 0; k < 3; ++k) {
-    a.lo[k] = std::min(a.lo[k], b.lo[k]);
-    a.hi[k] = std::max(a.hi[k], b.hi[k]);
+struct Box4 {
+  __m128 lo = _mm_set1_ps(std::numeric_limits<float>::infinity());
+  __m128 hi = _mm_set1_ps(-std::numeric_limits<float>::infinity());
+  void Grow(__m128 l, __m128 h) {
+    lo = _mm_min_ps(lo, l);
+    hi = _mm_max_ps(hi, h);
   }
-}
-
-float HalfArea(const Aabb& a) {
-  const float dx = a.hi[0] - a.lo[0], dy = a.hi[1] - a.lo[1], dz = a.hi[2] - a.lo[2];
-  return dx < 0 ? 0 : dx * dy + dy * dz + dz * dx;
-}
+  void Grow(const Box4& b) { Grow(b.lo, b.hi); }
+  void Grow(__m128 p) { Grow(p, p); }
+  float Lane(__m128 v, int k) const {
+    alignas(16) float f[4];
+    _mm_store_ps(f, v);
+    return f[k];
+  }
+  float Lo(int k) const { return Lane(lo, k); }
+  float Hi(int k) const { return Lane(hi, k); }
+  // dx*dy + dy*dz + dz*dx, kept in registers (this runs ~100 times per node).
+  float HalfArea() const {
+    const __m128 d = _mm_max_ps(_mm_sub_ps(hi, lo), _mm_setzero_ps());
+    const __m128 p = _mm_mul_ps(d, _mm_shuffle_ps(d, d, _MM_SHUFFLE(3, 0, 2, 1)));
+    const __m128 sum = _mm_add_ss(_mm_add_ss(p, _mm_shuffle_ps(p, p, 1)), _mm_shuffle_ps(p, p, 2));
+    return _mm_cvtss_f32(sum);
+  }
+};
 
 // Bounds of the primitives and of their centroids (as lo + hi, twice the centre).
 struct RangeInfo {
-  Aabb bounds;
-  Aabb centroids;
+  Box4 bounds;
+  Box4 centroids;
 };
 
 RangeInfo Measure(const PrimRef* refs, std::size_t count) {
   RangeInfo info;
   for (std::size_t i = 0; i < count; ++i) {
-    Grow(info.bounds, refs[i].box);
-    for (int k = 0; k < 3; ++k) {
-      const float c = refs[i].Centroid(k);
-      info.centroids.lo[k] = std::min(info.centroids.lo[k], c);
-      info.centroids.hi[k] = std::max(info.centroids.hi[k], c);
-    }
+    info.bounds.Grow(refs[i].lo, refs[i].hi);
+    info.centroids.Grow(refs[i].Centroid());
   }
   return info;
 }
@@ -59,76 +78,99 @@ struct Split {
   RangeInfo left, right;
 };
 
-struct Bin {
-  RangeInfo info;
-  std::uint32_t count = 0;
-};
-
-void AddToBin(Bin& bin, const PrimRef& ref) {
-  Grow(bin.info.bounds, ref.box);
-  for (int k = 0; k < 3; ++k) {
-    const float c = ref.Centroid(k);
-    bin.info.centroids.lo[k] = std::min(bin.info.centroids.lo[k], c);
-    bin.info.centroids.hi[k] = std::max(bin.info.centroids.hi[k], c);
+// Bin indices of a centroid along the three axes (lane 3 meaningless).
+struct Binner {
+  __m128 origin, scale;
+  __m128 last;
+  Binner(const Box4& centroids, int bins) {
+    origin = centroids.lo;
+    last = _mm_set1_ps(static_cast<float>(bins - 1));
+    alignas(16) float s[4] = {0, 0, 0, 0};
+    for (int k = 0; k < 3; ++k) {
+      const float extent = centroids.Hi(k) - centroids.Lo(k);
+      s[k] = extent > 0 ? bins * (1 - 1e-6f) / extent : 0;
+    }
+    scale = _mm_load_ps(s);
   }
-  ++bin.count;
-}
-
-void Merge(RangeInfo& a, const RangeInfo& b) {
-  Grow(a.bounds, b.bounds);
-  Grow(a.centroids, b.centroids);
-}
+  __m128i Bins(__m128 centroid) const {
+    __m128 b = _mm_mul_ps(_mm_sub_ps(centroid, origin), scale);
+    b = _mm_min_ps(_mm_max_ps(b, _mm_setzero_ps()), last);
+    return _mm_cvttps_epi32(b);
+  }
+};
 
 // Chooses how to split refs[0, count): binned SAH, or a median split when the SAH cannot
 // separate the centroids or the tree is getting too deep. middle == 0 means "make a leaf".
+// Partitions refs accordingly.
 Split ChooseSplit(PrimRef* refs, std::size_t count, const RangeInfo& info, int depth,
-                  int max_leaf_size) {
+                  int max_leaf_size, int leaf_block) {
+  const auto tests = [leaf_block](std::uint32_t n) {
+    return static_cast<float>((n + leaf_block - 1) / leaf_block);
+  };
   Split split;
   if (count <= 1) return split;
+  // A leaf that one test covers costs 1, never more than a split (>= kTraversalCost = 1).
+  if (count <= static_cast<std::size_t>(max_leaf_size) && tests(static_cast<std::uint32_t>(count)) <= kTraversalCost)
+    return split;
   int widest = 0;
   float widest_extent = -1;
   for (int k = 0; k < 3; ++k) {
-    const float extent = info.centroids.hi[k] - info.centroids.lo[k];
+    const float extent = info.centroids.Hi(k) - info.centroids.Lo(k);
     if (extent > widest_extent) {
       widest_extent = extent;
       widest = k;
     }
   }
-  bool median = depth >= kSahDepthLimit;
-  if (!median && widest_extent > 0) {
-    Bin bins[3][kBins];
-    float scale[3];
-    for (int k = 0; k < 3; ++k) {
-      const float extent = info.centroids.hi[k] - info.centroids.lo[k];
-      scale[k] = extent > 0 ? kBins * (1 - 1e-6f) / extent : 0;
-    }
-    for (std::size_t i = 0; i < count; ++i) {
-      for (int k = 0; k < 3; ++k) {
-        int b = static_cast<int>((refs[i].Centroid(k) - info.centroids.lo[k]) * scale[k]);
-        b = std::clamp(b, 0, kBins - 1);
-        AddToBin(bins[k][b], refs[i]);
+  if (depth < kSahDepthLimit && widest_extent > 0) {
+    // Small ranges use as many bins as primitives: the fixed cost of binning dominates there.
+    const int bin_count = static_cast<int>(std::min<std::size_t>(kBins, std::max<std::size_t>(count, 2)));
+    const Binner binner(info.centroids, bin_count);
+    // Plain storage, initialised only for the bins in use.
+    struct BinBox {
+      __m128 lo, hi;
+      void Grow(__m128 l, __m128 h) {
+        lo = _mm_min_ps(lo, l);
+        hi = _mm_max_ps(hi, h);
       }
+    };
+    BinBox bins[3][kBins];
+    std::uint32_t counts[3][kBins];
+    for (int k = 0; k < 3; ++k)
+      for (int b = 0; b < bin_count; ++b) {
+        bins[k][b] = {Box4().lo, Box4().hi};
+        counts[k][b] = 0;
+      }
+    for (std::size_t i = 0; i < count; ++i) {
+      alignas(16) std::int32_t b[4];
+      _mm_store_si128(reinterpret_cast<__m128i*>(b), binner.Bins(refs[i].Centroid()));
+      const __m128 lo = refs[i].lo, hi = refs[i].hi;
+      bins[0][b[0]].Grow(lo, hi);
+      bins[1][b[1]].Grow(lo, hi);
+      bins[2][b[2]].Grow(lo, hi);
+      ++counts[0][b[0]];
+      ++counts[1][b[1]];
+      ++counts[2][b[2]];
     }
     float best_cost = std::numeric_limits<float>::infinity();
     int best_axis = -1, best_bin = 0;
     for (int k = 0; k < 3; ++k) {
-      if (scale[k] == 0) continue;
+      if (info.centroids.Hi(k) - info.centroids.Lo(k) <= 0) continue;
       // Sweep from the right, then from the left, costing each of the kBins - 1 planes.
       float right_cost[kBins];
-      Aabb right_bounds;
+      Box4 right_bounds;
       std::uint32_t right_count = 0;
-      for (int b = kBins - 1; b > 0; --b) {
-        Grow(right_bounds, bins[k][b].info.bounds);
-        right_count += bins[k][b].count;
-        right_cost[b] = HalfArea(right_bounds) * right_count;
+      for (int b = bin_count - 1; b > 0; --b) {
+        right_bounds.Grow(bins[k][b].lo, bins[k][b].hi);
+        right_count += counts[k][b];
+        right_cost[b] = right_bounds.HalfArea() * tests(right_count);
       }
-      Aabb left_bounds;
+      Box4 left_bounds;
       std::uint32_t left_count = 0;
-      for (int b = 0; b < kBins - 1; ++b) {
-        Grow(left_bounds, bins[k][b].info.bounds);
-        left_count += bins[k][b].count;
+      for (int b = 0; b < bin_count - 1; ++b) {
+        left_bounds.Grow(bins[k][b].lo, bins[k][b].hi);
+        left_count += counts[k][b];
         if (left_count == 0 || left_count == count) continue;
-        const float cost = HalfArea(left_bounds) * left_count + right_cost[b + 1];
+        const float cost = left_bounds.HalfArea() * tests(left_count) + right_cost[b + 1];
         if (cost < best_cost) {
           best_cost = cost;
           best_axis = k;
@@ -137,33 +179,49 @@ Split ChooseSplit(PrimRef* refs, std::size_t count, const RangeInfo& info, int d
       }
     }
     if (best_axis >= 0) {
-      const float area = HalfArea(info.bounds);
-      const float split_cost = kTraversalCost + (area > 0 ? best_cost / area : count);
-      if (count <= static_cast<std::size_t>(max_leaf_size) && split_cost >= count) return split;
+      const float area = info.bounds.HalfArea();
+      const float leaf_cost = tests(static_cast<std::uint32_t>(count));
+      const float split_cost = kTraversalCost + (area > 0 ? best_cost / area : leaf_cost);
+      if (count <= static_cast<std::size_t>(max_leaf_size) && split_cost >= leaf_cost) return split;
       const int k = best_axis;
-      PrimRef* middle = std::partition(refs, refs + count, [&](const PrimRef& ref) {
-        const int b =
-            std::clamp(static_cast<int>((ref.Centroid(k) - info.centroids.lo[k]) * scale[k]), 0,
-                       kBins - 1);
-        return b <= best_bin;
-      });
-      split.middle = static_cast<std::size_t>(middle - refs);
-      split.axis = k;
-      for (int b = 0; b < kBins; ++b) {
-        if (bins[k][b].count == 0) continue;
-        Merge(b <= best_bin ? split.left : split.right, bins[k][b].info);
+      auto goes_left = [&](const PrimRef& ref) {
+        alignas(16) std::int32_t b[4];
+        _mm_store_si128(reinterpret_cast<__m128i*>(b), binner.Bins(ref.Centroid()));
+        return b[k] <= best_bin;
+      };
+      // Hoare partition that also gathers the children's centroid bounds.
+      std::size_t left = 0, right = count;
+      for (;;) {
+        while (left < right && goes_left(refs[left])) {
+          split.left.centroids.Grow(refs[left].Centroid());
+          ++left;
+        }
+        while (left < right && !goes_left(refs[right - 1])) {
+          --right;
+          split.right.centroids.Grow(refs[right].Centroid());
+        }
+        if (left >= right) break;
+        std::swap(refs[left], refs[right - 1]);
       }
+      split.middle = left;
+      split.axis = k;
+      for (int b = 0; b < bin_count; ++b) (b <= best_bin ? split.left : split.right).bounds.Grow(bins[k][b].lo, bins[k][b].hi);
       return split;
     }
-    median = true;
   }
   if (count <= static_cast<std::size_t>(max_leaf_size)) return split;
   // Identical centroids or too deep: split by position along the widest axis.
   split.middle = count / 2;
   split.axis = widest;
+  alignas(16) float lanes[4];
+  auto key = [&](const PrimRef& r) {
+    _mm_store_ps(lanes, r.Centroid());
+    return lanes[widest];
+  };
   std::nth_element(refs, refs + split.middle, refs + count,
-                   [widest](const PrimRef& a, const PrimRef& b) {
-                     return a.Centroid(widest) < b.Centroid(widest);
+                   [&](const PrimRef& a, const PrimRef& b) {
+                     const float ka = key(a);
+                     return ka < key(b);
                    });
   split.left = Measure(refs, split.middle);
   split.right = Measure(refs + split.middle, count - split.middle);
@@ -172,20 +230,21 @@ Split ChooseSplit(PrimRef* refs, std::size_t count, const RangeInfo& info, int d
 
 class Builder {
  public:
-  Builder(PrimRef* refs, int max_leaf_size) : refs_(refs), max_leaf_size_(max_leaf_size) {}
+  Builder(PrimRef* refs, int max_leaf_size, int leaf_block)
+      : refs_(refs), max_leaf_size_(max_leaf_size), leaf_block_(leaf_block) {}
 
   // Appends the subtree of refs[begin, end) to `nodes` in depth-first order. Interior nodes'
   // `index` is relative to nodes' start. Spawns threads while parallel_depth > 0.
   void Build(std::size_t begin, std::size_t end, const RangeInfo& info, int depth,
-             int parallel_depth, std::vector<BvhNode>& nodes) const {
+             int parallel_depth, LargeVector<BvhNode>& nodes) const {
     const std::size_t self = nodes.size();
     nodes.emplace_back();
     BvhNode node{};
     for (int k = 0; k < 3; ++k) {
-      node.lo[k] = info.bounds.lo[k];
-      node.hi[k] = info.bounds.hi[k];
+      node.lo[k] = info.bounds.Lo(k);
+      node.hi[k] = info.bounds.Hi(k);
     }
-    const Split split = ChooseSplit(refs_ + begin, end - begin, info, depth, max_leaf_size_);
+    const Split split = ChooseSplit(refs_ + begin, end - begin, info, depth, max_leaf_size_, leaf_block_);
     if (split.middle == 0) {
       node.index = static_cast<std::uint32_t>(begin);
       node.count = static_cast<std::uint16_t>(end - begin);
@@ -195,7 +254,8 @@ class Builder {
     const std::size_t middle = begin + split.middle;
     node.axis = static_cast<std::uint8_t>(split.axis);
     if (parallel_depth > 0 && end - begin >= kParallelThreshold) {
-      std::vector<BvhNode> second_nodes;
+      LargeVector<BvhNode> second_nodes;
+      second_nodes.reserve(2 * (end - middle) / std::max(1, max_leaf_size_ / 2) + 1);
       std::thread second_thread([&] {
         Build(middle, end, split.right, depth + 1, parallel_depth - 1, second_nodes);
       });
@@ -214,12 +274,12 @@ class Builder {
       Build(middle, end, split.right, depth + 1, 0, nodes);
     }
     nodes[self] = node;
-    // Children appended by the recursion were numbered from nodes' start, as was `self`.
   }
 
  private:
   PrimRef* refs_;
   int max_leaf_size_;
+  int leaf_block_;
 };
 
 }  // namespace
@@ -227,10 +287,14 @@ class Builder {
 Bvh Bvh::Build(std::span<const Aabb> bounds, const BuildOptions& options) {
   Bvh bvh;
   if (bounds.empty()) return bvh;
-  std::vector<PrimRef> refs(bounds.size());
+  LargeVector<PrimRef> refs(bounds.size());
   for (std::size_t i = 0; i < bounds.size(); ++i) {
-    refs[i].box = bounds[i];
-    refs[i].index = static_cast<std::uint32_t>(i);
+    const Aabb& b = bounds[i];
+    std::uint32_t index = static_cast<std::uint32_t>(i);
+    float index_bits;
+    std::memcpy(&index_bits, &index, sizeof index_bits);
+    refs[i].lo = _mm_setr_ps(b.lo[0], b.lo[1], b.lo[2], index_bits);
+    refs[i].hi = _mm_setr_ps(b.hi[0], b.hi[1], b.hi[2], 0);
   }
   const int threads = options.threads > 0 ? options.threads : HardwareThreads();
   int parallel_depth = 0;
@@ -239,11 +303,12 @@ Bvh Bvh::Build(std::span<const Aabb> bounds, const BuildOptions& options) {
   if (threads > 1) ++parallel_depth;
   const int max_leaf_size = std::clamp(options.max_leaf_size, 1, 255);
   const RangeInfo info = Measure(refs.data(), refs.size());
-  bvh.nodes_.reserve(2 * refs.size() / std::max(1, max_leaf_size / 2));
-  Builder(refs.data(), max_leaf_size).Build(0, refs.size(), info, 0, parallel_depth, bvh.nodes_);
-  bvh.nodes_.shrink_to_fit();
-  bvh.order_.resize(refs.size());
-  for (std::size_t i = 0; i < refs.size(); ++i) bvh.order_[i] = refs[i].index;
+  bvh.nodes.reserve(2 * refs.size() / std::max(1, max_leaf_size / 2));
+  Builder(refs.data(), max_leaf_size, std::clamp(options.leaf_block, 1, max_leaf_size))
+      .Build(0, refs.size(), info, 0, parallel_depth, bvh.nodes);
+  bvh.nodes.shrink_to_fit();
+  bvh.order.resize(refs.size());
+  for (std::size_t i = 0; i < refs.size(); ++i) bvh.order[i] = refs[i].Index();
   return bvh;
 }
 

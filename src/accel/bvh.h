@@ -6,6 +6,8 @@
 #include <span>
 #include <vector>
 
+#include "base/huge_pages.h"
+
 namespace lancer::accel {
 
 // An axis-aligned box in float. Built from double bounds rounded outward, so it always
@@ -19,7 +21,7 @@ struct Aabb {
 
 // One node of the flattened BVH, 32 bytes. Interior nodes (count == 0) have their first child
 // right after them and the second at `index`; leaves hold `count` primitives starting at
-// position `index` of Bvh::order().
+// position `index` of Bvh::order() (users may renumber leaves to point at their own arrays).
 struct alignas(32) BvhNode {
   float lo[3];
   std::uint32_t index;
@@ -38,25 +40,23 @@ struct BuildOptions {
   int max_leaf_size = 4;
   // Threads for the build; 0 = all hardware threads.
   int threads = 0;
+  // Primitives one leaf test handles together (a SIMD block): the SAH costs a leaf of n
+  // primitives as ceil(n / leaf_block) tests.
+  int leaf_block = 1;
 };
 
 // A bounding volume hierarchy built with the binned surface area heuristic.
-class Bvh {
- public:
-  Bvh() = default;
+struct Bvh {
   static Bvh Build(std::span<const Aabb> bounds, const BuildOptions& options);
 
-  // Nodes in depth-first order; nodes()[0] is the root. Empty when there are no primitives.
-  const std::vector<BvhNode>& nodes() const { return nodes_; }
-  // Primitive indices (into the span given to Build) in leaf order.
-  const std::vector<std::uint32_t>& order() const { return order_; }
   std::size_t MemoryBytes() const {
-    return nodes_.capacity() * sizeof(BvhNode) + order_.capacity() * sizeof(std::uint32_t);
+    return nodes.capacity() * sizeof(BvhNode) + order.capacity() * sizeof(std::uint32_t);
   }
 
- private:
-  std::vector<BvhNode> nodes_;
-  std::vector<std::uint32_t> order_;
+  // Nodes in depth-first order; nodes[0] is the root. Empty when there are no primitives.
+  LargeVector<BvhNode> nodes;
+  // Primitive indices (into the span given to Build) in leaf order.
+  LargeVector<std::uint32_t> order;
 };
 
 // A ray prepared for traversal: float origin, reciprocal direction, and for each axis the byte
@@ -99,7 +99,7 @@ inline float NodeEntry(const BvhNode& node, const TraversalRay& ray, float t_min
   return entry <= exit ? entry : std::numeric_limits<float>::infinity();
 }
 
-// Closest-hit traversal. leaf(first, count, t_max) tests primitives order()[first ..
+// Closest-hit traversal. leaf(first, count, t_max) tests primitives order[first ..
 // first+count) and returns the new (smaller or equal) float bound on the closest hit distance.
 template <class Leaf>
 void TraverseClosest(const BvhNode* nodes, const TraversalRay& ray, float t_min, float t_max,
