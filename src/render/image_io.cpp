@@ -55,17 +55,76 @@ std::string Encode(std::FILE* file, Format format, const Image& image) {
       return std::strerror(errno);
     return "";
   }
-  png_image png;
-  std::memset(&png, 0, sizeof png);
-  png.version = PNG_IMAGE_VERSION;
-  png.width = static_cast<png_uint_32>(image.width);
-  png.height = static_cast<png_uint_32>(image.height);
-  png.format = PNG_FORMAT_RGB;
-  if (!png_image_write_to_stdio(&png, file, 0, image.rgb.data(), 0, nullptr)) {
-    const std::string message = png.message;
-    png_image_free(&png);
-    return errno != 0 ? std::strerror(errno) : message;
+  // The classic API, so that no colour-space chunk is written: the bytes are the colours.
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  if (png == nullptr) return "out of memory";
+  png_infop info = png_create_info_struct(png);
+  if (info == nullptr || setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    return errno != 0 ? std::strerror(errno) : "libpng error";
   }
+  png_init_io(png, file);
+  png_set_IHDR(png, info, static_cast<png_uint_32>(image.width),
+               static_cast<png_uint_32>(image.height), 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
+               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_write_info(png, info);
+  for (int j = 0; j < image.height; ++j)
+    png_write_row(png, image.rgb.data() + static_cast<std::size_t>(j) * image.width * 3);
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  return "";
+}
+
+// One decimal header field of a PPM, skipping whitespace and '#' comments, and the single
+// whitespace character after it; -1 if malformed.
+int ReadPpmNumber(std::FILE* file) {
+  int c = std::fgetc(file);
+  for (;;) {
+    if (c == '#') {
+      while (c != '\n' && c != EOF) c = std::fgetc(file);
+    } else if (c == ' ' || c == '\t' || c == '\n' || c == '\r') {
+      c = std::fgetc(file);
+    } else {
+      break;
+    }
+  }
+  if (c < '0' || c > '9') return -1;
+  long value = 0;
+  while (c >= '0' && c <= '9') {
+    value = value * 10 + (c - '0');
+    if (value > 1 << 24) return -1;
+    c = std::fgetc(file);
+  }
+  return static_cast<int>(value);
+}
+
+// Reads a PNG as 8-bit RGB, the stored values without gamma conversion; returns an error or "".
+std::string ReadPng(std::FILE* file, Image* image) {
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  if (png == nullptr) return "out of memory";
+  png_infop info = png_create_info_struct(png);
+  if (info == nullptr || setjmp(png_jmpbuf(png))) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    return "corrupt PNG data";
+  }
+  png_init_io(png, file);
+  png_read_info(png, info);
+  png_set_expand(png);
+  png_set_strip_16(png);
+  png_set_strip_alpha(png);
+  png_set_gray_to_rgb(png);
+  const int passes = png_set_interlace_handling(png);
+  png_read_update_info(png, info);
+  image->width = static_cast<int>(png_get_image_width(png, info));
+  image->height = static_cast<int>(png_get_image_height(png, info));
+  image->rgb.resize(static_cast<std::size_t>(image->width) * image->height * 3);
+  // Row by row: no local object with a destructor lives across a possible longjmp.
+  for (int pass = 0; pass < passes; ++pass)
+    for (int j = 0; j < image->height; ++j)
+      png_read_row(png, image->rgb.data() + static_cast<std::size_t>(j) * image->width * 3,
+                   nullptr);
+  png_read_end(png, nullptr);
+  png_destroy_read_struct(&png, &info, nullptr);
   return "";
 }
 
@@ -134,31 +193,18 @@ std::optional<Image> ReadImage(const std::string& path, std::string* error) {
   Image image;
   if (got == sizeof magic && png_sig_cmp(magic, 0, sizeof magic) == 0) {
     std::rewind(file);
-    png_image png;
-    std::memset(&png, 0, sizeof png);
-    png.version = PNG_IMAGE_VERSION;
-    if (!png_image_begin_read_from_stdio(&png, file)) {
-      std::fclose(file);
-      return failure(png.message);
-    }
-    png.format = PNG_FORMAT_RGB;
-    image.width = static_cast<int>(png.width);
-    image.height = static_cast<int>(png.height);
-    image.rgb.resize(PNG_IMAGE_SIZE(png));
-    if (!png_image_finish_read(&png, nullptr, image.rgb.data(), 0, nullptr)) {
-      const std::string message = png.message;
-      png_image_free(&png);
-      std::fclose(file);
-      return failure(message);
-    }
+    std::string message = ReadPng(file, &image);
     std::fclose(file);
+    if (!message.empty()) return failure(message);
     return image;
   }
   if (got >= 2 && magic[0] == 'P' && magic[1] == '6') {
     std::rewind(file);
-    int width = 0, height = 0, maxval = 0;
-    if (std::fscanf(file, "P6 %d %d %d", &width, &height, &maxval) != 3 || width <= 0 ||
-        height <= 0 || maxval != 255 || std::fgetc(file) == EOF) {
+    std::fgetc(file);
+    std::fgetc(file);
+    const int width = ReadPpmNumber(file), height = ReadPpmNumber(file);
+    const int maxval = ReadPpmNumber(file);
+    if (width <= 0 || height <= 0 || maxval != 255) {
       std::fclose(file);
       return failure("malformed PPM header (expected 'P6 width height 255')");
     }

@@ -7,7 +7,7 @@
 
 namespace lancer::render {
 
-// Writes PNG (libpng) or binary PPM (P6) chosen by the extension of path (.png/.ppm,
+// Writes PNG (libpng, 8-bit RGB, no colour-space chunk) or binary PPM (P6) chosen by the extension of path (.png/.ppm,
 // case-insensitive); any other extension is an error. Atomic: writes a temporary file in the
 // same folder, fsyncs, then renames over path; on any failure removes the temporary and leaves
 // an existing file at path untouched. Returns an error message ("cannot write 'out.png':
@@ -18,7 +18,8 @@ std::optional<std::string> WriteImage(const std::string& path, const Image& imag
 // SIGINT/SIGTERM handler calls it before re-raising).
 void RemoveTemporaryOnSignal();
 
-// Reads a PNG or PPM (P6, maxval 255), chosen by the file's contents. On failure returns
+// Reads a PNG (any colour type, as 8-bit RGB: the stored values, no gamma conversion) or a
+// PPM (P6, maxval 255, comments allowed), chosen by the file's contents. On failure returns
 // std::nullopt and, when error is not null, sets *error ("cannot read 'a.png': ...").
 std::optional<Image> ReadImage(const std::string& path, std::string* error);
 
