@@ -108,13 +108,15 @@ Accelerator::Accelerator(std::span<const shapes::Sphere> spheres,
   if (!spheres.empty()) {
     Bvh bvh;
     {
-      LargeVector<Aabb> bounds(spheres.size());
-      for (std::size_t i = 0; i < spheres.size(); ++i)
-        bounds[i] = ToAabb(shapes::SphereBounds(Unpack(Pack(spheres[i]))));
       BuildOptions sphere_options = options;
       sphere_options.max_leaf_size = std::clamp(options.max_leaf_size, 1, kBlock);
       sphere_options.leaf_block = kBlock;
-      bvh = Bvh::Build(bounds, sphere_options);
+      bvh = Bvh::Build(
+          spheres.size(),
+          [spheres](std::size_t i) {
+            return ToAabb(shapes::SphereBounds(Unpack(Pack(spheres[i]))));
+          },
+          sphere_options);
     }
     // One SIMD block per leaf; leaves are renumbered to point at their block.
     std::size_t leaves = 0;
@@ -153,9 +155,9 @@ Accelerator::Accelerator(std::span<const shapes::Sphere> spheres,
 }
 
 std::size_t Accelerator::MemoryBytes() const {
-  return sphere_nodes_.capacity() * sizeof(BvhNode) + blocks_.capacity() * sizeof(SphereBlock) +
-         block_ids_.capacity() * sizeof(std::uint32_t) + box_bvh_.MemoryBytes() +
-         boxes_.capacity() * sizeof(shapes::Box) + planes_.capacity() * sizeof(shapes::Plane);
+  return sphere_nodes_.size() * sizeof(BvhNode) + blocks_.size() * sizeof(SphereBlock) +
+         block_ids_.size() * sizeof(std::uint32_t) + box_bvh_.MemoryBytes() +
+         boxes_.size() * sizeof(shapes::Box) + planes_.size() * sizeof(shapes::Plane);
 }
 
 bool Accelerator::Intersect(const shapes::Ray& ray, double t_min, double t_max, Hit* hit) const {

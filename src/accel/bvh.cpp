@@ -255,7 +255,7 @@ class Builder {
     node.axis = static_cast<std::uint8_t>(split.axis);
     if (parallel_depth > 0 && end - begin >= kParallelThreshold) {
       LargeVector<BvhNode> second_nodes;
-      second_nodes.reserve(2 * (end - middle) / std::max(1, max_leaf_size_ / 2) + 1);
+      second_nodes.reserve(2 * (end - middle) - 1);
       std::thread second_thread([&] {
         Build(middle, end, split.right, depth + 1, parallel_depth - 1, second_nodes);
       });
@@ -285,11 +285,17 @@ class Builder {
 }  // namespace
 
 Bvh Bvh::Build(std::span<const Aabb> bounds, const BuildOptions& options) {
+  return Build(
+      bounds.size(), [bounds](std::size_t i) { return bounds[i]; }, options);
+}
+
+Bvh Bvh::Build(std::size_t count, const std::function<Aabb(std::size_t)>& bounds_of,
+               const BuildOptions& options) {
   Bvh bvh;
-  if (bounds.empty()) return bvh;
-  LargeVector<PrimRef> refs(bounds.size());
-  for (std::size_t i = 0; i < bounds.size(); ++i) {
-    const Aabb& b = bounds[i];
+  if (count == 0) return bvh;
+  LargeVector<PrimRef> refs(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    const Aabb b = bounds_of(i);
     std::uint32_t index = static_cast<std::uint32_t>(i);
     float index_bits;
     std::memcpy(&index_bits, &index, sizeof index_bits);
@@ -303,10 +309,11 @@ Bvh Bvh::Build(std::span<const Aabb> bounds, const BuildOptions& options) {
   if (threads > 1) ++parallel_depth;
   const int max_leaf_size = std::clamp(options.max_leaf_size, 1, 255);
   const RangeInfo info = Measure(refs.data(), refs.size());
-  bvh.nodes.reserve(2 * refs.size() / std::max(1, max_leaf_size / 2));
+  // The most nodes a binary tree over n primitives can have; the untouched part of the
+  // reservation costs address space only, and the vector never has to grow (and copy).
+  bvh.nodes.reserve(2 * refs.size() - 1);
   Builder(refs.data(), max_leaf_size, std::clamp(options.leaf_block, 1, max_leaf_size))
       .Build(0, refs.size(), info, 0, parallel_depth, bvh.nodes);
-  bvh.nodes.shrink_to_fit();
   bvh.order.resize(refs.size());
   for (std::size_t i = 0; i < refs.size(); ++i) bvh.order[i] = refs[i].Index();
   return bvh;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <span>
 #include <vector>
@@ -48,9 +49,13 @@ struct BuildOptions {
 // A bounding volume hierarchy built with the binned surface area heuristic.
 struct Bvh {
   static Bvh Build(std::span<const Aabb> bounds, const BuildOptions& options);
+  // The same, asking bounds_of(i) for each primitive's box (saves an array of bounds).
+  static Bvh Build(std::size_t count, const std::function<Aabb(std::size_t)>& bounds_of,
+                   const BuildOptions& options);
 
+  // Bytes in use (node storage is reserved generously but only touched pages are resident).
   std::size_t MemoryBytes() const {
-    return nodes.capacity() * sizeof(BvhNode) + order.capacity() * sizeof(std::uint32_t);
+    return nodes.size() * sizeof(BvhNode) + order.size() * sizeof(std::uint32_t);
   }
 
   // Nodes in depth-first order; nodes[0] is the root. Empty when there are no primitives.
