@@ -49,13 +49,14 @@ int CheckCommand(const std::vector<std::string>& argument_list) {
   std::string json = "[";
   bool first = true;
   for (const std::string& path : files) {
-    std::string text, error;
-    if (!ReadFile(path, text, error)) {
+    std::optional<lang::SourceFile> file;
+    std::string error;
+    if (!lang::SourceFile::Read(path, file, error)) {
       std::fprintf(stderr, "lancer check: %s\n", error.c_str());
       status = kExitUsage;
       continue;
     }
-    const lang::SourceFile source(path, std::move(text));
+    const lang::SourceFile& source = *file;
     const lang::LoadResult result = lang::LoadScene(source, options.limits);
     if (options.json) {
       lang::AppendJson(source, result.diagnostics, json, first);

@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
+#include <algorithm>
 #include <cstring>
 #include <iostream>
 
@@ -25,36 +26,6 @@ constexpr const char* kUsage =
     "  --version         show the version\n";
 
 }  // namespace
-
-bool ReadFile(const std::string& path, std::string& text, std::string& error) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) {
-    error = "cannot read '" + path + "': " + std::strerror(errno);
-    return false;
-  }
-  struct stat info;
-  if (::fstat(fd, &info) != 0 || S_ISDIR(info.st_mode)) {
-    error = "cannot read '" + path + "': " + (S_ISDIR(info.st_mode) ? "it is a directory" : std::strerror(errno));
-    ::close(fd);
-    return false;
-  }
-  text.clear();
-  if (S_ISREG(info.st_mode)) text.reserve(static_cast<std::size_t>(info.st_size));
-  char buffer[1 << 16];
-  for (;;) {
-    const ssize_t got = ::read(fd, buffer, sizeof buffer);
-    if (got == 0) break;
-    if (got < 0) {
-      if (errno == EINTR) continue;
-      error = "cannot read '" + path + "': " + std::strerror(errno);
-      ::close(fd);
-      return false;
-    }
-    text.append(buffer, static_cast<std::size_t>(got));
-  }
-  ::close(fd);
-  return true;
-}
 
 void PrintDiagnostics(const lang::SourceFile& source, const std::vector<lang::Diagnostic>& diagnostics,
                       const FrontEndOptions& options) {

@@ -24,9 +24,6 @@ struct FrontEndOptions {
   bool json = false;
 };
 
-// Reads a whole file; on failure returns false with a one-line reason ("no such file").
-bool ReadFile(const std::string& path, std::string& text, std::string& error);
-
 // Prints the diagnostics of one file to stderr (text) or appends them to `json`.
 void PrintDiagnostics(const lang::SourceFile& source, const std::vector<lang::Diagnostic>& diagnostics,
                       const FrontEndOptions& options);

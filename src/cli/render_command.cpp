@@ -178,13 +178,14 @@ int RenderCommand(const std::vector<std::string>& argument_list) {
   const Clock::time_point load_start = Clock::now();
   std::optional<scene::Scene> scene;
   {
-    std::string text;
-    if (!ReadFile(scene_path, text, error)) {
+    std::optional<lang::SourceFile> file;
+    if (!lang::SourceFile::Read(scene_path, file, error)) {
       std::fprintf(stderr, "lancer render: %s\n", error.c_str());
       return kExitUsage;
     }
-    // The source text is dropped here, before rendering: only diagnostics need it.
-    const lang::SourceFile source(scene_path, std::move(text));
+    // The source text is dropped at the end of this block, before rendering: only
+    // diagnostics need it.
+    const lang::SourceFile& source = *file;
     lang::LoadResult result = lang::LoadScene(source, front_end.limits);
     if (!result.scene) {
       if (front_end.json) {

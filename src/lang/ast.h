@@ -85,6 +85,7 @@ struct ObjectExpr : Expr {
   ObjectKind object;
   Span keyword_span;
   List<Property> properties;
+  bool closed;  // false when its 'end' is missing: the error said so, and nothing more is said
 };
 struct TransformExpr : Expr {
   TransformKind transform;

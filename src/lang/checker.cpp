@@ -8,6 +8,8 @@ namespace {
 
 std::string Quoted(std::string_view name) { return "'" + std::string(name) + "'"; }
 
+constexpr Symbol kNoSymbol = ~Symbol{0};
+
 }  // namespace
 
 Checker::Checker(const Interner& interner, DiagnosticSink& sink) : interner_(interner), sink_(sink) {}
@@ -175,7 +177,7 @@ void Checker::CheckStatement(Stmt* statement) {
         Report(DiagnosticKind::WrongValueCount, ambient->span,
                "'ambient' takes 1 value (white) or 3 (r, g, b), found " + std::to_string(ambient->values.size));
       }
-      if (CheckNumbers(ambient->values, "'ambient'")) {
+      if (CheckNumbers(ambient->values, kNoSymbol, "'ambient'")) {
         for (Expr* value : ambient->values) {
           if (!value->constant) continue;
           if (auto error = CheckAmbientValue(value->constant->AsNumber())) {
@@ -191,15 +193,16 @@ void Checker::CheckStatement(Stmt* statement) {
   }
 }
 
-bool Checker::CheckNumbers(List<Expr*> values, const std::string& what) {
+bool Checker::CheckNumbers(List<Expr*> values, Symbol property, const char* what) {
   bool all_numbers = true;
   for (Expr* value : values) {
     const Type type = CheckExpr(value);
     if (type == Type::kVoid) {
       all_numbers = false;
     } else if (!IsNumeric(type)) {
+      const std::string subject = property == kNoSymbol ? what : Quoted(interner_.Name(property));
       Report(DiagnosticKind::PropertyType, value->span,
-             what + " needs a number, found '" + TypeName(type) + "'");
+             subject + " needs a number, found '" + TypeName(type) + "'");
       all_numbers = false;
     }
   }
@@ -450,11 +453,14 @@ Type Checker::CheckObject(ObjectExpr* object) {
   object->type = kind == ObjectKind::kCamera ? Type::kVoid : Type::kObject;
   bool all_constant = true;
   bool valid = true;
-  std::vector<PropertyValues> values;
+  // A valid block has each property once, so the values fit in a fixed array.
+  PropertyValues values[16];
+  std::uint32_t value_count = 0;
   for (std::uint32_t i = 0; i < object->properties.size; ++i) {
     Property& property = object->properties[i];
     const PropertySpec& spec = *FindProperty(kind, property.name);
-    const std::string name = Quoted(interner_.Name(property.name));
+    // Messages only: built when one is reported.
+    const auto name_of = [&] { return Quoted(interner_.Name(property.name)); };
     // 'color' and 'colour' are one property.
     const auto same = [](Symbol a, Symbol b) {
       const auto norm = [](Symbol s) { return s == kSymColour ? Symbol{kSymColor} : s; };
@@ -463,7 +469,7 @@ Type Checker::CheckObject(ObjectExpr* object) {
     for (std::uint32_t j = 0; j < i; ++j) {
       if (same(object->properties[j].name, property.name)) {
         Report(DiagnosticKind::DuplicateProperty, property.name_span,
-               "property " + name + " is given twice in '" + ObjectKindName(kind) + "'")
+               "property " + name_of() + " is given twice in '" + ObjectKindName(kind) + "'")
             .notes.push_back({object->properties[j].name_span, "first given here"});
         valid = false;
         break;
@@ -478,13 +484,13 @@ Type Checker::CheckObject(ObjectExpr* object) {
       if (spec.max_values != spec.min_values) expected += " or " + std::to_string(spec.max_values);
       Report(DiagnosticKind::WrongValueCount,
              Join(property.name_span, property.values[property.values.size - 1]->span),
-             name + " takes " + expected + (spec.max_values == 1 ? " value" : " values") + ", found " +
+             name_of() + " takes " + expected + (spec.max_values == 1 ? " value" : " values") + ", found " +
                  std::to_string(property.values.size));
       for (Expr* value : property.values) CheckExpr(value);
       valid = false;
       continue;
     }
-    if (!CheckNumbers(property.values, name)) {
+    if (!CheckNumbers(property.values, property.name)) {
       valid = false;
       continue;
     }
@@ -501,10 +507,10 @@ Type Checker::CheckObject(ObjectExpr* object) {
         valid = false;
       }
     }
-    values.push_back(checked);
+    if (value_count < std::size(values)) values[value_count++] = checked;
   }
   for (const PropertySpec& spec : PropertiesOf(kind)) {
-    if (!spec.required) continue;
+    if (!spec.required || !object->closed) continue;
     bool given = false;
     for (const Property& property : object->properties) given = given || property.name == spec.name;
     if (!given) {
@@ -513,12 +519,13 @@ Type Checker::CheckObject(ObjectExpr* object) {
       valid = false;
     }
   }
-  if (!valid) {
+  if (!valid || !object->closed) {
     object->type = kind == ObjectKind::kCamera ? Type::kVoid : Type::kError;
     return object->type;
   }
   if (all_constant && kind != ObjectKind::kCamera) {
-    object->constant = Constant(Value::Obj(std::make_shared<const Object>(BuildObject(kind, values))));
+    object->constant =
+        Constant(Value::Obj(std::make_shared<const Object>(BuildObject(kind, {values, value_count}))));
   }
   return object->type;
 }
@@ -550,7 +557,7 @@ Type Checker::CheckTransform(TransformExpr* transform) {
     transform->type = Type::kError;
     return transform->type;
   }
-  if (!CheckNumbers(transform->by, std::string(name))) valid = false;
+  if (!CheckNumbers(transform->by, kNoSymbol, name)) valid = false;
   bool all_constant = valid && transform->target->constant;
   double by[3] = {0, 0, 0};
   for (std::uint32_t k = 0; valid && k < transform->by.size; ++k) {

@@ -59,8 +59,8 @@ class Checker {
   Type CheckCall(CallExpr* call);
   Type CheckObject(ObjectExpr* object);
   Type CheckTransform(TransformExpr* transform);
-  // Checks the values of a property or an ambient: numbers, and their range when constant.
-  bool CheckNumbers(List<Expr*> values, const std::string& what);
+  // Checks that the values of a property (or, when `property` is ~0, of `what`) are numbers.
+  bool CheckNumbers(List<Expr*> values, Symbol property, const char* what = "");
 
   void Bind(Symbol name, Span span, Type type, const Value* constant, Slot& slot);
   void EnterScope() { ++depth_; }

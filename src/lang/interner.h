@@ -3,7 +3,6 @@
 #include <deque>
 #include <string>
 #include <string_view>
-#include <unordered_map>
 #include <vector>
 
 #include "lang/token.h"
@@ -36,9 +35,13 @@ class Interner {
   std::size_t size() const { return names_.size(); }
 
  private:
+  void Grow();
+
   std::deque<std::string> storage_;
   std::vector<std::string_view> names_;
-  std::unordered_map<std::string_view, Symbol> symbols_;
+  std::vector<std::uint64_t> hashes_;  // of each symbol's name
+  // Open addressing over symbols (kEmpty = free), at most half full.
+  std::vector<Symbol> table_;
 };
 
 }  // namespace lancer::lang

@@ -11,22 +11,32 @@ namespace {
 // How many calls on the way to a run-time error get a note of their own.
 constexpr std::size_t kInnermostCallNotes = 3;
 
+constexpr scene::MaterialId kNoMaterial = ~scene::MaterialId{0};
+
+std::uint64_t Mix(std::uint64_t x) {
+  // splitmix64's finaliser: every input bit moves every output bit.
+  x ^= x >> 30;
+  x *= 0xbf58476d1ce4e5b9ull;
+  x ^= x >> 27;
+  x *= 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+
+std::uint64_t HashMaterial(const scene::Material& m) {
+  const double fields[] = {m.kd, m.ks, m.phong, m.reflect, m.color.x, m.color.y, m.color.z};
+  std::uint64_t hash = 0;
+  for (double field : fields) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &field, sizeof bits);
+    hash = Mix(hash ^ bits);
+  }
+  return hash;
+}
+
 }  // namespace
 
 Interpreter::Interpreter(const Interner& interner, const Limits& limits, scene::Scene& scene)
     : interner_(interner), limits_(limits), scene_(scene) {}
-
-std::size_t Interpreter::MaterialHash::operator()(const scene::Material& m) const {
-  const double fields[] = {m.kd, m.ks, m.phong, m.reflect, m.color.x, m.color.y, m.color.z};
-  std::size_t hash = 1469598103934665603ull;
-  for (double field : fields) {
-    std::uint64_t bits;
-    std::memcpy(&bits, &field, sizeof bits);
-    hash = (hash ^ bits) * 1099511628211ull;
-    hash ^= hash >> 29;
-  }
-  return hash;
-}
 
 void Interpreter::Fail(DiagnosticKind kind, Span span, std::string message) {
   Failure failure{{kind, Severity::Error, span, std::move(message), {}}};
@@ -147,9 +157,31 @@ void Interpreter::Call(const CallExpr& call) {
 }
 
 scene::MaterialId Interpreter::Intern(const scene::Material& material) {
-  const auto [it, added] = materials_.try_emplace(material, static_cast<scene::MaterialId>(scene_.materials.size()));
-  if (added) scene_.materials.push_back(material);
-  return it->second;
+  std::vector<scene::Material>& materials = scene_.materials;
+  // Neighbouring objects often share a texture.
+  if (!materials.empty() && materials.back() == material) {
+    return static_cast<scene::MaterialId>(materials.size() - 1);
+  }
+  if ((materials.size() + 1) * 2 > material_table_.size()) {
+    // Grow to keep the table at most half full, and re-insert every id.
+    material_table_.assign(std::max<std::size_t>(64, material_table_.size() * 2), kNoMaterial);
+    const std::size_t mask = material_table_.size() - 1;
+    for (scene::MaterialId id = 0; id < materials.size(); ++id) {
+      std::size_t slot = HashMaterial(materials[id]) & mask;
+      while (material_table_[slot] != kNoMaterial) slot = (slot + 1) & mask;
+      material_table_[slot] = id;
+    }
+  }
+  const std::size_t mask = material_table_.size() - 1;
+  std::size_t slot = HashMaterial(material) & mask;
+  while (material_table_[slot] != kNoMaterial) {
+    if (materials[material_table_[slot]] == material) return material_table_[slot];
+    slot = (slot + 1) & mask;
+  }
+  const auto id = static_cast<scene::MaterialId>(materials.size());
+  material_table_[slot] = id;
+  materials.push_back(material);
+  return id;
 }
 
 void Interpreter::Put(const Object& object, Span span) {

@@ -1,7 +1,6 @@
 #pragma once
 
 #include <optional>
-#include <unordered_map>
 #include <vector>
 
 #include "lang/ast.h"
@@ -51,10 +50,9 @@ class Interpreter {
   std::uint64_t steps_ = 0;
   std::uint64_t objects_ = 0;
 
-  struct MaterialHash {
-    std::size_t operator()(const scene::Material& m) const;
-  };
-  std::unordered_map<scene::Material, scene::MaterialId, MaterialHash> materials_;
+  // Open-addressing set of material ids (kNoMaterial = empty), keyed by the material's value:
+  // a million distinct textures cost 8 bytes each here, not a map node each.
+  std::vector<scene::MaterialId> material_table_;
 };
 
 }  // namespace lancer::lang

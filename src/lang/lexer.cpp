@@ -1,5 +1,6 @@
 #include "lang/lexer.h"
 
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -8,11 +9,43 @@
 namespace lancer::lang {
 namespace {
 
-bool IsDigit(char c) { return c >= '0' && c <= '9'; }
-bool IsIdentifierStart(char c) {
-  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_';
+// Character classes, one table lookup per byte.
+enum : std::uint8_t { kSpace = 1, kDigit = 2, kLetter = 4 };
+constexpr auto kClasses = [] {
+  std::array<std::uint8_t, 256> classes{};
+  for (char c : {' ', '\n', '\t', '\r', '\f', '\v'}) classes[static_cast<unsigned char>(c)] = kSpace;
+  for (int c = '0'; c <= '9'; ++c) classes[c] = kDigit;
+  for (int c = 'a'; c <= 'z'; ++c) classes[c] = kLetter;
+  for (int c = 'A'; c <= 'Z'; ++c) classes[c] = kLetter;
+  classes['_'] = kLetter;
+  return classes;
+}();
+inline std::uint8_t ClassOf(char c) { return kClasses[static_cast<unsigned char>(c)]; }
+inline bool IsDigit(char c) { return ClassOf(c) & kDigit; }
+inline bool IsIdentifierStart(char c) { return ClassOf(c) & kLetter; }
+inline bool IsIdentifierPart(char c) { return ClassOf(c) & (kLetter | kDigit); }
+
+constexpr double kPowersOfTen[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                   1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+
+// Clinger's fast path: a decimal whose digits fit in 53 bits, scaled by at most 10^22, is
+// the correctly rounded quotient or product of two exact doubles. False when it does not
+// apply (the caller falls back to std::from_chars).
+bool FastDecimal(std::string_view text, double& out) {
+  std::uint64_t mantissa = 0;
+  int digits = 0, exponent = 0;
+  std::size_t i = 0;
+  for (; i < text.size() && IsDigit(text[i]); ++i, ++digits) mantissa = mantissa * 10 + (text[i] - '0');
+  if (i < text.size() && text[i] == '.') {
+    for (++i; i < text.size() && IsDigit(text[i]); ++i, ++digits, --exponent) {
+      mantissa = mantissa * 10 + (text[i] - '0');
+    }
+  }
+  if (i != text.size() || digits > 15) return false;  // an exponent part, or too many digits
+  if (exponent < -22) return false;
+  out = static_cast<double>(mantissa) / kPowersOfTen[-exponent];
+  return true;
 }
-bool IsIdentifierPart(char c) { return IsIdentifierStart(c) || IsDigit(c); }
 
 struct Spelling {
   TokenKind kind;
@@ -54,16 +87,49 @@ std::string_view TokenKindSpelling(TokenKind kind) {
 bool IsReservedWord(TokenKind kind) { return kind >= TokenKind::kAmbient; }
 
 TokenKind KeywordKind(std::string_view text) {
-  // Reserved words are 2 to 9 ASCII letters; a linear scan over this short table is cheap
-  // next to the hashing that interning an identifier costs anyway.
+  // Dispatch on the length and first letter, then compare with the one or two candidates:
+  // every identifier of a file passes through here.
+  const auto is = [&](std::string_view word, TokenKind kind) {
+    return text == word ? kind : TokenKind::kIdentifier;
+  };
   if (text.size() < 2 || text.size() > 9) return TokenKind::kIdentifier;
-  for (int k = static_cast<int>(TokenKind::kAmbient); k <= static_cast<int>(TokenKind::kPi); ++k) {
-    const std::string_view spelled = kSpellings[k].text;
-    if (spelled.size() == text.size() + 2 && spelled.substr(1, text.size()) == text) {
-      return static_cast<TokenKind>(k);
-    }
+  switch (text[0]) {
+    case 'a':
+      if (text.size() == 3) return is("and", TokenKind::kAnd);
+      return is("ambient", TokenKind::kAmbient);
+    case 'b':
+      if (text.size() == 2) return is("by", TokenKind::kBy);
+      return is("box", TokenKind::kBox);
+    case 'c': return is("camera", TokenKind::kCamera);
+    case 'e':
+      if (text.size() == 3) return is("end", TokenKind::kEnd);
+      return is("else", TokenKind::kElse);
+    case 'f': return is("false", TokenKind::kFalse);
+    case 'i': return is("if", TokenKind::kIf);
+    case 'l':
+      if (text.size() == 3) return is("let", TokenKind::kLet);
+      return is("light", TokenKind::kLight);
+    case 'n': return is("not", TokenKind::kNot);
+    case 'o': return is("or", TokenKind::kOr);
+    case 'p':
+      switch (text.size()) {
+        case 2: return is("pi", TokenKind::kPi);
+        case 3: return is("put", TokenKind::kPut);
+        case 4: return is("proc", TokenKind::kProc);
+        default: return is("plane", TokenKind::kPlane);
+      }
+    case 'r': return is("rotate", TokenKind::kRotate);
+    case 's':
+      if (text.size() == 5) return is("scale", TokenKind::kScale);
+      return is("sphere", TokenKind::kSphere);
+    case 't':
+      if (text.size() == 4) {
+        if (text == "then") return TokenKind::kThen;
+        return is("true", TokenKind::kTrue);
+      }
+      return is("translate", TokenKind::kTranslate);
+    default: return TokenKind::kIdentifier;
   }
-  return TokenKind::kIdentifier;
 }
 
 Lexer::Lexer(std::string_view text, Interner& interner, DiagnosticSink& sink,
@@ -106,10 +172,13 @@ std::size_t Lexer::Utf8Length() const {
 
 Token Lexer::Next() {
   // Skip white space and comments.
+  // The text is followed by a NUL byte (see the header), which belongs to no class: the scans
+  // below stop at the end without a bounds check.
   while (pos_ < text_.size()) {
     const char c = text_[pos_];
-    if (c == ' ' || c == '\n' || c == '\t' || c == '\r' || c == '\f' || c == '\v') {
+    if (ClassOf(c) & kSpace) {
       ++pos_;
+      while (ClassOf(text_.data()[pos_]) & kSpace) ++pos_;
     } else if (c == '#') {
       while (pos_ < text_.size() && text_[pos_] != '\n') ++pos_;
     } else {
@@ -167,11 +236,12 @@ Token Lexer::Next() {
 // number -> digits [ "." digits ] [ ("e" | "E") [ "+" | "-" ] digits ]  |  "." digits ...
 Token Lexer::LexNumber(std::uint32_t begin) {
   bool is_float = false;
-  while (pos_ < text_.size() && IsDigit(text_[pos_])) ++pos_;
-  if (pos_ < text_.size() && text_[pos_] == '.') {
+  const char* data = text_.data();
+  while (IsDigit(data[pos_])) ++pos_;
+  if (data[pos_] == '.') {
     is_float = true;
     ++pos_;
-    while (pos_ < text_.size() && IsDigit(text_[pos_])) ++pos_;
+    while (IsDigit(data[pos_])) ++pos_;
   }
   bool malformed = false;
   if (pos_ < text_.size() && (text_[pos_] == 'e' || text_[pos_] == 'E')) {
@@ -182,32 +252,40 @@ Token Lexer::LexNumber(std::uint32_t begin) {
     while (pos_ < text_.size() && IsDigit(text_[pos_])) ++pos_;
   }
   // A number glued to letters or a second '.' ("12abc", "1.2.3") is one bad token.
-  while (pos_ < text_.size() && (IsIdentifierPart(text_[pos_]) || text_[pos_] == '.')) {
+  while (IsIdentifierPart(data[pos_]) || data[pos_] == '.') {
     malformed = true;
     ++pos_;
   }
   const std::string_view spelled = text_.substr(begin, pos_ - begin);
-  const std::string shown(spelled.substr(0, 40));
+  const auto shown = [&] { return std::string(spelled.substr(0, 40)); };
   if (malformed) {
-    return Error(DiagnosticKind::InvalidNumber, begin, "invalid number '" + shown + "'");
+    return Error(DiagnosticKind::InvalidNumber, begin, "invalid number '" + shown() + "'");
   }
   Token token = Make(is_float ? TokenKind::kFloat : TokenKind::kInteger, begin);
   const char* first = spelled.data();
   const char* last = first + spelled.size();
+  if (is_float && FastDecimal(spelled, token.number)) {
+    return token;
+  }
   if (is_float) {
     const auto [end, error] = std::from_chars(first, last, token.number);
     if (error == std::errc::result_out_of_range && std::isfinite(std::strtod(std::string(spelled).c_str(), nullptr))) {
       token.number = 0;  // an underflow: the value is as close to zero as a double gets
     } else if (error != std::errc() || end != last || !std::isfinite(token.number)) {
       return Error(DiagnosticKind::NumberOutOfRange, begin,
-                   "number '" + shown + "' is too large to be represented");
+                   "number '" + shown() + "' is too large to be represented");
     }
+  } else if (spelled.size() <= 18) {
+    // Up to 18 digits cannot overflow 64 bits.
+    std::int64_t value = 0;
+    for (char c : spelled) value = value * 10 + (c - '0');
+    token.integer = value;
   } else {
     const auto [end, error] = std::from_chars(first, last, token.integer);
     if (error != std::errc() || end != last) {
       return Error(DiagnosticKind::NumberOutOfRange, begin,
-                   "integer '" + shown + "' is outside the range of 'entier' (64 bits); write '" +
-                       shown.substr(0, 20) + ".0' for a 'flottant'");
+                   "integer '" + shown() + "' is outside the range of 'entier' (64 bits); write '" +
+                       shown().substr(0, 20) + ".0' for a 'flottant'");
     }
   }
   return token;
@@ -218,6 +296,7 @@ Token Lexer::LexIdentifier(std::uint32_t begin) {
     const char c = text_[pos_];
     if (IsIdentifierPart(c)) {
       ++pos_;
+      while (IsIdentifierPart(text_.data()[pos_])) ++pos_;
     } else if (static_cast<unsigned char>(c) >= 0x80) {
       const std::size_t length = Utf8Length();
       if (length == 0) {

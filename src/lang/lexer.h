@@ -10,7 +10,8 @@
 namespace lancer::lang {
 
 // Turns source text into tokens on demand. A malformed token is reported to the sink and
-// returned as kError, and lexing goes on after it.
+// returned as kError, and lexing goes on after it. The text must be followed by a NUL byte,
+// as the text of a std::string (SourceFile's) or a string literal is.
 class Lexer {
  public:
   Lexer(std::string_view text, Interner& interner, DiagnosticSink& sink,

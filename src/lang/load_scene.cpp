@@ -21,6 +21,9 @@ void Load(const SourceFile& source, const Limits& limits, LoadResult& result) {
   DiagnosticSink sink;
   Interner interner;
   scene::Scene scene;
+  // A flat file cannot put more than one sphere per ~64 bytes; reserving that much address
+  // space spares the copies of a growing vector, and costs no memory until it is used.
+  scene.spheres.reserve(std::min<std::size_t>(source.text().size() / 64, limits.max_objects));
   Parser parser(source.text(), interner, sink, limits);
   Checker checker(interner, sink);
   Interpreter interpreter(interner, limits, scene);

@@ -223,11 +223,10 @@ std::optional<EvalError> CallBuiltin(Symbol name, const Interner& interner,
 
 std::optional<EvalError> CheckPropertyValue(ObjectKind kind, Symbol property, const Interner& interner,
                                             double value) {
-  const std::string name = "'" + std::string(interner.Name(property)) + "'";
-  Value shown = Value::Float(value);
+  const Value shown = Value::Float(value);
   const auto outside = [&](const char* range) {
-    return EvalError{DiagnosticKind::ValueOutOfRange,
-                     name + " must be " + range + ", found " + FormatNumber(shown)};
+    return EvalError{DiagnosticKind::ValueOutOfRange, "'" + std::string(interner.Name(property)) +
+                                                          "' must be " + range + ", found " + FormatNumber(shown)};
   };
   switch (property) {
     case kSymColor: case kSymColour:

@@ -162,11 +162,12 @@ void Parser::Synchronize() {
 }
 
 template <typename T>
-List<T> Parser::ToList(const std::vector<T>& items) {
+List<T> Parser::PopList(std::vector<T>& stack, std::size_t mark) {
   List<T> list;
-  list.size = static_cast<std::uint32_t>(items.size());
-  list.items = arena_->MakeArray<T>(items.size());
-  for (std::size_t i = 0; i < items.size(); ++i) list.items[i] = items[i];
+  list.size = static_cast<std::uint32_t>(stack.size() - mark);
+  list.items = arena_->MakeArray<T>(list.size);
+  for (std::uint32_t i = 0; i < list.size; ++i) list.items[i] = stack[mark + i];
+  stack.resize(mark);
   return list;
 }
 
@@ -260,7 +261,7 @@ ProcDecl* Parser::ParseProcedure() {
     } while (Match(TokenKind::kComma));
   }
   if (!Expect(TokenKind::kRightParen, "after the parameters")) return nullptr;
-  proc->parameters = ToList(parameters);
+  proc->parameters = PopList(parameters, 0);
   proc->body = ParseBlockBody(opener, "proc", /*top_level=*/false, /*allow_else=*/false);
   proc->span = {opener.begin, previous_end_};
   return proc;
@@ -269,7 +270,7 @@ ProcDecl* Parser::ParseProcedure() {
 // Statements up to the 'end' (or 'else', when allowed) that closes the block opened at
 // `opener`; consumes that 'end' but not an 'else'.
 List<Stmt*> Parser::ParseBlockBody(Span opener, std::string_view name, bool top_level, bool allow_else) {
-  std::vector<Stmt*> body;
+  const std::size_t mark = statement_stack_.size();
   if (!Enter()) {
     Leave();
     return {};
@@ -289,11 +290,11 @@ List<Stmt*> Parser::ParseBlockBody(Span opener, std::string_view name, bool top_
       UnclosedBlock(opener, name);
       break;
     }
-    if (Stmt* statement = ParseStatement(top_level)) body.push_back(statement);
+    if (Stmt* statement = ParseStatement(top_level)) statement_stack_.push_back(statement);
     Synchronize();
   }
   Leave();
-  return ToList(body);
+  return PopList(statement_stack_, mark);
 }
 
 // statement -> "let" IDENT "=" expr | "put" expr | IDENT "(" args ")"
@@ -528,30 +529,32 @@ Expr* Parser::ParsePrimary() {
 List<Expr*> Parser::ParseArguments() {
   const Span open = current_.span;
   Advance();
-  std::vector<Expr*> arguments;
+  const std::size_t mark = expression_stack_.size();
   if (!Check(TokenKind::kRightParen)) {
     do {
-      arguments.push_back(ParseExpression());
-      if (panic_) return ToList(arguments);
+      Expr* argument = ParseExpression();
+      expression_stack_.push_back(argument);
+      if (panic_) return PopList(expression_stack_, mark);
     } while (Match(TokenKind::kComma));
   }
   if (!Check(TokenKind::kRightParen)) {
     if (Diagnostic* error = ErrorExpected("',' or ')'", "in the arguments")) {
       error->notes.push_back({open, "to match this '('"});
     }
-    return ToList(arguments);
+    return PopList(expression_stack_, mark);
   }
   Advance();
-  return ToList(arguments);
+  return PopList(expression_stack_, mark);
 }
 
 // values -> expr { "," expr }
 List<Expr*> Parser::ParseValueList() {
-  std::vector<Expr*> values;
+  const std::size_t mark = expression_stack_.size();
   do {
-    values.push_back(ParseExpression());
+    Expr* value = ParseExpression();
+    expression_stack_.push_back(value);
   } while (!panic_ && Match(TokenKind::kComma));
-  return ToList(values);
+  return PopList(expression_stack_, mark);
 }
 
 // object   -> ( "sphere" | "plane" | "box" | "light" | "camera" ) { property } "end"
@@ -563,13 +566,17 @@ Expr* Parser::ParseObject(ObjectKind kind) {
   auto* object = Node<ObjectExpr>(ExprKind::kObject, opener);
   object->object = kind;
   object->keyword_span = opener;
+  object->closed = false;
   if (!Enter()) {
     Leave();
     return ErrorExpr(opener);
   }
-  std::vector<Property> properties;
+  const std::size_t mark = property_stack_.size();
   for (;;) {
-    if (Match(TokenKind::kEnd)) break;
+    if (Match(TokenKind::kEnd)) {
+      object->closed = true;
+      break;
+    }
     if (Check(TokenKind::kIdentifier)) {
       Property property{current_.symbol, current_.span, {}};
       const bool known = FindProperty(kind, property.name) != nullptr;
@@ -590,6 +597,8 @@ Expr* Parser::ParseObject(ObjectKind kind) {
           message += "'";
         }
         sink_.Error(DiagnosticKind::UnknownProperty, property.name_span, std::move(message));
+        // Its values are skipped quietly.
+        panic_ = true;
       }
       Advance();
       if (Check(TokenKind::kEnd) || (Check(TokenKind::kIdentifier) && FindProperty(kind, current_.symbol))) {
@@ -601,7 +610,7 @@ Expr* Parser::ParseObject(ObjectKind kind) {
       } else {
         property.values = ParseValueList();
       }
-      if (known) properties.push_back(property);
+      if (known) property_stack_.push_back(property);
       if (panic_) {
         // Recover inside the block: skip to its next property or its 'end'.
         int blocks = 0;
@@ -631,7 +640,7 @@ Expr* Parser::ParseObject(ObjectKind kind) {
     panic_ = false;
   }
   Leave();
-  object->properties = ToList(properties);
+  object->properties = PopList(property_stack_, mark);
   object->span = {opener.begin, previous_end_};
   return object;
 }

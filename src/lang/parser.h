@@ -55,8 +55,10 @@ class Parser {
   List<Expr*> ParseArguments();
   Expr* ErrorExpr(Span span);
 
+  // Moves stack[mark…] into the arena as a list. The stacks are reused by every list, so
+  // that parsing makes no heap allocation per node list.
   template <typename T>
-  List<T> ToList(const std::vector<T>& items);
+  List<T> PopList(std::vector<T>& stack, std::size_t mark);
   template <typename T>
   T* Node(auto kind, Span span) {
     T* node = arena_->Make<T>();
@@ -77,6 +79,9 @@ class Parser {
   bool panic_ = false;
   bool nesting_reported_ = false;
   std::size_t depth_ = 0;
+  std::vector<Expr*> expression_stack_;
+  std::vector<Property> property_stack_;
+  std::vector<Stmt*> statement_stack_;
 };
 
 }  // namespace lancer::lang

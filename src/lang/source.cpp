@@ -1,11 +1,92 @@
 #include "lang/source.h"
 
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 
 namespace lancer::lang {
 
 SourceFile::SourceFile(std::string name, std::string text)
-    : name_(std::move(name)), text_(std::move(text)) {}
+    : name_(std::move(name)), owned_(std::move(text)), text_(owned_) {}
+
+SourceFile::SourceFile(std::string name, void* mapping, std::size_t mapping_size, std::size_t size)
+    : name_(std::move(name)),
+      mapping_(mapping),
+      mapping_size_(mapping_size),
+      text_(static_cast<const char*>(mapping), size) {}
+
+SourceFile::SourceFile(SourceFile&& other) noexcept
+    : name_(std::move(other.name_)),
+      owned_(std::move(other.owned_)),
+      mapping_(other.mapping_),
+      mapping_size_(other.mapping_size_),
+      text_(mapping_ ? other.text_ : std::string_view(owned_)),
+      line_starts_(std::move(other.line_starts_)) {
+  other.mapping_ = nullptr;
+  other.text_ = {};
+}
+
+SourceFile::~SourceFile() {
+  if (mapping_) ::munmap(mapping_, mapping_size_);
+}
+
+bool SourceFile::Read(const std::string& path, std::optional<SourceFile>& out, std::string& error) {
+  const auto fail = [&](const char* reason) {
+    error = "cannot read '" + path + "': " + reason;
+    return false;
+  };
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return fail(std::strerror(errno));
+  struct stat info;
+  if (::fstat(fd, &info) != 0) {
+    const int saved = errno;
+    ::close(fd);
+    return fail(std::strerror(saved));
+  }
+  if (S_ISDIR(info.st_mode)) {
+    ::close(fd);
+    return fail("it is a directory");
+  }
+  if (S_ISREG(info.st_mode) && info.st_size > 0) {
+    // Reserve the file's pages plus one zero page (the NUL after the text), then map the file
+    // over the front of it.
+    const std::size_t size = static_cast<std::size_t>(info.st_size);
+    const std::size_t page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
+    const std::size_t mapping_size = (size / page + 1) * page;
+    void* reserved = ::mmap(nullptr, mapping_size, PROT_READ, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (reserved != MAP_FAILED) {
+      void* mapped = ::mmap(reserved, size, PROT_READ, MAP_PRIVATE | MAP_FIXED | MAP_POPULATE, fd, 0);
+      if (mapped != MAP_FAILED) {
+        ::close(fd);
+        out.emplace(SourceFile(path, mapped, mapping_size, size));
+        return true;
+      }
+      ::munmap(reserved, mapping_size);
+    }
+  }
+  // Pipes, devices, empty files, or a failed mapping: read.
+  std::string text;
+  char buffer[1 << 16];
+  for (;;) {
+    const ssize_t got = ::read(fd, buffer, sizeof buffer);
+    if (got == 0) break;
+    if (got < 0) {
+      if (errno == EINTR) continue;
+      const int saved = errno;
+      ::close(fd);
+      return fail(std::strerror(saved));
+    }
+    text.append(buffer, static_cast<std::size_t>(got));
+  }
+  ::close(fd);
+  out.emplace(path, std::move(text));
+  return true;
+}
 
 void SourceFile::IndexLines() const {
   if (!line_starts_.empty()) return;

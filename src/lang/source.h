@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -23,10 +24,20 @@ struct LineColumn {
   int column = 1;
 };
 
-// The text of a scene file and its name as the user gave it.
+// The text of a scene file and its name as the user gave it. The text is always followed by
+// a NUL byte (the lexer relies on it).
 class SourceFile {
  public:
   SourceFile(std::string name, std::string text);
+  SourceFile(SourceFile&& other) noexcept;
+  SourceFile& operator=(SourceFile&&) = delete;
+  SourceFile(const SourceFile&) = delete;
+  ~SourceFile();
+
+  // Reads a file: a regular file is mapped into memory rather than copied (a scene can be
+  // hundreds of megabytes). On failure returns false and a one-line reason in `error`
+  // ("cannot read 'a.scn': No such file or directory").
+  static bool Read(const std::string& path, std::optional<SourceFile>& out, std::string& error);
 
   const std::string& name() const { return name_; }
   std::string_view text() const { return text_; }
@@ -39,8 +50,13 @@ class SourceFile {
  private:
   void IndexLines() const;
 
+  SourceFile(std::string name, void* mapping, std::size_t mapping_size, std::size_t size);
+
   std::string name_;
-  std::string text_;
+  std::string owned_;
+  void* mapping_ = nullptr;
+  std::size_t mapping_size_ = 0;
+  std::string_view text_;
   mutable std::vector<std::uint32_t> line_starts_;
 };
 
