@@ -139,6 +139,8 @@ void TraverseClosest(const BvhNode* nodes, const TraversalRay& ray, float t_min,
         } else {
           current = first;
         }
+        // The next node's first child is adjacent to it; fetch its second child early.
+        if (nodes[current].count == 0) __builtin_prefetch(&nodes[nodes[current].index]);
         continue;
       }
       if (t_second != kInfinity) {
