@@ -7,6 +7,7 @@
 #include "render/camera.h"
 #include "render/renderer.h"
 #include "render/tracer.h"
+#include "geometry/rotation.h"
 
 namespace lancer::render {
 namespace {
@@ -312,6 +313,72 @@ TEST(Renderer, CentrePixelOfAFacingSphereHasTheShadedColour) {
   EXPECT_EQ(centre[1], 102);
   EXPECT_EQ(centre[2], 57);
   EXPECT_EQ(image.rgb[0], 0);  // corner: background
+}
+
+
+TEST(Tracer, EyeInsideASphereSeesItsInsideUnlit) {
+  // From inside, the normal is flipped toward the eye; the light outside is blocked by the
+  // sphere itself, so only ambient remains.
+  scene::Scene scene = OneSphere();
+  scene.spheres = {{{0, 0, 0}, 10, 0}};
+  scene.lights = {{{0, 0, -1}, {1, 1, 1}}};
+  const Tracer tracer(scene, 1);
+  std::uint64_t rays = 0;
+  ExpectVecNear(tracer.Trace({{0, 0, 0}, {0, 0, 1}}, 2, &rays), {0.1, 0.1, 0.075});
+}
+
+TEST(Tracer, EyeInsideABoxSeesTheFarWall) {
+  scene::Scene scene;
+  scene.ambient = {0, 0, 0};
+  scene.materials = {Matte({1, 1, 1})};
+  scene.boxes = {{{0, 0, 0}, {4, 4, 4}, Mat3::Identity(), 0}};
+  scene.lights = {{{0, 0, 1}, {1, 1, 1}}};
+  const Tracer tracer(scene, 1);
+  std::uint64_t rays = 0;
+  // The inside of the far wall faces the eye, and the light comes from behind the eye, inside.
+  // The shadow ray leaves the wall toward -z and meets the near wall: in shadow.
+  ExpectVecNear(tracer.Trace({{0, 0, 0}, {0, 0, 1}}, 0, &rays), {0, 0, 0});
+  const accel::Accelerator& accelerator = tracer.accelerator();
+  accel::Hit hit;
+  ASSERT_TRUE(accelerator.Intersect({{0, 0, 0}, {0, 0, 1}}, 0, shapes::kNoHit, &hit));
+  EXPECT_DOUBLE_EQ(hit.t, 2);
+}
+
+TEST(Tracer, ReflectionsStopAfterDepthBounces) {
+  // Two facing mirrors: every extra bounce adds one reflection ray, and no more than depth.
+  scene::Scene scene;
+  scene.ambient = {0.1, 0.1, 0.1};
+  scene::Material mirror = Matte({1, 1, 1}, 0);
+  mirror.reflect = 0.5;
+  scene.materials = {mirror};
+  scene.planes = {{{0, 0, 1}, 10, 0}, {{0, 0, 1}, -10, 0}};
+  const Tracer tracer(scene, 1);
+  for (int depth : {0, 1, 2, 5}) {
+    std::uint64_t rays = 0;
+    const Vec3 c = tracer.Trace({{0, 0, 0}, {0, 0, 1}}, depth, &rays);
+    EXPECT_EQ(rays, static_cast<std::uint64_t>(depth + 1));
+    // 0.1 * (1 + 0.5 + ... + 0.5^depth).
+    EXPECT_NEAR(c.x, 0.1 * (2 - std::pow(0.5, depth)), 1e-12);
+  }
+}
+
+TEST(Renderer, OnePixelImageAndNonSquareSampleCounts) {
+  const Image one = Render(OneSphere(), {.width = 1, .height = 1, .samples_per_pixel = 5}, nullptr, {}, nullptr);
+  ASSERT_EQ(one.rgb.size(), 3u);
+  EXPECT_GT(one.rgb[0], 0);
+}
+
+TEST(Renderer, ApertureBlursOnlyOutOfFocusDepths) {
+  // A sphere exactly at the focus distance looks the same through a small lens at its centre.
+  scene::Scene scene = OneSphere();
+  RenderOptions options{.width = 41, .height = 31, .samples_per_pixel = 16, .threads = 2};
+  const Image pinhole = Render(scene, options, nullptr, {}, nullptr);
+  scene.camera.aperture = 0.05;
+  scene.camera.distance = 4;
+  const Image lens = Render(scene, options, nullptr, {}, nullptr);
+  const std::size_t centre = (15 * 41 + 20) * 3;
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(lens.rgb[centre + c], pinhole.rgb[centre + c], 1);
+  EXPECT_NE(lens.rgb, pinhole.rgb);  // silhouettes are blurred
 }
 
 }  // namespace
