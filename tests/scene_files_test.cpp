@@ -200,5 +200,57 @@ TEST(SceneFiles, EveryCataloguedDiagnosticHasAScene) {
   }
 }
 
+// Each catalogue entry shows a scene and the first line `lancer check` prints for it; the
+// example must say exactly that. "Run as `lancer check ARGS scene.scn`" gives its options;
+// \xHH in a scene stands for a raw byte.
+TEST(SceneFiles, CatalogueExamplesSayWhatTheCatalogueShows) {
+  const std::string doc = ReadText(SourceDir() / "docs" / "language.md");
+  const std::size_t catalogue = doc.find("## 10. Error catalogue");
+  ASSERT_NE(catalogue, std::string::npos);
+  int examples = 0;
+  for (std::size_t at = doc.find("\n### `", catalogue); at != std::string::npos;) {
+    const std::size_t next = doc.find("\n### `", at + 1);
+    const std::string section = doc.substr(at, next == std::string::npos ? std::string::npos : next - at);
+    at = next;
+    const std::string kind = section.substr(6, section.find('`', 6) - 6);
+    SCOPED_TRACE(kind);
+    const std::size_t scene_at = section.find("```scn\n");
+    const std::size_t text_at = section.find("```text\n");
+    if (scene_at == std::string::npos || text_at == std::string::npos) {
+      ADD_FAILURE() << "no ```scn example or no ```text output";
+      continue;
+    }
+    std::string scene = section.substr(scene_at + 7, section.find("```", scene_at + 7) - scene_at - 7);
+    for (std::size_t x = scene.find("\\x"); x != std::string::npos; x = scene.find("\\x", x + 1)) {
+      scene.replace(x, 4, 1, static_cast<char>(std::stoi(scene.substr(x + 2, 2), nullptr, 16)));
+    }
+    const std::string expected = section.substr(text_at + 8, section.find('\n', text_at + 8) - text_at - 8);
+    std::vector<std::string> args;
+    const std::string run_as = "Run as `lancer check ";
+    if (const std::size_t run = section.find(run_as); run != std::string::npos) {
+      std::istringstream words(section.substr(run + run_as.size(), section.find('`', run + run_as.size()) - run - run_as.size()));
+      for (std::string word; words >> word;) {
+        if (word != "scene.scn") args.push_back(word);
+      }
+    }
+    cli::Arguments arguments(args);
+    cli::FrontEndOptions options;
+    while (!arguments.Done() && arguments.FrontEndOption(options)) {
+    }
+    EXPECT_TRUE(arguments.Done() && arguments.error().empty()) << "bad options in 'Run as'";
+    const lang::SourceFile source("scene.scn", scene);
+    const lang::LoadResult result = lang::LoadScene(source, options.limits);
+    if (result.diagnostics.empty()) {
+      ADD_FAILURE() << "the example reports nothing";
+      continue;
+    }
+    const std::string text = lang::RenderText(source, result.diagnostics, false);
+    EXPECT_EQ(text.substr(0, text.find('\n')), expected);
+    EXPECT_EQ(lang::KindName(result.diagnostics[0].kind), kind);
+    ++examples;
+  }
+  EXPECT_EQ(examples, static_cast<int>(lang::AllKinds().size()));
+}
+
 }  // namespace
 }  // namespace lancer

@@ -175,14 +175,20 @@ bool TraverseAny(const BvhNode* nodes, const TraversalRay& ray, float t_min, flo
       if (leaf(node.index, node.count)) return true;
     } else {
       const std::uint32_t first = current + 1, second = node.index;
-      const bool hit_first = NodeEntry(nodes[first], ray, t_min, t_max) != kInfinity;
-      const bool hit_second = NodeEntry(nodes[second], ray, t_min, t_max) != kInfinity;
-      if (hit_first) {
-        if (hit_second) stack[size++] = second;
-        current = first;
+      const float t_first = NodeEntry(nodes[first], ray, t_min, t_max);
+      const float t_second = NodeEntry(nodes[second], ray, t_min, t_max);
+      // Near child first here too: occluders close to the ray origin are the likely ones.
+      if (t_first != kInfinity) {
+        if (t_second != kInfinity) {
+          const bool second_nearer = t_second < t_first;
+          stack[size++] = second_nearer ? first : second;
+          current = second_nearer ? second : first;
+        } else {
+          current = first;
+        }
         continue;
       }
-      if (hit_second) {
+      if (t_second != kInfinity) {
         current = second;
         continue;
       }

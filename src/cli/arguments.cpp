@@ -58,6 +58,8 @@ bool Arguments::FrontEndOption(FrontEndOptions& options) {
     options.limits.max_steps = static_cast<std::uint64_t>(Integer("--max-steps", value, 1, kHuge));
   } else if (Option("--max-objects", &value)) {
     options.limits.max_objects = static_cast<std::uint64_t>(Integer("--max-objects", value, 0, kHuge));
+  } else if (Option("--max-identifier-length", &value)) {
+    options.limits.max_identifier_length = static_cast<std::size_t>(Integer("--max-identifier-length", value, 1, 1 << 30));
   } else if (Option("--max-file-bytes", &value)) {
     options.limits.max_file_bytes = static_cast<std::size_t>(Integer("--max-file-bytes", value, 0, 0xFFFFFFFEll));
   } else if (Option("--color", &value)) {

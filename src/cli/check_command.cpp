@@ -21,7 +21,9 @@ constexpr const char* kCheckUsage =
     "  --max-recursion N      procedure calls in progress at once (default 200000)\n"
     "  --max-steps N          statements executed in all (default 300000000)\n"
     "  --max-objects N        shapes and lights put into the scene (default 10000000)\n"
-    "  --max-file-bytes N     largest scene file accepted (default 2147483648)\n";
+    "  --max-file-bytes N     largest scene file accepted (default 2147483648)\n"
+    "  --max-identifier-length N\n"
+    "                         longest name accepted, in bytes (default 1024)\n";
 
 }  // namespace
 

@@ -34,7 +34,7 @@ constexpr const char* kRenderUsage =
     "  --max-pixels N         largest image accepted, width x height (default 100000000)\n"
     "  --max-spp N            most samples per pixel accepted (default 4096)\n"
     "  --color, --format, --max-nesting, --max-recursion, --max-steps, --max-objects,\n"
-    "  --max-file-bytes\n"
+    "  --max-file-bytes, --max-identifier-length\n"
     "                         as for 'lancer check'\n";
 
 using Clock = std::chrono::steady_clock;

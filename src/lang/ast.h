@@ -72,6 +72,7 @@ struct CallExpr : Expr {
   Symbol name;
   Span name_span;
   List<Expr*> arguments;
+  bool broken;  // its argument list had a syntax error (reported): no arity check
   ProcDecl* procedure = nullptr;  // checked, for a call statement
 };
 
@@ -80,12 +81,14 @@ struct Property {
   Symbol name;
   Span name_span;
   List<Expr*> values;
+  bool broken;  // its values had a syntax error (reported): given, but not checked
 };
 struct ObjectExpr : Expr {
   ObjectKind object;
   Span keyword_span;
   List<Property> properties;
   bool closed;  // false when its 'end' is missing: the error said so, and nothing more is said
+  bool has_unknown_property;  // reported; a missing property is then probably that one
 };
 struct TransformExpr : Expr {
   TransformKind transform;
@@ -122,12 +125,16 @@ struct Parameter {
   Span name_span;
   Span type_span;
 };
+// The name of a procedure whose header lacks one.
+inline constexpr Symbol kNoName = ~Symbol{0};
+
 struct ProcDecl {
-  Symbol name;
+  Symbol name;  // kNoName when the header is broken before it
   Span span;       // the whole definition
   Span name_span;
   List<Parameter> parameters;
   List<Stmt*> body;
+  bool broken = false;  // its header had a syntax error (reported): the body is not checked
   std::uint32_t frame_size = 0;  // checked: parameters and lets of one activation
 };
 

@@ -79,6 +79,7 @@ std::string Checker::Suggest(Symbol name, bool variables, bool procedures) {
 
 void Checker::CheckProcedure(ProcDecl* procedure, ConstantPool& constants) {
   pool_ = &constants;
+  if (procedure->name == kNoName) return;
   const std::string_view name = interner_.Name(procedure->name);
   if (IsBuiltinFunction(procedure->name)) {
     Report(DiagnosticKind::BuiltinRedefined, procedure->name_span,
@@ -90,6 +91,8 @@ void Checker::CheckProcedure(ProcDecl* procedure, ConstantPool& constants) {
   } else {
     procedures_.emplace(procedure->name, ProcInfo{procedure});
   }
+  // A broken header was reported; checking the body against it would only add noise.
+  if (procedure->broken) return;
   in_procedure_ = true;
   frame_size_ = 0;
   EnterScope();
@@ -226,8 +229,9 @@ void Checker::CheckCallStatement(CallExpr* call) {
   CheckProcedureArguments(call, *it->second.decl);
 }
 
-void Checker::CheckProcedureArguments(CallExpr* call, const ProcDecl& procedure) {
-  call->procedure = const_cast<ProcDecl*>(&procedure);
+void Checker::CheckProcedureArguments(CallExpr* call, ProcDecl& procedure) {
+  call->procedure = &procedure;
+  if (call->broken || procedure.broken) return;  // reported already
   const std::string name = Quoted(interner_.Name(call->name));
   if (call->arguments.size != procedure.parameters.size) {
     const auto plural = [](std::uint32_t n) {
@@ -309,6 +313,8 @@ Type Checker::CheckName(NameExpr* name) {
     std::string message = "unknown variable " + Quoted(interner_.Name(name->name));
     if (procedures_.count(name->name)) {
       message += "; " + Quoted(interner_.Name(name->name)) + " is a procedure, and procedures are not values";
+    } else if (interner_.Name(name->name) == "π") {
+      message += "; did you mean 'pi'?";
     } else {
       message += Suggest(name->name, true, false);
     }
@@ -419,6 +425,7 @@ Type Checker::CheckCall(CallExpr* call) {
     return call->type;
   }
   const int arity = BuiltinArity(call->name);
+  if (call->broken) return call->type;
   if (static_cast<int>(call->arguments.size) != arity) {
     Report(DiagnosticKind::WrongArgumentCount, call->span,
            name + " takes " + std::to_string(arity) + (arity == 1 ? " argument" : " arguments") + ", found " +
@@ -475,11 +482,13 @@ Type Checker::CheckObject(ObjectExpr* object) {
         break;
       }
     }
-    if (property.values.size == 0) {
-      valid = false;  // the parser reported the missing value
+    if (property.broken || property.values.size == 0) {
+      for (Expr* value : property.values) CheckExpr(value);
+      valid = false;  // the parser reported the problem
       continue;
     }
-    if (property.values.size < spec.min_values || property.values.size > spec.max_values) {
+    // A property takes exactly min or max values ('intensity': 1 or 3, not 2).
+    if (property.values.size != spec.min_values && property.values.size != spec.max_values) {
       std::string expected = std::to_string(spec.min_values);
       if (spec.max_values != spec.min_values) expected += " or " + std::to_string(spec.max_values);
       Report(DiagnosticKind::WrongValueCount,
@@ -510,12 +519,15 @@ Type Checker::CheckObject(ObjectExpr* object) {
     if (value_count < std::size(values)) values[value_count++] = checked;
   }
   for (const PropertySpec& spec : PropertiesOf(kind)) {
-    if (!spec.required || !object->closed) continue;
+    if (!spec.required || !object->closed || object->has_unknown_property) continue;
     bool given = false;
     for (const Property& property : object->properties) given = given || property.name == spec.name;
     if (!given) {
+      const std::string_view property = interner_.Name(spec.name);
+      const bool vowel = std::string_view("aeiou").find(property[0]) != std::string_view::npos;
       Report(DiagnosticKind::MissingProperty, object->keyword_span,
-             std::string("'") + ObjectKindName(kind) + "' needs a '" + std::string(interner_.Name(spec.name)) + "'");
+             std::string("'") + ObjectKindName(kind) + "' needs " + (vowel ? "an '" : "a '") +
+                 std::string(property) + "'");
       valid = false;
     }
   }

@@ -51,7 +51,7 @@ class Checker {
   void CheckBlock(List<Stmt*> statements);
   void CheckStatement(Stmt* statement);
   void CheckCallStatement(CallExpr* call);
-  void CheckProcedureArguments(CallExpr* call, const ProcDecl& procedure);
+  void CheckProcedureArguments(CallExpr* call, ProcDecl& procedure);
   Type CheckExpr(Expr* expr);
   Type CheckName(NameExpr* name);
   Type CheckUnary(UnaryExpr* unary);

@@ -20,29 +20,46 @@ const char* kReset = "\033[0m";
 
 bool IsContinuationByte(char c) { return (static_cast<unsigned char>(c) & 0xC0) == 0x80; }
 
+// Lines longer than this are shown as a window around the span.
+constexpr std::uint32_t kMaxShownBytes = 160;
+
 // Appends the source line of `span` and a ^~~ underline under it.
 void AppendExcerpt(const SourceFile& source, Span span, bool color, std::string& out) {
   const LineColumn start = source.Locate(span.begin);
-  const std::string_view line = source.Line(start.line);
+  const std::string_view whole_line = source.Line(start.line);
+  const std::string_view text = source.text();
+  std::uint32_t line_begin = static_cast<std::uint32_t>(whole_line.data() - text.data());
+  std::uint32_t line_end = line_begin + static_cast<std::uint32_t>(whole_line.size());
+  const bool cut_front = span.begin > line_begin + kMaxShownBytes / 2 && line_end - line_begin > kMaxShownBytes;
+  if (cut_front) line_begin = span.begin - kMaxShownBytes / 2;
+  const bool cut_back = line_end - line_begin > kMaxShownBytes;
+  if (cut_back) line_end = line_begin + kMaxShownBytes;
+  // Never cut inside a character.
+  while (line_begin < span.begin && IsContinuationByte(text[line_begin])) ++line_begin;
+  while (line_end > line_begin && line_end < text.size() && IsContinuationByte(text[line_end])) --line_end;
   char number[32];
   std::snprintf(number, sizeof number, "%5d", start.line);
   out += number;
   out += " | ";
+  if (cut_front) out += "...";
   // Control characters would garble the terminal: show them as '?'.
-  for (char c : line) out += (static_cast<unsigned char>(c) < 0x20 && c != '\t') ? '?' : c;
+  for (std::uint32_t i = line_begin; i < line_end; ++i) {
+    const char c = text[i];
+    out += (static_cast<unsigned char>(c) < 0x20 && c != '\t') ? '?' : c;
+  }
+  if (cut_back) out += "...";
   out += "\n      | ";
-  // Offset of the line's first byte, so the underline can copy tabs from the prefix.
-  const std::uint32_t line_begin = static_cast<std::uint32_t>(line.data() - source.text().data());
-  const std::uint32_t line_end = line_begin + static_cast<std::uint32_t>(line.size());
+  if (cut_front) out += "   ";
+  // The underline copies tabs from the prefix so that it lines up.
   for (std::uint32_t i = line_begin; i < span.begin && i < line_end; ++i) {
-    if (IsContinuationByte(source.text()[i])) continue;
-    out += source.text()[i] == '\t' ? '\t' : ' ';
+    if (IsContinuationByte(text[i])) continue;
+    out += text[i] == '\t' ? '\t' : ' ';
   }
   if (color) out += kGreen;
   out += '^';
   const std::uint32_t stop = std::min(span.end, line_end);
   for (std::uint32_t i = span.begin + 1; i < stop; ++i) {
-    if (!IsContinuationByte(source.text()[i])) out += '~';
+    if (!IsContinuationByte(text[i])) out += '~';
   }
   if (color) out += kReset;
   out += '\n';
@@ -167,9 +184,9 @@ void AppendJson(const SourceFile& source, const std::vector<Diagnostic>& diagnos
 }
 
 std::string_view ClosestName(std::string_view name, const std::vector<std::string_view>& candidates) {
+  // At most one edit per three characters: a one- or two-letter name has no plausible typo.
   std::string_view best;
-  std::size_t best_distance = std::max<std::size_t>(1, name.size() / 3);
-  ++best_distance;  // strictly below the threshold counts
+  std::size_t best_distance = name.size() / 3 + 1;  // strictly below counts
   std::vector<std::size_t> row;
   for (std::string_view candidate : candidates) {
     if (candidate == name) continue;

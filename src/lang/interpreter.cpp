@@ -188,7 +188,7 @@ void Interpreter::Put(const Object& object, Span span) {
   if (++objects_ > limits_.max_objects) {
     Fail(DiagnosticKind::TooManyObjects, span,
          "the scene puts more than " + std::to_string(limits_.max_objects) +
-             " objects (raise the limit with --max-objects)");
+             " shapes and lights (raise the limit with --max-objects)");
   }
   std::visit(
       [&](const auto& shape) {

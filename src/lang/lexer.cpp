@@ -148,7 +148,43 @@ Token Lexer::Error(DiagnosticKind kind, std::uint32_t begin, std::string message
   return Make(TokenKind::kError, begin);
 }
 
-std::size_t Lexer::Utf8Length() const {
+// Code points that may appear in a name: letters of the Latin, Greek and Cyrillic alphabets
+// and of the East Asian scripts. Other characters (x, −, a no-break space…) are errors, so that
+// '2 × 3' does not read as a name.
+bool IsLetterCodePoint(std::uint32_t code) {
+  if (code >= 0xC0 && code <= 0x24F) return code != 0xD7 && code != 0xF7;
+  return (code >= 0x370 && code <= 0x3FF && code != 0x37E && code != 0x387) ||
+         (code >= 0x400 && code <= 0x52F) || (code >= 0x1E00 && code <= 0x1FFF) ||
+         (code >= 0x3040 && code <= 0x9FFF) || (code >= 0xAC00 && code <= 0xD7AF);
+}
+
+// The message for a character that is not part of the language, with the ASCII one that
+// was probably meant (text pasted from a word processor is full of them).
+static std::string UnexpectedCodePoint(std::string_view spelled, std::uint32_t code) {
+  char number[16];
+  std::snprintf(number, sizeof number, "U+%04X", code);
+  if (code == 0xA0 || code == 0x202F || code == 0x2007) {
+    return std::string("unexpected no-break space (") + number + "); use an ordinary space";
+  }
+  const char* meant = nullptr;
+  switch (code) {
+    case 0xD7: meant = "*"; break;
+    case 0xF7: meant = "/"; break;
+    case 0x2212: case 0x2013: case 0x2014: meant = "-"; break;
+    case 0x2264: meant = "<="; break;
+    case 0x2265: meant = ">="; break;
+    case 0x2260: meant = "!="; break;
+    case 0x2227: meant = "and"; break;
+    case 0x2228: meant = "or"; break;
+    case 0xAC: meant = "not"; break;
+    default: break;
+  }
+  std::string message = "unexpected character '" + std::string(spelled) + "' (" + number + ")";
+  if (meant) message += std::string("; did you mean '") + meant + "'?";
+  return message;
+}
+
+std::size_t Lexer::Utf8Length(std::uint32_t* code_point) const {
   const auto byte = [&](std::size_t i) { return static_cast<unsigned char>(text_[i]); };
   const unsigned char lead = byte(pos_);
   std::size_t length;
@@ -167,6 +203,7 @@ std::size_t Lexer::Utf8Length() const {
       (code >= 0xD800 && code <= 0xDFFF)) {
     return 0;
   }
+  if (code_point) *code_point = code;
   return length;
 }
 
@@ -180,7 +217,23 @@ Token Lexer::Next() {
       ++pos_;
       while (ClassOf(text_.data()[pos_]) & kSpace) ++pos_;
     } else if (c == '#') {
-      while (pos_ < text_.size() && text_[pos_] != '\n') ++pos_;
+      while (pos_ < text_.size() && text_[pos_] != '\n') {
+        // Comments are text too: their bytes must be UTF-8.
+        if (static_cast<unsigned char>(text_[pos_]) >= 0x80) {
+          const std::size_t length = Utf8Length(nullptr);
+          if (length == 0) {
+            char code[8];
+            std::snprintf(code, sizeof code, "0x%02x", static_cast<unsigned char>(text_[pos_]));
+            sink_.Error(DiagnosticKind::InvalidUtf8, {pos_, pos_ + 1},
+                        std::string("invalid UTF-8 byte ") + code + " in a comment (scene files are UTF-8 text)");
+            ++pos_;
+          } else {
+            pos_ += static_cast<std::uint32_t>(length);
+          }
+          continue;
+        }
+        ++pos_;
+      }
     } else {
       break;
     }
@@ -298,7 +351,13 @@ Token Lexer::LexIdentifier(std::uint32_t begin) {
       ++pos_;
       while (IsIdentifierPart(text_.data()[pos_])) ++pos_;
     } else if (static_cast<unsigned char>(c) >= 0x80) {
-      const std::size_t length = Utf8Length();
+      std::uint32_t code = 0;
+      const std::size_t length = Utf8Length(&code);
+      if (length != 0 && !IsLetterCodePoint(code)) {
+        if (pos_ > begin) break;  // the name ends here; the character is lexed on its own
+        pos_ += static_cast<std::uint32_t>(length);
+        return Error(DiagnosticKind::InvalidCharacter, begin, UnexpectedCodePoint(text_.substr(begin, length), code));
+      }
       if (length == 0) {
         char code[8];
         std::snprintf(code, sizeof code, "0x%02x", static_cast<unsigned char>(c));

@@ -24,8 +24,8 @@ class Lexer {
   Token Error(DiagnosticKind kind, std::uint32_t begin, std::string message);
   Token LexNumber(std::uint32_t begin);
   Token LexIdentifier(std::uint32_t begin);
-  // Length of the valid UTF-8 sequence at pos_ (0 when invalid).
-  std::size_t Utf8Length() const;
+  // Length of the valid UTF-8 sequence at pos_ (0 when invalid), and its code point.
+  std::size_t Utf8Length(std::uint32_t* code_point) const;
 
   std::string_view text_;
   std::uint32_t pos_ = 0;

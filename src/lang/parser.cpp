@@ -91,7 +91,7 @@ bool Parser::AtLineStart() const {
 }
 
 Diagnostic* Parser::ErrorAt(DiagnosticKind kind, Span span, std::string message) {
-  if (panic_) return nullptr;
+  if (panic_ || abandoned_) return nullptr;
   panic_ = true;
   return &sink_.Error(kind, span, std::move(message));
 }
@@ -136,7 +136,11 @@ bool Parser::Enter() {
     panic_ = false;
     ErrorAt(DiagnosticKind::NestingTooDeep, current_.span,
             "nesting is deeper than the limit of " + std::to_string(limits_.max_nesting) +
-                " (set it with --max-nesting)");
+                "; the rest of the file is not checked (raise the limit with --max-nesting)");
+    // Nothing after this point can be trusted to pair up: skip to the end of the file,
+    // without recursing, and report nothing more.
+    while (!Check(TokenKind::kEof)) Advance();
+    abandoned_ = true;
   }
   panic_ = true;
   return false;
@@ -159,6 +163,25 @@ void Parser::Synchronize() {
     Advance();
   }
   panic_ = false;
+}
+
+// After an error inside a block that ends with 'end': skips to that 'end' (over nested
+// blocks) and consumes it, unless a statement keyword comes first.
+void Parser::SkipToEnd() {
+  int blocks = 0;
+  while (!Check(TokenKind::kEof)) {
+    if (blocks == 0 && StartsStatement(current_.kind)) return;
+    if (Check(TokenKind::kEnd)) {
+      if (blocks == 0) {
+        Advance();
+        return;
+      }
+      --blocks;
+    } else if (OpensBlock(current_.kind)) {
+      ++blocks;
+    }
+    Advance();
+  }
 }
 
 template <typename T>
@@ -197,74 +220,95 @@ ProcDecl* Parser::ParseProcedure() {
   const Span opener = current_.span;
   Advance();
   ProcDecl* proc = arena_->Make<ProcDecl>();
+  proc->name = kNoName;
+  proc->name_span = current_.span;
   if (IsReservedWord(current_.kind)) {
     ErrorAt(DiagnosticKind::ReservedWord, current_.span,
             Describe(current_) + " is a reserved word and cannot name a procedure");
-    return nullptr;
-  }
-  if (!Check(TokenKind::kIdentifier)) {
+    proc->broken = true;
+    Advance();
+  } else if (!Check(TokenKind::kIdentifier)) {
     ErrorExpected("a procedure name", "after 'proc'");
-    return nullptr;
+    proc->broken = true;
+  } else {
+    proc->name = current_.symbol;
+    Advance();
   }
-  proc->name = current_.symbol;
-  proc->name_span = current_.span;
-  Advance();
-  if (!Expect(TokenKind::kLeftParen, "after the procedure name")) return nullptr;
   std::vector<Parameter> parameters;
-  if (!Check(TokenKind::kRightParen)) {
-    do {
-      Parameter parameter{};
-      if (!Check(TokenKind::kIdentifier)) {
-        ErrorExpected("a parameter type ('objet', 'flottant', 'entier' or 'booleen')", "");
-        return nullptr;
-      }
-      const Symbol type = current_.symbol;
-      parameter.type_span = current_.span;
+  if (!proc->broken && !ParseParameters(parameters)) proc->broken = true;
+  if (proc->broken) {
+    // Skip the rest of the header, then read the body all the same: its 'end' closes this
+    // procedure, and its statements are not mistaken for top-level ones.
+    while (!Check(TokenKind::kEof) && !Check(TokenKind::kRightParen) && !StartsStatement(current_.kind) &&
+           !Check(TokenKind::kEnd)) {
       Advance();
-      if (Check(TokenKind::kComma) || Check(TokenKind::kRightParen)) {
-        ErrorAt(DiagnosticKind::ExpectedToken, parameter.type_span,
-                "parameter '" + std::string(interner_.Name(type)) +
-                    "' needs a type before its name, e.g. 'flottant " +
-                    std::string(interner_.Name(type)) + "'");
-        return nullptr;
-      }
-      switch (type) {
-        case kSymObjet: case kSymObject: parameter.type = Type::kObject; break;
-        case kSymFlottant: case kSymFloat: parameter.type = Type::kFloat; break;
-        case kSymEntier: case kSymInt: parameter.type = Type::kInt; break;
-        case kSymBooleen: case kSymBool: parameter.type = Type::kBool; break;
-        default: {
-          std::string message = "unknown type '" + std::string(interner_.Name(type)) + "'";
-          std::vector<std::string_view> names;
-          for (Symbol s = kFirstType; s < kFirstFunction; ++s) names.push_back(interner_.Name(s));
-          const std::string_view close = ClosestName(interner_.Name(type), names);
-          message += close.empty() ? "; the types are 'objet', 'flottant', 'entier' and 'booleen'"
-                                   : "; did you mean '" + std::string(close) + "'?";
-          // Reported, but parsing goes on: the type is simply unknown.
-          sink_.Error(DiagnosticKind::UnknownType, parameter.type_span, std::move(message));
-          parameter.type = Type::kError;
-        }
-      }
-      if (IsReservedWord(current_.kind)) {
-        ErrorAt(DiagnosticKind::ReservedWord, current_.span,
-                Describe(current_) + " is a reserved word and cannot name a parameter");
-        return nullptr;
-      }
-      if (!Check(TokenKind::kIdentifier)) {
-        ErrorExpected("a parameter name", "after its type");
-        return nullptr;
-      }
-      parameter.name = current_.symbol;
-      parameter.name_span = current_.span;
-      Advance();
-      parameters.push_back(parameter);
-    } while (Match(TokenKind::kComma));
+    }
+    Match(TokenKind::kRightParen);
+    panic_ = false;
   }
-  if (!Expect(TokenKind::kRightParen, "after the parameters")) return nullptr;
   proc->parameters = PopList(parameters, 0);
   proc->body = ParseBlockBody(opener, "proc", /*top_level=*/false, /*allow_else=*/false);
   proc->span = {opener.begin, previous_end_};
   return proc;
+}
+
+// parameters -> "(" [ TYPE IDENT { "," TYPE IDENT } ] ")"; false after a reported error.
+bool Parser::ParseParameters(std::vector<Parameter>& parameters) {
+  if (!Expect(TokenKind::kLeftParen, "after the procedure name")) return false;
+  if (Match(TokenKind::kRightParen)) return true;
+  do {
+    Parameter parameter{};
+    if (!Check(TokenKind::kIdentifier)) {
+      ErrorExpected("a parameter type ('objet', 'flottant', 'entier' or 'booleen')", "");
+      return false;
+    }
+    const Symbol type = current_.symbol;
+    parameter.type_span = current_.span;
+    Advance();
+    if (Check(TokenKind::kComma) || Check(TokenKind::kRightParen)) {
+      // A name without a type: report it, and keep the name (of unknown type) so that the
+      // body's uses of it say nothing more.
+      sink_.Error(DiagnosticKind::ExpectedToken, parameter.type_span,
+                  "parameter '" + std::string(interner_.Name(type)) + "' needs a type before its name, e.g. 'flottant " +
+                      std::string(interner_.Name(type)) + "'");
+      parameter.type = Type::kError;
+      parameter.name = type;
+      parameter.name_span = parameter.type_span;
+      parameters.push_back(parameter);
+      continue;
+    }
+    switch (type) {
+      case kSymObjet: case kSymObject: parameter.type = Type::kObject; break;
+      case kSymFlottant: case kSymFloat: parameter.type = Type::kFloat; break;
+      case kSymEntier: case kSymInt: parameter.type = Type::kInt; break;
+      case kSymBooleen: case kSymBool: parameter.type = Type::kBool; break;
+      default: {
+        std::string message = "unknown type '" + std::string(interner_.Name(type)) + "'";
+        std::vector<std::string_view> names;
+        for (Symbol s = kFirstType; s < kFirstFunction; ++s) names.push_back(interner_.Name(s));
+        const std::string_view close = ClosestName(interner_.Name(type), names);
+        message += close.empty() ? "; the types are 'objet', 'flottant', 'entier' and 'booleen'"
+                                 : "; did you mean '" + std::string(close) + "'?";
+        // Reported, but parsing goes on: the type is simply unknown.
+        sink_.Error(DiagnosticKind::UnknownType, parameter.type_span, std::move(message));
+        parameter.type = Type::kError;
+      }
+    }
+    if (IsReservedWord(current_.kind)) {
+      ErrorAt(DiagnosticKind::ReservedWord, current_.span,
+              Describe(current_) + " is a reserved word and cannot name a parameter");
+      return false;
+    }
+    if (!Check(TokenKind::kIdentifier)) {
+      ErrorExpected("a parameter name", "after its type");
+      return false;
+    }
+    parameter.name = current_.symbol;
+    parameter.name_span = current_.span;
+    Advance();
+    parameters.push_back(parameter);
+  } while (Match(TokenKind::kComma));
+  return Expect(TokenKind::kRightParen, "after the parameters");
 }
 
 // Statements up to the 'end' (or 'else', when allowed) that closes the block opened at
@@ -334,10 +378,21 @@ Stmt* Parser::ParseStatement(bool top_level) {
       Advance();
       auto* statement = Node<IfStmt>(StmtKind::kIf, start);
       statement->condition = ParseExpression();
-      if (!Expect(TokenKind::kThen, "after the condition of 'if'")) return nullptr;
-      statement->then_branch = ParseBlockBody(start, "if", top_level, /*allow_else=*/true);
+      if (!Expect(TokenKind::kThen, "after the condition of 'if'")) {
+        // Read the branches all the same, so that the 'end' closes this 'if': skip what is
+        // left of the condition, up to 'then' or the first statement.
+        while (!Check(TokenKind::kEof) && !Check(TokenKind::kThen) && !StartsStatement(current_.kind) &&
+               !Check(TokenKind::kEnd) && !Check(TokenKind::kElse)) {
+          Advance();
+        }
+        Match(TokenKind::kThen);
+        panic_ = false;
+        statement->condition = ErrorExpr(statement->condition->span);
+      }
+      // Branches are not the top level: 'ambient' and 'camera' are not allowed in them.
+      statement->then_branch = ParseBlockBody(start, "if", /*top_level=*/false, /*allow_else=*/true);
       if (Match(TokenKind::kElse)) {
-        statement->else_branch = ParseBlockBody(start, "if", top_level, /*allow_else=*/false);
+        statement->else_branch = ParseBlockBody(start, "if", /*top_level=*/false, /*allow_else=*/false);
       }
       statement->span = {start.begin, previous_end_};
       return statement;
@@ -428,8 +483,16 @@ Expr* Parser::ParseBinary(int min_precedence) {
     binary->right = right;
     left = binary;
     if (info.precedence == 3 && BinaryOf(current_.kind, info) && info.precedence == 3) {
-      ErrorAt(DiagnosticKind::ExpectedToken, current_.span,
-              "comparisons do not chain: write 'a < b and b < c'");
+      if (!panic_) {
+        sink_.Error(DiagnosticKind::ExpectedToken, current_.span,
+                    "comparisons do not chain: write 'a < b and b < c'");
+      }
+      // Read the rest of the chain, and stand an error node for all of it.
+      while (BinaryOf(current_.kind, info) && info.precedence == 3) {
+        Advance();
+        ParseBinary(4);
+      }
+      left = ErrorExpr({left->span.begin, previous_end_});
     }
   }
   return left;
@@ -489,6 +552,7 @@ Expr* Parser::ParsePrimary() {
         call->name = token.symbol;
         call->name_span = token.span;
         call->arguments = ParseArguments();
+        call->broken = panic_;
         call->span = {token.span.begin, previous_end_};
         return call;
       }
@@ -567,6 +631,7 @@ Expr* Parser::ParseObject(ObjectKind kind) {
   object->object = kind;
   object->keyword_span = opener;
   object->closed = false;
+  object->has_unknown_property = false;
   if (!Enter()) {
     Leave();
     return ErrorExpr(opener);
@@ -578,7 +643,7 @@ Expr* Parser::ParseObject(ObjectKind kind) {
       break;
     }
     if (Check(TokenKind::kIdentifier)) {
-      Property property{current_.symbol, current_.span, {}};
+      Property property{current_.symbol, current_.span, {}, false};
       const bool known = FindProperty(kind, property.name) != nullptr;
       if (!known && !panic_) {
         std::vector<std::string_view> names;
@@ -597,18 +662,23 @@ Expr* Parser::ParseObject(ObjectKind kind) {
           message += "'";
         }
         sink_.Error(DiagnosticKind::UnknownProperty, property.name_span, std::move(message));
+        object->has_unknown_property = true;
         // Its values are skipped quietly.
         panic_ = true;
       }
       Advance();
-      if (Check(TokenKind::kEnd) || (Check(TokenKind::kIdentifier) && FindProperty(kind, current_.symbol))) {
+      // Every property takes a value, so what follows its name is one, even a name that
+      // spells a property ('radius radius' with a variable called radius).
+      if (Check(TokenKind::kEnd) || Check(TokenKind::kEof)) {
         if (known) {
           ErrorAt(DiagnosticKind::ExpectedExpression, current_.span,
                   "expected a value for '" + std::string(interner_.Name(property.name)) +
                       "', found " + Describe(current_));
         }
+        property.broken = true;
       } else {
         property.values = ParseValueList();
+        property.broken = panic_;
       }
       if (known) property_stack_.push_back(property);
       if (panic_) {
@@ -667,6 +737,15 @@ Expr* Parser::ParseTransform(TransformKind kind) {
     } else {
       ErrorExpected("'by'", (std::string("after the object of '") + name + "'").c_str());
     }
+  }
+  if (panic_) {
+    // The error is reported; this block's own 'end' must not look like a stray one.
+    SkipToEnd();
+    panic_ = false;
+    transform->type = Type::kError;
+    Leave();
+    transform->span = {opener.begin, previous_end_};
+    return ErrorExpr(transform->span);
   }
   Leave();
   transform->span = {opener.begin, previous_end_};

@@ -38,11 +38,13 @@ class Parser {
   std::string Describe(const Token& token) const;
   void UnclosedBlock(Span opener, std::string_view name);
   void Synchronize();
+  void SkipToEnd();
   bool Enter();
   void Leave() { --depth_; }
 
   // Grammar.
   ProcDecl* ParseProcedure();
+  bool ParseParameters(std::vector<Parameter>& parameters);
   Stmt* ParseStatement(bool top_level);
   List<Stmt*> ParseBlockBody(Span opener, std::string_view name, bool top_level, bool allow_else);
   Expr* ParseExpression();
@@ -78,6 +80,7 @@ class Parser {
   std::uint32_t previous_end_ = 0;
   bool panic_ = false;
   bool nesting_reported_ = false;
+  bool abandoned_ = false;  // after nesting-too-deep: the rest of the file is skipped
   std::size_t depth_ = 0;
   std::vector<Expr*> expression_stack_;
   std::vector<Property> property_stack_;
