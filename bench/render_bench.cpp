@@ -91,8 +91,7 @@ void BM_ClosestHit(benchmark::State& state) {
   std::size_t i = 0;
   for (auto _ : state) {
     accel::Hit hit;
-    benchmark::DoNotOptimize(
-        accelerator.Intersect(rays[i++ & 0xFFFF], 0, shapes::kNoHit, &hit));
+    benchmark::DoNotOptimize(accelerator.Intersect(rays[i++ & 0xFFFF], 0, shapes::kNoHit, &hit));
   }
   state.SetItemsProcessed(state.iterations());
 }

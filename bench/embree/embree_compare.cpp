@@ -53,7 +53,8 @@ std::vector<Ray> PrimaryRays() {
   rays.reserve(kWidth * kHeight);
   for (int j = 0; j < kHeight; ++j)
     for (int i = 0; i < kWidth; ++i)
-      rays.push_back(lancer::render::CameraRay(camera, kWidth, kHeight, i + 0.5, j + 0.5, 0.5, 0.5));
+      rays.push_back(
+          lancer::render::CameraRay(camera, kWidth, kHeight, i + 0.5, j + 0.5, 0.5, 0.5));
   return rays;
 }
 
@@ -101,9 +102,9 @@ int main(int argc, char** argv) {
       RTCDevice device = rtcNewDevice(config.c_str());
       RTCScene scene = rtcNewScene(device);
       RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
-      auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
-          geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float),
-          spheres.size()));
+      auto* vertices = static_cast<float*>(
+          rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4,
+                                  4 * sizeof(float), spheres.size()));
       for (std::size_t i = 0; i < spheres.size(); ++i) {
         const lancer::accel::PackedSphere s = lancer::accel::Pack(spheres[i]);
         vertices[4 * i + 0] = s.x;

@@ -65,17 +65,20 @@ std::string Texture(const scene::Scene& s, const scene::Material& m) {
 
 void WritePov(const scene::Scene& s, int width, int height, int depth, const std::string& path) {
   std::ofstream pov(path);
-  pov << Format("#version 3.7;\nglobal_settings { assumed_gamma 1.0 ambient_light rgb 1 "
-                "max_trace_level %d }\n",
-                depth + 1);
-  pov << Format("camera { perspective location <0,0,0> direction <0,0,1> right x*%d/%d up y "
-                "angle %.17g }\n",
-                width, height, s.camera.angle * 180 / std::numbers::pi);
+  pov << Format(
+      "#version 3.7;\nglobal_settings { assumed_gamma 1.0 ambient_light rgb 1 "
+      "max_trace_level %d }\n",
+      depth + 1);
+  pov << Format(
+      "camera { perspective location <0,0,0> direction <0,0,1> right x*%d/%d up y "
+      "angle %.17g }\n",
+      width, height, s.camera.angle * 180 / std::numbers::pi);
   for (const scene::Light& l : s.lights)
-    pov << Format("light_source { <%.17g,%.17g,%.17g> color rgb <%.17g,%.17g,%.17g> parallel "
-                  "point_at <0,0,0> }\n",
-                  -l.direction.x * 1e4, -l.direction.y * 1e4, -l.direction.z * 1e4,
-                  l.intensity.x, l.intensity.y, l.intensity.z);
+    pov << Format(
+        "light_source { <%.17g,%.17g,%.17g> color rgb <%.17g,%.17g,%.17g> parallel "
+        "point_at <0,0,0> }\n",
+        -l.direction.x * 1e4, -l.direction.y * 1e4, -l.direction.z * 1e4, l.intensity.x,
+        l.intensity.y, l.intensity.z);
   for (const scene::Sphere& sp : s.spheres)
     pov << Format("sphere { <%.17g,%.17g,%.17g>, %.17g ", sp.center.x, sp.center.y, sp.center.z,
                   sp.radius)
@@ -87,10 +90,11 @@ void WritePov(const scene::Scene& s, int width, int height, int depth, const std
                   -b.lengths.y / 2, -b.lengths.z / 2, b.lengths.x / 2, b.lengths.y / 2,
                   b.lengths.z / 2)
         << Texture(s, s.materials[b.material])
-        << Format(" matrix <%.17g,%.17g,%.17g, %.17g,%.17g,%.17g, %.17g,%.17g,%.17g, "
-                  "%.17g,%.17g,%.17g> }\n",
-                  m.m[0][0], m.m[1][0], m.m[2][0], m.m[0][1], m.m[1][1], m.m[2][1], m.m[0][2],
-                  m.m[1][2], m.m[2][2], b.center.x, b.center.y, b.center.z);
+        << Format(
+               " matrix <%.17g,%.17g,%.17g, %.17g,%.17g,%.17g, %.17g,%.17g,%.17g, "
+               "%.17g,%.17g,%.17g> }\n",
+               m.m[0][0], m.m[1][0], m.m[2][0], m.m[0][1], m.m[1][1], m.m[2][1], m.m[0][2],
+               m.m[1][2], m.m[2][2], b.center.x, b.center.y, b.center.z);
   }
   for (const scene::Plane& p : s.planes)
     pov << Format("plane { <%.17g,%.17g,%.17g>, %.17g ", p.normal.x, p.normal.y, p.normal.z,
@@ -105,9 +109,9 @@ int main(int argc, char** argv) {
   const std::string folder = argc > 2 ? argv[2] : "/tmp";
   const int width = 320, height = 240;
   const scene::Scene s = ComparisonScene();
-  const render::Image lancer = render::Render(
-      s, {.width = width, .height = height, .samples_per_pixel = 1, .depth = depth}, nullptr, {},
-      nullptr);
+  const render::Image lancer =
+      render::Render(s, {.width = width, .height = height, .samples_per_pixel = 1, .depth = depth},
+                     nullptr, {}, nullptr);
   render::WriteImage(folder + "/lancer_compare.png", lancer);
   WritePov(s, width, height, depth, folder + "/lancer_compare.pov");
   const std::string command = Format(
@@ -119,7 +123,8 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::string error;
-  const std::optional<render::Image> pov = render::ReadImage(folder + "/lancer_compare_pov.ppm", &error);
+  const std::optional<render::Image> pov =
+      render::ReadImage(folder + "/lancer_compare_pov.ppm", &error);
   if (!pov || pov->width != width || pov->height != height) {
     std::fprintf(stderr, "%s\n", pov ? "POV-Ray image has another size" : error.c_str());
     return 1;
@@ -134,10 +139,11 @@ int main(int argc, char** argv) {
     worst = std::max(worst, difference);
     ++histogram[difference == 0 ? 0 : difference == 1 ? 1 : difference <= 8 ? 2 : 3];
   }
-  std::printf("depth %d, %ldx%ld: identical %.2f%%, off by 1 %.2f%%, by 2..8 %.2f%%, by more "
-              "%.2f%% (largest difference %d/255)\n",
-              depth, static_cast<long>(width), static_cast<long>(height),
-              100.0 * histogram[0] / pixels, 100.0 * histogram[1] / pixels,
-              100.0 * histogram[2] / pixels, 100.0 * histogram[3] / pixels, worst);
+  std::printf(
+      "depth %d, %ldx%ld: identical %.2f%%, off by 1 %.2f%%, by 2..8 %.2f%%, by more "
+      "%.2f%% (largest difference %d/255)\n",
+      depth, static_cast<long>(width), static_cast<long>(height), 100.0 * histogram[0] / pixels,
+      100.0 * histogram[1] / pixels, 100.0 * histogram[2] / pixels, 100.0 * histogram[3] / pixels,
+      worst);
   return 0;
 }

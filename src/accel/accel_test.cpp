@@ -36,12 +36,13 @@ RandomScene MakeScene(std::mt19937& rng, int spheres, int boxes, int planes, dou
     scene.boxes.push_back({{FloatValue(rng, -extent, extent), FloatValue(rng, -extent, extent),
                             FloatValue(rng, -extent, extent)},
                            Vec3{FloatValue(rng, 0.01, 0.05), FloatValue(rng, 0.01, 0.05),
-                                FloatValue(rng, 0.01, 0.05)} * extent,
+                                FloatValue(rng, 0.01, 0.05)} *
+                               extent,
                            RotationXYZ(angles)});
   }
   for (int i = 0; i < planes; ++i)
-    scene.planes.push_back({Normalize({FloatValue(rng, -1, 1), 1, FloatValue(rng, -1, 1)}),
-                            -1.5 * extent});
+    scene.planes.push_back(
+        {Normalize({FloatValue(rng, -1, 1), 1, FloatValue(rng, -1, 1)}), -1.5 * extent});
   return scene;
 }
 
@@ -119,9 +120,7 @@ TEST(Accelerator, ParallelBuildAgreesWithBruteForce) {
   ExpectAgreesWithBruteForce(2, 3, 30000, 0, 0, 12);
 }
 
-TEST(Accelerator, PlanesAreTestedBesideTheBvh) {
-  ExpectAgreesWithBruteForce(4, 1, 500, 50, 2, 13);
-}
+TEST(Accelerator, PlanesAreTestedBesideTheBvh) { ExpectAgreesWithBruteForce(4, 1, 500, 50, 2, 13); }
 
 TEST(Accelerator, FewShapesAndEmptyScenes) {
   ExpectAgreesWithBruteForce(4, 1, 1, 0, 0, 14, 0);

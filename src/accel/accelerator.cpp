@@ -76,15 +76,15 @@ int CandidateLanes(const SphereBlock& block, const BlockRay& ray, float t_min, f
   const __m128 ll =
       _mm_add_ps(_mm_add_ps(_mm_mul_ps(lx, lx), _mm_mul_ps(ly, ly)), _mm_mul_ps(lz, lz));
   const __m128 centre_magnitude = _mm_max_ps(_mm_max_ps(Abs(x), Abs(y)), Abs(z));
-  const __m128 widen =
-      _mm_add_ps(_mm_mul_ps(r, _mm_set1_ps(1e-4f)),
-                 _mm_mul_ps(_mm_add_ps(ray.origin_magnitude, centre_magnitude), _mm_set1_ps(1e-5f)));
+  const __m128 widen = _mm_add_ps(
+      _mm_mul_ps(r, _mm_set1_ps(1e-4f)),
+      _mm_mul_ps(_mm_add_ps(ray.origin_magnitude, centre_magnitude), _mm_set1_ps(1e-5f)));
   const __m128 wide_r = _mm_add_ps(r, widen);
   const __m128 discriminant = _mm_sub_ps(_mm_mul_ps(wide_r, wide_r), ll);
   const __m128 half_chord =
       _mm_sqrt_ps(_mm_mul_ps(_mm_max_ps(discriminant, _mm_setzero_ps()), ray.inverse_a));
-  const __m128 slack = _mm_add_ps(_mm_mul_ps(widen, ray.inverse_length),
-                                  _mm_mul_ps(Abs(s), _mm_set1_ps(1e-5f)));
+  const __m128 slack =
+      _mm_add_ps(_mm_mul_ps(widen, ray.inverse_length), _mm_mul_ps(Abs(s), _mm_set1_ps(1e-5f)));
   const __m128 t_centre = _mm_sub_ps(_mm_setzero_ps(), s);
   const __m128 t_near = _mm_sub_ps(_mm_sub_ps(t_centre, half_chord), slack);
   const __m128 t_far = _mm_add_ps(_mm_add_ps(t_centre, half_chord), slack);
@@ -102,8 +102,8 @@ PackedSphere Pack(const shapes::Sphere& sphere) {
 }
 
 Accelerator::Accelerator(std::span<const shapes::Sphere> spheres,
-                         std::span<const shapes::Box> boxes,
-                         std::span<const shapes::Plane> planes, const BuildOptions& options)
+                         std::span<const shapes::Box> boxes, std::span<const shapes::Plane> planes,
+                         const BuildOptions& options)
     : planes_(planes.begin(), planes.end()) {
   if (!spheres.empty()) {
     Bvh bvh;
@@ -179,8 +179,8 @@ bool Accelerator::Intersect(const shapes::Ray& ray, double t_min, double t_max, 
                       while (lanes != 0) {
                         const int lane = __builtin_ctz(lanes);
                         lanes &= lanes - 1;
-                        const double t = shapes::IntersectSphere(BlockSphere(block, lane), ray,
-                                                                 t_min, closest);
+                        const double t =
+                            shapes::IntersectSphere(BlockSphere(block, lane), ray, t_min, closest);
                         if (t < closest) {
                           closest = t;
                           closest_slot = block_index * kBlock + lane;

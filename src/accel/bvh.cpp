@@ -23,9 +23,12 @@ constexpr float kTraversalCost = 1.0f;
 // of both is ignored by every bound computation.
 struct alignas(16) PrimRef {
   __m128 lo, hi;
-  std::uint32_t Index() const { return static_cast<std::uint32_t>(_mm_cvtsi128_si32(_mm_castps_si128(_mm_shuffle_ps(lo, lo, 3)))); }
+  std::uint32_t Index() const {
+    return static_cast<std::uint32_t>(
+        _mm_cvtsi128_si32(_mm_castps_si128(_mm_shuffle_ps(lo, lo, 3))));
+  }
   // Twice the centre. The index bits are masked off first: as a float they are a denormal,
-  // and arithmetic on denormals costs a microcode assist (it made the build ~5x slower).
+  // and arithmetic on denormals costs a microcode assist (masking made the build 1.6x faster).
   __m128 Centroid() const {
     const __m128 xyz = _mm_castsi128_ps(_mm_setr_epi32(-1, -1, -1, 0));
     return _mm_add_ps(_mm_and_ps(lo, xyz), hi);
@@ -48,9 +51,12 @@ struct Box4 {
   }
   float Lo(int k) const { return Lane(lo, k); }
   float Hi(int k) const { return Lane(hi, k); }
-  // dx*dy + dy*dz + dz*dx, kept in registers (this runs ~100 times per node).
+  // dx*dy + dy*dz + dz*dx, kept in registers (this runs ~100 times per node). Lane 3 is
+  // masked before the subtraction: it may hold primitive index bits, i.e. a denormal.
   float HalfArea() const {
-    const __m128 d = _mm_max_ps(_mm_sub_ps(hi, lo), _mm_setzero_ps());
+    const __m128 xyz = _mm_castsi128_ps(_mm_setr_epi32(-1, -1, -1, 0));
+    const __m128 d =
+        _mm_max_ps(_mm_sub_ps(_mm_and_ps(hi, xyz), _mm_and_ps(lo, xyz)), _mm_setzero_ps());
     const __m128 p = _mm_mul_ps(d, _mm_shuffle_ps(d, d, _MM_SHUFFLE(3, 0, 2, 1)));
     const __m128 sum = _mm_add_ss(_mm_add_ss(p, _mm_shuffle_ps(p, p, 1)), _mm_shuffle_ps(p, p, 2));
     return _mm_cvtss_f32(sum);
@@ -110,7 +116,8 @@ Split ChooseSplit(PrimRef* refs, std::size_t count, const RangeInfo& info, int d
   Split split;
   if (count <= 1) return split;
   // A leaf that one test covers costs 1, never more than a split (>= kTraversalCost = 1).
-  if (count <= static_cast<std::size_t>(max_leaf_size) && tests(static_cast<std::uint32_t>(count)) <= kTraversalCost)
+  if (count <= static_cast<std::size_t>(max_leaf_size) &&
+      tests(static_cast<std::uint32_t>(count)) <= kTraversalCost)
     return split;
   int widest = 0;
   float widest_extent = -1;
@@ -123,7 +130,8 @@ Split ChooseSplit(PrimRef* refs, std::size_t count, const RangeInfo& info, int d
   }
   if (depth < kSahDepthLimit && widest_extent > 0) {
     // Small ranges use as many bins as primitives: the fixed cost of binning dominates there.
-    const int bin_count = static_cast<int>(std::min<std::size_t>(kBins, std::max<std::size_t>(count, 2)));
+    const int bin_count =
+        static_cast<int>(std::min<std::size_t>(kBins, std::max<std::size_t>(count, 2)));
     const Binner binner(info.centroids, bin_count);
     // Plain storage, initialised only for the bins in use.
     struct BinBox {
@@ -205,7 +213,8 @@ Split ChooseSplit(PrimRef* refs, std::size_t count, const RangeInfo& info, int d
       }
       split.middle = left;
       split.axis = k;
-      for (int b = 0; b < bin_count; ++b) (b <= best_bin ? split.left : split.right).bounds.Grow(bins[k][b].lo, bins[k][b].hi);
+      for (int b = 0; b < bin_count; ++b)
+        (b <= best_bin ? split.left : split.right).bounds.Grow(bins[k][b].lo, bins[k][b].hi);
       return split;
     }
   }
@@ -244,7 +253,8 @@ class Builder {
       node.lo[k] = info.bounds.Lo(k);
       node.hi[k] = info.bounds.Hi(k);
     }
-    const Split split = ChooseSplit(refs_ + begin, end - begin, info, depth, max_leaf_size_, leaf_block_);
+    const Split split =
+        ChooseSplit(refs_ + begin, end - begin, info, depth, max_leaf_size_, leaf_block_);
     if (split.middle == 0) {
       node.index = static_cast<std::uint32_t>(begin);
       node.count = static_cast<std::uint16_t>(end - begin);
@@ -256,9 +266,8 @@ class Builder {
     if (parallel_depth > 0 && end - begin >= kParallelThreshold) {
       LargeVector<BvhNode> second_nodes;
       second_nodes.reserve(2 * (end - middle) - 1);
-      std::thread second_thread([&] {
-        Build(middle, end, split.right, depth + 1, parallel_depth - 1, second_nodes);
-      });
+      std::thread second_thread(
+          [&] { Build(middle, end, split.right, depth + 1, parallel_depth - 1, second_nodes); });
       Build(begin, middle, split.left, depth + 1, parallel_depth - 1, nodes);
       second_thread.join();
       const std::size_t base = nodes.size();

@@ -88,7 +88,8 @@ struct TraversalRay {
 
 // Ray-box slab test: on a hit, the entry distance into the node, else +infinity.
 inline float NodeEntry(const BvhNode& node, const TraversalRay& ray, float t_min, float t_max) {
-  // Robust traversal (pbrt, "Conservative Ray-Bounds Intersections"): widen far distances by 2 * gamma(3) of float rounding.
+  // Robust traversal (pbrt, "Conservative Ray-Bounds Intersections"): widen far distances by 2 *
+  // gamma(3) of float rounding.
   constexpr float kWiden = 1 + 2 * (3 * std::numeric_limits<float>::epsilon() * 0.5f) /
                                    (1 - 3 * std::numeric_limits<float>::epsilon() * 0.5f);
   const char* base = reinterpret_cast<const char*>(&node);

@@ -134,10 +134,9 @@ std::optional<std::string> WriteImage(const std::string& path, const Image& imag
   const Format format = FormatOf(path);
   if (format == Format::kUnknown) {
     const std::string extension = Extension(path);
-    return CannotWrite(path, extension.empty()
-                                 ? "no extension (expected .png or .ppm)"
-                                 : "unsupported extension '" + extension +
-                                       "' (expected .png or .ppm)");
+    return CannotWrite(path, extension.empty() ? "no extension (expected .png or .ppm)"
+                                               : "unsupported extension '" + extension +
+                                                     "' (expected .png or .ppm)");
   }
   if (image.width <= 0 || image.height <= 0 ||
       image.rgb.size() != static_cast<std::size_t>(image.width) * image.height * 3)

@@ -1,6 +1,7 @@
-#include <gtest/gtest.h>
+#include "render/image_io.h"
 
 #include <dirent.h>
+#include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -8,8 +9,6 @@
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include "render/image_io.h"
 
 namespace lancer::render {
 namespace {
@@ -43,7 +42,8 @@ std::string Contents(const std::string& path) {
 }
 
 Image Gradient(int width, int height) {
-  Image image{width, height, std::vector<std::uint8_t>(static_cast<std::size_t>(width) * height * 3)};
+  Image image{width, height,
+              std::vector<std::uint8_t>(static_cast<std::size_t>(width) * height * 3)};
   for (int j = 0; j < height; ++j)
     for (int i = 0; i < width; ++i) {
       std::uint8_t* p = &image.rgb[(static_cast<std::size_t>(j) * width + i) * 3];
@@ -86,8 +86,9 @@ TEST(ImageIo, ExtensionIsCaseInsensitive) {
 
 TEST(ImageIo, UnknownExtensionIsAnError) {
   const std::string dir = MakeDirectory("ext");
-  EXPECT_EQ(WriteImage(dir + "/c.jpg", Gradient(4, 4)),
-            "cannot write '" + dir + "/c.jpg': unsupported extension '.jpg' (expected .png or .ppm)");
+  EXPECT_EQ(
+      WriteImage(dir + "/c.jpg", Gradient(4, 4)),
+      "cannot write '" + dir + "/c.jpg': unsupported extension '.jpg' (expected .png or .ppm)");
   EXPECT_EQ(WriteImage(dir + "/c", Gradient(4, 4)),
             "cannot write '" + dir + "/c': no extension (expected .png or .ppm)");
   EXPECT_TRUE(ListDirectory(dir).empty());

@@ -4,10 +4,10 @@
 #include <numbers>
 #include <vector>
 
+#include "geometry/rotation.h"
 #include "render/camera.h"
 #include "render/renderer.h"
 #include "render/tracer.h"
-#include "geometry/rotation.h"
 
 namespace lancer::render {
 namespace {
@@ -56,8 +56,8 @@ TEST(Camera, ThinLensRaysOfOnePixelMeetAtTheFocusDistance) {
   scene::Camera camera;
   camera.aperture = 0.5;
   camera.distance = 7;
-  const shapes::Ray pinhole = CameraRay({.distance = 7, .angle = 0.8, .aperture = 0}, 100, 80,
-                                        30.5, 20.5, 0, 0);
+  const shapes::Ray pinhole =
+      CameraRay({.distance = 7, .angle = 0.8, .aperture = 0}, 100, 80, 30.5, 20.5, 0, 0);
   const Vec3 focus = pinhole.At(7 / pinhole.direction.z);
   for (double u : {0.1, 0.5, 0.9}) {
     for (double v : {0.2, 0.7}) {
@@ -70,8 +70,10 @@ TEST(Camera, ThinLensRaysOfOnePixelMeetAtTheFocusDistance) {
 }
 
 TEST(Camera, PinholeIgnoresTheFocusDistance) {
-  const shapes::Ray a = CameraRay({.distance = 1, .angle = 0.8, .aperture = 0}, 64, 48, 3, 5, 0.1, 0.9);
-  const shapes::Ray b = CameraRay({.distance = 9, .angle = 0.8, .aperture = 0}, 64, 48, 3, 5, 0.7, 0.2);
+  const shapes::Ray a =
+      CameraRay({.distance = 1, .angle = 0.8, .aperture = 0}, 64, 48, 3, 5, 0.1, 0.9);
+  const shapes::Ray b =
+      CameraRay({.distance = 9, .angle = 0.8, .aperture = 0}, 64, 48, 3, 5, 0.7, 0.2);
   ExpectVecNear(a.direction, b.direction, 0);
 }
 
@@ -247,12 +249,14 @@ scene::Scene BusyScene() {
   shiny.phong = 30;
   scene.materials = {shiny, Matte({0.3, 0.8, 0.3}, 0.8), Matte({0.8, 0.8, 0.9})};
   for (int i = 0; i < 40; ++i) {
-    scene.spheres.push_back(
-        {{-4 + (i % 8) * 1.1, -1 + (i / 8) * 0.9, 8.0 + (i % 3)}, 0.45, static_cast<std::uint32_t>(i % 2)});
+    scene.spheres.push_back({{-4 + (i % 8) * 1.1, -1 + (i / 8) * 0.9, 8.0 + (i % 3)},
+                             0.45,
+                             static_cast<std::uint32_t>(i % 2)});
   }
   scene.boxes.push_back({{1, -1.5, 7}, {1, 0.5, 2}, RotationXYZ({0.3, 0.5, 0.1}), 0});
   scene.planes = {{{0, 1, 0}, -2, 2}};
-  scene.lights = {{Normalize({-1, -2, 1}), {0.8, 0.8, 0.8}}, {Normalize({1, -1, 0.5}), {0.3, 0.3, 0.5}}};
+  scene.lights = {{Normalize({-1, -2, 1}), {0.8, 0.8, 0.8}},
+                  {Normalize({1, -1, 0.5}), {0.3, 0.3, 0.5}}};
   return scene;
 }
 
@@ -260,7 +264,8 @@ TEST(Renderer, ImageIsByteIdenticalForOneTwoAndThreeThreads) {
   scene::Scene scene = BusyScene();
   scene.camera.aperture = 0.1;
   scene.camera.distance = 8;
-  RenderOptions options{.width = 97, .height = 61, .samples_per_pixel = 3, .threads = 1, .depth = 3};
+  RenderOptions options{
+      .width = 97, .height = 61, .samples_per_pixel = 3, .threads = 1, .depth = 3};
   const Image one = Render(scene, options, nullptr, {}, nullptr);
   ASSERT_EQ(one.rgb.size(), 97u * 61 * 3);
   for (int threads : {2, 3}) {
@@ -286,8 +291,9 @@ TEST(Renderer, CountsPrimaryShadowAndReflectionRays) {
 
 TEST(Renderer, ProgressRisesToOneAtMostAHundredTimes) {
   std::vector<double> reports;
-  Render(BusyScene(), {.width = 300, .height = 200, .samples_per_pixel = 1, .threads = 3, .depth = 1},
-         nullptr, [&](double f) { reports.push_back(f); }, nullptr);
+  Render(
+      BusyScene(), {.width = 300, .height = 200, .samples_per_pixel = 1, .threads = 3, .depth = 1},
+      nullptr, [&](double f) { reports.push_back(f); }, nullptr);
   ASSERT_FALSE(reports.empty());
   EXPECT_LE(reports.size(), 101u);
   for (std::size_t i = 1; i < reports.size(); ++i) EXPECT_GT(reports[i], reports[i - 1]);
@@ -296,17 +302,19 @@ TEST(Renderer, ProgressRisesToOneAtMostAHundredTimes) {
 
 TEST(Renderer, CancelledRenderReturnsAnEmptyImage) {
   std::atomic<bool> cancel{false};
-  const Image image = Render(BusyScene(), {.width = 400, .height = 300, .threads = 2}, nullptr,
-                             [&](double f) {
-                               if (f >= 0.1) cancel = true;
-                             },
-                             &cancel);
+  const Image image = Render(
+      BusyScene(), {.width = 400, .height = 300, .threads = 2}, nullptr,
+      [&](double f) {
+        if (f >= 0.1) cancel = true;
+      },
+      &cancel);
   EXPECT_EQ(image.width, 0);
   EXPECT_TRUE(image.rgb.empty());
 }
 
 TEST(Renderer, CentrePixelOfAFacingSphereHasTheShadedColour) {
-  const Image image = Render(OneSphere(), {.width = 41, .height = 31, .samples_per_pixel = 1}, nullptr, {}, nullptr);
+  const Image image = Render(OneSphere(), {.width = 41, .height = 31, .samples_per_pixel = 1},
+                             nullptr, {}, nullptr);
   const std::uint8_t* centre = &image.rgb[(15 * 41 + 20) * 3];
   // 0.1 + 0.6, 0.2 * 0.5 + 0.3, 0.3 * 0.25 + 0.15.
   EXPECT_EQ(centre[0], 179);  // round(255 * 0.7) = 178.5 -> 179
@@ -314,7 +322,6 @@ TEST(Renderer, CentrePixelOfAFacingSphereHasTheShadedColour) {
   EXPECT_EQ(centre[2], 57);
   EXPECT_EQ(image.rgb[0], 0);  // corner: background
 }
-
 
 TEST(Tracer, EyeInsideASphereSeesItsInsideUnlit) {
   // From inside, the normal is flipped toward the eye; the light outside is blocked by the
@@ -363,7 +370,8 @@ TEST(Tracer, ReflectionsStopAfterDepthBounces) {
 }
 
 TEST(Renderer, OnePixelImageAndNonSquareSampleCounts) {
-  const Image one = Render(OneSphere(), {.width = 1, .height = 1, .samples_per_pixel = 5}, nullptr, {}, nullptr);
+  const Image one =
+      Render(OneSphere(), {.width = 1, .height = 1, .samples_per_pixel = 5}, nullptr, {}, nullptr);
   ASSERT_EQ(one.rgb.size(), 3u);
   EXPECT_GT(one.rgb[0], 0);
 }

@@ -14,7 +14,8 @@ accel::Accelerator BuildAccelerator(const scene::Scene& scene, int threads) {
   for (const scene::Sphere& s : scene.spheres) spheres.push_back({s.center, s.radius});
   std::vector<shapes::Box> boxes;
   boxes.reserve(scene.boxes.size());
-  for (const scene::Box& b : scene.boxes) boxes.push_back({b.center, b.lengths * 0.5, b.orientation});
+  for (const scene::Box& b : scene.boxes)
+    boxes.push_back({b.center, b.lengths * 0.5, b.orientation});
   std::vector<shapes::Plane> planes;
   planes.reserve(scene.planes.size());
   for (const scene::Plane& p : scene.planes) planes.push_back({p.normal, p.shift});
@@ -49,9 +50,15 @@ Tracer::Tracer(const scene::Scene& scene, int build_threads)
 const scene::Material& Tracer::MaterialOf(const accel::Hit& hit) const {
   scene::MaterialId id = 0;
   switch (hit.kind) {
-    case accel::ShapeKind::kSphere: id = scene_.spheres[hit.index].material; break;
-    case accel::ShapeKind::kBox: id = scene_.boxes[hit.index].material; break;
-    case accel::ShapeKind::kPlane: id = scene_.planes[hit.index].material; break;
+    case accel::ShapeKind::kSphere:
+      id = scene_.spheres[hit.index].material;
+      break;
+    case accel::ShapeKind::kBox:
+      id = scene_.boxes[hit.index].material;
+      break;
+    case accel::ShapeKind::kPlane:
+      id = scene_.planes[hit.index].material;
+      break;
   }
   return id < scene_.materials.size() ? scene_.materials[id] : default_material_;
 }
