@@ -173,6 +173,14 @@ std::optional<std::string> WriteImage(const std::string& path, const Image& imag
   if (!reason.empty()) return fail(reason);
   if (std::rename(g_temporary_path, path.c_str()) != 0) return fail(std::strerror(errno));
   g_temporary_exists.store(false);
+  // Make the rename itself durable; a failure here no longer affects the file's contents.
+  const std::size_t slash = path.find_last_of('/');
+  const std::string folder = slash == std::string::npos ? "." : path.substr(0, slash + 1);
+  const int folder_fd = open(folder.c_str(), O_RDONLY | O_DIRECTORY);
+  if (folder_fd >= 0) {
+    fsync(folder_fd);
+    close(folder_fd);
+  }
   return std::nullopt;
 }
 
