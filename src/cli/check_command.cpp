@@ -19,7 +19,7 @@ constexpr const char* kCheckUsage =
     "                         colour the diagnostics (auto: on a terminal, unless NO_COLOR is set)\n"
     "  --max-nesting N        nesting depth of expressions and blocks (default 1000)\n"
     "  --max-recursion N      procedure calls in progress at once (default 200000)\n"
-    "  --max-steps N          statements executed in all (default 300000000)\n"
+    "  --max-steps N          statements executed in all (default 100000000)\n"
     "  --max-objects N        shapes and lights put into the scene (default 10000000)\n"
     "  --max-file-bytes N     largest scene file accepted (default 2147483648)\n"
     "  --max-identifier-length N\n"

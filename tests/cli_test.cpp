@@ -1,0 +1,301 @@
+// The `lancer` binary as a user runs it: exit codes, messages, output files, signals.
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+namespace lancer {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int exit_code = -1;   // when the process exited
+  int signal = 0;       // when a signal ended it
+  std::string out, err;
+};
+
+struct Options {
+  std::string cwd;
+  std::vector<std::string> environment;  // extra NAME=VALUE
+  int signal_after_ms = -1;               // send `signal_to_send` after this long
+  int signal_to_send = SIGTERM;
+};
+
+// Runs the lancer binary with `arguments`, collecting stdout and stderr (60 s at most).
+Result Lancer(const std::vector<std::string>& arguments, const Options& options = {}) {
+  int out_pipe[2], err_pipe[2];
+  EXPECT_EQ(pipe(out_pipe), 0);
+  EXPECT_EQ(pipe(err_pipe), 0);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    dup2(out_pipe[1], 1);
+    dup2(err_pipe[1], 2);
+    close(out_pipe[0]);
+    close(err_pipe[0]);
+    if (!options.cwd.empty() && chdir(options.cwd.c_str()) != 0) _exit(127);
+    for (const std::string& variable : options.environment) putenv(const_cast<char*>(variable.c_str()));
+    std::vector<char*> argv;
+    std::string binary = LANCER_BINARY;
+    argv.push_back(binary.data());
+    for (const std::string& argument : arguments) argv.push_back(const_cast<char*>(argument.c_str()));
+    argv.push_back(nullptr);
+    execv(binary.c_str(), argv.data());
+    _exit(127);
+  }
+  close(out_pipe[1]);
+  close(err_pipe[1]);
+  Result run;
+  const auto start = std::chrono::steady_clock::now();
+  bool signalled = false;
+  pollfd fds[2] = {{out_pipe[0], POLLIN, 0}, {err_pipe[0], POLLIN, 0}};
+  int open_pipes = 2;
+  while (open_pipes > 0) {
+    const auto elapsed =
+        std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - start).count();
+    if (options.signal_after_ms >= 0 && !signalled && elapsed >= options.signal_after_ms) {
+      kill(pid, options.signal_to_send);
+      signalled = true;
+    }
+    if (elapsed > 60000) {
+      kill(pid, SIGKILL);
+      ADD_FAILURE() << "lancer did not finish within 60 s";
+    }
+    if (poll(fds, 2, 10) <= 0) continue;
+    for (int i = 0; i < 2; ++i) {
+      if (fds[i].fd < 0 || !(fds[i].revents & (POLLIN | POLLHUP))) continue;
+      char buffer[4096];
+      const ssize_t got = read(fds[i].fd, buffer, sizeof buffer);
+      if (got <= 0) {
+        close(fds[i].fd);
+        fds[i].fd = -1;
+        --open_pipes;
+      } else {
+        (i == 0 ? run.out : run.err).append(buffer, static_cast<std::size_t>(got));
+      }
+    }
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (WIFEXITED(status)) run.exit_code = WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) run.signal = WTERMSIG(status);
+  return run;
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("lancer_cli_test_" + std::to_string(getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string Write(const std::string& name, const std::string& text) {
+    const fs::path path = dir_ / name;
+    std::ofstream(path, std::ios::binary) << text;
+    return path.string();
+  }
+  std::string Read(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream buffer;
+    buffer << in.rdbuf();
+    return buffer.str();
+  }
+  std::vector<std::string> Files() {
+    std::vector<std::string> names;
+    for (const auto& entry : fs::directory_iterator(dir_)) names.push_back(entry.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+  }
+
+  fs::path dir_;
+};
+
+const std::string kAnnexA = std::string(LANCER_SOURCE_DIR) + "/examples/annex-a.scn";
+const std::string kBall =
+    "put light intensity 1 end\nput sphere center 0, 0, 5 radius 1 color 255, 0, 0 end\n";
+
+TEST_F(Cli, CheckReportsOkWithCounts) {
+  const Result run = Lancer({"check", kAnnexA});
+  EXPECT_EQ(run.exit_code, 0);
+  EXPECT_EQ(run.out, kAnnexA + ": ok (7 objects, 1 lights)\n");
+  EXPECT_EQ(run.err, "");
+}
+
+TEST_F(Cli, CheckReportsEveryErrorClangStyleWithExitOne) {
+  const std::string scene = Write("bad.scn", "put sphere center 0,0,0 radius 1\n  color 256, 0, 0 end\nput boul\n");
+  const Result run = Lancer({"check", "--color=never", scene});
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_EQ(run.out, "");
+  EXPECT_EQ(run.err, scene + ":2:9: error: colour component 256 is outside 0..255\n"
+                             "    2 |   color 256, 0, 0 end\n"
+                             "      |         ^~~\n" +
+                         scene + ":3:5: error: unknown variable 'boul'\n"
+                                 "    3 | put boul\n"
+                                 "      |     ^~~~\n" +
+                         scene + ": 2 errors\n");
+}
+
+TEST_F(Cli, ColourOnlyWhenAskedAndNeverWithNoColor) {
+  const std::string scene = Write("bad.scn", "put 1\n");
+  EXPECT_NE(Lancer({"check", "--color=always", scene}).err.find("\033["), std::string::npos);
+  // stderr is a pipe here, so auto means no colour.
+  EXPECT_EQ(Lancer({"check", scene}).err.find("\033["), std::string::npos);
+  EXPECT_EQ(Lancer({"check", "--color=never", scene}).err.find("\033["), std::string::npos);
+}
+
+TEST_F(Cli, JsonDiagnosticsOnStdout) {
+  const std::string scene = Write("bad.scn", "put sphere center 0,0,0 radius 1 color 256,0,0 end\n");
+  const Result run = Lancer({"check", "--format=json", scene});
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_EQ(run.out,
+            "[{\"file\":\"" + scene +
+                "\",\"severity\":\"error\",\"kind\":\"colour-out-of-range\",\"message\":\"colour component 256 "
+                "is outside 0..255\",\"line\":1,\"column\":40,\"end_line\":1,\"end_column\":43,\"begin\":39,"
+                "\"end\":42,\"notes\":[]}]\n");
+  EXPECT_EQ(Lancer({"check", "--format=json", kAnnexA}).out, "[]\n");
+}
+
+TEST_F(Cli, UnreadableInputsAreOneLineAndExitTwo) {
+  Result run = Lancer({"check", (dir_ / "missing.scn").string()});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(run.err, "lancer check: cannot read '" + (dir_ / "missing.scn").string() + "': No such file or directory\n");
+  run = Lancer({"check", dir_.string()});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(run.err, "lancer check: cannot read '" + dir_.string() + "': it is a directory\n");
+  const std::string file = Write("plain.scn", kBall);
+  run = Lancer({"check", file + "/inside.scn"});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("Not a directory"), std::string::npos);
+  run = Lancer({"render", dir_.string(), "-o", (dir_ / "x.png").string()});
+  EXPECT_EQ(run.exit_code, 2);
+}
+
+TEST_F(Cli, BadUsageExitsTwo) {
+  EXPECT_EQ(Lancer({}).exit_code, 2);
+  EXPECT_EQ(Lancer({"frobnicate"}).exit_code, 2);
+  EXPECT_EQ(Lancer({"check"}).exit_code, 2);
+  EXPECT_EQ(Lancer({"check", "--bogus", kAnnexA}).exit_code, 2);
+  EXPECT_EQ(Lancer({"render", kAnnexA, "--width", "abc"}).exit_code, 2);
+  EXPECT_EQ(Lancer({"render", kAnnexA, "--spp", "0"}).exit_code, 2);
+  EXPECT_EQ(Lancer({"check", "--max-steps"}).exit_code, 2);
+}
+
+TEST_F(Cli, HelpAndVersion) {
+  for (const auto& arguments : std::vector<std::vector<std::string>>{
+           {"--help"}, {"check", "--help"}, {"render", "--help"}}) {
+    const Result run = Lancer(arguments);
+    EXPECT_EQ(run.exit_code, 0);
+    EXPECT_NE(run.out.find("usage: lancer"), std::string::npos);
+  }
+  const Result version = Lancer({"--version"});
+  EXPECT_EQ(version.exit_code, 0);
+  EXPECT_EQ(version.out.rfind("lancer ", 0), 0u);
+}
+
+TEST_F(Cli, RenderWritesPngByDefaultNamedAfterTheScene) {
+  const std::string scene = Write("ball.scn", kBall);
+  Options in_dir;
+  in_dir.cwd = dir_.string();
+  const Result run = Lancer({"render", scene, "--width", "32", "--height", "24", "--quiet"}, in_dir);
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(run.out, "");
+  EXPECT_EQ(Files(), (std::vector<std::string>{"ball.png", "ball.scn"}));
+  EXPECT_EQ(Read((dir_ / "ball.png").string()).substr(0, 8), "\x89PNG\r\n\x1a\n");
+}
+
+TEST_F(Cli, RenderWritesPpmAndPrintsASummary) {
+  const std::string scene = Write("ball.scn", kBall);
+  const std::string out = (dir_ / "ball.ppm").string();
+  const Result run = Lancer({"render", scene, "-o", out, "--width", "32", "--height", "24"});
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(Read(out).substr(0, 13), "P6\n32 24\n255\n");
+  EXPECT_NE(run.out.find(out + ": 32x24, 4 spp, "), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("Mrays/s"), std::string::npos);
+}
+
+TEST_F(Cli, StatsJsonIsTheLastLineOfStdout) {
+  const std::string scene = Write("ball.scn", kBall);
+  const Result run = Lancer({"render", scene, "-o", (dir_ / "b.png").string(), "--width", "16", "--height", "12",
+                          "--stats=json"});
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  std::string last = run.out.substr(0, run.out.size() - 1);
+  last = last.substr(last.rfind('\n') + 1);
+  EXPECT_EQ(last.front(), '{');
+  EXPECT_EQ(last.back(), '}');
+  for (const char* key : {"\"load_seconds\":", "\"build_seconds\":", "\"render_seconds\":", "\"shapes\":1,",
+                          "\"rays\":", "\"peak_rss_bytes\":"}) {
+    EXPECT_NE(last.find(key), std::string::npos) << key << " in " << last;
+  }
+}
+
+TEST_F(Cli, ImagesAreTheSameWhateverTheThreads) {
+  const std::string one = (dir_ / "one.ppm").string(), three = (dir_ / "three.ppm").string();
+  EXPECT_EQ(Lancer({"render", kAnnexA, "-o", one, "--width", "80", "--height", "60", "--threads", "1"}).exit_code, 0);
+  EXPECT_EQ(Lancer({"render", kAnnexA, "-o", three, "--width", "80", "--height", "60", "--threads", "3"}).exit_code, 0);
+  EXPECT_EQ(Read(one), Read(three));
+}
+
+TEST_F(Cli, SceneErrorsExitOneAndWriteNothing) {
+  const std::string scene = Write("bad.scn", "put sphere radius 1 end\n");
+  const std::string out = Write("kept.png", "precious");
+  const Result run = Lancer({"render", scene, "-o", out});
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.err.find("'sphere' needs a 'center'"), std::string::npos) << run.err;
+  EXPECT_EQ(Read(out), "precious");
+  EXPECT_EQ(Files(), (std::vector<std::string>{"bad.scn", "kept.png"}));
+}
+
+TEST_F(Cli, UnwritableOrUnknownOutputsExitTwoBeforeRendering) {
+  const std::string scene = Write("ball.scn", kBall);
+  Result run = Lancer({"render", scene, "-o", (dir_ / "no" / "such" / "dir.png").string()});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("does not exist"), std::string::npos) << run.err;
+  run = Lancer({"render", scene, "-o", (dir_ / "ball.jpg").string()});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find(".png or .ppm"), std::string::npos) << run.err;
+  EXPECT_EQ(Files(), (std::vector<std::string>{"ball.scn"}));
+}
+
+TEST_F(Cli, HugeImagesAndSampleCountsAreRefused) {
+  Result run = Lancer({"render", kAnnexA, "-o", (dir_ / "x.png").string(), "--width", "1000000", "--height", "1000000"});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("--max-pixels"), std::string::npos) << run.err;
+  run = Lancer({"render", kAnnexA, "-o", (dir_ / "x.png").string(), "--spp", "100000"});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("--max-spp"), std::string::npos) << run.err;
+  EXPECT_TRUE(Files().empty());
+}
+
+// A render interrupted by a signal (a large image, so that it is still running) leaves no file,
+// and an existing output as it was.
+TEST_F(Cli, InterruptedRenderLeavesNoFileAndKeepsTheOldOne) {
+  for (int signal_number : {SIGINT, SIGTERM, SIGKILL}) {
+    SCOPED_TRACE(signal_number);
+    const std::string out = Write("picture.png", "precious");
+    Options options;
+    options.signal_after_ms = 300;
+    options.signal_to_send = signal_number;
+    const Result run = Lancer({"render", kAnnexA, "-o", out, "--width", "3000", "--height", "3000", "--spp", "16",
+                               "--quiet"},
+                              options);
+    EXPECT_EQ(run.signal, signal_number) << "exit " << run.exit_code << ": " << run.err;
+    EXPECT_EQ(Read(out), "precious");
+    EXPECT_EQ(Files(), (std::vector<std::string>{"picture.png"}));
+  }
+}
+
+}  // namespace
+}  // namespace lancer
