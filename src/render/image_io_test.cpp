@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -13,14 +14,23 @@
 namespace lancer::render {
 namespace {
 
-// A fresh directory under the test's temporary folder.
-std::string MakeDirectory(const std::string& name) {
-  const char* base = std::getenv("TEST_TMPDIR");
-  std::string path = std::string(base != nullptr ? base : "/tmp") + "/lancer_image_io_" + name +
-                     "_" + std::to_string(getpid());
-  mkdir(path.c_str(), 0755);
-  return path;
-}
+// A fresh directory under the test's temporary folder, removed with everything in it at the
+// end of the test.
+class TemporaryDirectory {
+ public:
+  explicit TemporaryDirectory(const std::string& name) {
+    const char* base = std::getenv("TEST_TMPDIR");
+    path_ = std::string(base != nullptr ? base : "/tmp") + "/lancer_image_io_" + name + "_" +
+            std::to_string(getpid());
+    std::filesystem::remove_all(path_);
+    std::filesystem::create_directory(path_);
+  }
+  ~TemporaryDirectory() { std::filesystem::remove_all(path_); }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
 
 std::vector<std::string> ListDirectory(const std::string& path) {
   std::vector<std::string> names;
@@ -55,7 +65,8 @@ Image Gradient(int width, int height) {
 }
 
 TEST(ImageIo, PngRoundTripsExactly) {
-  const std::string dir = MakeDirectory("png");
+  const TemporaryDirectory temporary("png");
+  const std::string& dir = temporary.path();
   const Image image = Gradient(37, 23);
   ASSERT_EQ(WriteImage(dir + "/a.png", image), std::nullopt);
   std::string error;
@@ -68,7 +79,8 @@ TEST(ImageIo, PngRoundTripsExactly) {
 }
 
 TEST(ImageIo, PpmRoundTripsExactlyAndHasAP6Header) {
-  const std::string dir = MakeDirectory("ppm");
+  const TemporaryDirectory temporary("ppm");
+  const std::string& dir = temporary.path();
   const Image image = Gradient(5, 3);
   ASSERT_EQ(WriteImage(dir + "/a.PPM", image), std::nullopt);
   EXPECT_EQ(Contents(dir + "/a.PPM").substr(0, 11), "P6\n5 3\n255\n");
@@ -79,13 +91,15 @@ TEST(ImageIo, PpmRoundTripsExactlyAndHasAP6Header) {
 }
 
 TEST(ImageIo, ExtensionIsCaseInsensitive) {
-  const std::string dir = MakeDirectory("case");
+  const TemporaryDirectory temporary("case");
+  const std::string& dir = temporary.path();
   ASSERT_EQ(WriteImage(dir + "/b.PnG", Gradient(4, 4)), std::nullopt);
   EXPECT_TRUE(ReadImage(dir + "/b.PnG", nullptr).has_value());
 }
 
 TEST(ImageIo, UnknownExtensionIsAnError) {
-  const std::string dir = MakeDirectory("ext");
+  const TemporaryDirectory temporary("ext");
+  const std::string& dir = temporary.path();
   EXPECT_EQ(
       WriteImage(dir + "/c.jpg", Gradient(4, 4)),
       "cannot write '" + dir + "/c.jpg': unsupported extension '.jpg' (expected .png or .ppm)");
@@ -95,14 +109,16 @@ TEST(ImageIo, UnknownExtensionIsAnError) {
 }
 
 TEST(ImageIo, MissingDirectoryIsReportedWithTheSystemReason) {
-  const std::string dir = MakeDirectory("missing");
+  const TemporaryDirectory temporary("missing");
+  const std::string& dir = temporary.path();
   EXPECT_EQ(WriteImage(dir + "/no/such/d.png", Gradient(4, 4)),
             "cannot write '" + dir + "/no/such/d.png': No such file or directory");
   EXPECT_TRUE(ListDirectory(dir).empty());
 }
 
 TEST(ImageIo, FailedWriteLeavesTheExistingFileUntouchedAndNoTemporary) {
-  const std::string dir = MakeDirectory("atomic");
+  const TemporaryDirectory temporary("atomic");
+  const std::string& dir = temporary.path();
   const std::string path = dir + "/e.png";
   ASSERT_EQ(WriteImage(path, Gradient(8, 8)), std::nullopt);
   const std::string before = Contents(path);
@@ -114,7 +130,8 @@ TEST(ImageIo, FailedWriteLeavesTheExistingFileUntouchedAndNoTemporary) {
 }
 
 TEST(ImageIo, FailedRenameRemovesTheTemporary) {
-  const std::string dir = MakeDirectory("rename");
+  const TemporaryDirectory temporary("rename");
+  const std::string& dir = temporary.path();
   // The target is a non-empty directory, so the final rename fails after the temporary is
   // fully written.
   const std::string target = dir + "/f.png";
@@ -128,7 +145,8 @@ TEST(ImageIo, FailedRenameRemovesTheTemporary) {
 }
 
 TEST(ImageIo, SuccessfulWriteReplacesTheOldFile) {
-  const std::string dir = MakeDirectory("replace");
+  const TemporaryDirectory temporary("replace");
+  const std::string& dir = temporary.path();
   const std::string path = dir + "/g.ppm";
   ASSERT_EQ(WriteImage(path, Gradient(2, 2)), std::nullopt);
   ASSERT_EQ(WriteImage(path, Gradient(3, 1)), std::nullopt);
@@ -146,7 +164,8 @@ TEST(ImageIo, RemoveTemporaryOnSignalWithoutAWriteIsHarmless) {
 }
 
 TEST(ImageIo, ReadingGarbageOrAMissingFileFailsWithAMessage) {
-  const std::string dir = MakeDirectory("read");
+  const TemporaryDirectory temporary("read");
+  const std::string& dir = temporary.path();
   std::string error;
   EXPECT_FALSE(ReadImage(dir + "/none.png", &error).has_value());
   EXPECT_EQ(error, "cannot read '" + dir + "/none.png': No such file or directory");

@@ -127,7 +127,7 @@ TEST(Shading, NoHighlightWhenTheMirrorDirectionFacesAway) {
   material.ks = 1;
   material.phong = 3;
   const double s = std::sqrt(0.5);
-  // R = (s, 0, -s)... viewed from V = (-s, 0, -s)... R.V = 0.
+  // The mirror of L, R = (s, 0, -s), is perpendicular to V = (-s, 0, -s).
   ExpectVecNear(LightContribution(material, {0, 0, -1}, {-s, 0, -s}, {-s, 0, -s}, {1, 1, 1}),
                 {0, 0, 0});
 }
