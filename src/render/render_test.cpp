@@ -389,5 +389,27 @@ TEST(Renderer, ApertureBlursOnlyOutOfFocusDepths) {
   EXPECT_NE(lens.rgb, pinhole.rgb);  // silhouettes are blurred
 }
 
+TEST(Renderer, SceneScaledToAnnexAMagnitudesLooksTheSame) {
+  // The same picture at coordinates ~5000 (Annex A): relative epsilons keep shadows and
+  // reflections from changing; only float rounding of the stored spheres may move an edge.
+  const scene::Scene small = BusyScene();
+  scene::Scene large = small;
+  const double f = 1000;
+  for (scene::Sphere& s : large.spheres) s = {s.center * f, s.radius * f, s.material};
+  for (scene::Box& b : large.boxes) b = {b.center * f, b.lengths * f, b.orientation, b.material};
+  for (scene::Plane& p : large.planes) p.shift *= f;
+  const RenderOptions options{.width = 160, .height = 120, .samples_per_pixel = 1, .depth = 3};
+  const Image a = Render(small, options, nullptr, {}, nullptr);
+  const Image b = Render(large, options, nullptr, {}, nullptr);
+  int differing = 0, worst = 0;
+  for (std::size_t i = 0; i < a.rgb.size(); i += 3) {
+    int d = 0;
+    for (int c = 0; c < 3; ++c) d = std::max(d, std::abs(a.rgb[i + c] - b.rgb[i + c]));
+    differing += d > 1;
+    worst = std::max(worst, d);
+  }
+  EXPECT_LE(differing, 160 * 120 / 1000) << "largest difference " << worst;
+}
+
 }  // namespace
 }  // namespace lancer::render
