@@ -98,7 +98,7 @@ int CandidateLanes(const SphereBlock& block, const BlockRay& ray, float t_min, f
 
 PackedSphere Pack(const shapes::Sphere& sphere) {
   return {static_cast<float>(sphere.center.x), static_cast<float>(sphere.center.y),
-          static_cast<float>(sphere.center.z), static_cast<float>(sphere.radius)};
+          static_cast<float>(sphere.center.z), static_cast<float>(std::abs(sphere.radius))};
 }
 
 Accelerator::Accelerator(std::span<const shapes::Sphere> spheres,

@@ -63,7 +63,7 @@ class Accelerator {
   std::vector<shapes::Plane> planes_;
 };
 
-// The sphere rounded to float, as the accelerator stores it.
+// The sphere rounded to float, as the accelerator stores it (radius made non-negative).
 PackedSphere Pack(const shapes::Sphere& sphere);
 inline shapes::Sphere Unpack(const PackedSphere& s) { return {{s.x, s.y, s.z}, s.radius}; }
 
