@@ -27,6 +27,11 @@ if(LANCER_SANITIZE)
   add_link_options(-fsanitize=${LANCER_SANITIZE})
 endif()
 
+if(LANCER_FUZZ)
+  # Coverage instrumentation for every library; the fuzz targets link libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 find_package(Threads REQUIRED)
 find_package(PNG REQUIRED)
 find_package(GTest REQUIRED)
