@@ -3,7 +3,7 @@ BUILD ?= build/release
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: deps configure build demo test asan tsan bench clean
+.PHONY: deps configure build demo test asan tsan fuzz bench clean
 
 deps:
 	./scripts/install-deps.sh
@@ -22,15 +22,22 @@ demo: build
 test: build
 	ctest --test-dir $(BUILD) -j $(JOBS) --output-on-failure
 
-# The whole suite under AddressSanitizer + UndefinedBehaviorSanitizer.
-asan:
-	$(MAKE) test BUILD=build/asan CMAKE_FLAGS="-DCMAKE_BUILD_TYPE=RelWithDebInfo -DLANCER_SANITIZE=address,undefined -DLANCER_BENCHMARKS=OFF"
+# The whole suite under AddressSanitizer + UndefinedBehaviorSanitizer (CMake preset "asan").
+asan: deps
+	cmake --preset asan
+	cmake --build build/asan -j $(JOBS)
+	ctest --test-dir build/asan -j $(JOBS) --output-on-failure
 
-# The renderer's tests under ThreadSanitizer.
-tsan:
-	$(MAKE) configure BUILD=build/tsan CMAKE_FLAGS="-DCMAKE_BUILD_TYPE=RelWithDebInfo -DLANCER_SANITIZE=thread -DLANCER_BENCHMARKS=OFF"
+# The renderer's tests under ThreadSanitizer (CMake preset "tsan").
+tsan: deps
+	cmake --preset tsan
 	cmake --build build/tsan -j $(JOBS) --target render_test accel_test
 	ctest --test-dir build/tsan -j $(JOBS) --output-on-failure -R '^(Renderer|Tracer|Camera|Bvh|Accelerator|Sampling|Shading)\.'
+
+# Each libFuzzer target for FUZZ_SECONDS (CMake preset "fuzz", clang).
+FUZZ_SECONDS ?= 60
+fuzz:
+	./scripts/fuzz.sh $(FUZZ_SECONDS)
 
 bench: build
 	./scripts/bench.sh

@@ -8,8 +8,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-60}"
 LANCER_WITH_FUZZ=1 ./scripts/install-deps.sh
-cmake -S . -B build/fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DLANCER_FUZZ=ON -DLANCER_SANITIZE=address,undefined -DBUILD_TESTING=OFF -DLANCER_BENCHMARKS=OFF >/dev/null
+cmake --preset fuzz >/dev/null
 cmake --build build/fuzz
 mkdir -p build/fuzz/findings
 for target in front_end_fuzz render_fuzz; do
