@@ -7,3 +7,7 @@ foreach(source ${bench_sources})
   target_link_libraries(${name} PRIVATE lancer_cli benchmark::benchmark)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 endforeach()
+
+# Peers, each built only when it can be: Embree 3 (libembree-dev) and POV-Ray (run at run time).
+add_subdirectory(embree)
+add_subdirectory(povray)
