@@ -130,6 +130,110 @@ std::string ReadPng(std::FILE* file, Image* image) {
 
 }  // namespace
 
+namespace {
+
+// WriteUnnamed's answer when the folder's file system has no unnamed files.
+const std::string kNoUnnamedFiles = "\x01no O_TMPFILE";
+
+// Encodes into `fd` (which it closes), flushed and synced; an empty string on success.
+std::string EncodeToDescriptor(int fd, Format format, const Image& image, bool keep_open) {
+  std::FILE* file = fdopen(keep_open ? dup(fd) : fd, "wb");
+  if (file == nullptr) {
+    const std::string reason = std::strerror(errno);
+    if (!keep_open) close(fd);
+    return reason;
+  }
+  errno = 0;
+  std::string reason = Encode(file, format, image);
+  if (reason.empty() && std::fflush(file) != 0) reason = std::strerror(errno);
+  if (reason.empty() && fsync(fileno(file)) != 0) reason = std::strerror(errno);
+  if (std::fclose(file) != 0 && reason.empty()) reason = std::strerror(errno);
+  return reason;
+}
+
+void SyncFolder(const std::string& folder) {
+  // Make the new name itself durable; a failure here no longer affects the file's contents.
+  const int folder_fd = open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (folder_fd >= 0) {
+    fsync(folder_fd);
+    close(folder_fd);
+  }
+}
+
+std::optional<std::string> WriteUnnamed(const std::string& path, const std::string& folder, Format format,
+                                        const Image& image) {
+  const int fd = open(folder.c_str(), O_TMPFILE | O_WRONLY | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    if (errno == EOPNOTSUPP || errno == EISDIR || errno == EINVAL) return kNoUnnamedFiles;
+    return CannotWrite(path, std::strerror(errno));
+  }
+  const std::string reason = EncodeToDescriptor(fd, format, image, /*keep_open=*/true);
+  if (!reason.empty()) {
+    close(fd);
+    return CannotWrite(path, reason);
+  }
+  char self[64];
+  std::snprintf(self, sizeof self, "/proc/self/fd/%d", fd);
+  // A new name is given in one step. An existing file is replaced through a short-lived
+  // temporary name, then rename(), so that the old file stays whole until the new one is.
+  if (linkat(AT_FDCWD, self, AT_FDCWD, path.c_str(), AT_SYMLINK_FOLLOW) == 0) {
+    close(fd);
+    return std::nullopt;
+  }
+  if (errno != EEXIST) {
+    close(fd);
+    return errno == ENOENT ? kNoUnnamedFiles : CannotWrite(path, std::strerror(errno));
+  }
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    const std::string temporary =
+        path + ".tmp." + std::to_string(getpid()) + "." + std::to_string(attempt);
+    if (temporary.size() >= sizeof g_temporary_path) break;
+    std::memcpy(g_temporary_path, temporary.c_str(), temporary.size() + 1);
+    g_temporary_exists.store(true);
+    if (linkat(AT_FDCWD, self, AT_FDCWD, g_temporary_path, AT_SYMLINK_FOLLOW) != 0) {
+      g_temporary_exists.store(false);
+      if (errno == EEXIST) continue;
+      break;
+    }
+    close(fd);
+    if (std::rename(g_temporary_path, path.c_str()) != 0) {
+      const std::string failure = std::strerror(errno);
+      unlink(g_temporary_path);
+      g_temporary_exists.store(false);
+      return CannotWrite(path, failure);
+    }
+    g_temporary_exists.store(false);
+    return std::nullopt;
+  }
+  const std::string failure = std::strerror(errno);
+  close(fd);
+  return CannotWrite(path, failure);
+}
+
+std::optional<std::string> WriteNamed(const std::string& path, Format format, const Image& image) {
+  const std::string temporary = path + ".tmp.XXXXXX";
+  if (temporary.size() >= sizeof g_temporary_path) return CannotWrite(path, std::strerror(ENAMETOOLONG));
+  std::memcpy(g_temporary_path, temporary.c_str(), temporary.size() + 1);
+  errno = 0;
+  const int fd = mkstemp(g_temporary_path);
+  if (fd < 0) return CannotWrite(path, std::strerror(errno));
+  g_temporary_exists.store(true);
+  const auto fail = [&](const std::string& reason) {
+    unlink(g_temporary_path);
+    g_temporary_exists.store(false);
+    return CannotWrite(path, reason);
+  };
+  // mkstemp creates the file readable by its owner only; an image is for everyone to read.
+  fchmod(fd, 0644);
+  const std::string reason = EncodeToDescriptor(fd, format, image, /*keep_open=*/false);
+  if (!reason.empty()) return fail(reason);
+  if (std::rename(g_temporary_path, path.c_str()) != 0) return fail(std::strerror(errno));
+  g_temporary_exists.store(false);
+  return std::nullopt;
+}
+
+}  // namespace
+
 std::optional<std::string> WriteImage(const std::string& path, const Image& image) {
   const Format format = FormatOf(path);
   if (format == Format::kUnknown) {
@@ -143,45 +247,19 @@ std::optional<std::string> WriteImage(const std::string& path, const Image& imag
     return CannotWrite(path, "the image is empty or its pixel buffer has the wrong size");
 
   std::lock_guard<std::mutex> lock(g_write_mutex);
-  const std::string temporary = path + ".tmp.XXXXXX";
-  if (temporary.size() >= sizeof g_temporary_path)
-    return CannotWrite(path, std::strerror(ENAMETOOLONG));
-  std::memcpy(g_temporary_path, temporary.c_str(), temporary.size() + 1);
-  errno = 0;
-  const int fd = mkstemp(g_temporary_path);
-  if (fd < 0) return CannotWrite(path, std::strerror(errno));
-  g_temporary_exists.store(true);
-
-  auto fail = [&](const std::string& reason) {
-    unlink(g_temporary_path);
-    g_temporary_exists.store(false);
-    return CannotWrite(path, reason);
-  };
-  // mkstemp creates the file readable by its owner only; an image is for everyone to read.
-  fchmod(fd, 0644);
-  std::FILE* file = fdopen(fd, "wb");
-  if (file == nullptr) {
-    const std::string reason = std::strerror(errno);
-    close(fd);
-    return fail(reason);
-  }
-  errno = 0;
-  std::string reason = Encode(file, format, image);
-  if (reason.empty() && std::fflush(file) != 0) reason = std::strerror(errno);
-  if (reason.empty() && fsync(fileno(file)) != 0) reason = std::strerror(errno);
-  if (std::fclose(file) != 0 && reason.empty()) reason = std::strerror(errno);
-  if (!reason.empty()) return fail(reason);
-  if (std::rename(g_temporary_path, path.c_str()) != 0) return fail(std::strerror(errno));
-  g_temporary_exists.store(false);
-  // Make the rename itself durable; a failure here no longer affects the file's contents.
   const std::size_t slash = path.find_last_of('/');
   const std::string folder = slash == std::string::npos ? "." : path.substr(0, slash + 1);
-  const int folder_fd = open(folder.c_str(), O_RDONLY | O_DIRECTORY);
-  if (folder_fd >= 0) {
-    fsync(folder_fd);
-    close(folder_fd);
+  // First choice: an unnamed file in the target's folder (O_TMPFILE), given its name only once
+  // it is complete. Even SIGKILL then leaves nothing behind: an unnamed file vanishes with
+  // the process. Where the file system cannot do that, a named temporary (mkstemp) is used.
+  std::optional<std::string> result = WriteUnnamed(path, folder, format, image);
+  if (!result.has_value() || *result != kNoUnnamedFiles) {
+    if (!result.has_value()) SyncFolder(folder);
+    return result;
   }
-  return std::nullopt;
+  result = WriteNamed(path, format, image);
+  if (!result.has_value()) SyncFolder(folder);
+  return result;
 }
 
 void RemoveTemporaryOnSignal() {

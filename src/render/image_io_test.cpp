@@ -158,6 +158,16 @@ TEST(ImageIo, SuccessfulWriteReplacesTheOldFile) {
   EXPECT_EQ(info.st_mode & 0777, 0644u);
 }
 
+TEST(ImageIo, WritesLeaveOnlyTheTargetBehind) {
+  const TemporaryDirectory temporary("only_target");
+  const std::string path = temporary.path() + "/g.png";
+  ASSERT_EQ(WriteImage(path, Gradient(4, 3)), std::nullopt);  // a new name
+  EXPECT_EQ(ListDirectory(temporary.path()), std::vector<std::string>{"g.png"});
+  ASSERT_EQ(WriteImage(path, Gradient(5, 3)), std::nullopt);  // replacing a file
+  EXPECT_EQ(ListDirectory(temporary.path()), std::vector<std::string>{"g.png"});
+  EXPECT_EQ(ReadImage(path, nullptr)->width, 5);
+}
+
 TEST(ImageIo, RemoveTemporaryOnSignalWithoutAWriteIsHarmless) {
   RemoveTemporaryOnSignal();
   RemoveTemporaryOnSignal();
