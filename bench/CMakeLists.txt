@@ -11,3 +11,4 @@ endforeach()
 # Peers, each built only when it can be: Embree 3 (libembree-dev) and POV-Ray (run at run time).
 add_subdirectory(embree)
 add_subdirectory(povray)
+add_subdirectory(e2e)

@@ -1,0 +1,170 @@
+#!/usr/bin/env bash
+# End-to-end benchmarks of Lancer against POV-Ray 3.7 and Embree 3; `make bench` runs this.
+#
+#   scripts/bench.sh            # BUILD=build/release RUNS=3 WIDTH=800 HEIGHT=600 THREADS=2 DEPTH=5
+#
+# 1. installs povray (Debian package) if it is missing, with apt-get as root or through sudo;
+# 2. builds Lancer in Release into $BUILD;
+# 3. writes the comparison scenes into $BUILD/e2e (bench/e2e/grid_scene: 10^3, 10^5, 10^6
+#    spheres + floor + light, as .scn and .pov; Annex A is examples/annex-a.scn and its
+#    hand translation bench/e2e/annex-a.pov);
+# 4. renders each with both, WIDTHxHEIGHT, THREADS threads, 1 sample per pixel (POV-Ray: -A,
+#    File_Gamma=1.0), the same reflection depth (POV-Ray: max_trace_level DEPTH + 1), RUNS
+#    times each, alternating; wall clock and peak RSS of each whole command by /usr/bin/time;
+#    the median of the runs is reported;
+# 5. compares the images pixel by pixel (bench/e2e/image_compare, tolerance ±4 levels);
+# 6. prints the table, then 1 vs THREADS threads, render time at 10^6 over 10^3,
+#    embree_compare and the front-end benchmark.
+#
+# Everything it writes is under $BUILD/e2e (the 10^6 scene is ~90 MB; never commit it). The
+# full log, with every run, is $BUILD/e2e/bench.log. Takes ~3-5 minutes on 2 cores.
+set -euo pipefail
+
+ROOT=$(cd "$(dirname "$0")/.." && pwd)
+cd "$ROOT"
+BUILD=${BUILD:-build/release}
+RUNS=${RUNS:-3}
+WIDTH=${WIDTH:-800}
+HEIGHT=${HEIGHT:-600}
+THREADS=${THREADS:-2}
+DEPTH=${DEPTH:-5}
+TOLERANCE=4
+WORK=$BUILD/e2e
+
+say() { printf '%s\n' "$*" | tee -a "$WORK/bench.log"; }
+log() { printf '%s\n' "$*" >>"$WORK/bench.log"; }
+
+# --- 1. POV-Ray, only if missing -----------------------------------------------------------
+if ! command -v povray >/dev/null 2>&1; then
+  echo "povray is missing: installing the Debian package 'povray'"
+  if [ "$(id -u)" -eq 0 ]; then
+    apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y povray
+  elif command -v sudo >/dev/null 2>&1; then
+    sudo apt-get update && sudo DEBIAN_FRONTEND=noninteractive apt-get install -y povray
+  else
+    echo "error: povray is not installed and neither root nor sudo is available" >&2
+    exit 1
+  fi
+fi
+for tool in /usr/bin/time jq; do
+  command -v "$tool" >/dev/null 2>&1 || { echo "error: '$tool' is needed (Debian: time, jq)" >&2; exit 1; }
+done
+
+# --- 2. Release build ------------------------------------------------------------------------
+cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$BUILD" --target lancer grid_scene image_compare frontend_bench >/dev/null
+# embree_compare exists only when Embree 3 was found.
+cmake --build "$BUILD" --target embree_compare >/dev/null 2>&1 || true
+LANCER=$BUILD/lancer
+BENCH=$BUILD/bench
+
+mkdir -p "$WORK"
+: >"$WORK/bench.log"
+say "# Lancer $(git rev-parse --short HEAD 2>/dev/null || echo '?') vs $(povray --version 2>&1 | grep -m1 POV-Ray)"
+say "# $(nproc) CPUs ($(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')), $(free -m | awk '/Mem:/ {print $2}') MiB; load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
+say "# ${WIDTH}x${HEIGHT}, $THREADS threads, 1 sample per pixel, depth $DEPTH (POV-Ray max_trace_level $((DEPTH + 1))), median of $RUNS runs"
+
+# --- 3. Scenes -------------------------------------------------------------------------------
+cp bench/e2e/annex-a.pov "$WORK/annex-a.pov"
+cp examples/annex-a.scn "$WORK/annex-a.scn"
+for n in 1000 100000 1000000; do
+  "$BENCH/grid_scene" "$n" "$WORK/grid-$n"
+done
+SCENES=(annex-a grid-1000 grid-100000 grid-1000000)
+
+median() { sort -g | awk '{v[NR] = $1} END {print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2}'; }
+
+# lancer_run SCENE THREADS TAG: one timed render; appends "wall rss_kb json" to $WORK/TAG.runs.
+lancer_run() {
+  local scene=$1 threads=$2 tag=$3 json
+  json=$(/usr/bin/time -f '%e %M' -o "$WORK/time.txt" \
+    "$LANCER" render "$WORK/$scene.scn" -o "$WORK/$scene.lancer.png" --width "$WIDTH" \
+    --height "$HEIGHT" --spp 1 --threads "$threads" --depth "$DEPTH" --stats=json --quiet | tail -n 1)
+  echo "$(cat "$WORK/time.txt") $json" >>"$WORK/$tag.runs"
+  log "lancer $scene threads=$threads: $(cat "$WORK/time.txt") $json"
+}
+
+pov_run() {
+  local scene=$1
+  /usr/bin/time -f '%e %M' -o "$WORK/time.txt" \
+    povray "+I$WORK/$scene.pov" "+O$WORK/$scene.pov.png" +FN "+W$WIDTH" "+H$HEIGHT" -A \
+    "+WT$THREADS" -D File_Gamma=1.0 "Declare=Depth=$DEPTH" >"$WORK/$scene.povray.log" 2>&1
+  echo "$(cat "$WORK/time.txt")" >>"$WORK/$scene.pov.runs"
+  log "povray $scene: $(cat "$WORK/time.txt")"
+}
+
+# field FILE COLUMN|JSONKEY: the median of a column (1 wall, 2 rss KB) or of a --stats key.
+field() {
+  local file=$1 key=$2
+  if [[ $key =~ ^[0-9]+$ ]]; then
+    awk -v c="$key" '{print $c}' "$file" | median
+  else
+    cut -d' ' -f3- "$file" | jq -r ".$key" | median
+  fi
+}
+
+# --- 4, 5. Both renderers, then the pixels -------------------------------------------------
+rm -f "$WORK"/*.runs
+for scene in "${SCENES[@]}"; do
+  for ((run = 0; run < RUNS; ++run)); do
+    lancer_run "$scene" "$THREADS" "$scene.lancer"
+    pov_run "$scene"
+  done
+  "$BENCH/image_compare" "$WORK/$scene.lancer.png" "$WORK/$scene.pov.png" \
+    --tolerance "$TOLERANCE" --diff "$WORK/$scene.diff.png" >"$WORK/$scene.compare"
+  log "compare $scene: $(cat "$WORK/$scene.compare")"
+done
+
+# --- 6. The table ----------------------------------------------------------------------------
+say ""
+say "## Lancer vs POV-Ray 3.7, end to end (wall clock of the whole command, loading included)"
+say ""
+say "| scene | POV-Ray wall | Lancer wall | ratio | POV-Ray peak | Lancer peak | Lancer load / build / render / write | pixels within ±$TOLERANCE | identical | max diff |"
+say "|---|---:|---:|---:|---:|---:|---|---:|---:|---:|"
+for scene in "${SCENES[@]}"; do
+  pw=$(field "$WORK/$scene.pov.runs" 1)
+  lw=$(field "$WORK/$scene.lancer.runs" 1)
+  pm=$(field "$WORK/$scene.pov.runs" 2)
+  lm=$(field "$WORK/$scene.lancer.runs" 2)
+  phases=$(printf '%.3f / %.3f / %.3f / %.3f s' "$(field "$WORK/$scene.lancer.runs" load_seconds)" \
+    "$(field "$WORK/$scene.lancer.runs" build_seconds)" "$(field "$WORK/$scene.lancer.runs" render_seconds)" \
+    "$(field "$WORK/$scene.lancer.runs" write_seconds)")
+  read -r _ _ _ identical _ _ within _ worst <"$WORK/$scene.compare"
+  say "$(printf '| %s | %.2f s | %.2f s | %.1fx | %.0f MiB | %.0f MiB | %s | %s | %s | %s |' \
+    "$scene" "$pw" "$lw" "$(echo "$pw / $lw" | bc -l)" "$(echo "$pm / 1024" | bc -l)" \
+    "$(echo "$lm / 1024" | bc -l)" "$phases" "$within" "$identical" "$worst")"
+done
+
+say ""
+say "## Lancer render phase, 1 vs $THREADS threads (median of $RUNS)"
+say ""
+say "| scene | 1 thread | $THREADS threads | speed-up |"
+say "|---|---:|---:|---:|"
+for scene in grid-1000 grid-1000000; do
+  for ((run = 0; run < RUNS; ++run)); do lancer_run "$scene" 1 "$scene.lancer1"; done
+  r1=$(field "$WORK/$scene.lancer1.runs" render_seconds)
+  rn=$(field "$WORK/$scene.lancer.runs" render_seconds)
+  say "$(printf '| %s | %.3f s | %.3f s | %.2fx |' "$scene" "$r1" "$rn" "$(echo "$r1 / $rn" | bc -l)")"
+done
+
+r3=$(field "$WORK/grid-1000.lancer.runs" render_seconds)
+r6=$(field "$WORK/grid-1000000.lancer.runs" render_seconds)
+say ""
+say "$(printf 'render time 10^6 / 10^3 spheres (%d threads): %.3f s / %.3f s = %.2fx' "$THREADS" "$r6" "$r3" "$(echo "$r6 / $r3" | bc -l)")"
+say "$(printf 'loading the 10^6 file (%s MB): %.3f s; BVH build 10^6: %.3f s; peak RSS of the 10^6 run: %.0f MiB' \
+  "$(($(stat -c %s "$WORK/grid-1000000.scn") / 1000000))" "$(field "$WORK/grid-1000000.lancer.runs" load_seconds)" \
+  "$(field "$WORK/grid-1000000.lancer.runs" build_seconds)" "$(echo "$(field "$WORK/grid-1000000.lancer.runs" 2) / 1024" | bc -l)")"
+
+say ""
+if [ -x "$BENCH/embree_compare" ]; then
+  say "## embree_compare (primary rays, closest hit)"
+  "$BENCH/embree_compare" 2>&1 | tee -a "$WORK/bench.log"
+else
+  say "embree_compare is not built (Embree 3 not found: install libembree-dev)"
+fi
+
+say ""
+say "## frontend_bench"
+"$BENCH/frontend_bench" --benchmark_min_time=0.5 2>&1 | grep -v '^\*\*\*' | tee -a "$WORK/bench.log"
+say ""
+say "# load average after: $(cut -d' ' -f1-3 /proc/loadavg); images and diffs in $WORK (*.lancer.png, *.pov.png, *.diff.png)"
