@@ -116,6 +116,13 @@ TEST(Plane, GrazingRayFarAwayStillHits) {
   EXPECT_NEAR(t, 1e6, 1);
 }
 
+TEST(Plane, RayParallelButForRoundingMisses) {
+  // A wall turned by a rounded pi/2: its normal keeps a 6e-17 component along y, so a vertical
+  // shadow ray "meets" it 1e17 units up. That is a miss, not a shadow.
+  const Plane wall{Normalize({1, 6.123233995736766e-17, 0}), 4};
+  EXPECT_EQ(IntersectPlane(wall, {{0, -1, 8}, {0, 1, 0}}, 1e-9, kNoHit), kNoHit);
+}
+
 TEST(Box, AxisAlignedBoxIsHitOnNearFace) {
   const Box box{{0, 0, 10}, {1, 2, 3}, Mat3::Identity()};
   EXPECT_DOUBLE_EQ(IntersectBox(box, {{0, 0, 0}, {0, 0, 1}}, 0, kNoHit), 7);
