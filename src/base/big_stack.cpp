@@ -12,8 +12,18 @@ struct Job {
   std::exception_ptr error;
 };
 
+// The lowest address of the current thread's stack, when RunWithStack made the thread.
+thread_local const char* t_stack_low = nullptr;
+
 void* RunJob(void* argument) {
   auto* job = static_cast<Job*>(argument);
+  pthread_attr_t attributes;
+  if (pthread_getattr_np(pthread_self(), &attributes) == 0) {
+    void* low = nullptr;
+    std::size_t size = 0;
+    if (pthread_attr_getstack(&attributes, &low, &size) == 0) t_stack_low = static_cast<const char*>(low);
+    pthread_attr_destroy(&attributes);
+  }
   try {
     (*job->work)();
   } catch (...) {
@@ -23,6 +33,12 @@ void* RunJob(void* argument) {
 }
 
 }  // namespace
+
+std::size_t StackLeft() {
+  if (t_stack_low == nullptr) return static_cast<std::size_t>(-1);
+  const char* here = static_cast<const char*>(__builtin_frame_address(0));
+  return here > t_stack_low ? static_cast<std::size_t>(here - t_stack_low) : 0;
+}
 
 bool RunWithStack(std::size_t stack_bytes, const std::function<void()>& work) {
   pthread_attr_t attributes;

@@ -1,5 +1,7 @@
 #include "lang/interpreter.h"
 
+#include "base/big_stack.h"
+
 #include <cstring>
 
 #include "lang/operations.h"
@@ -7,6 +9,9 @@
 
 namespace lancer::lang {
 namespace {
+
+// Stack kept free below the deepest call, for the work of reporting the error.
+constexpr std::size_t kStackReserve = 256 * 1024;
 
 // How many calls on the way to a run-time error get a note of their own.
 constexpr std::size_t kInnermostCallNotes = 3;
@@ -131,6 +136,11 @@ void Interpreter::Execute(const Stmt& statement) {
 
 void Interpreter::Call(const CallExpr& call) {
   const ProcDecl& procedure = *call.procedure;
+  if (StackLeft() < kStackReserve) {
+    Fail(DiagnosticKind::RecursionTooDeep, call.span,
+         "the recursion has used up the stack reserved for it after " + std::to_string(calls_.size()) +
+             " calls in progress; is a recursion missing its base case?");
+  }
   if (calls_.size() >= limits_.max_recursion_depth) {
     Fail(DiagnosticKind::RecursionTooDeep, call.span,
          "more than " + std::to_string(limits_.max_recursion_depth) +

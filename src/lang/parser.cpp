@@ -1,5 +1,7 @@
 #include "lang/parser.h"
 
+#include "base/big_stack.h"
+
 #include "lang/properties.h"
 
 namespace lancer::lang {
@@ -130,7 +132,8 @@ void Parser::UnclosedBlock(Span opener, std::string_view name) {
 }
 
 bool Parser::Enter() {
-  if (++depth_ <= limits_.max_nesting) return true;
+  // The limit, or the stack should a build's frames be larger than reserved for.
+  if (++depth_ <= limits_.max_nesting && StackLeft() > 256 * 1024) return true;
   if (!nesting_reported_) {
     nesting_reported_ = true;
     panic_ = false;

@@ -1,0 +1,153 @@
+#include "lang/parser.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace lancer::lang {
+namespace {
+
+// Parses `text` and prints each top-level item as an S-expression, for compact expectations.
+class Parsed {
+ public:
+  explicit Parsed(const std::string& text) : text_(text), parser_(text_, interner_, sink_, limits_) {
+    parser_.SetArena(&arena_);
+    TopLevel item;
+    while (parser_.Next(item)) items_.push_back(item);
+  }
+  std::string Expr(const lang::Expr* e) const {
+    switch (e->kind) {
+      case ExprKind::kInteger: return std::to_string(static_cast<const IntegerExpr*>(e)->value);
+      case ExprKind::kFloat: return std::to_string(static_cast<const FloatExpr*>(e)->value).substr(0, 4);
+      case ExprKind::kBool: return static_cast<const BoolExpr*>(e)->value ? "true" : "false";
+      case ExprKind::kPi: return "pi";
+      case ExprKind::kName: return std::string(interner_.Name(static_cast<const NameExpr*>(e)->name));
+      case ExprKind::kUnary: {
+        const auto* u = static_cast<const UnaryExpr*>(e);
+        return std::string("(") + (u->op == Operator::kNegate ? "-" : "not") + " " + Expr(u->operand) + ")";
+      }
+      case ExprKind::kBinary: {
+        const auto* b = static_cast<const BinaryExpr*>(e);
+        std::string op = OperatorName(b->op);
+        return "(" + op + " " + Expr(b->left) + " " + Expr(b->right) + ")";
+      }
+      case ExprKind::kCall: {
+        const auto* c = static_cast<const CallExpr*>(e);
+        std::string out = "(call " + std::string(interner_.Name(c->name));
+        for (const lang::Expr* a : c->arguments) out += " " + Expr(a);
+        return out + ")";
+      }
+      case ExprKind::kObject: {
+        const auto* o = static_cast<const ObjectExpr*>(e);
+        std::string out = "(object";
+        for (const Property& p : o->properties) out += " " + std::string(interner_.Name(p.name));
+        return out + ")";
+      }
+      case ExprKind::kTransform: {
+        const auto* t = static_cast<const TransformExpr*>(e);
+        return "(transform " + Expr(t->target) + " by " + std::to_string(t->by.size) + ")";
+      }
+      case ExprKind::kError: return "<error>";
+    }
+    return "?";
+  }
+  static std::string OperatorName(Operator op) {
+    switch (op) {
+      case Operator::kAdd: return "+";
+      case Operator::kSubtract: return "-";
+      case Operator::kMultiply: return "*";
+      case Operator::kDivide: return "/";
+      case Operator::kLess: return "<";
+      case Operator::kEqual: return "==";
+      case Operator::kAnd: return "and";
+      case Operator::kOr: return "or";
+      default: return "op";
+    }
+  }
+  // The value of the n-th top-level `let`.
+  std::string LetValue(std::size_t n) const {
+    return Expr(static_cast<const LetStmt*>(items_.at(n).statement)->value);
+  }
+  const std::vector<TopLevel>& items() const { return items_; }
+  const DiagnosticSink& sink() const { return sink_; }
+
+ private:
+  std::string text_;
+  Interner interner_;
+  DiagnosticSink sink_;
+  Limits limits_;
+  Arena arena_;
+  Parser parser_;
+  std::vector<TopLevel> items_;
+};
+
+TEST(Parser, PrecedenceFollowsTheTable) {
+  const Parsed parsed("let a = 1 + 2 * 3 - 4 let b = not x and y or z let c = -2 * 3 < 4 + 5");
+  EXPECT_EQ(parsed.sink().error_count(), 0u);
+  EXPECT_EQ(parsed.LetValue(0), "(- (+ 1 (* 2 3)) 4)");
+  EXPECT_EQ(parsed.LetValue(1), "(or (and (not x) y) z)");
+  EXPECT_EQ(parsed.LetValue(2), "(< (* (- 2) 3) (+ 4 5))");
+}
+
+TEST(Parser, BothSpellingsOfTheLogicalOperators) {
+  const Parsed parsed("let a = x && y || !z");
+  EXPECT_EQ(parsed.LetValue(0), "(or (and x y) (not z))");
+}
+
+TEST(Parser, ANameFollowedByAParenthesisIsACallEvenWithASpace) {
+  const Parsed parsed("let a = max (1, sin(pi)) repeat (b, 2)");
+  EXPECT_EQ(parsed.LetValue(0), "(call max 1 (call sin pi))");
+  ASSERT_EQ(parsed.items().size(), 2u);
+  EXPECT_EQ(parsed.items()[1].statement->kind, StmtKind::kCall);
+}
+
+TEST(Parser, ObjectsAndTransformsNest) {
+  const Parsed parsed("let s = translate rotate sphere radius 1 center 0,0,0 end by 1,2,3 end by 4,5,6 end");
+  EXPECT_EQ(parsed.LetValue(0), "(transform (transform (object radius center) by 3) by 3)");
+}
+
+TEST(Parser, StatementsNeedNoSeparator) {
+  const Parsed parsed("put a put b let c = 1 p(c) if true then put a else put b end");
+  EXPECT_EQ(parsed.items().size(), 5u);
+  EXPECT_EQ(parsed.sink().error_count(), 0u);
+}
+
+TEST(Parser, ProceduresKeepTheirParametersAndBody) {
+  const Parsed parsed("proc repeat (objet object, flottant dx, entier n) put object end");
+  ASSERT_EQ(parsed.items().size(), 1u);
+  const ProcDecl* proc = parsed.items()[0].procedure;
+  ASSERT_NE(proc, nullptr);
+  ASSERT_EQ(proc->parameters.size, 3u);
+  EXPECT_EQ(proc->parameters[0].type, Type::kObject);
+  EXPECT_EQ(proc->parameters[1].type, Type::kFloat);
+  EXPECT_EQ(proc->parameters[2].type, Type::kInt);
+  EXPECT_EQ(proc->body.size, 1u);
+}
+
+TEST(Parser, ASyntaxErrorGivesOneMessageAndParsingGoesOn) {
+  const Parsed parsed("let a = 1 + + 2 put b let c = ) put d");
+  EXPECT_EQ(parsed.sink().error_count(), 2u);
+  EXPECT_EQ(parsed.sink().diagnostics()[0].kind, DiagnosticKind::ExpectedExpression);
+  // 'put b' and 'put d' survive.
+  int puts = 0;
+  for (const TopLevel& item : parsed.items()) puts += item.statement && item.statement->kind == StmtKind::kPut;
+  EXPECT_EQ(puts, 2);
+}
+
+TEST(Parser, AnUnclosedBlockPointsBackAtItsOpening) {
+  const Parsed parsed("put sphere center 0,0,0 radius 1\nput light intensity 1 end");
+  ASSERT_EQ(parsed.sink().error_count(), 1u);
+  const Diagnostic& d = parsed.sink().diagnostics()[0];
+  EXPECT_EQ(d.kind, DiagnosticKind::UnclosedBlock);
+  ASSERT_EQ(d.notes.size(), 1u);
+  EXPECT_EQ(d.notes[0].span.begin, 4u);  // the 'sphere' keyword
+}
+
+TEST(Parser, ReservedWordsCannotBeNames) {
+  const Parsed parsed("let sphere = 1");
+  ASSERT_EQ(parsed.sink().error_count(), 1u);
+  EXPECT_EQ(parsed.sink().diagnostics()[0].kind, DiagnosticKind::ReservedWord);
+}
+
+}  // namespace
+}  // namespace lancer::lang
