@@ -3,7 +3,7 @@
 file(GLOB file_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 if(file_tests)
   add_executable(file_tests ${file_tests})
-  target_link_libraries(file_tests PRIVATE lancer_cli GTest::gtest_main)
+  target_link_libraries(file_tests PRIVATE lancer_cli GTest::gtest_main util)
   target_compile_definitions(file_tests PRIVATE LANCER_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                                 LANCER_BINARY="$<TARGET_FILE:lancer>")
   add_dependencies(file_tests lancer)

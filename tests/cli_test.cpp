@@ -1,6 +1,7 @@
 // The `lancer` binary as a user runs it: exit codes, messages, output files, signals.
 #include <fcntl.h>
 #include <poll.h>
+#include <pty.h>
 #include <signal.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -26,6 +27,7 @@ struct Result {
 };
 
 struct Options {
+  bool terminal_stderr = false;  // stderr on a pseudo-terminal instead of a pipe
   std::string cwd;
   std::vector<std::string> environment;  // extra NAME=VALUE
   int signal_after_ms = -1;               // send `signal_to_send` after this long
@@ -36,7 +38,11 @@ struct Options {
 Result Lancer(const std::vector<std::string>& arguments, const Options& options = {}) {
   int out_pipe[2], err_pipe[2];
   EXPECT_EQ(pipe(out_pipe), 0);
-  EXPECT_EQ(pipe(err_pipe), 0);
+  if (options.terminal_stderr) {
+    EXPECT_EQ(openpty(&err_pipe[0], &err_pipe[1], nullptr, nullptr, nullptr), 0);
+  } else {
+    EXPECT_EQ(pipe(err_pipe), 0);
+  }
   const pid_t pid = fork();
   if (pid == 0) {
     dup2(out_pipe[1], 1);
@@ -76,6 +82,7 @@ Result Lancer(const std::vector<std::string>& arguments, const Options& options 
       if (fds[i].fd < 0 || !(fds[i].revents & (POLLIN | POLLHUP))) continue;
       char buffer[4096];
       const ssize_t got = read(fds[i].fd, buffer, sizeof buffer);
+      // A pseudo-terminal reports EIO, not end of file, once the child has closed it.
       if (got <= 0) {
         close(fds[i].fd);
         fds[i].fd = -1;
@@ -154,6 +161,31 @@ TEST_F(Cli, ColourOnlyWhenAskedAndNeverWithNoColor) {
   // stderr is a pipe here, so auto means no colour.
   EXPECT_EQ(Lancer({"check", scene}).err.find("\033["), std::string::npos);
   EXPECT_EQ(Lancer({"check", "--color=never", scene}).err.find("\033["), std::string::npos);
+}
+
+TEST_F(Cli, OnATerminalColourIsOnUnlessNoColorIsSet) {
+  const std::string scene = Write("bad.scn", "put 1\n");
+  Options terminal;
+  terminal.terminal_stderr = true;
+  EXPECT_NE(Lancer({"check", scene}, terminal).err.find("\033[1;31merror:"), std::string::npos);
+  terminal.environment = {"NO_COLOR=1"};
+  const Result plain = Lancer({"check", scene}, terminal);
+  EXPECT_EQ(plain.err.find("\033["), std::string::npos);
+  EXPECT_NE(plain.err.find("error: 'put' needs an object"), std::string::npos);
+}
+
+TEST_F(Cli, OnATerminalRenderShowsProgress) {
+  Options terminal;
+  terminal.terminal_stderr = true;
+  const Result run = Lancer({"render", kAnnexA, "-o", (dir_ / "a.png").string(), "--width", "400", "--height", "300"},
+                            terminal);
+  EXPECT_EQ(run.exit_code, 0);
+  EXPECT_NE(run.err.find("100%"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("elapsed"), std::string::npos) << run.err;
+  const Result quiet = Lancer(
+      {"render", kAnnexA, "-o", (dir_ / "b.png").string(), "--width", "40", "--height", "30", "--quiet"}, terminal);
+  EXPECT_EQ(quiet.err, "");
+  EXPECT_EQ(quiet.out, "");
 }
 
 TEST_F(Cli, JsonDiagnosticsOnStdout) {
