@@ -2,6 +2,7 @@
 // in comments the runner reads:
 //   # expect: ok (N objects, M lights)        the scene is correct and builds this scene
 //   # expect-error: L:C message                one error, at line L, column C (in order)
+//   # expect-warning: L:C message              one warning (in order); warnings do not fail a scene
 //   # expect-note: L:C message                 when present, the notes must match too (in order)
 //   # args: --max-steps 1000                   front-end limits to run with
 // With LANCER_UPDATE_EXPECTATIONS=1 the runner rewrites the expectations of failing files
@@ -38,6 +39,7 @@ std::string ReadText(const fs::path& path) {
 struct Expectations {
   std::string ok;  // "ok (N objects, M lights)" or empty
   std::vector<std::string> errors;
+  std::vector<std::string> warnings;
   std::vector<std::string> notes;
   std::vector<std::string> args;
 };
@@ -57,6 +59,7 @@ Expectations ReadExpectations(const std::string& text) {
   while (std::getline(lines, line)) {
     std::string value;
     if (after("# expect-error: ", value)) expectations.errors.push_back(value);
+    else if (after("# expect-warning: ", value)) expectations.warnings.push_back(value);
     else if (after("# expect-note: ", value)) expectations.notes.push_back(value);
     else if (after("# expect: ", value)) expectations.ok = value;
     else if (after("# args: ", value)) {
@@ -75,6 +78,7 @@ std::string At(const lang::SourceFile& source, lang::Span span, const std::strin
 struct Outcome {
   std::string ok;
   std::vector<std::string> errors;
+  std::vector<std::string> warnings;
   std::vector<std::string> notes;
   std::set<lang::DiagnosticKind> kinds;
 };
@@ -94,7 +98,8 @@ Outcome Run(const fs::path& path, const Expectations& expectations) {
                  std::to_string(result.scene->lights.size()) + " lights)";
   }
   for (const lang::Diagnostic& d : result.diagnostics) {
-    outcome.errors.push_back(At(source, d.span, d.message));
+    (d.severity == lang::Severity::Error ? outcome.errors : outcome.warnings)
+        .push_back(At(source, d.span, d.message));
     outcome.kinds.insert(d.kind);
     for (const lang::Note& note : d.notes) outcome.notes.push_back(At(source, note.span, note.message));
   }
@@ -146,11 +151,13 @@ std::set<lang::DiagnosticKind> RunFolder(const std::string& folder, bool must_fa
     if (must_fail) {
       EXPECT_TRUE(expected.ok.empty()) << "an invalid scene cannot expect ok";
       EXPECT_FALSE(expected.errors.empty()) << "an invalid scene must expect at least one error";
+      if (expected.errors.empty()) continue;
     } else {
       EXPECT_FALSE(expected.ok.empty()) << "a valid scene must say '# expect: ok (…)'";
     }
     const bool with_notes = !expected.notes.empty();
     const bool matches = expected.ok == actual.ok && expected.errors == actual.errors &&
+                         expected.warnings == actual.warnings &&
                          (!with_notes || expected.notes == actual.notes);
     if (!matches && update && must_fail) {
       Rewrite(path, actual, with_notes);
@@ -158,6 +165,7 @@ std::set<lang::DiagnosticKind> RunFolder(const std::string& folder, bool must_fa
     }
     EXPECT_EQ(expected.ok, actual.ok);
     EXPECT_EQ(expected.errors, actual.errors);
+    EXPECT_EQ(expected.warnings, actual.warnings);
     if (with_notes) {
       EXPECT_EQ(expected.notes, actual.notes);
     }

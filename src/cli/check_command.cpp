@@ -63,11 +63,12 @@ int CheckCommand(const std::vector<std::string>& argument_list) {
     const lang::LoadResult result = lang::LoadScene(source, options.limits);
     if (options.json) {
       lang::AppendJson(source, result.diagnostics, json, first);
-    } else if (result.scene) {
-      std::printf("%s: ok (%zu objects, %zu lights)\n", path.c_str(), result.scene->ObjectCount(),
-                  result.scene->lights.size());
     } else {
       PrintDiagnostics(source, result.diagnostics, options);
+      if (result.scene) {
+        std::printf("%s: ok (%zu objects, %zu lights)\n", path.c_str(), result.scene->ObjectCount(),
+                    result.scene->lights.size());
+      }
     }
     if (!result.scene && status == kExitOk) status = kExitSceneError;
   }

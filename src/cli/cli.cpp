@@ -38,10 +38,9 @@ void PrintDiagnostics(const lang::SourceFile& source, const std::vector<lang::Di
   }
   const std::string text = lang::RenderText(source, diagnostics, color);
   std::fwrite(text.data(), 1, text.size(), stderr);
-  if (!diagnostics.empty()) {
-    const std::size_t count = diagnostics.size();
-    std::fprintf(stderr, "%s: %zu %s\n", source.name().c_str(), count, count == 1 ? "error" : "errors");
-  }
+  std::size_t errors = 0;
+  for (const lang::Diagnostic& d : diagnostics) errors += d.severity == lang::Severity::Error;
+  if (errors > 0) std::fprintf(stderr, "%s: %zu %s\n", source.name().c_str(), errors, errors == 1 ? "error" : "errors");
 }
 
 int Main(int argc, char** argv) {

@@ -199,6 +199,7 @@ int RenderCommand(const std::vector<std::string>& argument_list) {
       }
       return kExitSceneError;
     }
+    if (!result.diagnostics.empty()) PrintDiagnostics(source, result.diagnostics, front_end);  // warnings
     scene = std::move(result.scene);
   }
   const double load_seconds = Seconds(load_start);

@@ -20,6 +20,18 @@ const char* kReset = "\033[0m";
 
 bool IsContinuationByte(char c) { return (static_cast<unsigned char>(c) & 0xC0) == 0x80; }
 
+// Length of the well-formed UTF-8 character at text[i], or 0 for a byte that starts none.
+std::size_t CharacterLength(std::string_view text, std::size_t i) {
+  const unsigned char lead = static_cast<unsigned char>(text[i]);
+  if (lead < 0x80) return 1;
+  const std::size_t length = lead >= 0xF0 && lead <= 0xF4 ? 4 : lead >= 0xE0 ? 3 : lead >= 0xC2 && lead < 0xE0 ? 2 : 0;
+  if (length == 0 || i + length > text.size()) return 0;
+  for (std::size_t k = 1; k < length; ++k) {
+    if (!IsContinuationByte(text[i + k])) return 0;
+  }
+  return length;
+}
+
 // Lines longer than this are shown as a window around the span.
 constexpr std::uint32_t kMaxShownBytes = 160;
 
@@ -42,18 +54,25 @@ void AppendExcerpt(const SourceFile& source, Span span, bool color, std::string&
   out += number;
   out += " | ";
   if (cut_front) out += "...";
-  // Control characters would garble the terminal: show them as '?'.
-  for (std::uint32_t i = line_begin; i < line_end; ++i) {
+  // Control characters and bytes that are not UTF-8 would garble the terminal: show '?'.
+  for (std::uint32_t i = line_begin; i < line_end;) {
     const char c = text[i];
-    out += (static_cast<unsigned char>(c) < 0x20 && c != '\t') ? '?' : c;
+    const std::size_t length = CharacterLength(text, i);
+    if (length == 0 || (static_cast<unsigned char>(c) < 0x20 && c != '\t')) {
+      out += '?';
+      ++i;
+    } else {
+      out.append(text.substr(i, length));
+      i += static_cast<std::uint32_t>(length);
+    }
   }
   if (cut_back) out += "...";
   out += "\n      | ";
   if (cut_front) out += "   ";
   // The underline copies tabs from the prefix so that it lines up.
-  for (std::uint32_t i = line_begin; i < span.begin && i < line_end; ++i) {
-    if (IsContinuationByte(text[i])) continue;
+  for (std::uint32_t i = line_begin; i < span.begin && i < line_end;) {
     out += text[i] == '\t' ? '\t' : ' ';
+    i += static_cast<std::uint32_t>(std::max<std::size_t>(1, CharacterLength(text, i)));
   }
   if (color) out += kGreen;
   out += '^';
@@ -129,6 +148,11 @@ const std::vector<DiagnosticKind>& AllKinds() {
 Diagnostic& DiagnosticSink::Error(DiagnosticKind kind, Span span, std::string message) {
   ++error_count_;
   diagnostics_.push_back({kind, Severity::Error, span, std::move(message), {}});
+  return diagnostics_.back();
+}
+
+Diagnostic& DiagnosticSink::Warning(DiagnosticKind kind, Span span, std::string message) {
+  diagnostics_.push_back({kind, Severity::Warning, span, std::move(message), {}});
   return diagnostics_.back();
 }
 

@@ -40,6 +40,8 @@ struct Diagnostic {
 class DiagnosticSink {
  public:
   Diagnostic& Error(DiagnosticKind kind, Span span, std::string message);
+  // A warning does not make the scene incorrect.
+  Diagnostic& Warning(DiagnosticKind kind, Span span, std::string message);
   std::size_t error_count() const { return error_count_; }
   bool empty() const { return diagnostics_.empty(); }
   const std::vector<Diagnostic>& diagnostics() const { return diagnostics_; }

@@ -222,10 +222,16 @@ Token Lexer::Next() {
         if (static_cast<unsigned char>(text_[pos_]) >= 0x80) {
           const std::size_t length = Utf8Length(nullptr);
           if (length == 0) {
-            char code[8];
-            std::snprintf(code, sizeof code, "0x%02x", static_cast<unsigned char>(text_[pos_]));
-            sink_.Error(DiagnosticKind::InvalidUtf8, {pos_, pos_ + 1},
-                        std::string("invalid UTF-8 byte ") + code + " in a comment (scene files are UTF-8 text)");
+            // Only a warning: a comment does not change the scene, and files saved as
+            // Latin-1 with accented comments are common. Once per file is enough.
+            if (!warned_comment_encoding_) {
+              warned_comment_encoding_ = true;
+              char code[8];
+              std::snprintf(code, sizeof code, "0x%02x", static_cast<unsigned char>(text_[pos_]));
+              sink_.Warning(DiagnosticKind::InvalidUtf8, {pos_, pos_ + 1},
+                            std::string("invalid UTF-8 byte ") + code +
+                                " in a comment; scene files are UTF-8 text (was this one saved as Latin-1?)");
+            }
             ++pos_;
           } else {
             pos_ += static_cast<std::uint32_t>(length);

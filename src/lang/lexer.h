@@ -32,6 +32,7 @@ class Lexer {
   Interner& interner_;
   DiagnosticSink& sink_;
   std::size_t max_identifier_length_;
+  bool warned_comment_encoding_ = false;
 };
 
 }  // namespace lancer::lang
