@@ -44,13 +44,14 @@ Interpreter::Interpreter(const Interner& interner, const Limits& limits, scene::
     : interner_(interner), limits_(limits), scene_(scene) {}
 
 void Interpreter::Fail(DiagnosticKind kind, Span span, std::string message) {
-  Failure failure{{kind, Severity::Error, span, std::move(message), {}}};
+  if (failure_) return;
+  failure_ = Diagnostic{kind, Severity::Error, span, std::move(message), {}};
+  Diagnostic& failure = *failure_;
   // Innermost calls first, then the outermost one, which the user wrote at the top level.
   const std::size_t depth = calls_.size();
   for (std::size_t i = 0; i < depth && i < kInnermostCallNotes; ++i) {
     const CallExpr& call = *calls_[depth - 1 - i];
-    failure.diagnostic.notes.push_back(
-        {call.span, "in this call to '" + std::string(interner_.Name(call.name)) + "'"});
+    failure.notes.push_back({call.span, "in this call to '" + std::string(interner_.Name(call.name)) + "'"});
   }
   if (depth > kInnermostCallNotes) {
     const CallExpr& outermost = *calls_.front();
@@ -59,29 +60,29 @@ void Interpreter::Fail(DiagnosticKind kind, Span span, std::string message) {
     if (hidden > 0) {
       message += " (" + std::to_string(hidden) + (hidden == 1 ? " call" : " calls") + " in between not shown)";
     }
-    failure.diagnostic.notes.push_back({outermost.span, std::move(message)});
+    failure.notes.push_back({outermost.span, std::move(message)});
   }
-  throw failure;
 }
 
-void Interpreter::Step(Span span) {
-  if (++steps_ > limits_.max_steps) {
-    Fail(DiagnosticKind::TooManySteps, span,
-         "the scene ran for more than " + std::to_string(limits_.max_steps) +
-             " steps; is a recursion missing its base case? (raise the limit with --max-steps)");
-  }
+bool Interpreter::Step(Span span) {
+  if (++steps_ <= limits_.max_steps) return true;
+  Fail(DiagnosticKind::TooManySteps, span,
+       "the scene ran for more than " + std::to_string(limits_.max_steps) +
+           " steps; is a recursion missing its base case? (raise the limit with --max-steps)");
+  return false;
 }
 
 std::optional<Diagnostic> Interpreter::Run(const Stmt& statement) {
-  try {
-    Execute(statement);
-  } catch (Failure& failure) {
-    calls_.clear();
-    stack_.clear();
-    frame_base_ = 0;
-    return std::move(failure.diagnostic);
-  }
-  return std::nullopt;
+  Execute(statement);
+  if (!failure_) return std::nullopt;
+  // A failure unwinds by returning (no exception: unwinding a very deep stack is slow, and
+  // sanitizers mis-handle it); every frame has been popped on the way.
+  std::optional<Diagnostic> failure = std::move(failure_);
+  failure_.reset();
+  calls_.clear();
+  stack_.clear();
+  frame_base_ = 0;
+  return failure;
 }
 
 Value& Interpreter::SlotValue(const Slot& slot) {
@@ -91,21 +92,26 @@ Value& Interpreter::SlotValue(const Slot& slot) {
 }
 
 void Interpreter::ExecuteBlock(List<Stmt*> statements) {
-  for (const Stmt* statement : statements) Execute(*statement);
+  for (const Stmt* statement : statements) {
+    Execute(*statement);
+    if (failure_) return;
+  }
 }
 
 void Interpreter::Execute(const Stmt& statement) {
-  Step(statement.span);
+  if (!Step(statement.span)) return;
   switch (statement.kind) {
     case StmtKind::kLet: {
       const auto& let = static_cast<const LetStmt&>(statement);
       Value value = Evaluate(*let.value);
+      if (failure_) return;
       SlotValue(let.slot) = std::move(value);
       return;
     }
     case StmtKind::kPut: {
       const auto& put = static_cast<const PutStmt&>(statement);
       const Value value = Evaluate(*put.value);
+      if (failure_) return;
       Put(*value.object, put.value->span);
       return;
     }
@@ -114,7 +120,9 @@ void Interpreter::Execute(const Stmt& statement) {
       return;
     case StmtKind::kIf: {
       const auto& branch = static_cast<const IfStmt&>(statement);
-      ExecuteBlock(Evaluate(*branch.condition).boolean ? branch.then_branch : branch.else_branch);
+      const Value condition = Evaluate(*branch.condition);
+      if (failure_) return;
+      ExecuteBlock(condition.boolean ? branch.then_branch : branch.else_branch);
       return;
     }
     case StmtKind::kAmbient: {
@@ -122,7 +130,8 @@ void Interpreter::Execute(const Stmt& statement) {
       double values[3];
       for (std::uint32_t i = 0; i < ambient.values.size; ++i) {
         values[i] = EvaluateNumber(*ambient.values[i]);
-        if (auto error = CheckAmbientValue(values[i])) Fail(error->kind, ambient.values[i]->span, error->message);
+        if (failure_) return;
+        if (auto error = CheckAmbientValue(values[i])) return Fail(error->kind, ambient.values[i]->span, error->message);
       }
       scene_.ambient = ambient.values.size == 3 ? Vec3{values[0], values[1], values[2]}
                                                 : Vec3{values[0], values[0], values[0]};
@@ -137,21 +146,25 @@ void Interpreter::Execute(const Stmt& statement) {
 void Interpreter::Call(const CallExpr& call) {
   const ProcDecl& procedure = *call.procedure;
   if (StackLeft() < kStackReserve) {
-    Fail(DiagnosticKind::RecursionTooDeep, call.span,
-         "the recursion has used up the stack reserved for it after " + std::to_string(calls_.size()) +
-             " calls in progress; is a recursion missing its base case?");
+    return Fail(DiagnosticKind::RecursionTooDeep, call.span,
+                "the recursion has used up the stack reserved for it after " + std::to_string(calls_.size()) +
+                    " calls in progress; is a recursion missing its base case?");
   }
   if (calls_.size() >= limits_.max_recursion_depth) {
-    Fail(DiagnosticKind::RecursionTooDeep, call.span,
-         "more than " + std::to_string(limits_.max_recursion_depth) +
-             " calls in progress at once; is a recursion missing its base case? (raise the limit with "
-             "--max-recursion)");
+    return Fail(DiagnosticKind::RecursionTooDeep, call.span,
+                "more than " + std::to_string(limits_.max_recursion_depth) +
+                    " calls in progress at once; is a recursion missing its base case? (raise the limit with "
+                    "--max-recursion)");
   }
   const std::size_t base = stack_.size();
   // Arguments are evaluated in the caller's frame, then become the callee's first slots.
   stack_.resize(base + procedure.frame_size);
   for (std::uint32_t i = 0; i < call.arguments.size; ++i) {
     Value argument = Evaluate(*call.arguments[i]);
+    if (failure_) {
+      stack_.resize(base);
+      return;
+    }
     if (procedure.parameters[i].type == Type::kFloat && argument.type == Type::kInt) {
       argument = Value::Float(static_cast<double>(argument.integer));
     }
@@ -196,7 +209,7 @@ scene::MaterialId Interpreter::Intern(const scene::Material& material) {
 
 void Interpreter::Put(const Object& object, Span span) {
   if (++objects_ > limits_.max_objects) {
-    Fail(DiagnosticKind::TooManyObjects, span,
+    return Fail(DiagnosticKind::TooManyObjects, span,
          "the scene puts more than " + std::to_string(limits_.max_objects) +
              " shapes and lights (raise the limit with --max-objects)");
   }
@@ -225,28 +238,32 @@ Value Interpreter::Evaluate(const Expr& expr) {
       return SlotValue(static_cast<const NameExpr&>(expr).slot);
     case ExprKind::kUnary: {
       const auto& unary = static_cast<const UnaryExpr&>(expr);
+      const Value operand = Evaluate(*unary.operand);
+      if (failure_) return {};
       Value result;
-      if (auto error = ApplyUnary(unary.op, Evaluate(*unary.operand), result)) {
-        Fail(error->kind, expr.span, error->message);
-      }
+      if (auto error = ApplyUnary(unary.op, operand, result)) Fail(error->kind, expr.span, error->message);
       return result;
     }
     case ExprKind::kBinary: {
       const auto& binary = static_cast<const BinaryExpr&>(expr);
       const Value left = Evaluate(*binary.left);
+      if (failure_) return {};
       // 'and' and 'or' evaluate their right operand only when it decides.
       if (binary.op == Operator::kAnd && !left.boolean) return Value::Bool(false);
       if (binary.op == Operator::kOr && left.boolean) return Value::Bool(true);
+      const Value right = Evaluate(*binary.right);
+      if (failure_) return {};
       Value result;
-      if (auto error = ApplyBinary(binary.op, left, Evaluate(*binary.right), result)) {
-        Fail(error->kind, expr.span, error->message);
-      }
+      if (auto error = ApplyBinary(binary.op, left, right, result)) Fail(error->kind, expr.span, error->message);
       return result;
     }
     case ExprKind::kCall: {
       const auto& call = static_cast<const CallExpr&>(expr);
       Value arguments[2];
-      for (std::uint32_t i = 0; i < call.arguments.size; ++i) arguments[i] = Evaluate(*call.arguments[i]);
+      for (std::uint32_t i = 0; i < call.arguments.size; ++i) {
+        arguments[i] = Evaluate(*call.arguments[i]);
+        if (failure_) return {};
+      }
       Value result;
       if (auto error = CallBuiltin(call.name, interner_, {arguments, call.arguments.size}, result)) {
         Fail(error->kind, expr.span, error->message);
@@ -259,6 +276,7 @@ Value Interpreter::Evaluate(const Expr& expr) {
   }
   // Literals are always constant; kError never reaches a run (the checker reported it).
   Fail(DiagnosticKind::ExpectedExpression, expr.span, "internal error: unchecked expression");
+  return {};
 }
 
 Value Interpreter::EvaluateObject(const ObjectExpr& object) {
@@ -270,8 +288,10 @@ Value Interpreter::EvaluateObject(const ObjectExpr& object) {
     out.count = static_cast<std::uint8_t>(property.values.size);
     for (std::uint32_t k = 0; k < property.values.size; ++k) {
       out.values[k] = EvaluateNumber(*property.values[k]);
+      if (failure_) return {};
       if (auto error = CheckPropertyValue(object.object, property.name, interner_, out.values[k])) {
         Fail(error->kind, property.values[k]->span, error->message);
+        return {};
       }
     }
   }
@@ -286,8 +306,9 @@ void Interpreter::EvaluateCamera(const ObjectExpr& object) {
     out.name = property.name;
     out.count = 1;
     out.values[0] = EvaluateNumber(*property.values[0]);
+    if (failure_) return;
     if (auto error = CheckPropertyValue(ObjectKind::kCamera, property.name, interner_, out.values[0])) {
-      Fail(error->kind, property.values[0]->span, error->message);
+      return Fail(error->kind, property.values[0]->span, error->message);
     }
   }
   scene_.camera = BuildCamera({values, count});
@@ -295,11 +316,16 @@ void Interpreter::EvaluateCamera(const ObjectExpr& object) {
 
 Value Interpreter::EvaluateTransform(const TransformExpr& transform) {
   const Value target = Evaluate(*transform.target);
+  if (failure_) return {};
   double by[3] = {0, 0, 0};
   for (std::uint32_t k = 0; k < transform.by.size; ++k) {
     by[k] = EvaluateNumber(*transform.by[k]);
+    if (failure_) return {};
     if (transform.transform == TransformKind::kScale) {
-      if (auto error = CheckScaleFactor(by[k])) Fail(error->kind, transform.by[k]->span, error->message);
+      if (auto error = CheckScaleFactor(by[k])) {
+        Fail(error->kind, transform.by[k]->span, error->message);
+        return {};
+      }
     }
   }
   return Value::Obj(std::make_shared<const Object>(

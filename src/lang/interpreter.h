@@ -22,11 +22,10 @@ class Interpreter {
   std::optional<Diagnostic> Run(const Stmt& statement);
 
  private:
-  struct Failure {
-    Diagnostic diagnostic;
-  };
-  [[noreturn]] void Fail(DiagnosticKind kind, Span span, std::string message);
-  void Step(Span span);
+  // Records the first run-time error; every caller returns as soon as failure_ is set.
+  void Fail(DiagnosticKind kind, Span span, std::string message);
+  // Counts one statement; false (and failed) past the limit.
+  bool Step(Span span);
 
   void Execute(const Stmt& statement);
   void ExecuteBlock(List<Stmt*> statements);
@@ -47,6 +46,7 @@ class Interpreter {
   std::vector<Value> stack_;
   std::size_t frame_base_ = 0;
   std::vector<const CallExpr*> calls_;  // the calls in progress, outermost first
+  std::optional<Diagnostic> failure_;
   std::uint64_t steps_ = 0;
   std::uint64_t objects_ = 0;
 
