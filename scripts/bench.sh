@@ -119,8 +119,8 @@ done
 say ""
 say "## Lancer vs POV-Ray 3.7, end to end (wall clock of the whole command, loading included)"
 say ""
-say "| scene | POV-Ray wall | Lancer wall | ratio | POV-Ray peak | Lancer peak | Lancer load / build / render / write | pixels within ±$TOLERANCE | identical | max diff |"
-say "|---|---:|---:|---:|---:|---:|---|---:|---:|---:|"
+say "| scene | POV-Ray wall | Lancer wall | ratio | POV-Ray peak | Lancer peak | Lancer load / build / render / write | pixels within ±$TOLERANCE | identical | off by 1 | max diff |"
+say "|---|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|"
 for scene in "${SCENES[@]}"; do
   pw=$(field "$WORK/$scene.pov.runs" 1)
   lw=$(field "$WORK/$scene.lancer.runs" 1)
@@ -129,10 +129,10 @@ for scene in "${SCENES[@]}"; do
   phases=$(printf '%.3f / %.3f / %.3f / %.3f s' "$(field "$WORK/$scene.lancer.runs" load_seconds)" \
     "$(field "$WORK/$scene.lancer.runs" build_seconds)" "$(field "$WORK/$scene.lancer.runs" render_seconds)" \
     "$(field "$WORK/$scene.lancer.runs" write_seconds)")
-  read -r _ _ _ identical _ _ within _ worst <"$WORK/$scene.compare"
-  say "$(printf '| %s | %.2f s | %.2f s | %.1fx | %.0f MiB | %.0f MiB | %s | %s | %s | %s |' \
+  read -r _ _ _ identical _ _ within _ worst _ one <"$WORK/$scene.compare"
+  say "$(printf '| %s | %.2f s | %.2f s | %.1fx | %.0f MiB | %.0f MiB | %s | %s | %s | %s | %s |' \
     "$scene" "$pw" "$lw" "$(echo "$pw / $lw" | bc -l)" "$(echo "$pm / 1024" | bc -l)" \
-    "$(echo "$lm / 1024" | bc -l)" "$phases" "$within" "$identical" "$worst")"
+    "$(echo "$lm / 1024" | bc -l)" "$phases" "$within" "$identical" "$one" "$worst")"
 done
 
 say ""

@@ -3,7 +3,7 @@
 //   image_compare A B [--tolerance T] [--diff DIFF.png]
 //
 // A pixel's difference is the largest of its three channel differences (0..255). Prints one
-// line: "pixels P identical I% within T W% max D", and with --diff writes an image whose pixels
+// line: "pixels P identical I% within T W% max D off-by-1 O%", and with --diff writes an image whose pixels
 // are black where the two agree within T and show the difference (amplified x16, channel by
 // channel) elsewhere. Reads PNG or PPM (render::ReadImage: stored values, no gamma transform).
 // Exit code 0 when both images are read and have the same size, 2 otherwise.
@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   const long pixels = static_cast<long>(a->width) * a->height;
-  long identical = 0, within = 0;
+  long identical = 0, within = 0, off_by_one = 0;
   int worst = 0;
   lancer::render::Image diff{a->width, a->height, std::vector<std::uint8_t>(pixels * 3, 0)};
   for (long p = 0; p < pixels; ++p) {
@@ -59,14 +59,16 @@ int main(int argc, char** argv) {
       difference = std::max(difference, std::abs(a->rgb[p * 3 + c] - b->rgb[p * 3 + c]));
     worst = std::max(worst, difference);
     identical += difference == 0;
+    off_by_one += difference == 1;
     within += difference <= tolerance;
     if (difference > tolerance)
       for (int c = 0; c < 3; ++c)
         diff.rgb[p * 3 + c] =
             static_cast<std::uint8_t>(std::min(255, 16 * std::abs(a->rgb[p * 3 + c] - b->rgb[p * 3 + c])));
   }
-  std::printf("pixels %ld identical %.3f%% within %d %.3f%% max %d\n", pixels,
-              100.0 * identical / pixels, tolerance, 100.0 * within / pixels, worst);
+  std::printf("pixels %ld identical %.3f%% within %d %.3f%% max %d off-by-1 %.3f%%\n", pixels,
+              100.0 * identical / pixels, tolerance, 100.0 * within / pixels, worst,
+              100.0 * off_by_one / pixels);
   if (!diff_path.empty()) {
     if (const std::optional<std::string> failure = lancer::render::WriteImage(diff_path, diff)) {
       std::fprintf(stderr, "image_compare: %s\n", failure->c_str());
