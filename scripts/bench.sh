@@ -103,6 +103,9 @@ field() {
   fi
 }
 
+# best FILE JSONKEY: the smallest value of a --stats key over the runs.
+best() { cut -d' ' -f3- "$1" | jq -r ".$2" | sort -g | head -n 1; }
+
 # --- 4, 5. Both renderers, then the pixels -------------------------------------------------
 rm -f "$WORK"/*.runs
 for scene in "${SCENES[@]}"; do
@@ -136,24 +139,28 @@ for scene in "${SCENES[@]}"; do
 done
 
 say ""
-say "## Lancer render phase, 1 vs $THREADS threads (median of $RUNS)"
+say "## Lancer render phase, 1 vs $THREADS threads ($RUNS runs each; best = least disturbed by other load)"
 say ""
-say "| scene | 1 thread | $THREADS threads | speed-up |"
-say "|---|---:|---:|---:|"
+say "| scene | 1 thread median | $THREADS threads median | speed-up | 1 thread best | $THREADS threads best | speed-up |"
+say "|---|---:|---:|---:|---:|---:|---:|"
 for scene in grid-1000 grid-1000000; do
   for ((run = 0; run < RUNS; ++run)); do lancer_run "$scene" 1 "$scene.lancer1"; done
   r1=$(field "$WORK/$scene.lancer1.runs" render_seconds)
   rn=$(field "$WORK/$scene.lancer.runs" render_seconds)
-  say "$(printf '| %s | %.3f s | %.3f s | %.2fx |' "$scene" "$r1" "$rn" "$(echo "$r1 / $rn" | bc -l)")"
+  b1=$(best "$WORK/$scene.lancer1.runs" render_seconds)
+  bn=$(best "$WORK/$scene.lancer.runs" render_seconds)
+  say "$(printf '| %s | %.3f s | %.3f s | %.2fx | %.3f s | %.3f s | %.2fx |' "$scene" "$r1" "$rn" \
+    "$(echo "$r1 / $rn" | bc -l)" "$b1" "$bn" "$(echo "$b1 / $bn" | bc -l)")"
 done
 
 r3=$(field "$WORK/grid-1000.lancer.runs" render_seconds)
 r6=$(field "$WORK/grid-1000000.lancer.runs" render_seconds)
 say ""
 say "$(printf 'render time 10^6 / 10^3 spheres (%d threads): %.3f s / %.3f s = %.2fx' "$THREADS" "$r6" "$r3" "$(echo "$r6 / $r3" | bc -l)")"
-say "$(printf 'loading the 10^6 file (%s MB): %.3f s; BVH build 10^6: %.3f s; peak RSS of the 10^6 run: %.0f MiB' \
-  "$(($(stat -c %s "$WORK/grid-1000000.scn") / 1000000))" "$(field "$WORK/grid-1000000.lancer.runs" load_seconds)" \
-  "$(field "$WORK/grid-1000000.lancer.runs" build_seconds)" "$(echo "$(field "$WORK/grid-1000000.lancer.runs" 2) / 1024" | bc -l)")"
+g6=$WORK/grid-1000000.lancer.runs
+say "$(printf 'loading the 10^6 file (%s MB): %.3f s (best %.3f s); BVH build 10^6: %.3f s (best %.3f s); peak RSS of the 10^6 run: %.0f MiB' \
+  "$(($(stat -c %s "$WORK/grid-1000000.scn") / 1000000))" "$(field "$g6" load_seconds)" "$(best "$g6" load_seconds)" \
+  "$(field "$g6" build_seconds)" "$(best "$g6" build_seconds)" "$(echo "$(field "$g6" 2) / 1024" | bc -l)")"
 
 say ""
 if [ -x "$BENCH/embree_compare" ]; then
