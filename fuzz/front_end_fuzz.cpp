@@ -4,14 +4,11 @@
 #include <cstdint>
 #include <string>
 
+#include "fuzz_limits.h"
 #include "lang/load_scene.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  lancer::lang::Limits limits;
-  limits.max_nesting = 200;
-  limits.max_recursion_depth = 2000;
-  limits.max_steps = 200'000;
-  limits.max_objects = 20'000;
+  const lancer::lang::Limits limits = lancer::fuzz::SmallLimits();
   const lancer::lang::SourceFile source("fuzz.scn", std::string(reinterpret_cast<const char*>(data), size));
   const lancer::lang::LoadResult result = lancer::lang::LoadScene(source, limits);
   // Printing is part of the contract too: every span must be printable.

@@ -5,15 +5,12 @@
 #include <cstdint>
 #include <string>
 
+#include "fuzz_limits.h"
 #include "lang/load_scene.h"
 #include "render/renderer.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  lancer::lang::Limits limits;
-  limits.max_nesting = 200;
-  limits.max_recursion_depth = 2000;
-  limits.max_steps = 100'000;
-  limits.max_objects = 2'000;
+  const lancer::lang::Limits limits = lancer::fuzz::SmallLimits();
   const lancer::lang::SourceFile source("fuzz.scn", std::string(reinterpret_cast<const char*>(data), size));
   const lancer::lang::LoadResult result = lancer::lang::LoadScene(source, limits);
   if (!result.scene) return 0;

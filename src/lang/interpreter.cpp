@@ -10,6 +10,9 @@
 namespace lancer::lang {
 namespace {
 
+// A checked block has each of its properties once; no kind has more than this.
+constexpr std::size_t kMaxProperties = 16;
+
 // Stack kept free below the deepest call, for the work of reporting the error.
 constexpr std::size_t kStackReserve = 256 * 1024;
 
@@ -279,8 +282,7 @@ Value Interpreter::Evaluate(const Expr& expr) {
   return {};
 }
 
-Value Interpreter::EvaluateObject(const ObjectExpr& object) {
-  PropertyValues values[16];
+std::uint32_t Interpreter::EvaluateProperties(const ObjectExpr& object, PropertyValues* values) {
   std::uint32_t count = 0;
   for (const Property& property : object.properties) {
     PropertyValues& out = values[count++];
@@ -288,29 +290,27 @@ Value Interpreter::EvaluateObject(const ObjectExpr& object) {
     out.count = static_cast<std::uint8_t>(property.values.size);
     for (std::uint32_t k = 0; k < property.values.size; ++k) {
       out.values[k] = EvaluateNumber(*property.values[k]);
-      if (failure_) return {};
+      if (failure_) return 0;
       if (auto error = CheckPropertyValue(object.object, property.name, interner_, out.values[k])) {
         Fail(error->kind, property.values[k]->span, error->message);
-        return {};
+        return 0;
       }
     }
   }
+  return count;
+}
+
+Value Interpreter::EvaluateObject(const ObjectExpr& object) {
+  PropertyValues values[kMaxProperties];
+  const std::uint32_t count = EvaluateProperties(object, values);
+  if (failure_) return {};
   return Value::Obj(std::make_shared<const Object>(BuildObject(object.object, {values, count})));
 }
 
 void Interpreter::EvaluateCamera(const ObjectExpr& object) {
-  PropertyValues values[16];
-  std::uint32_t count = 0;
-  for (const Property& property : object.properties) {
-    PropertyValues& out = values[count++];
-    out.name = property.name;
-    out.count = 1;
-    out.values[0] = EvaluateNumber(*property.values[0]);
-    if (failure_) return;
-    if (auto error = CheckPropertyValue(ObjectKind::kCamera, property.name, interner_, out.values[0])) {
-      return Fail(error->kind, property.values[0]->span, error->message);
-    }
-  }
+  PropertyValues values[kMaxProperties];
+  const std::uint32_t count = EvaluateProperties(object, values);
+  if (failure_) return;
   scene_.camera = BuildCamera({values, count});
 }
 

@@ -11,6 +11,8 @@
 
 namespace lancer::lang {
 
+struct PropertyValues;  // lang/operations.h
+
 // Runs checked statements and builds the scene: a tree-walking evaluator over the AST, with
 // values in slots the checker assigned. Each procedure activation is a frame on one stack.
 class Interpreter {
@@ -33,6 +35,8 @@ class Interpreter {
   void Put(const Object& object, Span span);
   Value Evaluate(const Expr& expr);
   double EvaluateNumber(const Expr& expr) { return Evaluate(expr).AsNumber(); }
+  // Evaluates and range-checks a block's property values into `values`; returns their count.
+  std::uint32_t EvaluateProperties(const ObjectExpr& object, PropertyValues* values);
   Value EvaluateObject(const ObjectExpr& object);
   void EvaluateCamera(const ObjectExpr& object);
   Value EvaluateTransform(const TransformExpr& transform);

@@ -255,6 +255,24 @@ ProcDecl* Parser::ParseProcedure() {
   return proc;
 }
 
+// Reads the name a 'let' or a parameter introduces; false after reporting a reserved word or
+// anything else where the name should be.
+bool Parser::ExpectName(const char* what, const char* context, Symbol& name, Span& span) {
+  if (IsReservedWord(current_.kind)) {
+    ErrorAt(DiagnosticKind::ReservedWord, current_.span,
+            Describe(current_) + " is a reserved word and cannot name a " + what);
+    return false;
+  }
+  if (!Check(TokenKind::kIdentifier)) {
+    ErrorExpected(std::string("a ") + what + " name", context);
+    return false;
+  }
+  name = current_.symbol;
+  span = current_.span;
+  Advance();
+  return true;
+}
+
 // parameters -> "(" [ TYPE IDENT { "," TYPE IDENT } ] ")"; false after a reported error.
 bool Parser::ParseParameters(std::vector<Parameter>& parameters) {
   if (!Expect(TokenKind::kLeftParen, "after the procedure name")) return false;
@@ -297,18 +315,7 @@ bool Parser::ParseParameters(std::vector<Parameter>& parameters) {
         parameter.type = Type::kError;
       }
     }
-    if (IsReservedWord(current_.kind)) {
-      ErrorAt(DiagnosticKind::ReservedWord, current_.span,
-              Describe(current_) + " is a reserved word and cannot name a parameter");
-      return false;
-    }
-    if (!Check(TokenKind::kIdentifier)) {
-      ErrorExpected("a parameter name", "after its type");
-      return false;
-    }
-    parameter.name = current_.symbol;
-    parameter.name_span = current_.span;
-    Advance();
+    if (!ExpectName("parameter", "after its type", parameter.name, parameter.name_span)) return false;
     parameters.push_back(parameter);
   } while (Match(TokenKind::kComma));
   return Expect(TokenKind::kRightParen, "after the parameters");
@@ -353,18 +360,7 @@ Stmt* Parser::ParseStatement(bool top_level) {
     case TokenKind::kLet: {
       Advance();
       auto* let = Node<LetStmt>(StmtKind::kLet, start);
-      if (IsReservedWord(current_.kind)) {
-        ErrorAt(DiagnosticKind::ReservedWord, current_.span,
-                Describe(current_) + " is a reserved word and cannot name a variable");
-        return nullptr;
-      }
-      if (!Check(TokenKind::kIdentifier)) {
-        ErrorExpected("a variable name", "after 'let'");
-        return nullptr;
-      }
-      let->name = current_.symbol;
-      let->name_span = current_.span;
-      Advance();
+      if (!ExpectName("variable", "after 'let'", let->name, let->name_span)) return nullptr;
       if (!Expect(TokenKind::kAssign, "after the variable name")) return nullptr;
       let->value = ParseExpression();
       let->span = {start.begin, previous_end_};

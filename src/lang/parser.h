@@ -45,6 +45,7 @@ class Parser {
   // Grammar.
   ProcDecl* ParseProcedure();
   bool ParseParameters(std::vector<Parameter>& parameters);
+  bool ExpectName(const char* what, const char* context, Symbol& name, Span& span);
   Stmt* ParseStatement(bool top_level);
   List<Stmt*> ParseBlockBody(Span opener, std::string_view name, bool top_level, bool allow_else);
   Expr* ParseExpression();
