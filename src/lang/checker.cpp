@@ -15,6 +15,13 @@ constexpr Symbol kNoSymbol = ~Symbol{0};
 Checker::Checker(const Interner& interner, DiagnosticSink& sink) : interner_(interner), sink_(sink) {}
 
 Diagnostic& Checker::Report(DiagnosticKind kind, Span span, std::string message) {
+  const bool value_error = kind == DiagnosticKind::DivisionByZero || kind == DiagnosticKind::IntegerOverflow ||
+                           kind == DiagnosticKind::NotFinite || kind == DiagnosticKind::ColourOutOfRange ||
+                           kind == DiagnosticKind::ValueOutOfRange;
+  if (value_error && quiet_values_ > 0) {
+    discarded_ = {};
+    return discarded_;
+  }
   return sink_.Error(kind, span, std::move(message));
 }
 
@@ -355,9 +362,18 @@ Type Checker::CheckUnary(UnaryExpr* unary) {
 }
 
 Type Checker::CheckBinary(BinaryExpr* binary) {
-  const Type left = CheckExpr(binary->left);
-  const Type right = CheckExpr(binary->right);
   const Operator op = binary->op;
+  const Type left = CheckExpr(binary->left);
+  // 'false and …' and 'true or …' never evaluate their right operand: check its names and
+  // types, but not its values (so 'x != 0 and 1 / x > 1' is fine with x = 0).
+  const Value* decided = nullptr;
+  if ((op == Operator::kAnd || op == Operator::kOr) && binary->left->constant &&
+      binary->left->constant->type == Type::kBool && binary->left->constant->boolean == (op == Operator::kOr)) {
+    decided = binary->left->constant;
+  }
+  if (decided) ++quiet_values_;
+  const Type right = CheckExpr(binary->right);
+  if (decided) --quiet_values_;
   const bool logical = op == Operator::kAnd || op == Operator::kOr;
   const bool comparison = op >= Operator::kEqual && op <= Operator::kGreaterEqual;
   const bool equality = op == Operator::kEqual || op == Operator::kNotEqual;
@@ -394,7 +410,9 @@ Type Checker::CheckBinary(BinaryExpr* binary) {
     if (!logical && !comparison) binary->type = Type::kError;
     return binary->type;
   }
-  if (binary->left->constant && binary->right->constant) {
+  if (decided) {
+    binary->constant = decided;
+  } else if (binary->left->constant && binary->right->constant) {
     Value value;
     if (auto error = ApplyBinary(op, *binary->left->constant, *binary->right->constant, value)) {
       Report(error->kind, binary->span, error->message);

@@ -87,6 +87,10 @@ class Checker {
   Span ambient_span_, camera_span_;
   bool has_ambient_ = false, has_camera_ = false;
   int suggestions_left_ = 100;
+  // While positive, errors about values (not names or types) are dropped: the expression
+  // being checked never runs.
+  int quiet_values_ = 0;
+  Diagnostic discarded_;
 };
 
 }  // namespace lancer::lang

@@ -203,9 +203,17 @@ bool Parser::Next(TopLevel& item) {
     if (Check(TokenKind::kProc)) {
       item.procedure = ParseProcedure();
     } else if (Check(TokenKind::kEnd) || Check(TokenKind::kElse) || Check(TokenKind::kThen)) {
-      ErrorAt(DiagnosticKind::ExpectedStatement, current_.span,
-              Describe(current_) + " has no block to close here");
+      const Token stray = current_;
+      ErrorAt(DiagnosticKind::ExpectedStatement, current_.span, Describe(current_) + " has no block to close here");
       Advance();
+      panic_ = false;
+      // A stray 'else' or 'then' still heads statements up to an 'end': read them as a
+      // block (they are checked), so that its 'end' is not a second stray.
+      if (stray.kind != TokenKind::kEnd) {
+        const bool was_abandoned = abandoned_;
+        ParseBlockBody(stray.span, TokenKindSpelling(stray.kind).substr(1, 4), false, false);
+        abandoned_ = was_abandoned;
+      }
       Synchronize();
       continue;
     } else {
@@ -238,7 +246,11 @@ ProcDecl* Parser::ParseProcedure() {
     Advance();
   }
   std::vector<Parameter> parameters;
+  reserved_name_ = false;
   if (!proc->broken && !ParseParameters(parameters)) proc->broken = true;
+  // A parameter named by a reserved word cannot be used in the body ('put light' starts a
+  // light): checking the body would only report the consequences.
+  const bool header_reported = reserved_name_;
   if (proc->broken) {
     // Skip the rest of the header, then read the body all the same: its 'end' closes this
     // procedure, and its statements are not mistaken for top-level ones.
@@ -251,6 +263,7 @@ ProcDecl* Parser::ParseProcedure() {
   }
   proc->parameters = PopList(parameters, 0);
   proc->body = ParseBlockBody(opener, "proc", /*top_level=*/false, /*allow_else=*/false);
+  proc->broken = proc->broken || header_reported;
   proc->span = {opener.begin, previous_end_};
   return proc;
 }
@@ -259,9 +272,17 @@ ProcDecl* Parser::ParseProcedure() {
 // anything else where the name should be.
 bool Parser::ExpectName(const char* what, const char* context, Symbol& name, Span& span) {
   if (IsReservedWord(current_.kind)) {
-    ErrorAt(DiagnosticKind::ReservedWord, current_.span,
-            Describe(current_) + " is a reserved word and cannot name a " + what);
-    return false;
+    // Reported, then read as the name it was meant to be, so that what follows (its '=',
+    // its ',') is not mistaken for the start of a block.
+    if (!panic_) {
+      sink_.Error(DiagnosticKind::ReservedWord, current_.span,
+                  Describe(current_) + " is a reserved word and cannot name a " + what);
+    }
+    name = interner_.Intern(text_.substr(current_.span.begin, current_.span.end - current_.span.begin));
+    reserved_name_ = true;
+    span = current_.span;
+    Advance();
+    return true;
   }
   if (!Check(TokenKind::kIdentifier)) {
     ErrorExpected(std::string("a ") + what + " name", context);
@@ -323,7 +344,9 @@ bool Parser::ParseParameters(std::vector<Parameter>& parameters) {
 
 // Statements up to the 'end' (or 'else', when allowed) that closes the block opened at
 // `opener`; consumes that 'end' but not an 'else'.
-List<Stmt*> Parser::ParseBlockBody(Span opener, std::string_view name, bool top_level, bool allow_else) {
+List<Stmt*> Parser::ParseBlockBody(Span opener, std::string_view name, bool top_level, bool allow_else,
+                                   bool* stopped_at_else) {
+  if (stopped_at_else) *stopped_at_else = false;
   const std::size_t mark = statement_stack_.size();
   if (!Enter()) {
     Leave();
@@ -331,7 +354,10 @@ List<Stmt*> Parser::ParseBlockBody(Span opener, std::string_view name, bool top_
   }
   for (;;) {
     if (Match(TokenKind::kEnd)) break;
-    if (allow_else && Check(TokenKind::kElse)) break;
+    if (allow_else && Check(TokenKind::kElse)) {
+      if (stopped_at_else) *stopped_at_else = true;
+      break;
+    }
     if (Check(TokenKind::kEof) || Check(TokenKind::kProc) ||
         (Check(TokenKind::kElse) && !allow_else)) {
       if (Check(TokenKind::kElse)) {
@@ -389,8 +415,11 @@ Stmt* Parser::ParseStatement(bool top_level) {
         statement->condition = ErrorExpr(statement->condition->span);
       }
       // Branches are not the top level: 'ambient' and 'camera' are not allowed in them.
-      statement->then_branch = ParseBlockBody(start, "if", /*top_level=*/false, /*allow_else=*/true);
-      if (Match(TokenKind::kElse)) {
+      bool has_else = false;
+      statement->then_branch = ParseBlockBody(start, "if", /*top_level=*/false, /*allow_else=*/true, &has_else);
+      // Only an 'else' that the then-branch stopped at belongs to this 'if': one after its
+      // 'end' is an error for the enclosing block to report.
+      if (has_else && Match(TokenKind::kElse)) {
         statement->else_branch = ParseBlockBody(start, "if", /*top_level=*/false, /*allow_else=*/false);
       }
       statement->span = {start.begin, previous_end_};
@@ -403,15 +432,14 @@ Stmt* Parser::ParseStatement(bool top_level) {
                     std::string("'") + (is_camera ? "camera" : "ambient") +
                         "' may only appear at the top level of a file, outside procedures and 'if'");
       }
-      Advance();
       Stmt* statement;
       if (is_camera) {
         auto* camera = Node<CameraStmt>(StmtKind::kCamera, start);
-        camera->block = static_cast<ObjectExpr*>(ParseObject(ObjectKind::kCamera));
+        camera->block = static_cast<ObjectExpr*>(ParseObject(ObjectKind::kCamera, start));
         if (camera->block->kind != ExprKind::kObject) return nullptr;
-        camera->block->keyword_span = start;
         statement = camera;
       } else {
+        Advance();
         auto* ambient = Node<AmbientStmt>(StmtKind::kAmbient, start);
         ambient->values = ParseValueList();
         statement = ambient;
@@ -466,15 +494,21 @@ Expr* Parser::ParseExpression() {
 Expr* Parser::ParseBinary(int min_precedence) {
   Expr* left = ParseUnary();
   BinaryInfo info;
+  // Each operator of a chain makes the (left-deep) tree one level deeper, and the checker and
+  // the evaluator recurse on it: it counts as a level of nesting until the chain ends.
+  std::size_t chain = 0;
+  const auto leave_chain = [&] {
+    for (; chain > 0; --chain) Leave();
+  };
   while (BinaryOf(current_.kind, info) && info.precedence >= min_precedence) {
     const Span op_span = current_.span;
     Advance();
+    ++chain;
     if (!Enter()) {
-      Leave();
+      leave_chain();
       return ErrorExpr(op_span);
     }
     Expr* right = ParseBinary(info.precedence + 1);
-    Leave();
     auto* binary = Node<BinaryExpr>(ExprKind::kBinary, Join(left->span, right->span));
     binary->op = info.op;
     binary->op_span = op_span;
@@ -494,6 +528,7 @@ Expr* Parser::ParseBinary(int min_precedence) {
       left = ErrorExpr({left->span.begin, previous_end_});
     }
   }
+  leave_chain();
   return left;
 }
 
@@ -571,10 +606,10 @@ Expr* Parser::ParsePrimary() {
       Advance();
       return inner;
     }
-    case TokenKind::kSphere: return ParseObject(ObjectKind::kSphere);
-    case TokenKind::kPlane: return ParseObject(ObjectKind::kPlane);
-    case TokenKind::kBox: return ParseObject(ObjectKind::kBox);
-    case TokenKind::kLight: return ParseObject(ObjectKind::kLight);
+    case TokenKind::kSphere: return ParseObject(ObjectKind::kSphere, token.span);
+    case TokenKind::kPlane: return ParseObject(ObjectKind::kPlane, token.span);
+    case TokenKind::kBox: return ParseObject(ObjectKind::kBox, token.span);
+    case TokenKind::kLight: return ParseObject(ObjectKind::kLight, token.span);
     case TokenKind::kTranslate: return ParseTransform(TransformKind::kTranslate);
     case TokenKind::kRotate: return ParseTransform(TransformKind::kRotate);
     case TokenKind::kScale: return ParseTransform(TransformKind::kScale);
@@ -622,10 +657,8 @@ List<Expr*> Parser::ParseValueList() {
 
 // object   -> ( "sphere" | "plane" | "box" | "light" | "camera" ) { property } "end"
 // property -> IDENT expr { "," expr }
-Expr* Parser::ParseObject(ObjectKind kind) {
-  const Span opener = current_.span;
-  const bool is_camera = kind == ObjectKind::kCamera;
-  if (!is_camera) Advance();
+Expr* Parser::ParseObject(ObjectKind kind, Span opener) {
+  Advance();  // the keyword
   auto* object = Node<ObjectExpr>(ExprKind::kObject, opener);
   object->object = kind;
   object->keyword_span = opener;

@@ -47,12 +47,14 @@ class Parser {
   bool ParseParameters(std::vector<Parameter>& parameters);
   bool ExpectName(const char* what, const char* context, Symbol& name, Span& span);
   Stmt* ParseStatement(bool top_level);
-  List<Stmt*> ParseBlockBody(Span opener, std::string_view name, bool top_level, bool allow_else);
+  List<Stmt*> ParseBlockBody(Span opener, std::string_view name, bool top_level, bool allow_else,
+                             bool* stopped_at_else = nullptr);
   Expr* ParseExpression();
   Expr* ParseBinary(int min_precedence);
   Expr* ParseUnary();
   Expr* ParsePrimary();
-  Expr* ParseObject(ObjectKind kind);
+  // The block after its keyword (at `opener`, the current token).
+  Expr* ParseObject(ObjectKind kind, Span opener);
   Expr* ParseTransform(TransformKind kind);
   List<Expr*> ParseValueList();
   List<Expr*> ParseArguments();
@@ -81,7 +83,8 @@ class Parser {
   std::uint32_t previous_end_ = 0;
   bool panic_ = false;
   bool nesting_reported_ = false;
-  bool abandoned_ = false;  // after nesting-too-deep: the rest of the file is skipped
+  bool abandoned_ = false;
+  bool reserved_name_ = false;  // ExpectName met a reserved word (and reported it)  // after nesting-too-deep: the rest of the file is skipped
   std::size_t depth_ = 0;
   std::vector<Expr*> expression_stack_;
   std::vector<Property> property_stack_;
