@@ -54,7 +54,7 @@ int CheckCommand(const std::vector<std::string>& argument_list) {
   for (const std::string& path : files) {
     std::optional<lang::SourceFile> file;
     std::string error;
-    if (!lang::SourceFile::Read(path, file, error)) {
+    if (!lang::SourceFile::Read(path, options.limits.max_file_bytes, file, error)) {
       std::fprintf(stderr, "lancer check: %s\n", error.c_str());
       status = kExitUsage;
       continue;

@@ -180,7 +180,7 @@ int RenderCommand(const std::vector<std::string>& argument_list) {
   std::optional<scene::Scene> scene;
   {
     std::optional<lang::SourceFile> file;
-    if (!lang::SourceFile::Read(scene_path, file, error)) {
+    if (!lang::SourceFile::Read(scene_path, front_end.limits.max_file_bytes, file, error)) {
       std::fprintf(stderr, "lancer render: %s\n", error.c_str());
       return kExitUsage;
     }

@@ -87,9 +87,9 @@ void Load(const SourceFile& source, const Limits& limits, LoadResult& result) {
 
 LoadResult LoadScene(const SourceFile& source, const Limits& limits) {
   LoadResult result;
-  if (source.text().size() > limits.max_file_bytes || source.text().size() >= 0xFFFFFFFFu) {
+  if (source.size() > limits.max_file_bytes || source.size() >= 0xFFFFFFFFu || source.size() != source.text().size()) {
     result.diagnostics.push_back({DiagnosticKind::FileTooLarge, Severity::Error, {0, 0},
-                                  "the file is " + std::to_string(source.text().size()) +
+                                  "the file is " + std::to_string(source.size()) +
                                       " bytes, more than the limit of " + std::to_string(limits.max_file_bytes),
                                   {}});
     return result;

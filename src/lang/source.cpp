@@ -12,13 +12,14 @@
 namespace lancer::lang {
 
 SourceFile::SourceFile(std::string name, std::string text)
-    : name_(std::move(name)), owned_(std::move(text)), text_(owned_) {}
+    : name_(std::move(name)), owned_(std::move(text)), text_(owned_), size_(text_.size()) {}
 
 SourceFile::SourceFile(std::string name, void* mapping, std::size_t mapping_size, std::size_t size)
     : name_(std::move(name)),
       mapping_(mapping),
       mapping_size_(mapping_size),
-      text_(static_cast<const char*>(mapping), size) {}
+      text_(static_cast<const char*>(mapping), size),
+      size_(size) {}
 
 SourceFile::SourceFile(SourceFile&& other) noexcept
     : name_(std::move(other.name_)),
@@ -26,6 +27,7 @@ SourceFile::SourceFile(SourceFile&& other) noexcept
       mapping_(other.mapping_),
       mapping_size_(other.mapping_size_),
       text_(mapping_ ? other.text_ : std::string_view(owned_)),
+      size_(other.size_),
       line_starts_(std::move(other.line_starts_)) {
   other.mapping_ = nullptr;
   other.text_ = {};
@@ -35,7 +37,8 @@ SourceFile::~SourceFile() {
   if (mapping_) ::munmap(mapping_, mapping_size_);
 }
 
-bool SourceFile::Read(const std::string& path, std::optional<SourceFile>& out, std::string& error) {
+bool SourceFile::Read(const std::string& path, std::size_t max_bytes, std::optional<SourceFile>& out,
+                      std::string& error) {
   const auto fail = [&](const char* reason) {
     error = "cannot read '" + path + "': " + reason;
     return false;
@@ -51,6 +54,12 @@ bool SourceFile::Read(const std::string& path, std::optional<SourceFile>& out, s
   if (S_ISDIR(info.st_mode)) {
     ::close(fd);
     return fail("it is a directory");
+  }
+  if (S_ISREG(info.st_mode) && static_cast<std::uint64_t>(info.st_size) > max_bytes) {
+    ::close(fd);
+    out.emplace(path, std::string());
+    out->size_ = static_cast<std::uint64_t>(info.st_size);
+    return true;
   }
   if (S_ISREG(info.st_mode) && info.st_size > 0) {
     // Reserve the file's pages plus one zero page (the NUL after the text), then map the file
@@ -82,6 +91,13 @@ bool SourceFile::Read(const std::string& path, std::optional<SourceFile>& out, s
       return fail(std::strerror(saved));
     }
     text.append(buffer, static_cast<std::size_t>(got));
+    if (text.size() > max_bytes) {
+      // A stream with no end in sight (/dev/zero, a pipe): stop; it is too large anyway.
+      ::close(fd);
+      out.emplace(path, std::string());
+      out->size_ = text.size();
+      return true;
+    }
   }
   ::close(fd);
   out.emplace(path, std::move(text));
@@ -101,11 +117,18 @@ LineColumn SourceFile::Locate(std::uint32_t offset) const {
   offset = std::min<std::uint32_t>(offset, static_cast<std::uint32_t>(text_.size()));
   auto it = std::upper_bound(line_starts_.begin(), line_starts_.end(), offset);
   const int line = static_cast<int>(it - line_starts_.begin());
+  std::uint32_t from = line_starts_[line - 1];
   int column = 1;
-  for (std::uint32_t i = line_starts_[line - 1]; i < offset; ++i) {
+  if (last_position_.line == line && last_offset_ <= offset && last_offset_ >= from) {
+    from = last_offset_;
+    column = last_position_.column;
+  }
+  for (std::uint32_t i = from; i < offset; ++i) {
     // Continuation bytes of a multi-byte character do not start a new column.
     if ((static_cast<unsigned char>(text_[i]) & 0xC0) != 0x80) ++column;
   }
+  last_offset_ = offset;
+  last_position_ = {line, column};
   return {line, column};
 }
 

@@ -37,10 +37,15 @@ class SourceFile {
   // Reads a file: a regular file is mapped into memory rather than copied (a scene can be
   // hundreds of megabytes). On failure returns false and a one-line reason in `error`
   // ("cannot read 'a.scn': No such file or directory").
-  static bool Read(const std::string& path, std::optional<SourceFile>& out, std::string& error);
+  // A file larger than `max_bytes` is not read: its text is empty and size() tells how large
+  // it is (for a pipe, that it has more than max_bytes), so that LoadScene reports it.
+  static bool Read(const std::string& path, std::size_t max_bytes, std::optional<SourceFile>& out,
+                   std::string& error);
 
   const std::string& name() const { return name_; }
   std::string_view text() const { return text_; }
+  // Bytes in the file: the text's size, unless the file was too large to be read.
+  std::uint64_t size() const { return size_; }
 
   // Line and column of a byte offset (computed on demand: only printing needs them).
   LineColumn Locate(std::uint32_t offset) const;
@@ -57,7 +62,12 @@ class SourceFile {
   void* mapping_ = nullptr;
   std::size_t mapping_size_ = 0;
   std::string_view text_;
+  std::uint64_t size_ = 0;
   mutable std::vector<std::uint32_t> line_starts_;
+  // The last position located: diagnostics come in order, so columns are counted onward
+  // from it rather than from the start of the line (a long line with many errors).
+  mutable std::uint32_t last_offset_ = 0;
+  mutable LineColumn last_position_;
 };
 
 }  // namespace lancer::lang
