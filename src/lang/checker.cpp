@@ -97,6 +97,13 @@ void Checker::CheckProcedure(ProcDecl* procedure, ConstantPool& constants) {
         .notes.push_back({it->second.decl->name_span, "first defined here"});
   } else {
     procedures_.emplace(procedure->name, ProcInfo{procedure});
+    // Calls made before this definition can be checked now, and what waited on them need
+    // not wait for the end of the file.
+    std::erase_if(forward_calls_, [&](const ForwardCall& forward) {
+      if (forward.call->name != procedure->name) return false;
+      Resolve(forward);
+      return true;
+    });
   }
   // A broken header was reported; checking the body against it would only add noise.
   if (procedure->broken) return;
@@ -231,6 +238,7 @@ void Checker::CheckCallStatement(CallExpr* call) {
   const auto it = procedures_.find(call->name);
   if (it == procedures_.end()) {
     forward_calls_.push_back({call, true});
+    ++forward_calls_seen_;
     return;
   }
   CheckProcedureArguments(call, *it->second.decl);
@@ -262,7 +270,12 @@ void Checker::CheckProcedureArguments(CallExpr* call, ProcDecl& procedure) {
 }
 
 void Checker::Finish() {
-  for (const ForwardCall& forward : forward_calls_) {
+  for (const ForwardCall& forward : forward_calls_) Resolve(forward);
+  forward_calls_.clear();
+}
+
+void Checker::Resolve(const ForwardCall& forward) {
+  {
     CallExpr* call = forward.call;
     const std::string name = Quoted(interner_.Name(call->name));
     const auto it = procedures_.find(call->name);
@@ -439,6 +452,7 @@ Type Checker::CheckCall(CallExpr* call) {
              "procedure " + name + " has no value; only functions such as 'sin' can be used in expressions");
     } else {
       forward_calls_.push_back({call, false});
+      ++forward_calls_seen_;
     }
     return call->type;
   }

@@ -28,7 +28,8 @@ class Checker {
 
   // True once some call waits for a later definition: what follows cannot run yet.
   bool has_forward_calls() const { return !forward_calls_.empty(); }
-  std::size_t forward_call_count() const { return forward_calls_.size(); }
+  // Calls to procedures not yet defined met so far (whether resolved since or not).
+  std::size_t forward_calls_seen() const { return forward_calls_seen_; }
   std::uint32_t global_count() const { return global_count_; }
 
  private:
@@ -52,6 +53,8 @@ class Checker {
   void CheckStatement(Stmt* statement);
   void CheckCallStatement(CallExpr* call);
   void CheckProcedureArguments(CallExpr* call, ProcDecl& procedure);
+  // Checks a call made before its procedure was defined (or reports it unknown).
+  void Resolve(const ForwardCall& forward);
   Type CheckExpr(Expr* expr);
   Type CheckName(NameExpr* name);
   Type CheckUnary(UnaryExpr* unary);
@@ -80,6 +83,7 @@ class Checker {
   std::vector<std::pair<Symbol, std::uint32_t>> undo_;
   std::unordered_map<Symbol, ProcInfo> procedures_;
   std::vector<ForwardCall> forward_calls_;
+  std::size_t forward_calls_seen_ = 0;
   std::uint32_t depth_ = 0;
   bool in_procedure_ = false;
   std::uint32_t frame_size_ = 0;

@@ -43,25 +43,37 @@ void Load(const SourceFile& source, const Limits& limits, LoadResult& result) {
     scratch_constants = std::make_unique<ConstantPool>();
   };
 
+  // Runs the statements that waited, in order, once nothing they call is unknown.
+  const auto run_waiting = [&] {
+    for (const Stmt* statement : waiting) {
+      if (failure) break;
+      failure = interpreter.Run(*statement);
+    }
+    waiting.clear();
+  };
+
   parser.SetArena(&scratch);
   TopLevel item;
   while (parser.Next(item)) {
     if (item.procedure) {
       checker.CheckProcedure(item.procedure, *scratch_constants);
       keep();
+      // Its definition may have been what the waiting statements called.
+      if (sink.error_count() == 0 && !failure && !checker.has_forward_calls()) run_waiting();
       continue;
     }
-    const std::size_t forward_calls = checker.forward_call_count();
+    const std::size_t forward_calls = checker.forward_calls_seen();
     checker.CheckTopLevel(item.statement, *scratch_constants);
     const bool clean = sink.error_count() == 0 && !failure;
-    if (clean && !checker.has_forward_calls()) {
+    // Statements run in order: once one waits, all that follow wait too.
+    if (clean && !checker.has_forward_calls() && waiting.empty()) {
       failure = interpreter.Run(*item.statement);
       scratch.Reset();
       scratch_constants->clear();
     } else if (clean) {
       waiting.push_back(item.statement);
       keep();
-    } else if (checker.forward_call_count() != forward_calls) {
+    } else if (checker.forward_calls_seen() != forward_calls) {
       keep();  // Finish() will look at its calls
     } else {
       scratch.Reset();
@@ -69,12 +81,7 @@ void Load(const SourceFile& source, const Limits& limits, LoadResult& result) {
     }
   }
   checker.Finish();
-  if (sink.error_count() == 0 && !failure) {
-    for (const Stmt* statement : waiting) {
-      failure = interpreter.Run(*statement);
-      if (failure) break;
-    }
-  }
+  if (sink.error_count() == 0 && !failure) run_waiting();
   if (failure) {
     Diagnostic& reported = sink.Error(failure->kind, failure->span, failure->message);
     reported.notes = std::move(failure->notes);

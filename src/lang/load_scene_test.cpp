@@ -103,6 +103,19 @@ TEST(LoadScene, ProceduresSeeGlobalsAboveThemAndCallEachOtherInAnyOrder) {
   EXPECT_EQ(result.scene->spheres[0].radius, 2);
 }
 
+TEST(LoadScene, StatementsRunInTheOrderWrittenEvenWhenACallWaits) {
+  const LoadResult result = Load(R"(
+    put sphere center 1, 0, 0 radius 1 end
+    p()
+    put sphere center 3, 0, 0 radius 1 end
+    proc p() put sphere center 2, 0, 0 radius 1 end end
+    put sphere center 4, 0, 0 radius 1 end
+  )");
+  ASSERT_TRUE(result.scene);
+  ASSERT_EQ(result.scene->spheres.size(), 4u);
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(result.scene->spheres[i].center.x, i + 1);
+}
+
 TEST(LoadScene, LetInABranchEndsWithTheBranch) {
   const LoadResult result = Load("if true then let x = 1 end put sphere center x,0,0 radius 1 end");
   EXPECT_EQ(Kinds(result), std::vector<DiagnosticKind>{DiagnosticKind::UnknownVariable});
