@@ -12,7 +12,7 @@
 namespace lancer {
 
 // A bump allocator for trivially destructible objects. Reset() frees everything at once and
-// keeps the first block for reuse; TakeBlocks() hands the memory over to another arena.
+// keeps the first block for reuse; GiveBlocksTo() hands the memory over to another arena.
 class Arena {
  public:
   Arena() = default;

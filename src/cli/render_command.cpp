@@ -199,7 +199,15 @@ int RenderCommand(const std::vector<std::string>& argument_list) {
       }
       return kExitSceneError;
     }
-    if (!result.diagnostics.empty()) PrintDiagnostics(source, result.diagnostics, front_end);  // warnings
+    // Warnings (the scene is correct).
+    if (!result.diagnostics.empty() && front_end.json) {
+      std::string json = "[";
+      bool first = true;
+      lang::AppendJson(source, result.diagnostics, json, first);
+      std::printf("%s]\n", json.c_str());
+    } else if (!result.diagnostics.empty()) {
+      PrintDiagnostics(source, result.diagnostics, front_end);
+    }
     scene = std::move(result.scene);
   }
   const double load_seconds = Seconds(load_start);

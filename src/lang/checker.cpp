@@ -34,7 +34,7 @@ void Checker::Bind(Symbol name, Span span, Type type, const Value* constant, Slo
   if (in_procedure_) {
     slot = {Slot::Scope::kLocal, frame_size_++};
   } else {
-    slot = {Slot::Scope::kGlobal, global_count_++};
+    slot = {Slot::Scope::kGlobal, global_count_++};  // never stored: see Interpreter::Execute
   }
   if (constant) {
     binding_constants_.push_back(*constant);
@@ -269,6 +269,12 @@ void Checker::CheckProcedureArguments(CallExpr* call, ProcDecl& procedure) {
   }
 }
 
+void Checker::ReportNoValue(const CallExpr* call) {
+  Report(DiagnosticKind::ProcedureHasNoValue, call->span,
+         "procedure " + Quoted(interner_.Name(call->name)) +
+             " has no value; only functions such as 'sin' can be used in expressions");
+}
+
 void Checker::Finish() {
   for (const ForwardCall& forward : forward_calls_) Resolve(forward);
   forward_calls_.clear();
@@ -288,8 +294,7 @@ void Checker::Resolve(const ForwardCall& forward) {
                "unknown function " + name + Suggest(call->name, false, false));
       }
     } else if (!forward.is_statement) {
-      Report(DiagnosticKind::ProcedureHasNoValue, call->span,
-             "procedure " + name + " has no value; only functions such as 'sin' can be used in expressions");
+      ReportNoValue(call);
     } else {
       CheckProcedureArguments(call, *it->second.decl);
     }
@@ -448,8 +453,7 @@ Type Checker::CheckCall(CallExpr* call) {
   if (!IsBuiltinFunction(call->name)) {
     const auto it = procedures_.find(call->name);
     if (it != procedures_.end()) {
-      Report(DiagnosticKind::ProcedureHasNoValue, call->span,
-             "procedure " + name + " has no value; only functions such as 'sin' can be used in expressions");
+      ReportNoValue(call);
     } else {
       forward_calls_.push_back({call, false});
       ++forward_calls_seen_;

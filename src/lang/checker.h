@@ -30,7 +30,6 @@ class Checker {
   bool has_forward_calls() const { return !forward_calls_.empty(); }
   // Calls to procedures not yet defined met so far (whether resolved since or not).
   std::size_t forward_calls_seen() const { return forward_calls_seen_; }
-  std::uint32_t global_count() const { return global_count_; }
 
  private:
   struct Binding {
@@ -55,6 +54,7 @@ class Checker {
   void CheckProcedureArguments(CallExpr* call, ProcDecl& procedure);
   // Checks a call made before its procedure was defined (or reports it unknown).
   void Resolve(const ForwardCall& forward);
+  void ReportNoValue(const CallExpr* call);
   Type CheckExpr(Expr* expr);
   Type CheckName(NameExpr* name);
   Type CheckUnary(UnaryExpr* unary);

@@ -1,5 +1,7 @@
 #include "lang/diagnostic.h"
 
+#include "lang/utf8.h"
+
 #include <algorithm>
 #include <cstdio>
 
@@ -20,16 +22,9 @@ const char* kReset = "\033[0m";
 
 bool IsContinuationByte(char c) { return (static_cast<unsigned char>(c) & 0xC0) == 0x80; }
 
-// Length of the well-formed UTF-8 character at text[i], or 0 for a byte that starts none.
+// Length of the well-formed character at text[i], or 0 for a byte that starts none.
 std::size_t CharacterLength(std::string_view text, std::size_t i) {
-  const unsigned char lead = static_cast<unsigned char>(text[i]);
-  if (lead < 0x80) return 1;
-  const std::size_t length = lead >= 0xF0 && lead <= 0xF4 ? 4 : lead >= 0xE0 ? 3 : lead >= 0xC2 && lead < 0xE0 ? 2 : 0;
-  if (length == 0 || i + length > text.size()) return 0;
-  for (std::size_t k = 1; k < length; ++k) {
-    if (!IsContinuationByte(text[i + k])) return 0;
-  }
-  return length;
+  return static_cast<unsigned char>(text[i]) < 0x80 ? 1 : Utf8Sequence(text, i, nullptr);
 }
 
 // Lines longer than this are shown as a window around the span.

@@ -88,11 +88,6 @@ std::optional<Diagnostic> Interpreter::Run(const Stmt& statement) {
   return failure;
 }
 
-Value& Interpreter::SlotValue(const Slot& slot) {
-  if (slot.scope == Slot::Scope::kLocal) return stack_[frame_base_ + slot.index];
-  if (slot.index >= globals_.size()) globals_.resize(slot.index + 1);
-  return globals_[slot.index];
-}
 
 void Interpreter::ExecuteBlock(List<Stmt*> statements) {
   for (const Stmt* statement : statements) {
@@ -108,7 +103,9 @@ void Interpreter::Execute(const Stmt& statement) {
       const auto& let = static_cast<const LetStmt&>(statement);
       Value value = Evaluate(*let.value);
       if (failure_) return;
-      SlotValue(let.slot) = std::move(value);
+      // A top-level value is a constant the checker has already computed and hands to every
+      // use of the name: only locals need storing.
+      if (let.slot.scope == Slot::Scope::kLocal) stack_[frame_base_ + let.slot.index] = std::move(value);
       return;
     }
     case StmtKind::kPut: {
@@ -238,7 +235,7 @@ Value Interpreter::Evaluate(const Expr& expr) {
     case ExprKind::kName:
       // Only locals get here: every top-level value is known while checking, so a name bound
       // at the top level always carries its constant.
-      return SlotValue(static_cast<const NameExpr&>(expr).slot);
+      return stack_[frame_base_ + static_cast<const NameExpr&>(expr).slot.index];
     case ExprKind::kUnary: {
       const auto& unary = static_cast<const UnaryExpr&>(expr);
       const Value operand = Evaluate(*unary.operand);

@@ -40,13 +40,11 @@ class Interpreter {
   Value EvaluateObject(const ObjectExpr& object);
   void EvaluateCamera(const ObjectExpr& object);
   Value EvaluateTransform(const TransformExpr& transform);
-  Value& SlotValue(const Slot& slot);
   scene::MaterialId Intern(const scene::Material& material);
 
   const Interner& interner_;
   const Limits& limits_;
   scene::Scene& scene_;
-  std::vector<Value> globals_;
   std::vector<Value> stack_;
   std::size_t frame_base_ = 0;
   std::vector<const CallExpr*> calls_;  // the calls in progress, outermost first

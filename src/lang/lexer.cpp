@@ -1,5 +1,7 @@
 #include "lang/lexer.h"
 
+#include "lang/utf8.h"
+
 #include <array>
 #include <charconv>
 #include <cmath>
@@ -77,6 +79,14 @@ constexpr Spelling kSpellings[] = {
     {TokenKind::kTrue, "'true'"}, {TokenKind::kFalse, "'false'"},
     {TokenKind::kPi, "'pi'"},
 };
+
+constexpr bool SpellingsFollowTheEnum() {
+  for (std::size_t i = 0; i < std::size(kSpellings); ++i) {
+    if (static_cast<std::size_t>(kSpellings[i].kind) != i) return false;
+  }
+  return std::size(kSpellings) == static_cast<std::size_t>(TokenKind::kPi) + 1;
+}
+static_assert(SpellingsFollowTheEnum(), "kSpellings must list every TokenKind in order");
 
 }  // namespace
 
@@ -184,28 +194,7 @@ static std::string UnexpectedCodePoint(std::string_view spelled, std::uint32_t c
   return message;
 }
 
-std::size_t Lexer::Utf8Length(std::uint32_t* code_point) const {
-  const auto byte = [&](std::size_t i) { return static_cast<unsigned char>(text_[i]); };
-  const unsigned char lead = byte(pos_);
-  std::size_t length;
-  std::uint32_t code;
-  if (lead >= 0xC2 && lead <= 0xDF) { length = 2; code = lead & 0x1F; }
-  else if (lead >= 0xE0 && lead <= 0xEF) { length = 3; code = lead & 0x0F; }
-  else if (lead >= 0xF0 && lead <= 0xF4) { length = 4; code = lead & 0x07; }
-  else return 0;
-  if (pos_ + length > text_.size()) return 0;
-  for (std::size_t i = 1; i < length; ++i) {
-    if ((byte(pos_ + i) & 0xC0) != 0x80) return 0;
-    code = (code << 6) | (byte(pos_ + i) & 0x3F);
-  }
-  // Reject overlong forms, surrogates and code points past U+10FFFF.
-  if ((length == 3 && code < 0x800) || (length == 4 && (code < 0x10000 || code > 0x10FFFF)) ||
-      (code >= 0xD800 && code <= 0xDFFF)) {
-    return 0;
-  }
-  if (code_point) *code_point = code;
-  return length;
-}
+std::size_t Lexer::Utf8Length(std::uint32_t* code_point) const { return Utf8Sequence(text_, pos_, code_point); }
 
 Token Lexer::Next() {
   // Skip white space and comments.

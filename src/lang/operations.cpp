@@ -167,11 +167,12 @@ std::optional<EvalError> ApplyBinary(Operator op, const Value& left, const Value
 
 std::optional<EvalError> CallBuiltin(Symbol name, const Interner& interner,
                                      std::span<const Value> arguments, Value& result) {
-  const std::string what = "'" + std::string(interner.Name(name)) + "'";
+  // The function's name, for messages only.
+  const auto what = [&] { return "'" + std::string(interner.Name(name)) + "'"; };
   const double x = arguments[0].AsNumber();
   const double y = arguments.size() > 1 ? arguments[1].AsNumber() : 0;
   const auto domain = [&](const char* requirement) {
-    return EvalError{DiagnosticKind::NotFinite, what + " needs " + requirement + ", found " +
+    return EvalError{DiagnosticKind::NotFinite, what() + " needs " + requirement + ", found " +
                                                     FormatNumber(arguments[0])};
   };
   double answer = 0;
@@ -189,7 +190,7 @@ std::optional<EvalError> CallBuiltin(Symbol name, const Interner& interner,
     case kSymPow: answer = std::pow(x, y); break;
     case kSymAbs:
       if (arguments[0].type == Type::kInt) {
-        if (arguments[0].integer == std::numeric_limits<std::int64_t>::min()) return Overflow(what);
+        if (arguments[0].integer == std::numeric_limits<std::int64_t>::min()) return Overflow(what());
         result = Value::Int(arguments[0].integer < 0 ? -arguments[0].integer : arguments[0].integer);
         return std::nullopt;
       }
@@ -210,13 +211,13 @@ std::optional<EvalError> CallBuiltin(Symbol name, const Interner& interner,
       }
       const double rounded = name == kSymFloor ? std::floor(x) : name == kSymCeil ? std::ceil(x) : std::round(x);
       std::int64_t integer;
-      if (!ToInteger(rounded, integer)) return Overflow(what);
+      if (!ToInteger(rounded, integer)) return Overflow(what());
       result = Value::Int(integer);
       return std::nullopt;
     }
     default: break;
   }
-  if (!std::isfinite(answer)) return NotFinite(what);
+  if (!std::isfinite(answer)) return NotFinite(what());
   result = Value::Float(answer);
   return std::nullopt;
 }

@@ -98,6 +98,10 @@ int ReadPpmNumber(std::FILE* file) {
   return static_cast<int>(value);
 }
 
+// Images read back (golden images, POV-Ray's output) are at most this large.
+constexpr int kMaxReadSide = 1 << 15;
+constexpr std::uint64_t kMaxReadPixels = std::uint64_t{1} << 28;
+
 // Reads a PNG as 8-bit RGB, the stored values without gamma conversion; returns an error or "".
 std::string ReadPng(std::FILE* file, Image* image) {
   png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
@@ -108,6 +112,9 @@ std::string ReadPng(std::FILE* file, Image* image) {
     return "corrupt PNG data";
   }
   png_init_io(png, file);
+  // A header may claim any size: refuse what no image of ours could be, rather than
+  // allocate it.
+  png_set_user_limits(png, kMaxReadSide, kMaxReadSide);
   png_read_info(png, info);
   png_set_expand(png);
   png_set_strip_16(png);
@@ -189,12 +196,13 @@ std::optional<std::string> WriteUnnamed(const std::string& path, const std::stri
         path + ".tmp." + std::to_string(getpid()) + "." + std::to_string(attempt);
     if (temporary.size() >= sizeof g_temporary_path) break;
     std::memcpy(g_temporary_path, temporary.c_str(), temporary.size() + 1);
-    g_temporary_exists.store(true);
+    // The flag goes up only once the name is ours: on EEXIST it belongs to another file,
+    // which a signal must not remove.
     if (linkat(AT_FDCWD, self, AT_FDCWD, g_temporary_path, AT_SYMLINK_FOLLOW) != 0) {
-      g_temporary_exists.store(false);
       if (errno == EEXIST) continue;
       break;
     }
+    g_temporary_exists.store(true);
     close(fd);
     if (std::rename(g_temporary_path, path.c_str()) != 0) {
       const std::string failure = std::strerror(errno);
@@ -289,7 +297,8 @@ std::optional<Image> ReadImage(const std::string& path, std::string* error) {
     std::fgetc(file);
     const int width = ReadPpmNumber(file), height = ReadPpmNumber(file);
     const int maxval = ReadPpmNumber(file);
-    if (width <= 0 || height <= 0 || maxval != 255) {
+    if (width <= 0 || height <= 0 || width > kMaxReadSide || height > kMaxReadSide ||
+        static_cast<std::uint64_t>(width) * height > kMaxReadPixels || maxval != 255) {
       std::fclose(file);
       return failure("malformed PPM header (expected 'P6 width height 255')");
     }
