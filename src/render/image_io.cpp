@@ -67,6 +67,10 @@ std::string Encode(std::FILE* file, Format format, const Image& image) {
   png_set_IHDR(png, info, static_cast<png_uint_32>(image.width),
                static_cast<png_uint_32>(image.height), 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  // Renders compress well with the 'up' filter alone; zlib's level 3 keeps the files within
+  // a few percent of the default while writing several times faster.
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
+  png_set_compression_level(png, 3);
   png_write_info(png, info);
   for (int j = 0; j < image.height; ++j)
     png_write_row(png, image.rgb.data() + static_cast<std::size_t>(j) * image.width * 3);
