@@ -168,6 +168,16 @@ bool Accelerator::Intersect(const shapes::Ray& ray, double t_min, double t_max, 
   std::uint32_t closest_slot = 0;
   ShapeKind kind = ShapeKind::kSphere;
   bool found = false;
+  // Planes first: a floor hit bounds the walks below, which then skip what lies beyond it.
+  for (std::size_t i = 0; i < planes_.size(); ++i) {
+    const double t = shapes::IntersectPlane(planes_[i], ray, t_min, closest);
+    if (t < closest) {
+      closest = t;
+      closest_slot = static_cast<std::uint32_t>(i);
+      kind = ShapeKind::kPlane;
+      found = true;
+    }
+  }
   // Culling runs in float (widened); each candidate is decided in double.
   const float t_min_float = RoundDown(t_min);
   if (!sphere_nodes_.empty()) {
@@ -184,6 +194,7 @@ bool Accelerator::Intersect(const shapes::Ray& ray, double t_min, double t_max, 
                         if (t < closest) {
                           closest = t;
                           closest_slot = block_index * kBlock + lane;
+                          kind = ShapeKind::kSphere;
                           found = true;
                           bound = Bound(t);
                         }
@@ -206,15 +217,6 @@ bool Accelerator::Intersect(const shapes::Ray& ray, double t_min, double t_max, 
                       }
                       return bound;
                     });
-  }
-  for (std::size_t i = 0; i < planes_.size(); ++i) {
-    const double t = shapes::IntersectPlane(planes_[i], ray, t_min, closest);
-    if (t < closest) {
-      closest = t;
-      closest_slot = static_cast<std::uint32_t>(i);
-      kind = ShapeKind::kPlane;
-      found = true;
-    }
   }
   if (!found) return false;
   hit->t = closest;
