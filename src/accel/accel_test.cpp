@@ -195,5 +195,99 @@ TEST(Bvh, EveryPrimitiveIsInExactlyOneLeafInsideItsAncestors) {
   for (int count : seen) EXPECT_EQ(count, 1);
 }
 
+TEST(Accelerator, AgreesWithBruteForceAtHundredThousandSpheres) {
+  ExpectAgreesWithBruteForce(4, 2, 100000, 0, 0, 21);
+  ExpectAgreesWithBruteForce(3, 1, 100000, 0, 1, 22);
+}
+
+// Walks the 4-wide sphere BVH: every sphere is in exactly one leaf, every child box lies
+// inside the slot box its parent gives it, leaves' spheres inside their box, unused slots empty.
+void ExpectWellFormedBvh4(const std::vector<shapes::Sphere>& spheres, int leaf_size, int threads) {
+  const Accelerator accelerator(spheres, {}, {}, {.max_leaf_size = leaf_size, .threads = threads});
+  const LargeVector<Bvh4Node>& nodes = accelerator.sphere_nodes();
+  const LargeVector<SphereBlock>& blocks = accelerator.sphere_blocks();
+  const LargeVector<std::uint32_t>& ids = accelerator.sphere_block_ids();
+  ASSERT_FALSE(nodes.empty());
+  std::vector<int> seen(spheres.size(), 0);
+  std::vector<int> node_visits(nodes.size(), 0);
+  std::vector<int> block_visits(blocks.size(), 0);
+  struct Item {
+    std::uint32_t node;
+    int depth;
+    Aabb box;  // the slot box the parent gives this node
+  };
+  Aabb everything;
+  for (int k = 0; k < 3; ++k) {
+    everything.lo[k] = -std::numeric_limits<float>::infinity();
+    everything.hi[k] = std::numeric_limits<float>::infinity();
+  }
+  std::vector<Item> stack = {{0, 0, everything}};
+  while (!stack.empty()) {
+    const Item item = stack.back();
+    stack.pop_back();
+    ASSERT_LT(item.node, nodes.size());
+    ASSERT_LT(item.depth, kMaxDepth);
+    ++node_visits[item.node];
+    const Bvh4Node& node = nodes[item.node];
+    ASSERT_GE(node.count, 1u);
+    ASSERT_LE(node.count, 4u);
+    // An interior node other than a one-leaf root has at least two children.
+    if (nodes.size() > 1) {
+      EXPECT_GE(node.count, 2u);
+    }
+    for (std::uint32_t i = 0; i < 4; ++i) {
+      Aabb box;
+      for (int k = 0; k < 3; ++k) {
+        box.lo[k] = node.bounds[k][i];
+        box.hi[k] = node.bounds[3 + k][i];
+      }
+      if (i >= node.count) {
+        for (int k = 0; k < 3; ++k) EXPECT_GT(box.lo[k], box.hi[k]);
+        continue;
+      }
+      for (int k = 0; k < 3; ++k) {
+        EXPECT_LE(item.box.lo[k], box.lo[k]);
+        EXPECT_GE(item.box.hi[k], box.hi[k]);
+      }
+      const std::uint32_t child = node.child[i];
+      if ((child & kBvh4Leaf) == 0) {
+        stack.push_back({child, item.depth + 1, box});
+        continue;
+      }
+      const std::uint32_t b = child & ~kBvh4Leaf;
+      ASSERT_LT(b, blocks.size());
+      ++block_visits[b];
+      for (int lane = 0; lane < 4; ++lane) {
+        if (std::isnan(blocks[b].x[lane])) continue;
+        const std::uint32_t id = ids[b * 4 + lane];
+        ASSERT_LT(id, spheres.size());
+        ++seen[id];
+        const PackedSphere s = Pack(spheres[id]);
+        const float centre[3] = {s.x, s.y, s.z};
+        for (int k = 0; k < 3; ++k) {
+          EXPECT_LE(box.lo[k], centre[k] - s.radius);
+          EXPECT_GE(box.hi[k], centre[k] + s.radius);
+        }
+      }
+    }
+  }
+  for (int count : seen) EXPECT_EQ(count, 1);
+  for (int count : node_visits) EXPECT_EQ(count, 1);
+  for (int count : block_visits) EXPECT_EQ(count, 1);
+}
+
+TEST(Bvh4, EverySphereInExactlyOneLeafAndChildBoxesInsideParents) {
+  for (int count : {1, 3, 4, 5, 17, 1000, 100000}) {
+    SCOPED_TRACE(count);
+    std::mt19937 rng(count);
+    std::vector<shapes::Sphere> spheres;
+    for (int i = 0; i < count; ++i)
+      spheres.push_back(
+          {{FloatValue(rng, -50, 50), FloatValue(rng, -50, 50), FloatValue(rng, -50, 50)},
+           FloatValue(rng, 0.1, 2)});
+    for (int leaf_size : {1, 4}) ExpectWellFormedBvh4(spheres, leaf_size, 2);
+  }
+}
+
 }  // namespace
 }  // namespace lancer::accel

@@ -143,7 +143,7 @@ Accelerator::Accelerator(std::span<const shapes::Sphere> spheres,
       }
       node.index = next++;
     }
-    sphere_nodes_ = std::move(bvh.nodes);
+    sphere_nodes_ = CollapseToBvh4(bvh.nodes);
   }
   {
     LargeVector<Aabb> bounds(boxes.size());
@@ -155,7 +155,7 @@ Accelerator::Accelerator(std::span<const shapes::Sphere> spheres,
 }
 
 std::size_t Accelerator::MemoryBytes() const {
-  return sphere_nodes_.size() * sizeof(BvhNode) + blocks_.size() * sizeof(SphereBlock) +
+  return sphere_nodes_.size() * sizeof(Bvh4Node) + blocks_.size() * sizeof(SphereBlock) +
          block_ids_.size() * sizeof(std::uint32_t) + box_bvh_.MemoryBytes() +
          boxes_.size() * sizeof(shapes::Box) + planes_.size() * sizeof(shapes::Plane);
 }
@@ -182,25 +182,25 @@ bool Accelerator::Intersect(const shapes::Ray& ray, double t_min, double t_max, 
   const float t_min_float = RoundDown(t_min);
   if (!sphere_nodes_.empty()) {
     const BlockRay block_ray(ray);
-    TraverseClosest(sphere_nodes_.data(), traversal, t_min_float, Bound(closest),
-                    [&](std::uint32_t block_index, std::uint32_t, float bound) {
-                      const SphereBlock& block = blocks_[block_index];
-                      int lanes = CandidateLanes(block, block_ray, t_min_float, bound);
-                      while (lanes != 0) {
-                        const int lane = __builtin_ctz(lanes);
-                        lanes &= lanes - 1;
-                        const double t =
-                            shapes::IntersectSphere(BlockSphere(block, lane), ray, t_min, closest);
-                        if (t < closest) {
-                          closest = t;
-                          closest_slot = block_index * kBlock + lane;
-                          kind = ShapeKind::kSphere;
-                          found = true;
-                          bound = Bound(t);
-                        }
-                      }
-                      return bound;
-                    });
+    TraverseClosest4(sphere_nodes_.data(), TraversalRay4(traversal), t_min_float, Bound(closest),
+                     [&](std::uint32_t block_index, float bound) {
+                       const SphereBlock& block = blocks_[block_index];
+                       int lanes = CandidateLanes(block, block_ray, t_min_float, bound);
+                       while (lanes != 0) {
+                         const int lane = __builtin_ctz(lanes);
+                         lanes &= lanes - 1;
+                         const double t =
+                             shapes::IntersectSphere(BlockSphere(block, lane), ray, t_min, closest);
+                         if (t < closest) {
+                           closest = t;
+                           closest_slot = block_index * kBlock + lane;
+                           kind = ShapeKind::kSphere;
+                           found = true;
+                           bound = Bound(t);
+                         }
+                       }
+                       return bound;
+                     });
   }
   if (!boxes_.empty()) {
     TraverseClosest(box_bvh_.nodes.data(), traversal, t_min_float, Bound(closest),
@@ -249,19 +249,19 @@ bool Accelerator::Occluded(const shapes::Ray& ray, double t_min, double t_max) c
   const float t_min_float = RoundDown(t_min), t_max_float = Bound(t_max);
   if (!sphere_nodes_.empty()) {
     const BlockRay block_ray(ray);
-    if (TraverseAny(sphere_nodes_.data(), traversal, t_min_float, t_max_float,
-                    [&](std::uint32_t block_index, std::uint32_t) {
-                      const SphereBlock& block = blocks_[block_index];
-                      int lanes = CandidateLanes(block, block_ray, t_min_float, t_max_float);
-                      while (lanes != 0) {
-                        const int lane = __builtin_ctz(lanes);
-                        lanes &= lanes - 1;
-                        if (shapes::IntersectSphere(BlockSphere(block, lane), ray, t_min, t_max) !=
-                            shapes::kNoHit)
-                          return true;
-                      }
-                      return false;
-                    }))
+    if (TraverseAny4(sphere_nodes_.data(), TraversalRay4(traversal), t_min_float, t_max_float,
+                     [&](std::uint32_t block_index) {
+                       const SphereBlock& block = blocks_[block_index];
+                       int lanes = CandidateLanes(block, block_ray, t_min_float, t_max_float);
+                       while (lanes != 0) {
+                         const int lane = __builtin_ctz(lanes);
+                         lanes &= lanes - 1;
+                         if (shapes::IntersectSphere(BlockSphere(block, lane), ray, t_min, t_max) !=
+                             shapes::kNoHit)
+                           return true;
+                       }
+                       return false;
+                     }))
       return true;
   }
   return !boxes_.empty() &&

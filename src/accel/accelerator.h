@@ -51,11 +51,15 @@ class Accelerator {
 
   // Bytes held by the BVHs and shape arrays.
   std::size_t MemoryBytes() const;
-  // The sphere BVH; its leaves' `index` is a position in the block array.
-  const LargeVector<BvhNode>& sphere_nodes() const { return sphere_nodes_; }
+  // The sphere BVH, 4 wide; its leaf children are positions in the block array.
+  const LargeVector<Bvh4Node>& sphere_nodes() const { return sphere_nodes_; }
+  // The blocks of spheres the leaves point at.
+  const LargeVector<SphereBlock>& sphere_blocks() const { return blocks_; }
+  // The input sphere index of each lane of each block (4 per block).
+  const LargeVector<std::uint32_t>& sphere_block_ids() const { return block_ids_; }
 
  private:
-  LargeVector<BvhNode> sphere_nodes_;
+  LargeVector<Bvh4Node> sphere_nodes_;
   LargeVector<SphereBlock> blocks_;
   LargeVector<std::uint32_t> block_ids_;  // 4 per block: indices of the input spheres
   Bvh box_bvh_;

@@ -328,4 +328,75 @@ Bvh Bvh::Build(std::size_t count, const std::function<Aabb(std::size_t)>& bounds
   return bvh;
 }
 
+namespace {
+
+float HalfArea(const BvhNode& node) {
+  const float dx = node.hi[0] - node.lo[0], dy = node.hi[1] - node.lo[1],
+              dz = node.hi[2] - node.lo[2];
+  return dx * dy + dy * dz + dz * dx;
+}
+
+// Appends the 4-wide node for binary node `root` (and, depth first, its subtree) to `out`.
+void Collapse(const LargeVector<BvhNode>& binary, std::uint32_t root, std::vector<Bvh4Node>& out) {
+  const std::size_t self = out.size();
+  out.emplace_back();
+  std::uint32_t children[4];
+  int count = 0;
+  if (binary[root].count > 0) {
+    children[count++] = root;
+  } else {
+    children[count++] = root + 1;
+    children[count++] = binary[root].index;
+    // Open the interior child of largest area until there are four.
+    while (count < 4) {
+      int widest = -1;
+      float widest_area = -1;
+      for (int i = 0; i < count; ++i) {
+        const BvhNode& c = binary[children[i]];
+        if (c.count == 0 && HalfArea(c) > widest_area) {
+          widest_area = HalfArea(c);
+          widest = i;
+        }
+      }
+      if (widest < 0) break;
+      const std::uint32_t opened = children[widest];
+      children[widest] = opened + 1;
+      children[count++] = binary[opened].index;
+    }
+  }
+  Bvh4Node node{};
+  for (int i = 0; i < 4; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      node.bounds[k][i] = std::numeric_limits<float>::infinity();
+      node.bounds[3 + k][i] = -std::numeric_limits<float>::infinity();
+    }
+  }
+  node.count = static_cast<std::uint32_t>(count);
+  for (int i = 0; i < count; ++i) {
+    const BvhNode& c = binary[children[i]];
+    for (int k = 0; k < 3; ++k) {
+      node.bounds[k][i] = c.lo[k];
+      node.bounds[3 + k][i] = c.hi[k];
+    }
+    if (c.count > 0) {
+      node.child[i] = kBvh4Leaf | c.index;
+    } else {
+      node.child[i] = static_cast<std::uint32_t>(out.size());
+      Collapse(binary, children[i], out);
+    }
+  }
+  out[self] = node;
+}
+
+}  // namespace
+
+LargeVector<Bvh4Node> CollapseToBvh4(const LargeVector<BvhNode>& binary) {
+  if (binary.empty()) return {};
+  // Built in a growing vector, then copied once into storage of the exact size.
+  std::vector<Bvh4Node> nodes;
+  nodes.reserve(binary.size() / 4 + 1);
+  Collapse(binary, 0, nodes);
+  return LargeVector<Bvh4Node>(nodes.begin(), nodes.end());
+}
+
 }  // namespace lancer::accel

@@ -1,5 +1,8 @@
 #pragma once
 
+#include <emmintrin.h>
+
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -196,6 +199,185 @@ bool TraverseAny(const BvhNode* nodes, const TraversalRay& ray, float t_min, flo
     }
     if (size == 0) return false;
     current = stack[--size];
+  }
+}
+
+// One node of a 4-wide BVH, 128 bytes (two cache lines): the boxes of its children in SoA
+// layout, so that one SSE slab test covers all four. bounds[k] holds the children's lower
+// planes along axis k, bounds[3 + k] their upper planes. Children fill slots 0 .. count-1;
+// child[i] is a node index, or (with kBvh4Leaf set) the `index` of a leaf of the binary BVH.
+// Unused slots hold an empty box and are masked off by `count` as well.
+struct alignas(64) Bvh4Node {
+  float bounds[6][4];
+  std::uint32_t child[4];
+  std::uint32_t count;
+  std::uint32_t padding[3];
+};
+static_assert(sizeof(Bvh4Node) == 128);
+
+inline constexpr std::uint32_t kBvh4Leaf = 0x80000000u;
+
+// Collapses a binary BVH into a 4-wide one: each node takes the (up to) four descendants
+// reached by repeatedly opening the child of largest surface area. Leaves must hold what one
+// leaf call handles (the count is not kept), and their `index` must stay below kBvh4Leaf.
+// Nodes are in depth-first order; nodes[0] is the root (also for a tree that is one leaf).
+LargeVector<Bvh4Node> CollapseToBvh4(const LargeVector<BvhNode>& binary);
+
+// A ray broadcast to four lanes for the 4-wide slab test, with the rows of Bvh4Node::bounds
+// that hold the near and far planes along each axis.
+struct TraversalRay4 {
+  __m128 origin[3];
+  __m128 inverse_direction[3];
+  int near_row[3];
+  int far_row[3];
+
+  explicit TraversalRay4(const TraversalRay& ray) {
+    for (int k = 0; k < 3; ++k) {
+      origin[k] = _mm_set1_ps(ray.origin[k]);
+      inverse_direction[k] = _mm_set1_ps(ray.inverse_direction[k]);
+      const bool negative = ray.near_offset[k] >= 16;
+      near_row[k] = (negative ? 3 : 0) + k;
+      far_row[k] = (negative ? 0 : 3) + k;
+    }
+  }
+};
+
+// The 4-wide NodeEntry: entry distances into the node's children (lanes whose bit is clear in
+// the returned mask are misses). The same float operations as NodeEntry, so it culls exactly
+// as the binary walk does.
+inline int ChildEntries(const Bvh4Node& node, const TraversalRay4& ray, __m128 t_min, __m128 t_max,
+                        __m128* entries) {
+  constexpr float kWiden = 1 + 2 * (3 * std::numeric_limits<float>::epsilon() * 0.5f) /
+                                   (1 - 3 * std::numeric_limits<float>::epsilon() * 0.5f);
+  auto distance = [&](int row, int k) {
+    return _mm_mul_ps(_mm_sub_ps(_mm_load_ps(node.bounds[row]), ray.origin[k]),
+                      ray.inverse_direction[k]);
+  };
+  const __m128 x0 = distance(ray.near_row[0], 0), x1 = distance(ray.far_row[0], 0);
+  const __m128 y0 = distance(ray.near_row[1], 1), y1 = distance(ray.far_row[1], 1);
+  const __m128 z0 = distance(ray.near_row[2], 2), z1 = distance(ray.far_row[2], 2);
+  const __m128 entry = _mm_max_ps(_mm_max_ps(x0, y0), _mm_max_ps(z0, t_min));
+  const __m128 exit =
+      _mm_mul_ps(_mm_min_ps(_mm_min_ps(x1, y1), _mm_min_ps(z1, t_max)), _mm_set1_ps(kWiden));
+  *entries = entry;
+  return _mm_movemask_ps(_mm_cmple_ps(entry, exit)) & ((1 << node.count) - 1);
+}
+
+// Closest-hit traversal of a 4-wide BVH, children visited nearest first. leaf(index, t_max)
+// tests the leaf and returns the new (smaller or equal) float bound on the closest hit.
+template <class Leaf>
+void TraverseClosest4(const Bvh4Node* nodes, const TraversalRay4& ray, float t_min, float t_max,
+                      Leaf&& leaf) {
+  struct Entry {
+    std::uint32_t child;
+    float t;
+  };
+  // Each level pushes at most 3 entries, and the tree is no deeper than the binary one.
+  Entry stack[3 * kMaxDepth + 1];
+  int size = 0;
+  const __m128 t_min4 = _mm_set1_ps(t_min);
+  // Always an interior node; leaves are tested where they are reached.
+  std::uint32_t current = 0;
+  for (;;) {
+    const Bvh4Node& node = nodes[current];
+    __m128 entries;
+    int hits = ChildEntries(node, ray, t_min4, _mm_set1_ps(t_max), &entries);
+    if (hits != 0) {
+      std::uint32_t next;
+      const int first = __builtin_ctz(hits);
+      const int others = hits & (hits - 1);
+      if (others == 0) {
+        next = node.child[first];
+      } else {
+        alignas(16) float t[4];
+        _mm_store_ps(t, entries);
+        if ((others & (others - 1)) == 0) {
+          // Two children (the common case): the far one waits on the stack.
+          const int second = __builtin_ctz(others);
+          const bool swap = t[second] < t[first];
+          const int near = swap ? second : first, far = swap ? first : second;
+          stack[size++] = {node.child[far], t[far]};
+          next = node.child[near];
+        } else {
+          // Three or four: sorted by entry distance (insertion sort), nearest visited first.
+          Entry sorted[4];
+          int n = 0;
+          while (hits != 0) {
+            const int i = __builtin_ctz(hits);
+            hits &= hits - 1;
+            const Entry e{node.child[i], t[i]};
+            int j = n++;
+            while (j > 0 && sorted[j - 1].t > e.t) {
+              sorted[j] = sorted[j - 1];
+              --j;
+            }
+            sorted[j] = e;
+          }
+          for (int j = n - 1; j > 0; --j) stack[size++] = sorted[j];
+          next = sorted[0].child;
+        }
+      }
+      if ((next & kBvh4Leaf) == 0) {
+        current = next;
+        continue;
+      }
+      t_max = leaf(next & ~kBvh4Leaf, t_max);
+    }
+    // Pop the next child that may still hold a closer hit; leaves are tested on the spot.
+    for (;;) {
+      if (size == 0) return;
+      const Entry entry = stack[--size];
+      if (entry.t > t_max) continue;
+      if ((entry.child & kBvh4Leaf) == 0) {
+        current = entry.child;
+        break;
+      }
+      t_max = leaf(entry.child & ~kBvh4Leaf, t_max);
+    }
+  }
+}
+
+// Any-hit traversal of a 4-wide BVH: stops as soon as leaf(index) returns true; returns
+// whether it did. The nearest child is visited first, the others in slot order.
+template <class Leaf>
+bool TraverseAny4(const Bvh4Node* nodes, const TraversalRay4& ray, float t_min, float t_max,
+                  Leaf&& leaf) {
+  std::uint32_t stack[3 * kMaxDepth + 1];
+  int size = 0;
+  const __m128 t_min4 = _mm_set1_ps(t_min), t_max4 = _mm_set1_ps(t_max);
+  std::uint32_t current = 0;
+  for (;;) {
+    const Bvh4Node& node = nodes[current];
+    __m128 entries;
+    const int hits = ChildEntries(node, ray, t_min4, t_max4, &entries);
+    if (hits != 0) {
+      int nearest = __builtin_ctz(hits);
+      if ((hits & (hits - 1)) != 0) {
+        alignas(16) float t[4];
+        _mm_store_ps(t, entries);
+        for (int rest = hits & (hits - 1); rest != 0; rest &= rest - 1) {
+          const int i = __builtin_ctz(rest);
+          if (t[i] < t[nearest]) nearest = i;
+        }
+      }
+      for (int rest = hits & ~(1 << nearest); rest != 0; rest &= rest - 1)
+        stack[size++] = node.child[__builtin_ctz(rest)];
+      const std::uint32_t next = node.child[nearest];
+      if ((next & kBvh4Leaf) == 0) {
+        current = next;
+        continue;
+      }
+      if (leaf(next & ~kBvh4Leaf)) return true;
+    }
+    for (;;) {
+      if (size == 0) return false;
+      const std::uint32_t child = stack[--size];
+      if ((child & kBvh4Leaf) == 0) {
+        current = child;
+        break;
+      }
+      if (leaf(child & ~kBvh4Leaf)) return true;
+    }
   }
 }
 
