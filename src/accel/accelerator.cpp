@@ -62,8 +62,9 @@ __m128 Abs(__m128 v) { return _mm_andnot_ps(_mm_set1_ps(-0.0f), v); }
 
 // Lanes whose sphere the ray may meet with t in [t_min, t_max]: a float test on a sphere
 // widened by more than float rounding can move it, so it never rejects a true hit; the
-// double test decides.
-int CandidateLanes(const SphereBlock& block, const BlockRay& ray, float t_min, float t_max) {
+// double test decides. Inlined into the leaf tests of both walks (one call per leaf otherwise).
+[[gnu::always_inline]] inline int CandidateLanes(const SphereBlock& block, const BlockRay& ray,
+                                                 float t_min, float t_max) {
   const __m128 x = _mm_load_ps(block.x), y = _mm_load_ps(block.y), z = _mm_load_ps(block.z);
   const __m128 r = _mm_load_ps(block.radius);
   const __m128 fx = _mm_sub_ps(ray.ox, x), fy = _mm_sub_ps(ray.oy, y), fz = _mm_sub_ps(ray.oz, z);
@@ -81,6 +82,9 @@ int CandidateLanes(const SphereBlock& block, const BlockRay& ray, float t_min, f
       _mm_mul_ps(_mm_add_ps(ray.origin_magnitude, centre_magnitude), _mm_set1_ps(1e-5f)));
   const __m128 wide_r = _mm_add_ps(r, widen);
   const __m128 discriminant = _mm_sub_ps(_mm_mul_ps(wide_r, wide_r), ll);
+  // Most blocks a ray reaches it passes between: no line meets a sphere, no distances needed.
+  const int meets = _mm_movemask_ps(_mm_cmpge_ps(discriminant, _mm_setzero_ps()));
+  if (meets == 0) return 0;
   const __m128 half_chord =
       _mm_sqrt_ps(_mm_mul_ps(_mm_max_ps(discriminant, _mm_setzero_ps()), ray.inverse_a));
   const __m128 slack =
@@ -88,10 +92,9 @@ int CandidateLanes(const SphereBlock& block, const BlockRay& ray, float t_min, f
   const __m128 t_centre = _mm_sub_ps(_mm_setzero_ps(), s);
   const __m128 t_near = _mm_sub_ps(_mm_sub_ps(t_centre, half_chord), slack);
   const __m128 t_far = _mm_add_ps(_mm_add_ps(t_centre, half_chord), slack);
-  __m128 mask = _mm_cmpge_ps(discriminant, _mm_setzero_ps());
-  mask = _mm_and_ps(mask, _mm_cmpge_ps(t_far, _mm_set1_ps(t_min)));
-  mask = _mm_and_ps(mask, _mm_cmple_ps(t_near, _mm_set1_ps(t_max)));
-  return _mm_movemask_ps(mask);
+  const __m128 mask =
+      _mm_and_ps(_mm_cmpge_ps(t_far, _mm_set1_ps(t_min)), _mm_cmple_ps(t_near, _mm_set1_ps(t_max)));
+  return meets & _mm_movemask_ps(mask);
 }
 
 }  // namespace

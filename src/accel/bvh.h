@@ -263,6 +263,14 @@ inline int ChildEntries(const Bvh4Node& node, const TraversalRay4& ray, __m128 t
   return _mm_movemask_ps(_mm_cmple_ps(entry, exit)) & ((1 << node.count) - 1);
 }
 
+// Starts fetching a child that waits on a traversal stack (both cache lines of a node).
+inline void PrefetchChild(const Bvh4Node* nodes, std::uint32_t child) {
+  if ((child & kBvh4Leaf) == 0) {
+    __builtin_prefetch(&nodes[child]);
+    __builtin_prefetch(reinterpret_cast<const char*>(&nodes[child]) + 64);
+  }
+}
+
 // Closest-hit traversal of a 4-wide BVH, children visited nearest first. leaf(index, t_max)
 // tests the leaf and returns the new (smaller or equal) float bound on the closest hit.
 template <class Leaf>
@@ -297,6 +305,7 @@ void TraverseClosest4(const Bvh4Node* nodes, const TraversalRay4& ray, float t_m
           const bool swap = t[second] < t[first];
           const int near = swap ? second : first, far = swap ? first : second;
           stack[size++] = {node.child[far], t[far]};
+          PrefetchChild(nodes, node.child[far]);
           next = node.child[near];
         } else {
           // Three or four: sorted by entry distance (insertion sort), nearest visited first.
@@ -313,7 +322,10 @@ void TraverseClosest4(const Bvh4Node* nodes, const TraversalRay4& ray, float t_m
             }
             sorted[j] = e;
           }
-          for (int j = n - 1; j > 0; --j) stack[size++] = sorted[j];
+          for (int j = n - 1; j > 0; --j) {
+            stack[size++] = sorted[j];
+            PrefetchChild(nodes, sorted[j].child);
+          }
           next = sorted[0].child;
         }
       }
@@ -338,7 +350,8 @@ void TraverseClosest4(const Bvh4Node* nodes, const TraversalRay4& ray, float t_m
 }
 
 // Any-hit traversal of a 4-wide BVH: stops as soon as leaf(index) returns true; returns
-// whether it did. The nearest child is visited first, the others in slot order.
+// whether it did. Children go in slot order, last first: finding the nearest one cost more
+// than it saved on the benchmark scenes.
 template <class Leaf>
 bool TraverseAny4(const Bvh4Node* nodes, const TraversalRay4& ray, float t_min, float t_max,
                   Leaf&& leaf) {
@@ -348,21 +361,15 @@ bool TraverseAny4(const Bvh4Node* nodes, const TraversalRay4& ray, float t_min, 
   std::uint32_t current = 0;
   for (;;) {
     const Bvh4Node& node = nodes[current];
-    __m128 entries;
-    const int hits = ChildEntries(node, ray, t_min4, t_max4, &entries);
+    __m128 unused;
+    const int hits = ChildEntries(node, ray, t_min4, t_max4, &unused);
     if (hits != 0) {
-      int nearest = __builtin_ctz(hits);
-      if ((hits & (hits - 1)) != 0) {
-        alignas(16) float t[4];
-        _mm_store_ps(t, entries);
-        for (int rest = hits & (hits - 1); rest != 0; rest &= rest - 1) {
-          const int i = __builtin_ctz(rest);
-          if (t[i] < t[nearest]) nearest = i;
-        }
-      }
-      for (int rest = hits & ~(1 << nearest); rest != 0; rest &= rest - 1)
+      const int last = 31 - __builtin_clz(hits);
+      for (int rest = hits & ~(1 << last); rest != 0; rest &= rest - 1) {
         stack[size++] = node.child[__builtin_ctz(rest)];
-      const std::uint32_t next = node.child[nearest];
+        PrefetchChild(nodes, node.child[__builtin_ctz(rest)]);
+      }
+      const std::uint32_t next = node.child[last];
       if ((next & kBvh4Leaf) == 0) {
         current = next;
         continue;
