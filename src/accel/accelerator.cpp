@@ -4,18 +4,41 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace lancer::accel {
 namespace {
 
+// std::nextafter(f, -infinity) and (f, +infinity), inline (the library call was 5 % of the
+// branches of a render), for f neither NaN nor the infinity it moves towards: RoundDown and
+// RoundUp only step away from a float beyond v, which is never that infinity. Checked against
+// std::nextafter on every other float.
+float NextDown(float f) {
+  if (f == 0) return -std::numeric_limits<float>::denorm_min();
+  std::uint32_t bits;
+  std::memcpy(&bits, &f, sizeof bits);
+  bits = f > 0 ? bits - 1 : bits + 1;
+  std::memcpy(&f, &bits, sizeof f);
+  return f;
+}
+
+float NextUp(float f) {
+  if (f == 0) return std::numeric_limits<float>::denorm_min();
+  std::uint32_t bits;
+  std::memcpy(&bits, &f, sizeof bits);
+  bits = f > 0 ? bits + 1 : bits - 1;
+  std::memcpy(&f, &bits, sizeof f);
+  return f;
+}
+
 float RoundDown(double v) {
   const float f = static_cast<float>(v);
-  return f > v ? std::nextafter(f, -std::numeric_limits<float>::infinity()) : f;
+  return f > v ? NextDown(f) : f;
 }
 
 float RoundUp(double v) {
   const float f = static_cast<float>(v);
-  return f < v ? std::nextafter(f, std::numeric_limits<float>::infinity()) : f;
+  return f < v ? NextUp(f) : f;
 }
 
 Aabb ToAabb(const shapes::Bounds& b) {
