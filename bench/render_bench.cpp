@@ -75,6 +75,7 @@ void BM_BuildSpheres(benchmark::State& state) {
     const accel::Accelerator accelerator(
         spheres, {}, {}, {.max_leaf_size = 4, .threads = static_cast<int>(state.range(1))});
     benchmark::DoNotOptimize(accelerator.MemoryBytes());
+    state.counters["bytes"] = static_cast<double>(accelerator.MemoryBytes());
   }
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }

@@ -337,7 +337,7 @@ float HalfArea(const BvhNode& node) {
 }
 
 // Appends the 4-wide node for binary node `root` (and, depth first, its subtree) to `out`.
-void Collapse(const LargeVector<BvhNode>& binary, std::uint32_t root, std::vector<Bvh4Node>& out) {
+void Collapse(const LargeVector<BvhNode>& binary, std::uint32_t root, LargeVector<Bvh4Node>& out) {
   const std::size_t self = out.size();
   out.emplace_back();
   std::uint32_t children[4];
@@ -391,12 +391,15 @@ void Collapse(const LargeVector<BvhNode>& binary, std::uint32_t root, std::vecto
 }  // namespace
 
 LargeVector<Bvh4Node> CollapseToBvh4(const LargeVector<BvhNode>& binary) {
-  if (binary.empty()) return {};
-  // Built in a growing vector, then copied once into storage of the exact size.
-  std::vector<Bvh4Node> nodes;
-  nodes.reserve(binary.size() / 4 + 1);
+  LargeVector<Bvh4Node> nodes;
+  if (binary.empty()) return nodes;
+  // Each 4-wide node but a one-leaf root has its own binary interior node at its top, so this
+  // bounds the count. As with the binary build, the untouched part of the reservation costs
+  // address space only (about a third of it is used), and nothing is ever copied.
+  const std::size_t interior = (binary.size() - 1) / 2;
+  nodes.reserve(interior + 1);
   Collapse(binary, 0, nodes);
-  return LargeVector<Bvh4Node>(nodes.begin(), nodes.end());
+  return nodes;
 }
 
 }  // namespace lancer::accel
