@@ -196,6 +196,22 @@ TEST(Tracer, PlaneIsLitFromEitherSide) {
   ExpectVecNear(tracer.Trace({{0, 0, 0}, {0, 0, 1}}, 0, &rays), {0.5, 0.5, 0.5});
 }
 
+TEST(Tracer, ReflectionStopsWhenItCouldNotChangeAPixelLevel) {
+  // Two facing mirrors of weight 0.1: the bounces weigh 0.1, 0.01, 0.001... The third is
+  // below 1/255 and is not traced, whatever the depth allows.
+  scene::Scene scene;
+  scene.ambient = {0.5, 0.5, 0.5};
+  scene::Material mirror = Matte({1, 1, 1}, 0);
+  mirror.reflect = 0.1;
+  scene.materials = {mirror};
+  scene.planes = {{{0, 0, -1}, -10, 0}, {{0, 0, 1}, -10, 0}};
+  const Tracer tracer(scene, 1);
+  std::uint64_t rays = 0;
+  const Vec3 c = tracer.Trace({{0, 0, 0}, {0, 0, 1}}, 10, &rays);
+  EXPECT_EQ(rays, 3u);  // the primary ray and two bounces
+  ExpectVecNear(c, Vec3(1, 1, 1) * (0.5 + 0.1 * (0.5 + 0.1 * 0.5)));
+}
+
 TEST(Tracer, ReflectionDepthZeroShowsNoMirrorImage) {
   // A mirror wall at z = 10 facing the camera and a red sphere behind the camera.
   scene::Scene scene;

@@ -63,7 +63,7 @@ const scene::Material& Tracer::MaterialOf(const accel::Hit& hit) const {
   return id < scene_.materials.size() ? scene_.materials[id] : default_material_;
 }
 
-Vec3 Tracer::Trace(const shapes::Ray& ray, int depth, std::uint64_t* rays) const {
+Vec3 Tracer::Trace(const shapes::Ray& ray, int depth, std::uint64_t* rays, double weight) const {
   ++*rays;
   accel::Hit hit;
   if (!accelerator_.Intersect(ray, 0, shapes::kNoHit, &hit)) return {0, 0, 0};
@@ -85,9 +85,10 @@ Vec3 Tracer::Trace(const shapes::Ray& ray, int depth, std::uint64_t* rays) const
     if (accelerator_.Occluded({origin, to_light}, 0, shapes::kNoHit)) continue;
     colour += LightContribution(material, normal, to_light, to_eye, light.intensity);
   }
-  if (depth > 0 && material.reflect > 0) {
+  const double reflected_weight = weight * material.reflect;
+  if (depth > 0 && material.reflect > 0 && reflected_weight >= kBailout) {
     const Vec3 mirror = direction - normal * (2 * Dot(direction, normal));
-    colour += Trace({origin, mirror}, depth - 1, rays) * material.reflect;
+    colour += Trace({origin, mirror}, depth - 1, rays, reflected_weight) * material.reflect;
   }
   return Saturate(colour);
 }

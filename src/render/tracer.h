@@ -29,8 +29,13 @@ class Tracer {
   Tracer(const scene::Scene& scene, int build_threads);
 
   // The colour (clamped to [0,1]) seen along the ray, following up to `depth` reflection
-  // bounces. Adds the rays it traces to *rays.
-  Vec3 Trace(const shapes::Ray& ray, int depth, std::uint64_t* rays) const;
+  // bounces. `weight` is the share of the pixel this ray stands for (the product of the
+  // mirror weights on its way): a bounce whose weight falls below kBailout, which could not
+  // change the pixel by a whole level, is not traced (POV-Ray's adc_bailout, 1/255).
+  // Adds the rays it traces to *rays.
+  Vec3 Trace(const shapes::Ray& ray, int depth, std::uint64_t* rays, double weight = 1.0) const;
+
+  static constexpr double kBailout = 1.0 / 255;
 
   const accel::Accelerator& accelerator() const { return accelerator_; }
 
