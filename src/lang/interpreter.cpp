@@ -120,42 +120,49 @@ void Interpreter::Execute(const Stmt& statement) {
       return;
     case StmtKind::kIf: {
       const auto& branch = static_cast<const IfStmt&>(statement);
-      const Value condition = Evaluate(*branch.condition);
+      // A bool, not the Value: nothing with a destructor may stay on this frame while the
+      // branch runs, or every level of a recursion pays for it in stack.
+      const bool condition = Evaluate(*branch.condition).boolean;
       if (failure_) return;
-      ExecuteBlock(condition.boolean ? branch.then_branch : branch.else_branch);
+      ExecuteBlock(condition ? branch.then_branch : branch.else_branch);
       return;
     }
-    case StmtKind::kAmbient: {
-      const auto& ambient = static_cast<const AmbientStmt&>(statement);
-      double values[3];
-      for (std::uint32_t i = 0; i < ambient.values.size; ++i) {
-        values[i] = EvaluateNumber(*ambient.values[i]);
-        if (failure_) return;
-        if (auto error = CheckAmbientValue(values[i])) return Fail(error->kind, ambient.values[i]->span, error->message);
-      }
-      scene_.ambient = ambient.values.size == 3 ? Vec3{values[0], values[1], values[2]}
-                                                : Vec3{values[0], values[0], values[0]};
+    case StmtKind::kAmbient:
+      ExecuteAmbient(static_cast<const AmbientStmt&>(statement));
       return;
-    }
     case StmtKind::kCamera:
       EvaluateCamera(*static_cast<const CameraStmt&>(statement).block);
       return;
   }
 }
 
-void Interpreter::Call(const CallExpr& call) {
-  const ProcDecl& procedure = *call.procedure;
-  if (StackLeft() < kStackReserve) {
+void Interpreter::ExecuteAmbient(const AmbientStmt& ambient) {
+  double values[3];
+  for (std::uint32_t i = 0; i < ambient.values.size; ++i) {
+    values[i] = EvaluateNumber(*ambient.values[i]);
+    if (failure_) return;
+    if (auto error = CheckAmbientValue(values[i])) return Fail(error->kind, ambient.values[i]->span, error->message);
+  }
+  scene_.ambient = ambient.values.size == 3 ? Vec3{values[0], values[1], values[2]}
+                                            : Vec3{values[0], values[0], values[0]};
+}
+
+void Interpreter::FailTooDeep(const CallExpr& call, bool out_of_stack) {
+  if (out_of_stack) {
     return Fail(DiagnosticKind::RecursionTooDeep, call.span,
                 "the recursion has used up the stack reserved for it after " + std::to_string(calls_.size()) +
                     " calls in progress; is a recursion missing its base case?");
   }
-  if (calls_.size() >= limits_.max_recursion_depth) {
-    return Fail(DiagnosticKind::RecursionTooDeep, call.span,
-                "more than " + std::to_string(limits_.max_recursion_depth) +
-                    " calls in progress at once; is a recursion missing its base case? (raise the limit with "
-                    "--max-recursion)");
-  }
+  Fail(DiagnosticKind::RecursionTooDeep, call.span,
+       "more than " + std::to_string(limits_.max_recursion_depth) +
+           " calls in progress at once; is a recursion missing its base case? (raise the limit with "
+           "--max-recursion)");
+}
+
+void Interpreter::Call(const CallExpr& call) {
+  const ProcDecl& procedure = *call.procedure;
+  if (StackLeft() < kStackReserve) return FailTooDeep(call, /*out_of_stack=*/true);
+  if (calls_.size() >= limits_.max_recursion_depth) return FailTooDeep(call, /*out_of_stack=*/false);
   const std::size_t base = stack_.size();
   // Arguments are evaluated in the caller's frame, then become the callee's first slots.
   stack_.resize(base + procedure.frame_size);

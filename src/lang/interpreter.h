@@ -32,14 +32,18 @@ class Interpreter {
   void Execute(const Stmt& statement);
   void ExecuteBlock(List<Stmt*> statements);
   void Call(const CallExpr& call);
-  void Put(const Object& object, Span span);
+  // Rare statements, kept out of line so that Execute, on every level of a recursion, has a
+  // small frame.
+  [[gnu::noinline]] void Put(const Object& object, Span span);
+  [[gnu::noinline]] void ExecuteAmbient(const AmbientStmt& ambient);
+  [[gnu::noinline]] void FailTooDeep(const CallExpr& call, bool out_of_stack);
   Value Evaluate(const Expr& expr);
   double EvaluateNumber(const Expr& expr) { return Evaluate(expr).AsNumber(); }
   // Evaluates and range-checks a block's property values into `values`; returns their count.
   std::uint32_t EvaluateProperties(const ObjectExpr& object, PropertyValues* values);
-  Value EvaluateObject(const ObjectExpr& object);
-  void EvaluateCamera(const ObjectExpr& object);
-  Value EvaluateTransform(const TransformExpr& transform);
+  [[gnu::noinline]] Value EvaluateObject(const ObjectExpr& object);
+  [[gnu::noinline]] void EvaluateCamera(const ObjectExpr& object);
+  [[gnu::noinline]] Value EvaluateTransform(const TransformExpr& transform);
   scene::MaterialId Intern(const scene::Material& material);
 
   const Interner& interner_;
