@@ -13,7 +13,7 @@ namespace {
 
 // Stack reserved per procedure call in progress and per level of syntactic nesting: a
 // generous bound on the interpreter's and the parser's frames (measured in a Release build:
-// about 450 bytes per call). Should a build need more, the stages check StackLeft() and stop
+// about 250 bytes per call). Should a build need more, the stages check StackLeft() and stop
 // with an error rather than overflow.
 constexpr std::size_t kStackPerCall = 1024 * kStackScale;
 constexpr std::size_t kStackPerNesting = 2048 * kStackScale;
