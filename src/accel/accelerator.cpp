@@ -127,7 +127,7 @@ PackedSphere Pack(const shapes::Sphere& sphere) {
           static_cast<float>(sphere.center.z), static_cast<float>(std::abs(sphere.radius))};
 }
 
-Accelerator::Accelerator(std::span<const shapes::Sphere> spheres,
+Accelerator::Accelerator(SphereArray spheres,
                          std::span<const shapes::Box> boxes, std::span<const shapes::Plane> planes,
                          const BuildOptions& options)
     : planes_(planes.begin(), planes.end()) {

@@ -1,6 +1,8 @@
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <span>
 #include <vector>
 
@@ -34,6 +36,35 @@ struct alignas(64) SphereBlock {
   float x[4], y[4], z[4], radius[4];
 };
 
+// Spheres read in place from an array of records that each begin like shapes::Sphere (the
+// centre, then the radius) and are `stride` bytes apart: shapes::Sphere itself, or a scene's
+// spheres with their material after them, without copying a million of them first.
+class SphereArray {
+ public:
+  SphereArray() = default;
+  SphereArray(std::span<const shapes::Sphere> spheres)  // NOLINT: implicit, as a span is
+      : first_(reinterpret_cast<const std::byte*>(spheres.data())),
+        stride_(sizeof(shapes::Sphere)),
+        size_(spheres.size()) {}
+  SphereArray(const std::vector<shapes::Sphere>& spheres)  // NOLINT: implicit, as a span is
+      : SphereArray(std::span<const shapes::Sphere>(spheres)) {}
+  SphereArray(const void* first, std::size_t stride, std::size_t size)
+      : first_(static_cast<const std::byte*>(first)), stride_(stride), size_(size) {}
+
+  shapes::Sphere operator[](std::size_t i) const {
+    shapes::Sphere sphere;
+    std::memcpy(&sphere, first_ + i * stride_, sizeof sphere);
+    return sphere;
+  }
+  std::size_t size() const { return size_; }
+  bool empty() const { return size_ == 0; }
+
+ private:
+  const std::byte* first_ = nullptr;
+  std::size_t stride_ = sizeof(shapes::Sphere);
+  std::size_t size_ = 0;
+};
+
 // All the shapes of a scene, ready for ray queries: one BVH over the spheres, one over the
 // boxes, and the planes (unbounded) tested one by one.
 class Accelerator {
@@ -41,7 +72,7 @@ class Accelerator {
   Accelerator() = default;
   // Spheres are stored in float: the accelerator's spheres are the given ones rounded to float
   // (centre and radius), and every query answers for those.
-  Accelerator(std::span<const shapes::Sphere> spheres, std::span<const shapes::Box> boxes,
+  Accelerator(SphereArray spheres, std::span<const shapes::Box> boxes,
               std::span<const shapes::Plane> planes, const BuildOptions& options);
 
   // The closest hit with t in (t_min, t_max), or false.

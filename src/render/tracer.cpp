@@ -1,5 +1,7 @@
 #include "render/tracer.h"
 
+#include <cstddef>
+
 #include <algorithm>
 #include <cmath>
 
@@ -8,10 +10,13 @@ namespace {
 
 double MaxAbs(const Vec3& v) { return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)}); }
 
+// The accelerator reads the scene's spheres in place: they begin like shapes::Sphere.
+static_assert(offsetof(scene::Sphere, center) == offsetof(shapes::Sphere, center) &&
+              offsetof(scene::Sphere, radius) == offsetof(shapes::Sphere, radius) &&
+              sizeof(shapes::Sphere) <= sizeof(scene::Sphere));
+
 accel::Accelerator BuildAccelerator(const scene::Scene& scene, int threads) {
-  std::vector<shapes::Sphere> spheres;
-  spheres.reserve(scene.spheres.size());
-  for (const scene::Sphere& s : scene.spheres) spheres.push_back({s.center, s.radius});
+  const accel::SphereArray spheres(scene.spheres.data(), sizeof(scene::Sphere), scene.spheres.size());
   std::vector<shapes::Box> boxes;
   boxes.reserve(scene.boxes.size());
   for (const scene::Box& b : scene.boxes)
