@@ -5,18 +5,13 @@
 #include <vector>
 
 #include "geometry/rotation.h"
+#include "geometry/vec3_testing.h"
 #include "render/camera.h"
 #include "render/renderer.h"
 #include "render/tracer.h"
 
 namespace lancer::render {
 namespace {
-
-void ExpectVecNear(const Vec3& actual, const Vec3& expected, double tolerance = 1e-12) {
-  EXPECT_NEAR(actual.x, expected.x, tolerance);
-  EXPECT_NEAR(actual.y, expected.y, tolerance);
-  EXPECT_NEAR(actual.z, expected.z, tolerance);
-}
 
 scene::Material Matte(const Vec3& colour, double kd = 1.0) {
   scene::Material m;

@@ -4,18 +4,13 @@
 #include <numbers>
 
 #include "geometry/rotation.h"
+#include "geometry/vec3_testing.h"
 #include "shapes/box.h"
 #include "shapes/plane.h"
 #include "shapes/sphere.h"
 
 namespace lancer::shapes {
 namespace {
-
-void ExpectVecNear(const Vec3& actual, const Vec3& expected, double tolerance = 1e-12) {
-  EXPECT_NEAR(actual.x, expected.x, tolerance);
-  EXPECT_NEAR(actual.y, expected.y, tolerance);
-  EXPECT_NEAR(actual.z, expected.z, tolerance);
-}
 
 TEST(Sphere, RayThroughCentreHitsNearSide) {
   const Sphere sphere{{0, 0, 10}, 2};
