@@ -15,9 +15,10 @@ std::string FlatSpheres(int count) {
   std::string text = "ambient 0.2\ncamera distance 1 angle 0.8 end\nput light intensity 0.8 end\n";
   char line[160];
   for (int i = 0; i < count; ++i) {
-    std::snprintf(line, sizeof line,
-                  "put sphere center %.3f,%.3f,%.3f radius 0.004 kd 0.9 ks 0.1 phong 10 color %d,40,40 end\n",
-                  (i % 100) * 0.01, (i / 100 % 100) * 0.01, 3 + (i / 10000) * 0.01, 40 + i % 3 * 100);
+    std::snprintf(
+        line, sizeof line,
+        "put sphere center %.3f,%.3f,%.3f radius 0.004 kd 0.9 ks 0.1 phong 10 color %d,40,40 end\n",
+        (i % 100) * 0.01, (i / 100 % 100) * 0.01, 3 + (i / 10000) * 0.01, 40 + i % 3 * 100);
     text += line;
   }
   return text;
@@ -31,7 +32,8 @@ std::string RecursiveSpheres(int count) {
          "    row(n - 1, x + 0.001)\n"
          "  end\n"
          "end\n"
-         "row(" + std::to_string(count) + ", 0)\n";
+         "row(" +
+         std::to_string(count) + ", 0)\n";
 }
 
 void Load(benchmark::State& state, const std::string& text) {
@@ -44,17 +46,23 @@ void Load(benchmark::State& state, const std::string& text) {
     benchmark::DoNotOptimize(objects);
   }
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * text.size()));
-  state.counters["objects/s"] = benchmark::Counter(static_cast<double>(objects * state.iterations()),
-                                                   benchmark::Counter::kIsRate);
+  state.counters["objects/s"] = benchmark::Counter(
+      static_cast<double>(objects * state.iterations()), benchmark::Counter::kIsRate);
 }
 
-void BM_LoadFlatSpheres(benchmark::State& state) { Load(state, FlatSpheres(static_cast<int>(state.range(0)))); }
+void BM_LoadFlatSpheres(benchmark::State& state) {
+  Load(state, FlatSpheres(static_cast<int>(state.range(0))));
+}
 void BM_LoadRecursiveSpheres(benchmark::State& state) {
   Load(state, RecursiveSpheres(static_cast<int>(state.range(0))));
 }
 
 BENCHMARK(BM_LoadFlatSpheres)->Arg(1000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_LoadRecursiveSpheres)->Arg(1000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_LoadRecursiveSpheres)
+    ->Arg(1000)
+    ->Arg(100000)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 

@@ -9,7 +9,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const lancer::lang::Limits limits = lancer::fuzz::SmallLimits();
-  const lancer::lang::SourceFile source("fuzz.scn", std::string(reinterpret_cast<const char*>(data), size));
+  const lancer::lang::SourceFile source("fuzz.scn",
+                                        std::string(reinterpret_cast<const char*>(data), size));
   const lancer::lang::LoadResult result = lancer::lang::LoadScene(source, limits);
   // Printing is part of the contract too: every span must be printable.
   const std::string text = lancer::lang::RenderText(source, result.diagnostics, /*color=*/true);

@@ -11,7 +11,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const lancer::lang::Limits limits = lancer::fuzz::SmallLimits();
-  const lancer::lang::SourceFile source("fuzz.scn", std::string(reinterpret_cast<const char*>(data), size));
+  const lancer::lang::SourceFile source("fuzz.scn",
+                                        std::string(reinterpret_cast<const char*>(data), size));
   const lancer::lang::LoadResult result = lancer::lang::LoadScene(source, limits);
   if (!result.scene) return 0;
   lancer::render::RenderOptions options;
@@ -20,7 +21,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   options.samples_per_pixel = 1;
   options.threads = 1;
   options.depth = 3;
-  const lancer::render::Image image = lancer::render::Render(*result.scene, options, nullptr, {}, nullptr);
+  const lancer::render::Image image =
+      lancer::render::Render(*result.scene, options, nullptr, {}, nullptr);
   if (image.rgb.size() != static_cast<std::size_t>(8 * 6 * 3)) __builtin_trap();
   return 0;
 }

@@ -1,13 +1,12 @@
 // The `lancer` binary as a user runs it: exit codes, messages, output files, signals.
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <poll.h>
 #include <pty.h>
 #include <signal.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
-
-#include <gtest/gtest.h>
 
 #include <chrono>
 #include <filesystem>
@@ -21,8 +20,8 @@ namespace {
 namespace fs = std::filesystem;
 
 struct Result {
-  int exit_code = -1;   // when the process exited
-  int signal = 0;       // when a signal ended it
+  int exit_code = -1;  // when the process exited
+  int signal = 0;      // when a signal ended it
   std::string out, err;
 };
 
@@ -30,7 +29,7 @@ struct Options {
   bool terminal_stderr = false;  // stderr on a pseudo-terminal instead of a pipe
   std::string cwd;
   std::vector<std::string> environment;  // extra NAME=VALUE
-  int signal_after_ms = -1;               // send `signal_to_send` after this long
+  int signal_after_ms = -1;              // send `signal_to_send` after this long
   int signal_to_send = SIGTERM;
 };
 
@@ -50,11 +49,13 @@ Result Lancer(const std::vector<std::string>& arguments, const Options& options 
     close(out_pipe[0]);
     close(err_pipe[0]);
     if (!options.cwd.empty() && chdir(options.cwd.c_str()) != 0) _exit(127);
-    for (const std::string& variable : options.environment) putenv(const_cast<char*>(variable.c_str()));
+    for (const std::string& variable : options.environment)
+      putenv(const_cast<char*>(variable.c_str()));
     std::vector<char*> argv;
     std::string binary = LANCER_BINARY;
     argv.push_back(binary.data());
-    for (const std::string& argument : arguments) argv.push_back(const_cast<char*>(argument.c_str()));
+    for (const std::string& argument : arguments)
+      argv.push_back(const_cast<char*>(argument.c_str()));
     argv.push_back(nullptr);
     execv(binary.c_str(), argv.data());
     _exit(127);
@@ -67,8 +68,9 @@ Result Lancer(const std::vector<std::string>& arguments, const Options& options 
   pollfd fds[2] = {{out_pipe[0], POLLIN, 0}, {err_pipe[0], POLLIN, 0}};
   int open_pipes = 2;
   while (open_pipes > 0) {
-    const auto elapsed =
-        std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - start).count();
+    const auto elapsed = std::chrono::duration_cast<std::chrono::milliseconds>(
+                             std::chrono::steady_clock::now() - start)
+                             .count();
     if (options.signal_after_ms >= 0 && !signalled && elapsed >= options.signal_after_ms) {
       kill(pid, options.signal_to_send);
       signalled = true;
@@ -102,8 +104,9 @@ Result Lancer(const std::vector<std::string>& arguments, const Options& options 
 class Cli : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("lancer_cli_test_" + std::to_string(getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() /
+           ("lancer_cli_test_" + std::to_string(getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -122,7 +125,8 @@ class Cli : public ::testing::Test {
   }
   std::vector<std::string> Files() {
     std::vector<std::string> names;
-    for (const auto& entry : fs::directory_iterator(dir_)) names.push_back(entry.path().filename().string());
+    for (const auto& entry : fs::directory_iterator(dir_))
+      names.push_back(entry.path().filename().string());
     std::sort(names.begin(), names.end());
     return names;
   }
@@ -142,16 +146,19 @@ TEST_F(Cli, CheckReportsOkWithCounts) {
 }
 
 TEST_F(Cli, CheckReportsEveryErrorClangStyleWithExitOne) {
-  const std::string scene = Write("bad.scn", "put sphere center 0,0,0 radius 1\n  color 256, 0, 0 end\nput boul\n");
+  const std::string scene =
+      Write("bad.scn", "put sphere center 0,0,0 radius 1\n  color 256, 0, 0 end\nput boul\n");
   const Result run = Lancer({"check", "--color=never", scene});
   EXPECT_EQ(run.exit_code, 1);
   EXPECT_EQ(run.out, "");
-  EXPECT_EQ(run.err, scene + ":2:9: error: colour component 256 is outside 0..255\n"
-                             "    2 |   color 256, 0, 0 end\n"
-                             "      |         ^~~\n" +
-                         scene + ":3:5: error: unknown variable 'boul'\n"
-                                 "    3 | put boul\n"
-                                 "      |     ^~~~\n" +
+  EXPECT_EQ(run.err, scene +
+                         ":2:9: error: colour component 256 is outside 0..255\n"
+                         "    2 |   color 256, 0, 0 end\n"
+                         "      |         ^~~\n" +
+                         scene +
+                         ":3:5: error: unknown variable 'boul'\n"
+                         "    3 | put boul\n"
+                         "      |     ^~~~\n" +
                          scene + ": 2 errors\n");
 }
 
@@ -177,25 +184,30 @@ TEST_F(Cli, OnATerminalColourIsOnUnlessNoColorIsSet) {
 TEST_F(Cli, OnATerminalRenderShowsProgress) {
   Options terminal;
   terminal.terminal_stderr = true;
-  const Result run = Lancer({"render", kAnnexA, "-o", (dir_ / "a.png").string(), "--width", "400", "--height", "300"},
-                            terminal);
+  const Result run = Lancer(
+      {"render", kAnnexA, "-o", (dir_ / "a.png").string(), "--width", "400", "--height", "300"},
+      terminal);
   EXPECT_EQ(run.exit_code, 0);
   EXPECT_NE(run.err.find("100%"), std::string::npos) << run.err;
   EXPECT_NE(run.err.find("elapsed"), std::string::npos) << run.err;
-  const Result quiet = Lancer(
-      {"render", kAnnexA, "-o", (dir_ / "b.png").string(), "--width", "40", "--height", "30", "--quiet"}, terminal);
+  const Result quiet = Lancer({"render", kAnnexA, "-o", (dir_ / "b.png").string(), "--width", "40",
+                               "--height", "30", "--quiet"},
+                              terminal);
   EXPECT_EQ(quiet.err, "");
   EXPECT_EQ(quiet.out, "");
 }
 
 TEST_F(Cli, JsonDiagnosticsOnStdout) {
-  const std::string scene = Write("bad.scn", "put sphere center 0,0,0 radius 1 color 256,0,0 end\n");
+  const std::string scene =
+      Write("bad.scn", "put sphere center 0,0,0 radius 1 color 256,0,0 end\n");
   const Result run = Lancer({"check", "--format=json", scene});
   EXPECT_EQ(run.exit_code, 1);
   EXPECT_EQ(run.out,
             "[{\"file\":\"" + scene +
-                "\",\"severity\":\"error\",\"kind\":\"colour-out-of-range\",\"message\":\"colour component 256 "
-                "is outside 0..255\",\"line\":1,\"column\":40,\"end_line\":1,\"end_column\":43,\"begin\":39,"
+                "\",\"severity\":\"error\",\"kind\":\"colour-out-of-range\",\"message\":\"colour "
+                "component 256 "
+                "is outside "
+                "0..255\",\"line\":1,\"column\":40,\"end_line\":1,\"end_column\":43,\"begin\":39,"
                 "\"end\":42,\"notes\":[]}]\n");
   EXPECT_EQ(Lancer({"check", "--format=json", kAnnexA}).out, "[]\n");
 }
@@ -203,7 +215,8 @@ TEST_F(Cli, JsonDiagnosticsOnStdout) {
 TEST_F(Cli, UnreadableInputsAreOneLineAndExitTwo) {
   Result run = Lancer({"check", (dir_ / "missing.scn").string()});
   EXPECT_EQ(run.exit_code, 2);
-  EXPECT_EQ(run.err, "lancer check: cannot read '" + (dir_ / "missing.scn").string() + "': No such file or directory\n");
+  EXPECT_EQ(run.err, "lancer check: cannot read '" + (dir_ / "missing.scn").string() +
+                         "': No such file or directory\n");
   run = Lancer({"check", dir_.string()});
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_EQ(run.err, "lancer check: cannot read '" + dir_.string() + "': it is a directory\n");
@@ -241,7 +254,8 @@ TEST_F(Cli, RenderWritesPngByDefaultNamedAfterTheScene) {
   const std::string scene = Write("ball.scn", kBall);
   Options in_dir;
   in_dir.cwd = dir_.string();
-  const Result run = Lancer({"render", scene, "--width", "32", "--height", "24", "--quiet"}, in_dir);
+  const Result run =
+      Lancer({"render", scene, "--width", "32", "--height", "24", "--quiet"}, in_dir);
   EXPECT_EQ(run.exit_code, 0) << run.err;
   EXPECT_EQ(run.out, "");
   EXPECT_EQ(Files(), (std::vector<std::string>{"ball.png", "ball.scn"}));
@@ -260,23 +274,29 @@ TEST_F(Cli, RenderWritesPpmAndPrintsASummary) {
 
 TEST_F(Cli, StatsJsonIsTheLastLineOfStdout) {
   const std::string scene = Write("ball.scn", kBall);
-  const Result run = Lancer({"render", scene, "-o", (dir_ / "b.png").string(), "--width", "16", "--height", "12",
-                          "--stats=json"});
+  const Result run = Lancer({"render", scene, "-o", (dir_ / "b.png").string(), "--width", "16",
+                             "--height", "12", "--stats=json"});
   EXPECT_EQ(run.exit_code, 0) << run.err;
   std::string last = run.out.substr(0, run.out.size() - 1);
   last = last.substr(last.rfind('\n') + 1);
   EXPECT_EQ(last.front(), '{');
   EXPECT_EQ(last.back(), '}');
-  for (const char* key : {"\"load_seconds\":", "\"build_seconds\":", "\"render_seconds\":", "\"shapes\":1,",
-                          "\"rays\":", "\"peak_rss_bytes\":"}) {
+  for (const char* key : {"\"load_seconds\":", "\"build_seconds\":", "\"render_seconds\":",
+                          "\"shapes\":1,", "\"rays\":", "\"peak_rss_bytes\":"}) {
     EXPECT_NE(last.find(key), std::string::npos) << key << " in " << last;
   }
 }
 
 TEST_F(Cli, ImagesAreTheSameWhateverTheThreads) {
   const std::string one = (dir_ / "one.ppm").string(), three = (dir_ / "three.ppm").string();
-  EXPECT_EQ(Lancer({"render", kAnnexA, "-o", one, "--width", "80", "--height", "60", "--threads", "1"}).exit_code, 0);
-  EXPECT_EQ(Lancer({"render", kAnnexA, "-o", three, "--width", "80", "--height", "60", "--threads", "3"}).exit_code, 0);
+  EXPECT_EQ(
+      Lancer({"render", kAnnexA, "-o", one, "--width", "80", "--height", "60", "--threads", "1"})
+          .exit_code,
+      0);
+  EXPECT_EQ(
+      Lancer({"render", kAnnexA, "-o", three, "--width", "80", "--height", "60", "--threads", "3"})
+          .exit_code,
+      0);
   EXPECT_EQ(Read(one), Read(three));
 }
 
@@ -302,7 +322,8 @@ TEST_F(Cli, UnwritableOrUnknownOutputsExitTwoBeforeRendering) {
 }
 
 TEST_F(Cli, HugeImagesAndSampleCountsAreRefused) {
-  Result run = Lancer({"render", kAnnexA, "-o", (dir_ / "x.png").string(), "--width", "1000000", "--height", "1000000"});
+  Result run = Lancer({"render", kAnnexA, "-o", (dir_ / "x.png").string(), "--width", "1000000",
+                       "--height", "1000000"});
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("--max-pixels"), std::string::npos) << run.err;
   run = Lancer({"render", kAnnexA, "-o", (dir_ / "x.png").string(), "--spp", "100000"});
@@ -320,8 +341,8 @@ TEST_F(Cli, InterruptedRenderLeavesNoFileAndKeepsTheOldOne) {
     Options options;
     options.signal_after_ms = 300;
     options.signal_to_send = signal_number;
-    const Result run = Lancer({"render", kAnnexA, "-o", out, "--width", "3000", "--height", "3000", "--spp", "16",
-                               "--quiet"},
+    const Result run = Lancer({"render", kAnnexA, "-o", out, "--width", "3000", "--height", "3000",
+                               "--spp", "16", "--quiet"},
                               options);
     EXPECT_EQ(run.signal, signal_number) << "exit " << run.exit_code << ": " << run.err;
     EXPECT_EQ(Read(out), "precious");

@@ -53,7 +53,8 @@ TEST(GoldenImages, EveryExampleMatchesItsGoldenImage) {
     SCOPED_TRACE(entry.path().filename().string());
     const render::Image image = RenderSmall(entry.path());
     ASSERT_EQ(image.rgb.size(), static_cast<std::size_t>(kWidth * kHeight * 3));
-    const fs::path golden_path = root / "tests" / "golden" / (entry.path().stem().string() + ".png");
+    const fs::path golden_path =
+        root / "tests" / "golden" / (entry.path().stem().string() + ".png");
     if (update) {
       fs::create_directories(golden_path.parent_path());
       EXPECT_EQ(render::WriteImage(golden_path.string(), image), std::nullopt);
@@ -68,7 +69,8 @@ TEST(GoldenImages, EveryExampleMatchesItsGoldenImage) {
     int worst = 0;
     for (std::size_t p = 0; p < image.rgb.size(); p += 3) {
       int difference = 0;
-      for (int c = 0; c < 3; ++c) difference = std::max(difference, std::abs(image.rgb[p + c] - golden->rgb[p + c]));
+      for (int c = 0; c < 3; ++c)
+        difference = std::max(difference, std::abs(image.rgb[p + c] - golden->rgb[p + c]));
       worst = std::max(worst, difference);
       matching += difference <= kChannelTolerance;
     }

@@ -20,11 +20,13 @@ lang::LoadResult Load(const std::string& text, const lang::Limits& limits = {}) 
 DiagnosticKind FirstKind(const lang::LoadResult& result) {
   EXPECT_FALSE(result.scene.has_value());
   EXPECT_FALSE(result.diagnostics.empty());
-  return result.diagnostics.empty() ? DiagnosticKind::ExpectedToken : result.diagnostics.front().kind;
+  return result.diagnostics.empty() ? DiagnosticKind::ExpectedToken
+                                    : result.diagnostics.front().kind;
 }
 
 TEST(HostileInputs, TwoHundredThousandNestedParentheses) {
-  const std::string text = "let x = " + std::string(200000, '(') + "1" + std::string(200000, ')') + "\n";
+  const std::string text =
+      "let x = " + std::string(200000, '(') + "1" + std::string(200000, ')') + "\n";
   const lang::LoadResult result = Load(text);
   EXPECT_EQ(FirstKind(result), DiagnosticKind::NestingTooDeep);
   EXPECT_EQ(result.diagnostics.size(), 1u);
@@ -72,19 +74,23 @@ TEST(HostileInputs, HundredMillionDeepRecursionStopsAtTheDefaultDepthLimit) {
 
 TEST(HostileInputs, IntegerPastTwoToTheSixtyThird) {
   EXPECT_EQ(FirstKind(Load("let x = 4611686018427387904 * 2\n")), DiagnosticKind::IntegerOverflow);
-  EXPECT_EQ(FirstKind(Load("proc p(entier n) let m = n * n put sphere center m,0,0 radius 1 end end\n"
-                           "p(4294967296)\n")),
-            DiagnosticKind::IntegerOverflow);
+  EXPECT_EQ(
+      FirstKind(Load("proc p(entier n) let m = n * n put sphere center m,0,0 radius 1 end end\n"
+                     "p(4294967296)\n")),
+      DiagnosticKind::IntegerOverflow);
 }
 
 TEST(HostileInputs, HugeExponent) {
-  EXPECT_EQ(FirstKind(Load("put sphere center 0,0,0 radius 1e999999 end\n")), DiagnosticKind::NumberOutOfRange);
+  EXPECT_EQ(FirstKind(Load("put sphere center 0,0,0 radius 1e999999 end\n")),
+            DiagnosticKind::NumberOutOfRange);
 }
 
 TEST(HostileInputs, ZeroOverZeroAsARadius) {
-  EXPECT_EQ(FirstKind(Load("put sphere center 0,0,0 radius 0/0 end\n")), DiagnosticKind::DivisionByZero);
-  EXPECT_EQ(FirstKind(Load("proc p(flottant z) put sphere center 0,0,0 radius z/z end end\np(0)\n")),
+  EXPECT_EQ(FirstKind(Load("put sphere center 0,0,0 radius 0/0 end\n")),
             DiagnosticKind::DivisionByZero);
+  EXPECT_EQ(
+      FirstKind(Load("proc p(flottant z) put sphere center 0,0,0 radius z/z end end\np(0)\n")),
+      DiagnosticKind::DivisionByZero);
 }
 
 TEST(HostileInputs, NulBytesAndInvalidUtf8) {
@@ -112,9 +118,11 @@ TEST(HostileInputs, RandomBytesGiveDiagnosticsNotCrashes) {
 }
 
 TEST(HostileInputs, RandomTokenSoupGivesDiagnosticsNotCrashes) {
-  const char* const words[] = {"put", "sphere", "center", "radius", "end", "let", "x", "=", "(", ")", ",",
-                               "1", "2.5", "-", "*", "/", "if", "then", "else", "proc", "p", "objet",
-                               "translate", "by", "light", "intensity", "camera", "ambient", "and", "not"};
+  const char* const words[] = {"put",   "sphere",    "center", "radius",  "end",       "let",
+                               "x",     "=",         "(",      ")",       ",",         "1",
+                               "2.5",   "-",         "*",      "/",       "if",        "then",
+                               "else",  "proc",      "p",      "objet",   "translate", "by",
+                               "light", "intensity", "camera", "ambient", "and",       "not"};
   std::mt19937_64 random(7);
   lang::Limits limits;
   limits.max_steps = 100000;

@@ -58,10 +58,14 @@ Expectations ReadExpectations(const std::string& text) {
   };
   while (std::getline(lines, line)) {
     std::string value;
-    if (after("# expect-error: ", value)) expectations.errors.push_back(value);
-    else if (after("# expect-warning: ", value)) expectations.warnings.push_back(value);
-    else if (after("# expect-note: ", value)) expectations.notes.push_back(value);
-    else if (after("# expect: ", value)) expectations.ok = value;
+    if (after("# expect-error: ", value))
+      expectations.errors.push_back(value);
+    else if (after("# expect-warning: ", value))
+      expectations.warnings.push_back(value);
+    else if (after("# expect-note: ", value))
+      expectations.notes.push_back(value);
+    else if (after("# expect: ", value))
+      expectations.ok = value;
     else if (after("# args: ", value)) {
       std::istringstream words(value);
       for (std::string word; words >> word;) expectations.args.push_back(word);
@@ -87,7 +91,8 @@ Outcome Run(const fs::path& path, const Expectations& expectations) {
   cli::Arguments arguments(expectations.args);
   cli::FrontEndOptions options;
   while (!arguments.Done()) {
-    EXPECT_TRUE(arguments.FrontEndOption(options)) << path << ": bad '# args:' " << arguments.Peek();
+    EXPECT_TRUE(arguments.FrontEndOption(options))
+        << path << ": bad '# args:' " << arguments.Peek();
     if (!arguments.error().empty() || arguments.Done()) break;
   }
   const lang::SourceFile source(path.filename().string(), ReadText(path));
@@ -101,7 +106,8 @@ Outcome Run(const fs::path& path, const Expectations& expectations) {
     (d.severity == lang::Severity::Error ? outcome.errors : outcome.warnings)
         .push_back(At(source, d.span, d.message));
     outcome.kinds.insert(d.kind);
-    for (const lang::Note& note : d.notes) outcome.notes.push_back(At(source, note.span, note.message));
+    for (const lang::Note& note : d.notes)
+      outcome.notes.push_back(At(source, note.span, note.message));
   }
   return outcome;
 }
@@ -118,20 +124,24 @@ void Rewrite(const fs::path& path, const Outcome& outcome, bool with_notes) {
       const bool is_error = marker[9] == 'e';
       const std::vector<std::string>& actual = is_error ? outcome.errors : outcome.notes;
       std::size_t& index = is_error ? error : note;
-      line = index < actual.size() ? line.substr(0, at) + marker + actual[index] : line.substr(0, at);
+      line =
+          index < actual.size() ? line.substr(0, at) + marker + actual[index] : line.substr(0, at);
       ++index;
     }
     out.push_back(line);
   }
-  for (; error < outcome.errors.size(); ++error) out.push_back("# expect-error: " + outcome.errors[error]);
-  for (; with_notes && note < outcome.notes.size(); ++note) out.push_back("# expect-note: " + outcome.notes[note]);
+  for (; error < outcome.errors.size(); ++error)
+    out.push_back("# expect-error: " + outcome.errors[error]);
+  for (; with_notes && note < outcome.notes.size(); ++note)
+    out.push_back("# expect-note: " + outcome.notes[note]);
   std::ofstream file(path, std::ios::binary | std::ios::trunc);
   for (const std::string& line : out) file << line << '\n';
 }
 
 std::vector<fs::path> Scenes(const std::string& folder) {
   std::vector<fs::path> paths;
-  for (const auto& entry : fs::recursive_directory_iterator(SourceDir() / "tests" / "scenes" / folder)) {
+  for (const auto& entry :
+       fs::recursive_directory_iterator(SourceDir() / "tests" / "scenes" / folder)) {
     if (entry.path().extension() == ".scn") paths.push_back(entry.path());
   }
   std::sort(paths.begin(), paths.end());
@@ -200,7 +210,8 @@ TEST(SceneFiles, EveryCataloguedDiagnosticHasAScene) {
   for (lang::DiagnosticKind kind : lang::AllKinds()) {
     const std::string name(lang::KindName(kind));
     EXPECT_TRUE(documented.count(name)) << "docs/language.md does not document '" << name << "'";
-    EXPECT_TRUE(triggered.count(kind)) << "no scene in tests/scenes/invalid triggers '" << name << "'";
+    EXPECT_TRUE(triggered.count(kind))
+        << "no scene in tests/scenes/invalid triggers '" << name << "'";
     documented.erase(name);
   }
   for (const std::string& stale : documented) {
@@ -218,7 +229,8 @@ TEST(SceneFiles, CatalogueExamplesSayWhatTheCatalogueShows) {
   int examples = 0;
   for (std::size_t at = doc.find("\n### `", catalogue); at != std::string::npos;) {
     const std::size_t next = doc.find("\n### `", at + 1);
-    const std::string section = doc.substr(at, next == std::string::npos ? std::string::npos : next - at);
+    const std::string section =
+        doc.substr(at, next == std::string::npos ? std::string::npos : next - at);
     at = next;
     const std::string kind = section.substr(6, section.find('`', 6) - 6);
     SCOPED_TRACE(kind);
@@ -228,15 +240,18 @@ TEST(SceneFiles, CatalogueExamplesSayWhatTheCatalogueShows) {
       ADD_FAILURE() << "no ```scn example or no ```text output";
       continue;
     }
-    std::string scene = section.substr(scene_at + 7, section.find("```", scene_at + 7) - scene_at - 7);
+    std::string scene =
+        section.substr(scene_at + 7, section.find("```", scene_at + 7) - scene_at - 7);
     for (std::size_t x = scene.find("\\x"); x != std::string::npos; x = scene.find("\\x", x + 1)) {
       scene.replace(x, 4, 1, static_cast<char>(std::stoi(scene.substr(x + 2, 2), nullptr, 16)));
     }
-    const std::string expected = section.substr(text_at + 8, section.find('\n', text_at + 8) - text_at - 8);
+    const std::string expected =
+        section.substr(text_at + 8, section.find('\n', text_at + 8) - text_at - 8);
     std::vector<std::string> args;
     const std::string run_as = "Run as `lancer check ";
     if (const std::size_t run = section.find(run_as); run != std::string::npos) {
-      std::istringstream words(section.substr(run + run_as.size(), section.find('`', run + run_as.size()) - run - run_as.size()));
+      std::istringstream words(section.substr(
+          run + run_as.size(), section.find('`', run + run_as.size()) - run - run_as.size()));
       for (std::string word; words >> word;) {
         if (word != "scene.scn") args.push_back(word);
       }

@@ -103,8 +103,7 @@ int main(int argc, char** argv) {
                "camera { perspective location <0,0,0> direction <0,0,1> "
                "right x*image_width/image_height up y angle %.17g }\n",
                kCameraAngle * 180 / std::numbers::pi);
-  std::fprintf(pov,
-               "light_source { <%.17g,%.17g,%.17g> color rgb %g parallel point_at <0,0,0> }\n",
+  std::fprintf(pov, "light_source { <%.17g,%.17g,%.17g> color rgb %g parallel point_at <0,0,0> }\n",
                -light.x * 1e4, -light.y * 1e4, -light.z * 1e4, kLightIntensity);
   std::fprintf(pov, "plane { <0,1,0>, %g %s }\n", floor_y, PovTexture(kFloorTexture).c_str());
   constexpr int kTextures = sizeof kSphereTextures / sizeof kSphereTextures[0];

@@ -3,10 +3,10 @@
 //   image_compare A B [--tolerance T] [--diff DIFF.png]
 //
 // A pixel's difference is the largest of its three channel differences (0..255). Prints one
-// line: "pixels P identical I% within T W% max D off-by-1 O%", and with --diff writes an image whose pixels
-// are black where the two agree within T and show the difference (amplified x16, channel by
-// channel) elsewhere. Reads PNG or PPM (render::ReadImage: stored values, no gamma transform).
-// Exit code 0 when both images are read and have the same size, 2 otherwise.
+// line: "pixels P identical I% within T W% max D off-by-1 O%", and with --diff writes an image
+// whose pixels are black where the two agree within T and show the difference (amplified x16,
+// channel by channel) elsewhere. Reads PNG or PPM (render::ReadImage: stored values, no gamma
+// transform). Exit code 0 when both images are read and have the same size, 2 otherwise.
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -63,8 +63,8 @@ int main(int argc, char** argv) {
     within += difference <= tolerance;
     if (difference > tolerance)
       for (int c = 0; c < 3; ++c)
-        diff.rgb[p * 3 + c] =
-            static_cast<std::uint8_t>(std::min(255, 16 * std::abs(a->rgb[p * 3 + c] - b->rgb[p * 3 + c])));
+        diff.rgb[p * 3 + c] = static_cast<std::uint8_t>(
+            std::min(255, 16 * std::abs(a->rgb[p * 3 + c] - b->rgb[p * 3 + c])));
   }
   std::printf("pixels %ld identical %.3f%% within %d %.3f%% max %d off-by-1 %.3f%%\n", pixels,
               100.0 * identical / pixels, tolerance, 100.0 * within / pixels, worst,

@@ -127,9 +127,8 @@ PackedSphere Pack(const shapes::Sphere& sphere) {
           static_cast<float>(sphere.center.z), static_cast<float>(std::abs(sphere.radius))};
 }
 
-Accelerator::Accelerator(SphereArray spheres,
-                         std::span<const shapes::Box> boxes, std::span<const shapes::Plane> planes,
-                         const BuildOptions& options)
+Accelerator::Accelerator(SphereArray spheres, std::span<const shapes::Box> boxes,
+                         std::span<const shapes::Plane> planes, const BuildOptions& options)
     : planes_(planes.begin(), planes.end()) {
   if (!spheres.empty()) {
     Bvh bvh;

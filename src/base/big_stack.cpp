@@ -21,7 +21,8 @@ void* RunJob(void* argument) {
   if (pthread_getattr_np(pthread_self(), &attributes) == 0) {
     void* low = nullptr;
     std::size_t size = 0;
-    if (pthread_attr_getstack(&attributes, &low, &size) == 0) t_stack_low = static_cast<const char*>(low);
+    if (pthread_attr_getstack(&attributes, &low, &size) == 0)
+      t_stack_low = static_cast<const char*>(low);
     pthread_attr_destroy(&attributes);
   }
   try {

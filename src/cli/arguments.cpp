@@ -41,7 +41,8 @@ std::int64_t Arguments::Integer(const std::string& name, const std::string& text
     return min;
   }
   if (value < min || value > max) {
-    Fail(name + " must be between " + std::to_string(min) + " and " + std::to_string(max) + ", found " + text);
+    Fail(name + " must be between " + std::to_string(min) + " and " + std::to_string(max) +
+         ", found " + text);
     return min;
   }
   return value;
@@ -51,26 +52,38 @@ bool Arguments::FrontEndOption(FrontEndOptions& options) {
   std::string value;
   constexpr std::int64_t kHuge = std::int64_t{1} << 62;
   if (Option("--max-nesting", &value)) {
-    options.limits.max_nesting = static_cast<std::size_t>(Integer("--max-nesting", value, 1, 1'000'000));
+    options.limits.max_nesting =
+        static_cast<std::size_t>(Integer("--max-nesting", value, 1, 1'000'000));
   } else if (Option("--max-recursion", &value)) {
-    options.limits.max_recursion_depth = static_cast<std::size_t>(Integer("--max-recursion", value, 1, 100'000'000));
+    options.limits.max_recursion_depth =
+        static_cast<std::size_t>(Integer("--max-recursion", value, 1, 100'000'000));
   } else if (Option("--max-steps", &value)) {
     options.limits.max_steps = static_cast<std::uint64_t>(Integer("--max-steps", value, 1, kHuge));
   } else if (Option("--max-objects", &value)) {
-    options.limits.max_objects = static_cast<std::uint64_t>(Integer("--max-objects", value, 0, kHuge));
+    options.limits.max_objects =
+        static_cast<std::uint64_t>(Integer("--max-objects", value, 0, kHuge));
   } else if (Option("--max-identifier-length", &value)) {
-    options.limits.max_identifier_length = static_cast<std::size_t>(Integer("--max-identifier-length", value, 1, 1 << 30));
+    options.limits.max_identifier_length =
+        static_cast<std::size_t>(Integer("--max-identifier-length", value, 1, 1 << 30));
   } else if (Option("--max-file-bytes", &value)) {
-    options.limits.max_file_bytes = static_cast<std::size_t>(Integer("--max-file-bytes", value, 0, 0xFFFFFFFEll));
+    options.limits.max_file_bytes =
+        static_cast<std::size_t>(Integer("--max-file-bytes", value, 0, 0xFFFFFFFEll));
   } else if (Option("--color", &value)) {
-    if (value == "auto") options.color = lang::ColorMode::Auto;
-    else if (value == "always") options.color = lang::ColorMode::Always;
-    else if (value == "never") options.color = lang::ColorMode::Never;
-    else Fail("--color takes 'auto', 'always' or 'never', found '" + value + "'");
+    if (value == "auto")
+      options.color = lang::ColorMode::Auto;
+    else if (value == "always")
+      options.color = lang::ColorMode::Always;
+    else if (value == "never")
+      options.color = lang::ColorMode::Never;
+    else
+      Fail("--color takes 'auto', 'always' or 'never', found '" + value + "'");
   } else if (Option("--format", &value)) {
-    if (value == "json") options.json = true;
-    else if (value == "text") options.json = false;
-    else Fail("--format takes 'text' or 'json', found '" + value + "'");
+    if (value == "json")
+      options.json = true;
+    else if (value == "text")
+      options.json = false;
+    else
+      Fail("--format takes 'text' or 'json', found '" + value + "'");
   } else {
     return false;
   }

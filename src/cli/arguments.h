@@ -27,7 +27,8 @@ class Arguments {
   }
 
   // Parses an integer option value within [min, max]; records an error otherwise.
-  std::int64_t Integer(const std::string& name, const std::string& text, std::int64_t min, std::int64_t max);
+  std::int64_t Integer(const std::string& name, const std::string& text, std::int64_t min,
+                       std::int64_t max);
   // Consumes a limit option common to the front end (--max-steps …); true if it was one.
   bool FrontEndOption(FrontEndOptions& options);
 

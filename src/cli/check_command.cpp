@@ -9,14 +9,16 @@ namespace {
 constexpr const char* kCheckUsage =
     "usage: lancer check [options] FILE...\n"
     "\n"
-    "Checks each scene file and reports every error in it; prints 'FILE: ok (N objects, M lights)'\n"
+    "Checks each scene file and reports every error in it; prints 'FILE: ok (N objects, M "
+    "lights)'\n"
     "for a correct one. Exit status: 0 all correct, 1 some scene has errors, 2 bad usage or an\n"
     "unreadable file.\n"
     "\n"
     "options:\n"
     "  --format=text|json     diagnostics as text on stderr (default) or a JSON array on stdout\n"
     "  --color=auto|always|never\n"
-    "                         colour the diagnostics (auto: on a terminal, unless NO_COLOR is set)\n"
+    "                         colour the diagnostics (auto: on a terminal, unless NO_COLOR is "
+    "set)\n"
     "  --max-nesting N        nesting depth of expressions and blocks (default 1000)\n"
     "  --max-recursion N      procedure calls in progress at once (default 200000)\n"
     "  --max-steps N          statements executed in all (default 100000000)\n"
@@ -43,7 +45,8 @@ int CheckCommand(const std::vector<std::string>& argument_list) {
     }
     files.push_back(arguments.Take());
   }
-  if (arguments.error().empty() && files.empty()) arguments.Fail("no scene file given (try 'lancer check --help')");
+  if (arguments.error().empty() && files.empty())
+    arguments.Fail("no scene file given (try 'lancer check --help')");
   if (!arguments.error().empty()) {
     std::fprintf(stderr, "lancer check: %s\n", arguments.error().c_str());
     return kExitUsage;

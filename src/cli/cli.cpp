@@ -4,10 +4,10 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
-#include <algorithm>
 #include <cstring>
 #include <iostream>
 
@@ -27,7 +27,8 @@ constexpr const char* kUsage =
 
 }  // namespace
 
-void PrintDiagnostics(const lang::SourceFile& source, const std::vector<lang::Diagnostic>& diagnostics,
+void PrintDiagnostics(const lang::SourceFile& source,
+                      const std::vector<lang::Diagnostic>& diagnostics,
                       const FrontEndOptions& options) {
   bool color = false;
   if (options.color == lang::ColorMode::Always) {
@@ -40,7 +41,9 @@ void PrintDiagnostics(const lang::SourceFile& source, const std::vector<lang::Di
   std::fwrite(text.data(), 1, text.size(), stderr);
   std::size_t errors = 0;
   for (const lang::Diagnostic& d : diagnostics) errors += d.severity == lang::Severity::Error;
-  if (errors > 0) std::fprintf(stderr, "%s: %zu %s\n", source.name().c_str(), errors, errors == 1 ? "error" : "errors");
+  if (errors > 0)
+    std::fprintf(stderr, "%s: %zu %s\n", source.name().c_str(), errors,
+                 errors == 1 ? "error" : "errors");
 }
 
 int Main(int argc, char** argv) {

@@ -25,7 +25,8 @@ struct FrontEndOptions {
 };
 
 // Prints the diagnostics of one file to stderr (text) or appends them to `json`.
-void PrintDiagnostics(const lang::SourceFile& source, const std::vector<lang::Diagnostic>& diagnostics,
+void PrintDiagnostics(const lang::SourceFile& source,
+                      const std::vector<lang::Diagnostic>& diagnostics,
                       const FrontEndOptions& options);
 
 // The commands: each takes the arguments after its name.

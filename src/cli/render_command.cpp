@@ -68,7 +68,8 @@ bool HasImageExtension(const std::string& path) {
 // Fails early, before a long render, when the output folder cannot take the file.
 bool OutputFolderWritable(const std::string& path, std::string& error) {
   const std::size_t slash = path.find_last_of('/');
-  const std::string folder = slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
+  const std::string folder =
+      slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
   if (::access(folder.c_str(), W_OK | X_OK) != 0) {
     error = "cannot write '" + path + "': folder '" + folder + "' " +
             (errno == ENOENT ? "does not exist" : "is not writable");
@@ -88,10 +89,11 @@ class ProgressBar {
     for (int i = 0; i < 30; ++i) bar[i] = i < filled ? '#' : '.';
     bar[30] = 0;
     if (fraction > 0.01) {
-      std::fprintf(stderr, "\r[%s] %3d%%  elapsed %.1fs  left %.1fs ", bar, static_cast<int>(fraction * 100),
-                   elapsed, elapsed / fraction - elapsed);
+      std::fprintf(stderr, "\r[%s] %3d%%  elapsed %.1fs  left %.1fs ", bar,
+                   static_cast<int>(fraction * 100), elapsed, elapsed / fraction - elapsed);
     } else {
-      std::fprintf(stderr, "\r[%s] %3d%%  elapsed %.1fs ", bar, static_cast<int>(fraction * 100), elapsed);
+      std::fprintf(stderr, "\r[%s] %3d%%  elapsed %.1fs ", bar, static_cast<int>(fraction * 100),
+                   elapsed);
     }
   }
   void Finish() {
@@ -140,8 +142,10 @@ int RenderCommand(const std::vector<std::string>& argument_list) {
       stats = true;
     } else if (arguments.Option("--stats", &value)) {
       stats = true;
-      if (value == "json") stats_json = true;
-      else if (value != "text") arguments.Fail("--stats takes 'text' or 'json', found '" + value + "'");
+      if (value == "json")
+        stats_json = true;
+      else if (value != "text")
+        arguments.Fail("--stats takes 'text' or 'json', found '" + value + "'");
     } else if (arguments.Peek().size() > 1 && arguments.Peek()[0] == '-') {
       arguments.Fail("unknown option '" + arguments.Peek() + "' (try 'lancer render --help')");
     } else if (scene_path.empty()) {
@@ -150,10 +154,12 @@ int RenderCommand(const std::vector<std::string>& argument_list) {
       arguments.Fail("one scene at a time: unexpected '" + arguments.Peek() + "'");
     }
   }
-  if (arguments.error().empty() && scene_path.empty()) arguments.Fail("no scene file given (try 'lancer render --help')");
+  if (arguments.error().empty() && scene_path.empty())
+    arguments.Fail("no scene file given (try 'lancer render --help')");
   if (arguments.error().empty() && width * height > max_pixels) {
-    arguments.Fail("an image of " + std::to_string(width) + "x" + std::to_string(height) + " has more than " +
-                   std::to_string(max_pixels) + " pixels (raise the limit with --max-pixels)");
+    arguments.Fail("an image of " + std::to_string(width) + "x" + std::to_string(height) +
+                   " has more than " + std::to_string(max_pixels) +
+                   " pixels (raise the limit with --max-pixels)");
   }
   if (arguments.error().empty() && spp > max_spp) {
     arguments.Fail("--spp " + std::to_string(spp) + " is more than " + std::to_string(max_spp) +
@@ -161,7 +167,8 @@ int RenderCommand(const std::vector<std::string>& argument_list) {
   }
   if (output.empty() && !scene_path.empty()) output = DefaultOutput(scene_path);
   if (arguments.error().empty() && !HasImageExtension(output)) {
-    arguments.Fail("cannot write '" + output + "': the image format is chosen by the extension, .png or .ppm");
+    arguments.Fail("cannot write '" + output +
+                   "': the image format is chosen by the extension, .png or .ppm");
   }
   std::string error;
   if (arguments.error().empty() && !OutputFolderWritable(output, error)) arguments.Fail(error);
@@ -214,8 +221,8 @@ int RenderCommand(const std::vector<std::string>& argument_list) {
 
   ProgressBar progress(!quiet && ::isatty(STDERR_FILENO));
   render::RenderStats render_stats;
-  const render::Image image =
-      render::Render(*scene, options, &render_stats, [&](double fraction) { progress.Update(fraction); }, nullptr);
+  const render::Image image = render::Render(
+      *scene, options, &render_stats, [&](double fraction) { progress.Update(fraction); }, nullptr);
   progress.Finish();
 
   const Clock::time_point write_start = Clock::now();
@@ -225,10 +232,11 @@ int RenderCommand(const std::vector<std::string>& argument_list) {
   }
   const double write_seconds = Seconds(write_start);
   const double total = Seconds(load_start);
-  const double mrays = render_stats.render_seconds > 0 ? render_stats.rays / render_stats.render_seconds / 1e6 : 0;
+  const double mrays =
+      render_stats.render_seconds > 0 ? render_stats.rays / render_stats.render_seconds / 1e6 : 0;
   if (!quiet) {
-    std::printf("%s: %dx%d, %d spp, %.2f s, %.1f Mrays/s\n", output.c_str(), options.width, options.height,
-                options.samples_per_pixel, total, mrays);
+    std::printf("%s: %dx%d, %d spp, %.2f s, %.1f Mrays/s\n", output.c_str(), options.width,
+                options.height, options.samples_per_pixel, total, mrays);
   }
   if (stats) {
     struct rusage usage;
@@ -237,19 +245,22 @@ int RenderCommand(const std::vector<std::string>& argument_list) {
     const std::size_t shapes = scene->ObjectCount();
     if (stats_json) {
       std::printf(
-          "{\"load_seconds\":%.6f,\"build_seconds\":%.6f,\"render_seconds\":%.6f,\"write_seconds\":%.6f,"
-          "\"total_seconds\":%.6f,\"shapes\":%zu,\"lights\":%zu,\"rays\":%llu,\"peak_rss_bytes\":%lld,"
+          "{\"load_seconds\":%.6f,\"build_seconds\":%.6f,\"render_seconds\":%.6f,\"write_seconds\":"
+          "%.6f,"
+          "\"total_seconds\":%.6f,\"shapes\":%zu,\"lights\":%zu,\"rays\":%llu,\"peak_rss_bytes\":%"
+          "lld,"
           "\"width\":%d,\"height\":%d,\"spp\":%d}\n",
-          load_seconds, render_stats.build_seconds, render_stats.render_seconds, write_seconds, total, shapes,
-          scene->lights.size(), static_cast<unsigned long long>(render_stats.rays), peak, options.width,
-          options.height, options.samples_per_pixel);
+          load_seconds, render_stats.build_seconds, render_stats.render_seconds, write_seconds,
+          total, shapes, scene->lights.size(), static_cast<unsigned long long>(render_stats.rays),
+          peak, options.width, options.height, options.samples_per_pixel);
     } else {
       std::printf("load     %8.3f s  (read, check, evaluate)\n", load_seconds);
       std::printf("build    %8.3f s  (BVH)\n", render_stats.build_seconds);
       std::printf("render   %8.3f s  (%.1f Mrays/s)\n", render_stats.render_seconds, mrays);
       std::printf("write    %8.3f s\n", write_seconds);
       std::printf("shapes   %8zu\nlights   %8zu\nrays     %8llu\npeak     %8.1f MiB\n", shapes,
-                  scene->lights.size(), static_cast<unsigned long long>(render_stats.rays), peak / 1048576.0);
+                  scene->lights.size(), static_cast<unsigned long long>(render_stats.rays),
+                  peak / 1048576.0);
     }
   }
   return kExitOk;

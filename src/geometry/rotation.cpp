@@ -17,9 +17,18 @@ Mat3 RotationXYZ(const Vec3& angles) {
   const double cy = Snap(std::cos(angles.y)), sy = Snap(std::sin(angles.y));
   const double cz = Snap(std::cos(angles.z)), sz = Snap(std::sin(angles.z));
   Mat3 rx, ry, rz;
-  rx.m[1][1] = cx; rx.m[1][2] = -sx; rx.m[2][1] = sx; rx.m[2][2] = cx;
-  ry.m[0][0] = cy; ry.m[0][2] = sy; ry.m[2][0] = -sy; ry.m[2][2] = cy;
-  rz.m[0][0] = cz; rz.m[0][1] = -sz; rz.m[1][0] = sz; rz.m[1][1] = cz;
+  rx.m[1][1] = cx;
+  rx.m[1][2] = -sx;
+  rx.m[2][1] = sx;
+  rx.m[2][2] = cx;
+  ry.m[0][0] = cy;
+  ry.m[0][2] = sy;
+  ry.m[2][0] = -sy;
+  ry.m[2][2] = cy;
+  rz.m[0][0] = cz;
+  rz.m[0][1] = -sz;
+  rz.m[1][0] = sz;
+  rz.m[1][1] = cz;
   return rz * ry * rx;
 }
 

@@ -27,16 +27,35 @@ struct Slot {
 };
 
 enum class ExprKind : std::uint8_t {
-  kInteger, kFloat, kBool, kPi, kName, kUnary, kBinary, kCall, kObject, kTransform,
+  kInteger,
+  kFloat,
+  kBool,
+  kPi,
+  kName,
+  kUnary,
+  kBinary,
+  kCall,
+  kObject,
+  kTransform,
   kError,  // what the parser leaves where an expression could not be parsed
 };
 
 // Built-in functions and operators share one numbering for the evaluator.
 enum class Operator : std::uint8_t {
-  kNegate, kNot,
-  kAdd, kSubtract, kMultiply, kDivide,
-  kEqual, kNotEqual, kLess, kLessEqual, kGreater, kGreaterEqual,
-  kAnd, kOr,
+  kNegate,
+  kNot,
+  kAdd,
+  kSubtract,
+  kMultiply,
+  kDivide,
+  kEqual,
+  kNotEqual,
+  kLess,
+  kLessEqual,
+  kGreater,
+  kGreaterEqual,
+  kAnd,
+  kOr,
 };
 
 enum class ObjectKind : std::uint8_t { kSphere, kPlane, kBox, kLight, kCamera };
@@ -44,14 +63,20 @@ enum class TransformKind : std::uint8_t { kTranslate, kRotate, kScale };
 
 struct Expr {
   ExprKind kind;
-  Type type = Type::kError;         // checked
+  Type type = Type::kError;  // checked
   Span span;
   const Value* constant = nullptr;  // checked: the value, when known before running
 };
 
-struct IntegerExpr : Expr { std::int64_t value; };
-struct FloatExpr : Expr { double value; };
-struct BoolExpr : Expr { bool value; };
+struct IntegerExpr : Expr {
+  std::int64_t value;
+};
+struct FloatExpr : Expr {
+  double value;
+};
+struct BoolExpr : Expr {
+  bool value;
+};
 struct NameExpr : Expr {
   Symbol name;
   Slot slot;  // checked
@@ -72,7 +97,7 @@ struct CallExpr : Expr {
   Symbol name;
   Span name_span;
   List<Expr*> arguments;
-  bool broken;  // its argument list had a syntax error (reported): no arity check
+  bool broken;                    // its argument list had a syntax error (reported): no arity check
   ProcDecl* procedure = nullptr;  // checked, for a call statement
 };
 
@@ -109,15 +134,23 @@ struct LetStmt : Stmt {
   Expr* value;
   Slot slot;  // checked
 };
-struct PutStmt : Stmt { Expr* value; };
-struct CallStmt : Stmt { CallExpr* call; };
+struct PutStmt : Stmt {
+  Expr* value;
+};
+struct CallStmt : Stmt {
+  CallExpr* call;
+};
 struct IfStmt : Stmt {
   Expr* condition;
   List<Stmt*> then_branch;
   List<Stmt*> else_branch;
 };
-struct AmbientStmt : Stmt { List<Expr*> values; };
-struct CameraStmt : Stmt { ObjectExpr* block; };
+struct AmbientStmt : Stmt {
+  List<Expr*> values;
+};
+struct CameraStmt : Stmt {
+  ObjectExpr* block;
+};
 
 struct Parameter {
   Type type;
@@ -130,7 +163,7 @@ inline constexpr Symbol kNoName = ~Symbol{0};
 
 struct ProcDecl {
   Symbol name;  // kNoName when the header is broken before it
-  Span span;       // the whole definition
+  Span span;    // the whole definition
   Span name_span;
   List<Parameter> parameters;
   List<Stmt*> body;

@@ -12,12 +12,14 @@ constexpr Symbol kNoSymbol = ~Symbol{0};
 
 }  // namespace
 
-Checker::Checker(const Interner& interner, DiagnosticSink& sink) : interner_(interner), sink_(sink) {}
+Checker::Checker(const Interner& interner, DiagnosticSink& sink)
+    : interner_(interner), sink_(sink) {}
 
 Diagnostic& Checker::Report(DiagnosticKind kind, Span span, std::string message) {
-  const bool value_error = kind == DiagnosticKind::DivisionByZero || kind == DiagnosticKind::IntegerOverflow ||
-                           kind == DiagnosticKind::NotFinite || kind == DiagnosticKind::ColourOutOfRange ||
-                           kind == DiagnosticKind::ValueOutOfRange;
+  const bool value_error =
+      kind == DiagnosticKind::DivisionByZero || kind == DiagnosticKind::IntegerOverflow ||
+      kind == DiagnosticKind::NotFinite || kind == DiagnosticKind::ColourOutOfRange ||
+      kind == DiagnosticKind::ValueOutOfRange;
   if (value_error && quiet_values_ > 0) {
     discarded_ = {};
     return discarded_;
@@ -115,7 +117,8 @@ void Checker::CheckProcedure(ProcDecl* procedure, ConstantPool& constants) {
     for (std::uint32_t j = 0; j < i; ++j) {
       if (procedure->parameters[j].name == parameter.name) {
         Report(DiagnosticKind::DuplicateParameter, parameter.name_span,
-               "parameter " + Quoted(interner_.Name(parameter.name)) + " appears twice in " + Quoted(name));
+               "parameter " + Quoted(interner_.Name(parameter.name)) + " appears twice in " +
+                   Quoted(name));
         break;
       }
     }
@@ -138,7 +141,8 @@ void Checker::CheckTopLevel(Stmt* statement, ConstantPool& constants) {
     Span& first = camera ? camera_span_ : ambient_span_;
     bool& seen = camera ? has_camera_ : has_ambient_;
     if (seen) {
-      Report(DiagnosticKind::DuplicateGlobal, {statement->span.begin, statement->span.begin + (camera ? 6u : 7u)},
+      Report(DiagnosticKind::DuplicateGlobal,
+             {statement->span.begin, statement->span.begin + (camera ? 6u : 7u)},
              std::string("the ") + (camera ? "camera" : "ambient light") + " is set twice")
           .notes.push_back({first, "first set here"});
     }
@@ -157,8 +161,8 @@ void Checker::CheckStatement(Stmt* statement) {
     case StmtKind::kLet: {
       auto* let = static_cast<LetStmt*>(statement);
       const Type type = CheckExpr(let->value);
-      Bind(let->name, let->name_span, type == Type::kVoid ? Type::kError : type, let->value->constant,
-           let->slot);
+      Bind(let->name, let->name_span, type == Type::kVoid ? Type::kError : type,
+           let->value->constant, let->slot);
       return;
     }
     case StmtKind::kPut: {
@@ -178,7 +182,8 @@ void Checker::CheckStatement(Stmt* statement) {
       const Type type = CheckExpr(branch->condition);
       if (type != Type::kBool && type != Type::kError && type != Type::kVoid) {
         Report(DiagnosticKind::ConditionType, branch->condition->span,
-               std::string("the condition of 'if' must be a 'booleen', found '") + TypeName(type) + "'");
+               std::string("the condition of 'if' must be a 'booleen', found '") + TypeName(type) +
+                   "'");
       }
       EnterScope();
       CheckBlock(branch->then_branch);
@@ -192,7 +197,8 @@ void Checker::CheckStatement(Stmt* statement) {
       auto* ambient = static_cast<AmbientStmt*>(statement);
       if (ambient->values.size != 1 && ambient->values.size != 3) {
         Report(DiagnosticKind::WrongValueCount, ambient->span,
-               "'ambient' takes 1 value (white) or 3 (r, g, b), found " + std::to_string(ambient->values.size));
+               "'ambient' takes 1 value (white) or 3 (r, g, b), found " +
+                   std::to_string(ambient->values.size));
       }
       if (CheckNumbers(ambient->values, kNoSymbol, "'ambient'")) {
         for (Expr* value : ambient->values) {
@@ -253,7 +259,8 @@ void Checker::CheckProcedureArguments(CallExpr* call, ProcDecl& procedure) {
       return std::to_string(n) + (n == 1 ? " argument" : " arguments");
     };
     Report(DiagnosticKind::WrongArgumentCount, call->span,
-           name + " takes " + plural(procedure.parameters.size) + ", found " + std::to_string(call->arguments.size))
+           name + " takes " + plural(procedure.parameters.size) + ", found " +
+               std::to_string(call->arguments.size))
         .notes.push_back({procedure.name_span, name + " is defined here"});
     return;
   }
@@ -262,10 +269,11 @@ void Checker::CheckProcedureArguments(CallExpr* call, ProcDecl& procedure) {
     const Type found = call->arguments[i]->type;
     if (found == Type::kVoid || Accepts(parameter.type, found)) continue;
     Report(DiagnosticKind::ArgumentType, call->arguments[i]->span,
-           "argument " + std::to_string(i + 1) + " of " + name + " must be '" + TypeName(parameter.type) +
-               "', found '" + TypeName(found) + "'")
-        .notes.push_back({parameter.name_span, "parameter '" + std::string(interner_.Name(parameter.name)) +
-                                             "' is declared here"});
+           "argument " + std::to_string(i + 1) + " of " + name + " must be '" +
+               TypeName(parameter.type) + "', found '" + TypeName(found) + "'")
+        .notes.push_back(
+            {parameter.name_span,
+             "parameter '" + std::string(interner_.Name(parameter.name)) + "' is declared here"});
   }
 }
 
@@ -322,12 +330,18 @@ Type Checker::CheckExpr(Expr* expr) {
       expr->type = Type::kFloat;
       expr->constant = Constant(Value::Float(3.14159265358979323846));
       break;
-    case ExprKind::kName: return CheckName(static_cast<NameExpr*>(expr));
-    case ExprKind::kUnary: return CheckUnary(static_cast<UnaryExpr*>(expr));
-    case ExprKind::kBinary: return CheckBinary(static_cast<BinaryExpr*>(expr));
-    case ExprKind::kCall: return CheckCall(static_cast<CallExpr*>(expr));
-    case ExprKind::kObject: return CheckObject(static_cast<ObjectExpr*>(expr));
-    case ExprKind::kTransform: return CheckTransform(static_cast<TransformExpr*>(expr));
+    case ExprKind::kName:
+      return CheckName(static_cast<NameExpr*>(expr));
+    case ExprKind::kUnary:
+      return CheckUnary(static_cast<UnaryExpr*>(expr));
+    case ExprKind::kBinary:
+      return CheckBinary(static_cast<BinaryExpr*>(expr));
+    case ExprKind::kCall:
+      return CheckCall(static_cast<CallExpr*>(expr));
+    case ExprKind::kObject:
+      return CheckObject(static_cast<ObjectExpr*>(expr));
+    case ExprKind::kTransform:
+      return CheckTransform(static_cast<TransformExpr*>(expr));
   }
   return expr->type;
 }
@@ -337,7 +351,8 @@ Type Checker::CheckName(NameExpr* name) {
   if (!binding) {
     std::string message = "unknown variable " + Quoted(interner_.Name(name->name));
     if (procedures_.count(name->name)) {
-      message += "; " + Quoted(interner_.Name(name->name)) + " is a procedure, and procedures are not values";
+      message += "; " + Quoted(interner_.Name(name->name)) +
+                 " is a procedure, and procedures are not values";
     } else if (interner_.Name(name->name) == "π") {
       message += "; did you mean 'pi'?";
     } else {
@@ -362,8 +377,8 @@ Type Checker::CheckUnary(UnaryExpr* unary) {
   }
   if (is_not ? operand != Type::kBool : !IsNumeric(operand)) {
     Report(DiagnosticKind::OperandType, unary->span,
-           "operator " + OperatorSpelling(unary->op) + " needs " + (is_not ? "a 'booleen'" : "a number") +
-               ", found '" + TypeName(operand) + "'");
+           "operator " + OperatorSpelling(unary->op) + " needs " +
+               (is_not ? "a 'booleen'" : "a number") + ", found '" + TypeName(operand) + "'");
     unary->type = is_not ? Type::kBool : Type::kError;
     return unary->type;
   }
@@ -386,7 +401,8 @@ Type Checker::CheckBinary(BinaryExpr* binary) {
   // types, but not its values (so 'x != 0 and 1 / x > 1' is fine with x = 0).
   const Value* decided = nullptr;
   if ((op == Operator::kAnd || op == Operator::kOr) && binary->left->constant &&
-      binary->left->constant->type == Type::kBool && binary->left->constant->boolean == (op == Operator::kOr)) {
+      binary->left->constant->type == Type::kBool &&
+      binary->left->constant->boolean == (op == Operator::kOr)) {
     decided = binary->left->constant;
   }
   if (decided) ++quiet_values_;
@@ -404,7 +420,8 @@ Type Checker::CheckBinary(BinaryExpr* binary) {
     result = left == Type::kInt && right == Type::kInt ? Type::kInt : Type::kFloat;
   }
   binary->type = result;
-  const bool unknown = left == Type::kError || right == Type::kError || left == Type::kVoid || right == Type::kVoid;
+  const bool unknown =
+      left == Type::kError || right == Type::kError || left == Type::kVoid || right == Type::kVoid;
   if (unknown) {
     if (!logical && !comparison) binary->type = Type::kError;
     return binary->type;
@@ -464,8 +481,8 @@ Type Checker::CheckCall(CallExpr* call) {
   if (call->broken) return call->type;
   if (static_cast<int>(call->arguments.size) != arity) {
     Report(DiagnosticKind::WrongArgumentCount, call->span,
-           name + " takes " + std::to_string(arity) + (arity == 1 ? " argument" : " arguments") + ", found " +
-               std::to_string(call->arguments.size));
+           name + " takes " + std::to_string(arity) + (arity == 1 ? " argument" : " arguments") +
+               ", found " + std::to_string(call->arguments.size));
     return call->type;
   }
   for (std::uint32_t i = 0; i < call->arguments.size; ++i) {
@@ -529,8 +546,8 @@ Type Checker::CheckObject(ObjectExpr* object) {
       if (spec.max_values != spec.min_values) expected += " or " + std::to_string(spec.max_values);
       Report(DiagnosticKind::WrongValueCount,
              Join(property.name_span, property.values[property.values.size - 1]->span),
-             name_of() + " takes " + expected + (spec.max_values == 1 ? " value" : " values") + ", found " +
-                 std::to_string(property.values.size));
+             name_of() + " takes " + expected + (spec.max_values == 1 ? " value" : " values") +
+                 ", found " + std::to_string(property.values.size));
       for (Expr* value : property.values) CheckExpr(value);
       valid = false;
       continue;
@@ -539,7 +556,8 @@ Type Checker::CheckObject(ObjectExpr* object) {
       valid = false;
       continue;
     }
-    PropertyValues checked{property.name, static_cast<std::uint8_t>(property.values.size), {0, 0, 0}};
+    PropertyValues checked{
+        property.name, static_cast<std::uint8_t>(property.values.size), {0, 0, 0}};
     for (std::uint32_t k = 0; k < property.values.size; ++k) {
       Expr* value = property.values[k];
       if (!value->constant) {
@@ -572,8 +590,8 @@ Type Checker::CheckObject(ObjectExpr* object) {
     return object->type;
   }
   if (all_constant && kind != ObjectKind::kCamera) {
-    object->constant =
-        Constant(Value::Obj(std::make_shared<const Object>(BuildObject(kind, {values, value_count}))));
+    object->constant = Constant(
+        Value::Obj(std::make_shared<const Object>(BuildObject(kind, {values, value_count}))));
   }
   return object->type;
 }
@@ -627,8 +645,8 @@ Type Checker::CheckTransform(TransformExpr* transform) {
     return transform->type;
   }
   if (all_constant) {
-    transform->constant = Constant(Value::Obj(std::make_shared<const Object>(
-        ApplyTransform(transform->transform, *transform->target->constant->object, {by, expected}))));
+    transform->constant = Constant(Value::Obj(std::make_shared<const Object>(ApplyTransform(
+        transform->transform, *transform->target->constant->object, {by, expected}))));
   }
   return transform->type;
 }

@@ -76,7 +76,7 @@ class Checker {
 
   const Interner& interner_;
   DiagnosticSink& sink_;
-  ConstantPool* pool_ = nullptr;           // the current item's constants
+  ConstantPool* pool_ = nullptr;         // the current item's constants
   std::deque<Value> binding_constants_;  // constants of bindings, which outlive their item
   // Visible bindings, innermost last, per name; undo_ records what each scope added.
   std::unordered_map<Symbol, std::vector<Binding>> bindings_;

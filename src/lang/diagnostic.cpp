@@ -1,9 +1,9 @@
 #include "lang/diagnostic.h"
 
-#include "lang/utf8.h"
-
 #include <algorithm>
 #include <cstdio>
+
+#include "lang/utf8.h"
 
 namespace lancer::lang {
 namespace {
@@ -37,13 +37,15 @@ void AppendExcerpt(const SourceFile& source, Span span, bool color, std::string&
   const std::string_view text = source.text();
   std::uint32_t line_begin = static_cast<std::uint32_t>(whole_line.data() - text.data());
   std::uint32_t line_end = line_begin + static_cast<std::uint32_t>(whole_line.size());
-  const bool cut_front = span.begin > line_begin + kMaxShownBytes / 2 && line_end - line_begin > kMaxShownBytes;
+  const bool cut_front =
+      span.begin > line_begin + kMaxShownBytes / 2 && line_end - line_begin > kMaxShownBytes;
   if (cut_front) line_begin = span.begin - kMaxShownBytes / 2;
   const bool cut_back = line_end - line_begin > kMaxShownBytes;
   if (cut_back) line_end = line_begin + kMaxShownBytes;
   // Never cut inside a character.
   while (line_begin < span.begin && IsContinuationByte(text[line_begin])) ++line_begin;
-  while (line_end > line_begin && line_end < text.size() && IsContinuationByte(text[line_end])) --line_end;
+  while (line_end > line_begin && line_end < text.size() && IsContinuationByte(text[line_end]))
+    --line_end;
   char number[32];
   std::snprintf(number, sizeof number, "%5d", start.line);
   out += number;
@@ -101,10 +103,18 @@ void AppendJsonString(std::string_view text, std::string& out) {
   out += '"';
   for (char c : text) {
     switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
       default:
         if (static_cast<unsigned char>(c) < 0x20) {
           char escaped[8];
@@ -122,9 +132,9 @@ void AppendJsonLocation(const SourceFile& source, Span span, std::string& out) {
   const LineColumn begin = source.Locate(span.begin);
   const LineColumn end = source.Locate(span.end);
   out += "\"line\":" + std::to_string(begin.line) + ",\"column\":" + std::to_string(begin.column) +
-         ",\"end_line\":" + std::to_string(end.line) + ",\"end_column\":" +
-         std::to_string(end.column) + ",\"begin\":" + std::to_string(span.begin) +
-         ",\"end\":" + std::to_string(span.end);
+         ",\"end_line\":" + std::to_string(end.line) +
+         ",\"end_column\":" + std::to_string(end.column) +
+         ",\"begin\":" + std::to_string(span.begin) + ",\"end\":" + std::to_string(span.end);
 }
 
 }  // namespace
@@ -134,7 +144,8 @@ std::string_view KindName(DiagnosticKind kind) { return kNames[static_cast<int>(
 const std::vector<DiagnosticKind>& AllKinds() {
   static const std::vector<DiagnosticKind> kinds = [] {
     std::vector<DiagnosticKind> all;
-    for (std::size_t i = 0; i < std::size(kNames); ++i) all.push_back(static_cast<DiagnosticKind>(i));
+    for (std::size_t i = 0; i < std::size(kNames); ++i)
+      all.push_back(static_cast<DiagnosticKind>(i));
     return all;
   }();
   return kinds;
@@ -152,8 +163,9 @@ Diagnostic& DiagnosticSink::Warning(DiagnosticKind kind, Span span, std::string 
 }
 
 std::vector<Diagnostic> DiagnosticSink::TakeSorted() {
-  std::stable_sort(diagnostics_.begin(), diagnostics_.end(),
-                   [](const Diagnostic& a, const Diagnostic& b) { return a.span.begin < b.span.begin; });
+  std::stable_sort(
+      diagnostics_.begin(), diagnostics_.end(),
+      [](const Diagnostic& a, const Diagnostic& b) { return a.span.begin < b.span.begin; });
   error_count_ = 0;
   return std::move(diagnostics_);
 }
@@ -202,7 +214,8 @@ void AppendJson(const SourceFile& source, const std::vector<Diagnostic>& diagnos
   }
 }
 
-std::string_view ClosestName(std::string_view name, const std::vector<std::string_view>& candidates) {
+std::string_view ClosestName(std::string_view name,
+                             const std::vector<std::string_view>& candidates) {
   // At most one edit per three characters: a one- or two-letter name has no plausible typo.
   std::string_view best;
   std::size_t best_distance = name.size() / 3 + 1;  // strictly below counts

@@ -66,6 +66,7 @@ void AppendJson(const SourceFile& source, const std::vector<Diagnostic>& diagnos
 
 // "Did you mean" helper: the candidate closest to `name` by edit distance, or empty when none
 // is close enough to be a plausible typo.
-std::string_view ClosestName(std::string_view name, const std::vector<std::string_view>& candidates);
+std::string_view ClosestName(std::string_view name,
+                             const std::vector<std::string_view>& candidates);
 
 }  // namespace lancer::lang

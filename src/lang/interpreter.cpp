@@ -1,9 +1,8 @@
 #include "lang/interpreter.h"
 
-#include "base/big_stack.h"
-
 #include <cstring>
 
+#include "base/big_stack.h"
 #include "lang/operations.h"
 #include "lang/properties.h"
 
@@ -54,14 +53,16 @@ void Interpreter::Fail(DiagnosticKind kind, Span span, std::string message) {
   const std::size_t depth = calls_.size();
   for (std::size_t i = 0; i < depth && i < kInnermostCallNotes; ++i) {
     const CallExpr& call = *calls_[depth - 1 - i];
-    failure.notes.push_back({call.span, "in this call to '" + std::string(interner_.Name(call.name)) + "'"});
+    failure.notes.push_back(
+        {call.span, "in this call to '" + std::string(interner_.Name(call.name)) + "'"});
   }
   if (depth > kInnermostCallNotes) {
     const CallExpr& outermost = *calls_.front();
     const std::size_t hidden = depth - kInnermostCallNotes - 1;
     std::string message = "in this call to '" + std::string(interner_.Name(outermost.name)) + "'";
     if (hidden > 0) {
-      message += " (" + std::to_string(hidden) + (hidden == 1 ? " call" : " calls") + " in between not shown)";
+      message += " (" + std::to_string(hidden) + (hidden == 1 ? " call" : " calls") +
+                 " in between not shown)";
     }
     failure.notes.push_back({outermost.span, std::move(message)});
   }
@@ -88,7 +89,6 @@ std::optional<Diagnostic> Interpreter::Run(const Stmt& statement) {
   return failure;
 }
 
-
 void Interpreter::ExecuteBlock(List<Stmt*> statements) {
   for (const Stmt* statement : statements) {
     Execute(*statement);
@@ -105,7 +105,8 @@ void Interpreter::Execute(const Stmt& statement) {
       if (failure_) return;
       // A top-level value is a constant the checker has already computed and hands to every
       // use of the name: only locals need storing.
-      if (let.slot.scope == Slot::Scope::kLocal) stack_[frame_base_ + let.slot.index] = std::move(value);
+      if (let.slot.scope == Slot::Scope::kLocal)
+        stack_[frame_base_ + let.slot.index] = std::move(value);
       return;
     }
     case StmtKind::kPut: {
@@ -141,7 +142,8 @@ void Interpreter::ExecuteAmbient(const AmbientStmt& ambient) {
   for (std::uint32_t i = 0; i < ambient.values.size; ++i) {
     values[i] = EvaluateNumber(*ambient.values[i]);
     if (failure_) return;
-    if (auto error = CheckAmbientValue(values[i])) return Fail(error->kind, ambient.values[i]->span, error->message);
+    if (auto error = CheckAmbientValue(values[i]))
+      return Fail(error->kind, ambient.values[i]->span, error->message);
   }
   scene_.ambient = ambient.values.size == 3 ? Vec3{values[0], values[1], values[2]}
                                             : Vec3{values[0], values[0], values[0]};
@@ -150,19 +152,22 @@ void Interpreter::ExecuteAmbient(const AmbientStmt& ambient) {
 void Interpreter::FailTooDeep(const CallExpr& call, bool out_of_stack) {
   if (out_of_stack) {
     return Fail(DiagnosticKind::RecursionTooDeep, call.span,
-                "the recursion has used up the stack reserved for it after " + std::to_string(calls_.size()) +
+                "the recursion has used up the stack reserved for it after " +
+                    std::to_string(calls_.size()) +
                     " calls in progress; is a recursion missing its base case?");
   }
-  Fail(DiagnosticKind::RecursionTooDeep, call.span,
-       "more than " + std::to_string(limits_.max_recursion_depth) +
-           " calls in progress at once; is a recursion missing its base case? (raise the limit with "
-           "--max-recursion)");
+  Fail(
+      DiagnosticKind::RecursionTooDeep, call.span,
+      "more than " + std::to_string(limits_.max_recursion_depth) +
+          " calls in progress at once; is a recursion missing its base case? (raise the limit with "
+          "--max-recursion)");
 }
 
 void Interpreter::Call(const CallExpr& call) {
   const ProcDecl& procedure = *call.procedure;
   if (StackLeft() < kStackReserve) return FailTooDeep(call, /*out_of_stack=*/true);
-  if (calls_.size() >= limits_.max_recursion_depth) return FailTooDeep(call, /*out_of_stack=*/false);
+  if (calls_.size() >= limits_.max_recursion_depth)
+    return FailTooDeep(call, /*out_of_stack=*/false);
   const std::size_t base = stack_.size();
   // Arguments are evaluated in the caller's frame, then become the callee's first slots.
   stack_.resize(base + procedure.frame_size);
@@ -217,8 +222,8 @@ scene::MaterialId Interpreter::Intern(const scene::Material& material) {
 void Interpreter::Put(const Object& object, Span span) {
   if (++objects_ > limits_.max_objects) {
     return Fail(DiagnosticKind::TooManyObjects, span,
-         "the scene puts more than " + std::to_string(limits_.max_objects) +
-             " shapes and lights (raise the limit with --max-objects)");
+                "the scene puts more than " + std::to_string(limits_.max_objects) +
+                    " shapes and lights (raise the limit with --max-objects)");
   }
   std::visit(
       [&](const auto& shape) {
@@ -248,7 +253,8 @@ Value Interpreter::Evaluate(const Expr& expr) {
       const Value operand = Evaluate(*unary.operand);
       if (failure_) return {};
       Value result;
-      if (auto error = ApplyUnary(unary.op, operand, result)) Fail(error->kind, expr.span, error->message);
+      if (auto error = ApplyUnary(unary.op, operand, result))
+        Fail(error->kind, expr.span, error->message);
       return result;
     }
     case ExprKind::kBinary: {
@@ -261,7 +267,8 @@ Value Interpreter::Evaluate(const Expr& expr) {
       const Value right = Evaluate(*binary.right);
       if (failure_) return {};
       Value result;
-      if (auto error = ApplyBinary(binary.op, left, right, result)) Fail(error->kind, expr.span, error->message);
+      if (auto error = ApplyBinary(binary.op, left, right, result))
+        Fail(error->kind, expr.span, error->message);
       return result;
     }
     case ExprKind::kCall: {
@@ -272,14 +279,18 @@ Value Interpreter::Evaluate(const Expr& expr) {
         if (failure_) return {};
       }
       Value result;
-      if (auto error = CallBuiltin(call.name, interner_, {arguments, call.arguments.size}, result)) {
+      if (auto error =
+              CallBuiltin(call.name, interner_, {arguments, call.arguments.size}, result)) {
         Fail(error->kind, expr.span, error->message);
       }
       return result;
     }
-    case ExprKind::kObject: return EvaluateObject(static_cast<const ObjectExpr&>(expr));
-    case ExprKind::kTransform: return EvaluateTransform(static_cast<const TransformExpr&>(expr));
-    default: break;
+    case ExprKind::kObject:
+      return EvaluateObject(static_cast<const ObjectExpr&>(expr));
+    case ExprKind::kTransform:
+      return EvaluateTransform(static_cast<const TransformExpr&>(expr));
+    default:
+      break;
   }
   // Literals are always constant; kError never reaches a run (the checker reported it).
   Fail(DiagnosticKind::ExpectedExpression, expr.span, "internal error: unchecked expression");

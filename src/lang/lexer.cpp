@@ -1,12 +1,12 @@
 #include "lang/lexer.h"
 
-#include "lang/utf8.h"
-
 #include <array>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <string>
+
+#include "lang/utf8.h"
 
 namespace lancer::lang {
 namespace {
@@ -15,7 +15,8 @@ namespace {
 enum : std::uint8_t { kSpace = 1, kDigit = 2, kLetter = 4 };
 constexpr auto kClasses = [] {
   std::array<std::uint8_t, 256> classes{};
-  for (char c : {' ', '\n', '\t', '\r', '\f', '\v'}) classes[static_cast<unsigned char>(c)] = kSpace;
+  for (char c : {' ', '\n', '\t', '\r', '\f', '\v'})
+    classes[static_cast<unsigned char>(c)] = kSpace;
   for (int c = '0'; c <= '9'; ++c) classes[c] = kDigit;
   for (int c = 'a'; c <= 'z'; ++c) classes[c] = kLetter;
   for (int c = 'A'; c <= 'Z'; ++c) classes[c] = kLetter;
@@ -27,8 +28,9 @@ inline bool IsDigit(char c) { return ClassOf(c) & kDigit; }
 inline bool IsIdentifierStart(char c) { return ClassOf(c) & kLetter; }
 inline bool IsIdentifierPart(char c) { return ClassOf(c) & (kLetter | kDigit); }
 
-constexpr double kPowersOfTen[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
-                                   1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+constexpr double kPowersOfTen[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                   1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+                                   1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
 
 // Clinger's fast path: a decimal whose digits fit in 53 bits, scaled by at most 10^22, is
 // the correctly rounded quotient or product of two exact doubles. False when it does not
@@ -37,7 +39,8 @@ bool FastDecimal(std::string_view text, double& out) {
   std::uint64_t mantissa = 0;
   int digits = 0, exponent = 0;
   std::size_t i = 0;
-  for (; i < text.size() && IsDigit(text[i]); ++i, ++digits) mantissa = mantissa * 10 + (text[i] - '0');
+  for (; i < text.size() && IsDigit(text[i]); ++i, ++digits)
+    mantissa = mantissa * 10 + (text[i] - '0');
   if (i < text.size() && text[i] == '.') {
     for (++i; i < text.size() && IsDigit(text[i]); ++i, ++digits, --exponent) {
       mantissa = mantissa * 10 + (text[i] - '0');
@@ -55,28 +58,50 @@ struct Spelling {
 };
 
 constexpr Spelling kSpellings[] = {
-    {TokenKind::kEof, "end of file"}, {TokenKind::kError, "invalid token"},
-    {TokenKind::kIdentifier, "identifier"}, {TokenKind::kInteger, "integer"},
-    {TokenKind::kFloat, "number"}, {TokenKind::kLeftParen, "'('"},
-    {TokenKind::kRightParen, "')'"}, {TokenKind::kComma, "','"},
-    {TokenKind::kAssign, "'='"}, {TokenKind::kEqual, "'=='"},
-    {TokenKind::kNotEqual, "'!='"}, {TokenKind::kLess, "'<'"},
-    {TokenKind::kLessEqual, "'<='"}, {TokenKind::kGreater, "'>'"},
-    {TokenKind::kGreaterEqual, "'>='"}, {TokenKind::kPlus, "'+'"},
-    {TokenKind::kMinus, "'-'"}, {TokenKind::kStar, "'*'"},
-    {TokenKind::kSlash, "'/'"}, {TokenKind::kAmpAmp, "'&&'"},
-    {TokenKind::kPipePipe, "'||'"}, {TokenKind::kBang, "'!'"},
-    {TokenKind::kAmbient, "'ambient'"}, {TokenKind::kCamera, "'camera'"},
-    {TokenKind::kProc, "'proc'"}, {TokenKind::kEnd, "'end'"},
-    {TokenKind::kLet, "'let'"}, {TokenKind::kPut, "'put'"},
-    {TokenKind::kIf, "'if'"}, {TokenKind::kThen, "'then'"},
-    {TokenKind::kElse, "'else'"}, {TokenKind::kSphere, "'sphere'"},
-    {TokenKind::kPlane, "'plane'"}, {TokenKind::kBox, "'box'"},
-    {TokenKind::kLight, "'light'"}, {TokenKind::kTranslate, "'translate'"},
-    {TokenKind::kRotate, "'rotate'"}, {TokenKind::kScale, "'scale'"},
-    {TokenKind::kBy, "'by'"}, {TokenKind::kAnd, "'and'"},
-    {TokenKind::kOr, "'or'"}, {TokenKind::kNot, "'not'"},
-    {TokenKind::kTrue, "'true'"}, {TokenKind::kFalse, "'false'"},
+    {TokenKind::kEof, "end of file"},
+    {TokenKind::kError, "invalid token"},
+    {TokenKind::kIdentifier, "identifier"},
+    {TokenKind::kInteger, "integer"},
+    {TokenKind::kFloat, "number"},
+    {TokenKind::kLeftParen, "'('"},
+    {TokenKind::kRightParen, "')'"},
+    {TokenKind::kComma, "','"},
+    {TokenKind::kAssign, "'='"},
+    {TokenKind::kEqual, "'=='"},
+    {TokenKind::kNotEqual, "'!='"},
+    {TokenKind::kLess, "'<'"},
+    {TokenKind::kLessEqual, "'<='"},
+    {TokenKind::kGreater, "'>'"},
+    {TokenKind::kGreaterEqual, "'>='"},
+    {TokenKind::kPlus, "'+'"},
+    {TokenKind::kMinus, "'-'"},
+    {TokenKind::kStar, "'*'"},
+    {TokenKind::kSlash, "'/'"},
+    {TokenKind::kAmpAmp, "'&&'"},
+    {TokenKind::kPipePipe, "'||'"},
+    {TokenKind::kBang, "'!'"},
+    {TokenKind::kAmbient, "'ambient'"},
+    {TokenKind::kCamera, "'camera'"},
+    {TokenKind::kProc, "'proc'"},
+    {TokenKind::kEnd, "'end'"},
+    {TokenKind::kLet, "'let'"},
+    {TokenKind::kPut, "'put'"},
+    {TokenKind::kIf, "'if'"},
+    {TokenKind::kThen, "'then'"},
+    {TokenKind::kElse, "'else'"},
+    {TokenKind::kSphere, "'sphere'"},
+    {TokenKind::kPlane, "'plane'"},
+    {TokenKind::kBox, "'box'"},
+    {TokenKind::kLight, "'light'"},
+    {TokenKind::kTranslate, "'translate'"},
+    {TokenKind::kRotate, "'rotate'"},
+    {TokenKind::kScale, "'scale'"},
+    {TokenKind::kBy, "'by'"},
+    {TokenKind::kAnd, "'and'"},
+    {TokenKind::kOr, "'or'"},
+    {TokenKind::kNot, "'not'"},
+    {TokenKind::kTrue, "'true'"},
+    {TokenKind::kFalse, "'false'"},
     {TokenKind::kPi, "'pi'"},
 };
 
@@ -110,25 +135,35 @@ TokenKind KeywordKind(std::string_view text) {
     case 'b':
       if (text.size() == 2) return is("by", TokenKind::kBy);
       return is("box", TokenKind::kBox);
-    case 'c': return is("camera", TokenKind::kCamera);
+    case 'c':
+      return is("camera", TokenKind::kCamera);
     case 'e':
       if (text.size() == 3) return is("end", TokenKind::kEnd);
       return is("else", TokenKind::kElse);
-    case 'f': return is("false", TokenKind::kFalse);
-    case 'i': return is("if", TokenKind::kIf);
+    case 'f':
+      return is("false", TokenKind::kFalse);
+    case 'i':
+      return is("if", TokenKind::kIf);
     case 'l':
       if (text.size() == 3) return is("let", TokenKind::kLet);
       return is("light", TokenKind::kLight);
-    case 'n': return is("not", TokenKind::kNot);
-    case 'o': return is("or", TokenKind::kOr);
+    case 'n':
+      return is("not", TokenKind::kNot);
+    case 'o':
+      return is("or", TokenKind::kOr);
     case 'p':
       switch (text.size()) {
-        case 2: return is("pi", TokenKind::kPi);
-        case 3: return is("put", TokenKind::kPut);
-        case 4: return is("proc", TokenKind::kProc);
-        default: return is("plane", TokenKind::kPlane);
+        case 2:
+          return is("pi", TokenKind::kPi);
+        case 3:
+          return is("put", TokenKind::kPut);
+        case 4:
+          return is("proc", TokenKind::kProc);
+        default:
+          return is("plane", TokenKind::kPlane);
       }
-    case 'r': return is("rotate", TokenKind::kRotate);
+    case 'r':
+      return is("rotate", TokenKind::kRotate);
     case 's':
       if (text.size() == 5) return is("scale", TokenKind::kScale);
       return is("sphere", TokenKind::kSphere);
@@ -138,13 +173,17 @@ TokenKind KeywordKind(std::string_view text) {
         return is("true", TokenKind::kTrue);
       }
       return is("translate", TokenKind::kTranslate);
-    default: return TokenKind::kIdentifier;
+    default:
+      return TokenKind::kIdentifier;
   }
 }
 
 Lexer::Lexer(std::string_view text, Interner& interner, DiagnosticSink& sink,
              std::size_t max_identifier_length)
-    : text_(text), interner_(interner), sink_(sink), max_identifier_length_(max_identifier_length) {}
+    : text_(text),
+      interner_(interner),
+      sink_(sink),
+      max_identifier_length_(max_identifier_length) {}
 
 Token Lexer::Make(TokenKind kind, std::uint32_t begin) {
   Token token;
@@ -178,23 +217,46 @@ static std::string UnexpectedCodePoint(std::string_view spelled, std::uint32_t c
   }
   const char* meant = nullptr;
   switch (code) {
-    case 0xD7: meant = "*"; break;
-    case 0xF7: meant = "/"; break;
-    case 0x2212: case 0x2013: case 0x2014: meant = "-"; break;
-    case 0x2264: meant = "<="; break;
-    case 0x2265: meant = ">="; break;
-    case 0x2260: meant = "!="; break;
-    case 0x2227: meant = "and"; break;
-    case 0x2228: meant = "or"; break;
-    case 0xAC: meant = "not"; break;
-    default: break;
+    case 0xD7:
+      meant = "*";
+      break;
+    case 0xF7:
+      meant = "/";
+      break;
+    case 0x2212:
+    case 0x2013:
+    case 0x2014:
+      meant = "-";
+      break;
+    case 0x2264:
+      meant = "<=";
+      break;
+    case 0x2265:
+      meant = ">=";
+      break;
+    case 0x2260:
+      meant = "!=";
+      break;
+    case 0x2227:
+      meant = "and";
+      break;
+    case 0x2228:
+      meant = "or";
+      break;
+    case 0xAC:
+      meant = "not";
+      break;
+    default:
+      break;
   }
   std::string message = "unexpected character '" + std::string(spelled) + "' (" + number + ")";
   if (meant) message += std::string("; did you mean '") + meant + "'?";
   return message;
 }
 
-std::size_t Lexer::Utf8Length(std::uint32_t* code_point) const { return Utf8Sequence(text_, pos_, code_point); }
+std::size_t Lexer::Utf8Length(std::uint32_t* code_point) const {
+  return Utf8Sequence(text_, pos_, code_point);
+}
 
 Token Lexer::Next() {
   // Skip white space and comments.
@@ -217,9 +279,10 @@ Token Lexer::Next() {
               warned_comment_encoding_ = true;
               char code[8];
               std::snprintf(code, sizeof code, "0x%02x", static_cast<unsigned char>(text_[pos_]));
-              sink_.Warning(DiagnosticKind::InvalidUtf8, {pos_, pos_ + 1},
-                            std::string("invalid UTF-8 byte ") + code +
-                                " in a comment; scene files are UTF-8 text (was this one saved as Latin-1?)");
+              sink_.Warning(
+                  DiagnosticKind::InvalidUtf8, {pos_, pos_ + 1},
+                  std::string("invalid UTF-8 byte ") + code +
+                      " in a comment; scene files are UTF-8 text (was this one saved as Latin-1?)");
             }
             ++pos_;
           } else {
@@ -249,26 +312,40 @@ Token Lexer::Next() {
     return false;
   };
   switch (c) {
-    case '(': return Make(TokenKind::kLeftParen, begin);
-    case ')': return Make(TokenKind::kRightParen, begin);
-    case ',': return Make(TokenKind::kComma, begin);
-    case '+': return Make(TokenKind::kPlus, begin);
-    case '-': return Make(TokenKind::kMinus, begin);
-    case '*': return Make(TokenKind::kStar, begin);
-    case '/': return Make(TokenKind::kSlash, begin);
-    case '=': return Make(follows('=') ? TokenKind::kEqual : TokenKind::kAssign, begin);
-    case '!': return Make(follows('=') ? TokenKind::kNotEqual : TokenKind::kBang, begin);
-    case '<': return Make(follows('=') ? TokenKind::kLessEqual : TokenKind::kLess, begin);
-    case '>': return Make(follows('=') ? TokenKind::kGreaterEqual : TokenKind::kGreater, begin);
+    case '(':
+      return Make(TokenKind::kLeftParen, begin);
+    case ')':
+      return Make(TokenKind::kRightParen, begin);
+    case ',':
+      return Make(TokenKind::kComma, begin);
+    case '+':
+      return Make(TokenKind::kPlus, begin);
+    case '-':
+      return Make(TokenKind::kMinus, begin);
+    case '*':
+      return Make(TokenKind::kStar, begin);
+    case '/':
+      return Make(TokenKind::kSlash, begin);
+    case '=':
+      return Make(follows('=') ? TokenKind::kEqual : TokenKind::kAssign, begin);
+    case '!':
+      return Make(follows('=') ? TokenKind::kNotEqual : TokenKind::kBang, begin);
+    case '<':
+      return Make(follows('=') ? TokenKind::kLessEqual : TokenKind::kLess, begin);
+    case '>':
+      return Make(follows('=') ? TokenKind::kGreaterEqual : TokenKind::kGreater, begin);
     case '&':
       if (follows('&')) return Make(TokenKind::kAmpAmp, begin);
-      return Error(DiagnosticKind::InvalidCharacter, begin, "unexpected character '&'; did you mean '&&'?");
+      return Error(DiagnosticKind::InvalidCharacter, begin,
+                   "unexpected character '&'; did you mean '&&'?");
     case '|':
       if (follows('|')) return Make(TokenKind::kPipePipe, begin);
-      return Error(DiagnosticKind::InvalidCharacter, begin, "unexpected character '|'; did you mean '||'?");
+      return Error(DiagnosticKind::InvalidCharacter, begin,
+                   "unexpected character '|'; did you mean '||'?");
     case '\0':
       return Error(DiagnosticKind::InvalidCharacter, begin, "unexpected NUL byte");
-    default: break;
+    default:
+      break;
   }
   std::string message;
   if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F) {
@@ -317,7 +394,8 @@ Token Lexer::LexNumber(std::uint32_t begin) {
   }
   if (is_float) {
     const auto [end, error] = std::from_chars(first, last, token.number);
-    if (error == std::errc::result_out_of_range && std::isfinite(std::strtod(std::string(spelled).c_str(), nullptr))) {
+    if (error == std::errc::result_out_of_range &&
+        std::isfinite(std::strtod(std::string(spelled).c_str(), nullptr))) {
       token.number = 0;  // an underflow: the value is as close to zero as a double gets
     } else if (error != std::errc() || end != last || !std::isfinite(token.number)) {
       return Error(DiagnosticKind::NumberOutOfRange, begin,
@@ -351,15 +429,16 @@ Token Lexer::LexIdentifier(std::uint32_t begin) {
       if (length != 0 && !IsLetterCodePoint(code)) {
         if (pos_ > begin) break;  // the name ends here; the character is lexed on its own
         pos_ += static_cast<std::uint32_t>(length);
-        return Error(DiagnosticKind::InvalidCharacter, begin, UnexpectedCodePoint(text_.substr(begin, length), code));
+        return Error(DiagnosticKind::InvalidCharacter, begin,
+                     UnexpectedCodePoint(text_.substr(begin, length), code));
       }
       if (length == 0) {
         char code[8];
         std::snprintf(code, sizeof code, "0x%02x", static_cast<unsigned char>(c));
         const std::uint32_t bad = pos_++;
         // Swallow the rest of the would-be identifier so one bad byte gives one message.
-        while (pos_ < text_.size() && (IsIdentifierPart(text_[pos_]) ||
-                                       static_cast<unsigned char>(text_[pos_]) >= 0x80)) {
+        while (pos_ < text_.size() &&
+               (IsIdentifierPart(text_[pos_]) || static_cast<unsigned char>(text_[pos_]) >= 0x80)) {
           ++pos_;
         }
         sink_.Error(DiagnosticKind::InvalidUtf8, {bad, bad + 1},
@@ -374,7 +453,8 @@ Token Lexer::LexIdentifier(std::uint32_t begin) {
   const std::string_view text = text_.substr(begin, pos_ - begin);
   if (text.size() > max_identifier_length_) {
     return Error(DiagnosticKind::IdentifierTooLong, begin,
-                 "identifier of " + std::to_string(text.size()) + " bytes is longer than the limit of " +
+                 "identifier of " + std::to_string(text.size()) +
+                     " bytes is longer than the limit of " +
                      std::to_string(max_identifier_length_));
   }
   Token token = Make(KeywordKind(text), begin);

@@ -47,13 +47,14 @@ TEST(Lexer, OperatorsOfOneAndTwoCharacters) {
   Lexed lexed;
   Lex("= == != ! < <= > >= && || + - * / ( ) ,", lexed);
   const std::vector<TokenKind> expected = {
-      TokenKind::kAssign, TokenKind::kEqual, TokenKind::kNotEqual, TokenKind::kBang,
-      TokenKind::kLess, TokenKind::kLessEqual, TokenKind::kGreater, TokenKind::kGreaterEqual,
-      TokenKind::kAmpAmp, TokenKind::kPipePipe, TokenKind::kPlus, TokenKind::kMinus,
-      TokenKind::kStar, TokenKind::kSlash, TokenKind::kLeftParen, TokenKind::kRightParen,
-      TokenKind::kComma, TokenKind::kEof};
+      TokenKind::kAssign, TokenKind::kEqual,     TokenKind::kNotEqual,  TokenKind::kBang,
+      TokenKind::kLess,   TokenKind::kLessEqual, TokenKind::kGreater,   TokenKind::kGreaterEqual,
+      TokenKind::kAmpAmp, TokenKind::kPipePipe,  TokenKind::kPlus,      TokenKind::kMinus,
+      TokenKind::kStar,   TokenKind::kSlash,     TokenKind::kLeftParen, TokenKind::kRightParen,
+      TokenKind::kComma,  TokenKind::kEof};
   ASSERT_EQ(lexed.tokens.size(), expected.size());
-  for (std::size_t i = 0; i < expected.size(); ++i) EXPECT_EQ(lexed.tokens[i].kind, expected[i]) << i;
+  for (std::size_t i = 0; i < expected.size(); ++i)
+    EXPECT_EQ(lexed.tokens[i].kind, expected[i]) << i;
 }
 
 TEST(Lexer, ReservedWordsAndIdentifiers) {
@@ -83,7 +84,10 @@ TEST(Lexer, BadTokensAreReportedAndLexingGoesOn) {
 
 TEST(Lexer, InvalidUtf8AndNulAreErrors) {
   Lexed lexed;
-  Lex(std::string_view("ab\xff" "c \0 d", 8), lexed);
+  Lex(std::string_view("ab\xff"
+                       "c \0 d",
+                       8),
+      lexed);
   ASSERT_EQ(lexed.sink.error_count(), 2u);
   EXPECT_EQ(lexed.sink.diagnostics()[0].kind, DiagnosticKind::InvalidUtf8);
   EXPECT_EQ(lexed.sink.diagnostics()[0].span.begin, 2u);

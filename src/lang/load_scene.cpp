@@ -94,20 +94,27 @@ void Load(const SourceFile& source, const Limits& limits, LoadResult& result) {
 
 LoadResult LoadScene(const SourceFile& source, const Limits& limits) {
   LoadResult result;
-  if (source.size() > limits.max_file_bytes || source.size() >= 0xFFFFFFFFu || source.size() != source.text().size()) {
-    result.diagnostics.push_back({DiagnosticKind::FileTooLarge, Severity::Error, {0, 0},
+  if (source.size() > limits.max_file_bytes || source.size() >= 0xFFFFFFFFu ||
+      source.size() != source.text().size()) {
+    result.diagnostics.push_back({DiagnosticKind::FileTooLarge,
+                                  Severity::Error,
+                                  {0, 0},
                                   "the file is " + std::to_string(source.size()) +
-                                      " bytes, more than the limit of " + std::to_string(limits.max_file_bytes),
+                                      " bytes, more than the limit of " +
+                                      std::to_string(limits.max_file_bytes),
                                   {}});
     return result;
   }
   const std::size_t stack = kBaseStack + limits.max_recursion_depth * kStackPerCall +
                             limits.max_nesting * kStackPerNesting;
   if (!RunWithStack(stack, [&] { Load(source, limits, result); })) {
-    result.diagnostics.push_back({DiagnosticKind::RecursionTooDeep, Severity::Error, {0, 0},
-                                  "cannot reserve a stack of " + std::to_string(stack >> 20) +
-                                      " MiB for the recursion and nesting limits; lower --max-recursion",
-                                  {}});
+    result.diagnostics.push_back(
+        {DiagnosticKind::RecursionTooDeep,
+         Severity::Error,
+         {0, 0},
+         "cannot reserve a stack of " + std::to_string(stack >> 20) +
+             " MiB for the recursion and nesting limits; lower --max-recursion",
+         {}});
   }
   return result;
 }

@@ -11,8 +11,8 @@
 namespace lancer::lang {
 
 struct LoadResult {
-  std::optional<scene::Scene> scene;     // present exactly when there is no error
-  std::vector<Diagnostic> diagnostics;   // errors and warnings, ordered by position
+  std::optional<scene::Scene> scene;    // present exactly when there is no error
+  std::vector<Diagnostic> diagnostics;  // errors and warnings, ordered by position
 };
 
 // The front end, and the only place that writes the order of its stages: lex and parse one

@@ -150,19 +150,22 @@ p(10)
 }
 
 TEST(LoadScene, IntegerArithmeticNeverWraps) {
-  const LoadResult result = Load("proc p(entier n) let m = n * n * n put sphere center m,0,0 radius 1 end end p(3000000)");
+  const LoadResult result = Load(
+      "proc p(entier n) let m = n * n * n put sphere center m,0,0 radius 1 end end p(3000000)");
   EXPECT_EQ(Kinds(result), std::vector<DiagnosticKind>{DiagnosticKind::IntegerOverflow});
 }
 
 TEST(LoadScene, DivisionGivesAFloatAndFloorAnInteger) {
-  const LoadResult result = Load("proc p(entier n) put sphere center 0,0,0 radius n end end p(floor(7 / 2)) p(7 / 2)");
+  const LoadResult result =
+      Load("proc p(entier n) put sphere center 0,0,0 radius n end end p(floor(7 / 2)) p(7 / 2)");
   EXPECT_EQ(Kinds(result), std::vector<DiagnosticKind>{DiagnosticKind::ArgumentType});
 }
 
 TEST(LoadScene, LimitsStopRunawayScenes) {
   Limits limits;
   limits.max_recursion_depth = 100;
-  EXPECT_EQ(Kinds(Load("proc p() p() end p()", limits)), std::vector<DiagnosticKind>{DiagnosticKind::RecursionTooDeep});
+  EXPECT_EQ(Kinds(Load("proc p() p() end p()", limits)),
+            std::vector<DiagnosticKind>{DiagnosticKind::RecursionTooDeep});
   limits = {};
   limits.max_steps = 1000;
   EXPECT_EQ(Kinds(Load("proc p(entier n) if n > 0 then p(n - 1) p(n - 1) end end p(60)", limits)),
@@ -173,8 +176,9 @@ TEST(LoadScene, LimitsStopRunawayScenes) {
             std::vector<DiagnosticKind>{DiagnosticKind::TooManyObjects});
   limits = {};
   limits.max_nesting = 50;
-  EXPECT_EQ(Kinds(Load("let x = " + std::string(200000, '(') + "1" + std::string(200000, ')'), limits)),
-            std::vector<DiagnosticKind>{DiagnosticKind::NestingTooDeep});
+  EXPECT_EQ(
+      Kinds(Load("let x = " + std::string(200000, '(') + "1" + std::string(200000, ')'), limits)),
+      std::vector<DiagnosticKind>{DiagnosticKind::NestingTooDeep});
 }
 
 TEST(LoadScene, OneMistakeGivesOneMessageAndTheRestIsChecked) {

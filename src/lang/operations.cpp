@@ -32,12 +32,18 @@ bool ToInteger(double value, std::int64_t& out) {
 
 const char* TypeName(Type type) {
   switch (type) {
-    case Type::kError: return "<error>";
-    case Type::kInt: return "entier";
-    case Type::kFloat: return "flottant";
-    case Type::kBool: return "booleen";
-    case Type::kObject: return "objet";
-    case Type::kVoid: return "nothing";
+    case Type::kError:
+      return "<error>";
+    case Type::kInt:
+      return "entier";
+    case Type::kFloat:
+      return "flottant";
+    case Type::kBool:
+      return "booleen";
+    case Type::kObject:
+      return "objet";
+    case Type::kVoid:
+      return "nothing";
   }
   return "?";
 }
@@ -51,20 +57,34 @@ std::string FormatNumber(const Value& value) {
 
 std::string OperatorSpelling(Operator op) {
   switch (op) {
-    case Operator::kNegate: return "'-'";
-    case Operator::kNot: return "'not'";
-    case Operator::kAdd: return "'+'";
-    case Operator::kSubtract: return "'-'";
-    case Operator::kMultiply: return "'*'";
-    case Operator::kDivide: return "'/'";
-    case Operator::kEqual: return "'=='";
-    case Operator::kNotEqual: return "'!='";
-    case Operator::kLess: return "'<'";
-    case Operator::kLessEqual: return "'<='";
-    case Operator::kGreater: return "'>'";
-    case Operator::kGreaterEqual: return "'>='";
-    case Operator::kAnd: return "'and'";
-    case Operator::kOr: return "'or'";
+    case Operator::kNegate:
+      return "'-'";
+    case Operator::kNot:
+      return "'not'";
+    case Operator::kAdd:
+      return "'+'";
+    case Operator::kSubtract:
+      return "'-'";
+    case Operator::kMultiply:
+      return "'*'";
+    case Operator::kDivide:
+      return "'/'";
+    case Operator::kEqual:
+      return "'=='";
+    case Operator::kNotEqual:
+      return "'!='";
+    case Operator::kLess:
+      return "'<'";
+    case Operator::kLessEqual:
+      return "'<='";
+    case Operator::kGreater:
+      return "'>'";
+    case Operator::kGreaterEqual:
+      return "'>='";
+    case Operator::kAnd:
+      return "'and'";
+    case Operator::kOr:
+      return "'or'";
   }
   return "?";
 }
@@ -73,8 +93,13 @@ bool IsBuiltinFunction(Symbol name) { return name >= kFirstFunction && name < kW
 
 int BuiltinArity(Symbol name) {
   switch (name) {
-    case kSymAtan2: case kSymPow: case kSymMin: case kSymMax: return 2;
-    default: return 1;
+    case kSymAtan2:
+    case kSymPow:
+    case kSymMin:
+    case kSymMax:
+      return 2;
+    default:
+      return 1;
   }
 }
 
@@ -83,11 +108,17 @@ Type BuiltinResultType(Symbol name, std::span<const Type> arguments) {
     if (!IsNumeric(t)) return Type::kError;
   }
   switch (name) {
-    case kSymFloor: case kSymCeil: case kSymRound: return Type::kInt;
-    case kSymAbs: return arguments[0] == Type::kInt ? Type::kInt : Type::kFloat;
-    case kSymMin: case kSymMax:
+    case kSymFloor:
+    case kSymCeil:
+    case kSymRound:
+      return Type::kInt;
+    case kSymAbs:
+      return arguments[0] == Type::kInt ? Type::kInt : Type::kFloat;
+    case kSymMin:
+    case kSymMax:
       return arguments[0] == Type::kInt && arguments[1] == Type::kInt ? Type::kInt : Type::kFloat;
-    default: return Type::kFloat;
+    default:
+      return Type::kFloat;
   }
 }
 
@@ -105,11 +136,17 @@ std::optional<EvalError> ApplyUnary(Operator op, const Value& operand, Value& re
   return std::nullopt;
 }
 
-std::optional<EvalError> ApplyBinary(Operator op, const Value& left, const Value& right, Value& result) {
+std::optional<EvalError> ApplyBinary(Operator op, const Value& left, const Value& right,
+                                     Value& result) {
   switch (op) {
-    case Operator::kAnd: result = Value::Bool(left.boolean && right.boolean); return std::nullopt;
-    case Operator::kOr: result = Value::Bool(left.boolean || right.boolean); return std::nullopt;
-    case Operator::kEqual: case Operator::kNotEqual: {
+    case Operator::kAnd:
+      result = Value::Bool(left.boolean && right.boolean);
+      return std::nullopt;
+    case Operator::kOr:
+      result = Value::Bool(left.boolean || right.boolean);
+      return std::nullopt;
+    case Operator::kEqual:
+    case Operator::kNotEqual: {
       bool equal;
       if (left.type == Type::kBool) {
         equal = left.boolean == right.boolean;
@@ -121,19 +158,24 @@ std::optional<EvalError> ApplyBinary(Operator op, const Value& left, const Value
       result = Value::Bool(op == Operator::kEqual ? equal : !equal);
       return std::nullopt;
     }
-    default: break;
+    default:
+      break;
   }
   const bool integers = left.type == Type::kInt && right.type == Type::kInt;
   if (op >= Operator::kLess && op <= Operator::kGreaterEqual) {
     bool answer;
     if (integers) {
       const std::int64_t a = left.integer, b = right.integer;
-      answer = op == Operator::kLess ? a < b : op == Operator::kLessEqual ? a <= b
-             : op == Operator::kGreater ? a > b : a >= b;
+      answer = op == Operator::kLess        ? a < b
+               : op == Operator::kLessEqual ? a <= b
+               : op == Operator::kGreater   ? a > b
+                                            : a >= b;
     } else {
       const double a = left.AsNumber(), b = right.AsNumber();
-      answer = op == Operator::kLess ? a < b : op == Operator::kLessEqual ? a <= b
-             : op == Operator::kGreater ? a > b : a >= b;
+      answer = op == Operator::kLess        ? a < b
+               : op == Operator::kLessEqual ? a <= b
+               : op == Operator::kGreater   ? a > b
+                                            : a >= b;
     }
     result = Value::Bool(answer);
     return std::nullopt;
@@ -150,9 +192,15 @@ std::optional<EvalError> ApplyBinary(Operator op, const Value& left, const Value
     std::int64_t answer;
     bool overflow;
     switch (op) {
-      case Operator::kAdd: overflow = __builtin_add_overflow(left.integer, right.integer, &answer); break;
-      case Operator::kSubtract: overflow = __builtin_sub_overflow(left.integer, right.integer, &answer); break;
-      default: overflow = __builtin_mul_overflow(left.integer, right.integer, &answer); break;
+      case Operator::kAdd:
+        overflow = __builtin_add_overflow(left.integer, right.integer, &answer);
+        break;
+      case Operator::kSubtract:
+        overflow = __builtin_sub_overflow(left.integer, right.integer, &answer);
+        break;
+      default:
+        overflow = __builtin_mul_overflow(left.integer, right.integer, &answer);
+        break;
     }
     if (overflow) return Overflow(OperatorSpelling(op));
     result = Value::Int(answer);
@@ -172,31 +220,60 @@ std::optional<EvalError> CallBuiltin(Symbol name, const Interner& interner,
   const double x = arguments[0].AsNumber();
   const double y = arguments.size() > 1 ? arguments[1].AsNumber() : 0;
   const auto domain = [&](const char* requirement) {
-    return EvalError{DiagnosticKind::NotFinite, what() + " needs " + requirement + ", found " +
-                                                    FormatNumber(arguments[0])};
+    return EvalError{DiagnosticKind::NotFinite,
+                     what() + " needs " + requirement + ", found " + FormatNumber(arguments[0])};
   };
   double answer = 0;
   switch (name) {
-    case kSymSin: answer = std::sin(x); break;
-    case kSymCos: answer = std::cos(x); break;
-    case kSymTan: answer = std::tan(x); break;
-    case kSymAsin: if (x < -1 || x > 1) return domain("a number in -1..1"); answer = std::asin(x); break;
-    case kSymAcos: if (x < -1 || x > 1) return domain("a number in -1..1"); answer = std::acos(x); break;
-    case kSymAtan: answer = std::atan(x); break;
-    case kSymAtan2: answer = std::atan2(x, y); break;
-    case kSymSqrt: if (x < 0) return domain("a number >= 0"); answer = std::sqrt(x); break;
-    case kSymExp: answer = std::exp(x); break;
-    case kSymLog: if (x <= 0) return domain("a number > 0"); answer = std::log(x); break;
-    case kSymPow: answer = std::pow(x, y); break;
+    case kSymSin:
+      answer = std::sin(x);
+      break;
+    case kSymCos:
+      answer = std::cos(x);
+      break;
+    case kSymTan:
+      answer = std::tan(x);
+      break;
+    case kSymAsin:
+      if (x < -1 || x > 1) return domain("a number in -1..1");
+      answer = std::asin(x);
+      break;
+    case kSymAcos:
+      if (x < -1 || x > 1) return domain("a number in -1..1");
+      answer = std::acos(x);
+      break;
+    case kSymAtan:
+      answer = std::atan(x);
+      break;
+    case kSymAtan2:
+      answer = std::atan2(x, y);
+      break;
+    case kSymSqrt:
+      if (x < 0) return domain("a number >= 0");
+      answer = std::sqrt(x);
+      break;
+    case kSymExp:
+      answer = std::exp(x);
+      break;
+    case kSymLog:
+      if (x <= 0) return domain("a number > 0");
+      answer = std::log(x);
+      break;
+    case kSymPow:
+      answer = std::pow(x, y);
+      break;
     case kSymAbs:
       if (arguments[0].type == Type::kInt) {
-        if (arguments[0].integer == std::numeric_limits<std::int64_t>::min()) return Overflow(what());
-        result = Value::Int(arguments[0].integer < 0 ? -arguments[0].integer : arguments[0].integer);
+        if (arguments[0].integer == std::numeric_limits<std::int64_t>::min())
+          return Overflow(what());
+        result =
+            Value::Int(arguments[0].integer < 0 ? -arguments[0].integer : arguments[0].integer);
         return std::nullopt;
       }
       answer = std::fabs(x);
       break;
-    case kSymMin: case kSymMax:
+    case kSymMin:
+    case kSymMax:
       if (arguments[0].type == Type::kInt && arguments[1].type == Type::kInt) {
         const std::int64_t a = arguments[0].integer, b = arguments[1].integer;
         result = Value::Int(name == kSymMin ? std::min(a, b) : std::max(a, b));
@@ -204,42 +281,55 @@ std::optional<EvalError> CallBuiltin(Symbol name, const Interner& interner,
       }
       answer = name == kSymMin ? std::fmin(x, y) : std::fmax(x, y);
       break;
-    case kSymFloor: case kSymCeil: case kSymRound: {
+    case kSymFloor:
+    case kSymCeil:
+    case kSymRound: {
       if (arguments[0].type == Type::kInt) {
         result = arguments[0];
         return std::nullopt;
       }
-      const double rounded = name == kSymFloor ? std::floor(x) : name == kSymCeil ? std::ceil(x) : std::round(x);
+      const double rounded = name == kSymFloor  ? std::floor(x)
+                             : name == kSymCeil ? std::ceil(x)
+                                                : std::round(x);
       std::int64_t integer;
       if (!ToInteger(rounded, integer)) return Overflow(what());
       result = Value::Int(integer);
       return std::nullopt;
     }
-    default: break;
+    default:
+      break;
   }
   if (!std::isfinite(answer)) return NotFinite(what());
   result = Value::Float(answer);
   return std::nullopt;
 }
 
-std::optional<EvalError> CheckPropertyValue(ObjectKind kind, Symbol property, const Interner& interner,
-                                            double value) {
+std::optional<EvalError> CheckPropertyValue(ObjectKind kind, Symbol property,
+                                            const Interner& interner, double value) {
   const Value shown = Value::Float(value);
   const auto outside = [&](const char* range) {
     return EvalError{DiagnosticKind::ValueOutOfRange, "'" + std::string(interner.Name(property)) +
-                                                          "' must be " + range + ", found " + FormatNumber(shown)};
+                                                          "' must be " + range + ", found " +
+                                                          FormatNumber(shown)};
   };
   switch (property) {
-    case kSymColor: case kSymColour:
+    case kSymColor:
+    case kSymColour:
       if (!(value >= 0 && value <= 255)) {
         return EvalError{DiagnosticKind::ColourOutOfRange,
                          "colour component " + FormatNumber(shown) + " is outside 0..255"};
       }
       return std::nullopt;
-    case kSymKd: case kSymKs: case kSymReflect: case kSymIntensity:
+    case kSymKd:
+    case kSymKs:
+    case kSymReflect:
+    case kSymIntensity:
       if (!(value >= 0 && value <= 1)) return outside("in 0..1");
       return std::nullopt;
-    case kSymRadius: case kSymLength: case kSymPhong: case kSymDistance:
+    case kSymRadius:
+    case kSymLength:
+    case kSymPhong:
+    case kSymDistance:
       if (!(value > 0)) return outside("greater than 0");
       return std::nullopt;
     case kSymAperture:
@@ -263,9 +353,9 @@ std::optional<EvalError> CheckAmbientValue(double value) {
 
 std::optional<EvalError> CheckScaleFactor(double value) {
   if (value > 0) return std::nullopt;
-  return EvalError{DiagnosticKind::ValueOutOfRange,
-                   "the factor of 'scale' must be greater than 0, found " +
-                       FormatNumber(Value::Float(value))};
+  return EvalError{
+      DiagnosticKind::ValueOutOfRange,
+      "the factor of 'scale' must be greater than 0, found " + FormatNumber(Value::Float(value))};
 }
 
 namespace {
@@ -284,18 +374,43 @@ Object BuildObject(ObjectKind kind, std::span<const PropertyValues> properties) 
   double radius = 1, shift = 0;
   for (const PropertyValues& p : properties) {
     switch (p.name) {
-      case kSymKd: material.kd = p.values[0]; break;
-      case kSymKs: material.ks = p.values[0]; break;
-      case kSymPhong: material.phong = p.values[0]; break;
-      case kSymReflect: material.reflect = p.values[0]; reflect_given = true; break;
-      case kSymColor: case kSymColour: material.color = ToVec3(p) / 255.0; break;
-      case kSymCenter: center = ToVec3(p); break;
-      case kSymRotation: rotation = ToVec3(p); break;
-      case kSymLength: lengths = ToVec3(p); break;
-      case kSymIntensity: intensity = ToVec3(p); break;
-      case kSymRadius: radius = p.values[0]; break;
-      case kSymShift: shift = p.values[0]; break;
-      default: break;
+      case kSymKd:
+        material.kd = p.values[0];
+        break;
+      case kSymKs:
+        material.ks = p.values[0];
+        break;
+      case kSymPhong:
+        material.phong = p.values[0];
+        break;
+      case kSymReflect:
+        material.reflect = p.values[0];
+        reflect_given = true;
+        break;
+      case kSymColor:
+      case kSymColour:
+        material.color = ToVec3(p) / 255.0;
+        break;
+      case kSymCenter:
+        center = ToVec3(p);
+        break;
+      case kSymRotation:
+        rotation = ToVec3(p);
+        break;
+      case kSymLength:
+        lengths = ToVec3(p);
+        break;
+      case kSymIntensity:
+        intensity = ToVec3(p);
+        break;
+      case kSymRadius:
+        radius = p.values[0];
+        break;
+      case kSymShift:
+        shift = p.values[0];
+        break;
+      default:
+        break;
     }
   }
   // The seed's model has one specular coefficient for the highlight and the mirror.
@@ -303,10 +418,18 @@ Object BuildObject(ObjectKind kind, std::span<const PropertyValues> properties) 
   Object object;
   object.material = material;
   switch (kind) {
-    case ObjectKind::kSphere: object.shape = scene::Sphere{center, radius, 0}; break;
-    case ObjectKind::kPlane: object.shape = scene::Plane{RotationXYZ(rotation) * Vec3{0, 1, 0}, shift, 0}; break;
-    case ObjectKind::kBox: object.shape = scene::Box{center, lengths, RotationXYZ(rotation), 0}; break;
-    default: object.shape = scene::Light{RotationXYZ(rotation) * Vec3{0, -1, 0}, intensity}; break;
+    case ObjectKind::kSphere:
+      object.shape = scene::Sphere{center, radius, 0};
+      break;
+    case ObjectKind::kPlane:
+      object.shape = scene::Plane{RotationXYZ(rotation) * Vec3{0, 1, 0}, shift, 0};
+      break;
+    case ObjectKind::kBox:
+      object.shape = scene::Box{center, lengths, RotationXYZ(rotation), 0};
+      break;
+    default:
+      object.shape = scene::Light{RotationXYZ(rotation) * Vec3{0, -1, 0}, intensity};
+      break;
   }
   return object;
 }
@@ -326,9 +449,15 @@ Object ApplyTransform(TransformKind kind, const Object& object, std::span<const 
   std::visit(
       [&](auto& shape) {
         switch (kind) {
-          case TransformKind::kTranslate: shape = scene::Translated(shape, Vec3{by[0], by[1], by[2]}); break;
-          case TransformKind::kRotate: shape = scene::Rotated(shape, RotationXYZ({by[0], by[1], by[2]})); break;
-          case TransformKind::kScale: shape = scene::Scaled(shape, by[0]); break;
+          case TransformKind::kTranslate:
+            shape = scene::Translated(shape, Vec3{by[0], by[1], by[2]});
+            break;
+          case TransformKind::kRotate:
+            shape = scene::Rotated(shape, RotationXYZ({by[0], by[1], by[2]}));
+            break;
+          case TransformKind::kScale:
+            shape = scene::Scaled(shape, by[0]);
+            break;
         }
       },
       result.shape);

@@ -26,15 +26,16 @@ int BuiltinArity(Symbol name);
 Type BuiltinResultType(Symbol name, std::span<const Type> arguments);
 
 std::optional<EvalError> ApplyUnary(Operator op, const Value& operand, Value& result);
-std::optional<EvalError> ApplyBinary(Operator op, const Value& left, const Value& right, Value& result);
+std::optional<EvalError> ApplyBinary(Operator op, const Value& left, const Value& right,
+                                     Value& result);
 std::optional<EvalError> CallBuiltin(Symbol name, const Interner& interner,
                                      std::span<const Value> arguments, Value& result);
 // The spelling of an operator in messages: "'+'", "'and'".
 std::string OperatorSpelling(Operator op);
 
 // The allowed range of one value of a property; nullopt when `value` fits.
-std::optional<EvalError> CheckPropertyValue(ObjectKind kind, Symbol property, const Interner& interner,
-                                            double value);
+std::optional<EvalError> CheckPropertyValue(ObjectKind kind, Symbol property,
+                                            const Interner& interner, double value);
 std::optional<EvalError> CheckAmbientValue(double value);
 std::optional<EvalError> CheckScaleFactor(double value);
 

@@ -1,7 +1,6 @@
 #include "lang/parser.h"
 
 #include "base/big_stack.h"
-
 #include "lang/properties.h"
 
 namespace lancer::lang {
@@ -15,26 +14,57 @@ struct BinaryInfo {
 
 bool BinaryOf(TokenKind kind, BinaryInfo& info) {
   switch (kind) {
-    case TokenKind::kOr: case TokenKind::kPipePipe: info = {Operator::kOr, 1}; return true;
-    case TokenKind::kAnd: case TokenKind::kAmpAmp: info = {Operator::kAnd, 2}; return true;
-    case TokenKind::kEqual: info = {Operator::kEqual, 3}; return true;
-    case TokenKind::kNotEqual: info = {Operator::kNotEqual, 3}; return true;
-    case TokenKind::kLess: info = {Operator::kLess, 3}; return true;
-    case TokenKind::kLessEqual: info = {Operator::kLessEqual, 3}; return true;
-    case TokenKind::kGreater: info = {Operator::kGreater, 3}; return true;
-    case TokenKind::kGreaterEqual: info = {Operator::kGreaterEqual, 3}; return true;
-    case TokenKind::kPlus: info = {Operator::kAdd, 4}; return true;
-    case TokenKind::kMinus: info = {Operator::kSubtract, 4}; return true;
-    case TokenKind::kStar: info = {Operator::kMultiply, 5}; return true;
-    case TokenKind::kSlash: info = {Operator::kDivide, 5}; return true;
-    default: return false;
+    case TokenKind::kOr:
+    case TokenKind::kPipePipe:
+      info = {Operator::kOr, 1};
+      return true;
+    case TokenKind::kAnd:
+    case TokenKind::kAmpAmp:
+      info = {Operator::kAnd, 2};
+      return true;
+    case TokenKind::kEqual:
+      info = {Operator::kEqual, 3};
+      return true;
+    case TokenKind::kNotEqual:
+      info = {Operator::kNotEqual, 3};
+      return true;
+    case TokenKind::kLess:
+      info = {Operator::kLess, 3};
+      return true;
+    case TokenKind::kLessEqual:
+      info = {Operator::kLessEqual, 3};
+      return true;
+    case TokenKind::kGreater:
+      info = {Operator::kGreater, 3};
+      return true;
+    case TokenKind::kGreaterEqual:
+      info = {Operator::kGreaterEqual, 3};
+      return true;
+    case TokenKind::kPlus:
+      info = {Operator::kAdd, 4};
+      return true;
+    case TokenKind::kMinus:
+      info = {Operator::kSubtract, 4};
+      return true;
+    case TokenKind::kStar:
+      info = {Operator::kMultiply, 5};
+      return true;
+    case TokenKind::kSlash:
+      info = {Operator::kDivide, 5};
+      return true;
+    default:
+      return false;
   }
 }
 
 bool StartsStatement(TokenKind kind) {
   switch (kind) {
-    case TokenKind::kLet: case TokenKind::kPut: case TokenKind::kIf: case TokenKind::kProc:
-    case TokenKind::kAmbient: case TokenKind::kCamera:
+    case TokenKind::kLet:
+    case TokenKind::kPut:
+    case TokenKind::kIf:
+    case TokenKind::kProc:
+    case TokenKind::kAmbient:
+    case TokenKind::kCamera:
       return true;
     default:
       return false;
@@ -44,9 +74,16 @@ bool StartsStatement(TokenKind kind) {
 // Tokens that open a block closed by 'end'.
 bool OpensBlock(TokenKind kind) {
   switch (kind) {
-    case TokenKind::kSphere: case TokenKind::kPlane: case TokenKind::kBox: case TokenKind::kLight:
-    case TokenKind::kTranslate: case TokenKind::kRotate: case TokenKind::kScale:
-    case TokenKind::kIf: case TokenKind::kCamera: case TokenKind::kProc:
+    case TokenKind::kSphere:
+    case TokenKind::kPlane:
+    case TokenKind::kBox:
+    case TokenKind::kLight:
+    case TokenKind::kTranslate:
+    case TokenKind::kRotate:
+    case TokenKind::kScale:
+    case TokenKind::kIf:
+    case TokenKind::kCamera:
+    case TokenKind::kProc:
       return true;
     default:
       return false;
@@ -55,7 +92,8 @@ bool OpensBlock(TokenKind kind) {
 
 }  // namespace
 
-Parser::Parser(std::string_view text, Interner& interner, DiagnosticSink& sink, const Limits& limits)
+Parser::Parser(std::string_view text, Interner& interner, DiagnosticSink& sink,
+               const Limits& limits)
     : lexer_(text, interner, sink, limits.max_identifier_length),
       interner_(interner),
       sink_(sink),
@@ -102,8 +140,10 @@ std::string Parser::Describe(const Token& token) const {
   switch (token.kind) {
     case TokenKind::kIdentifier:
       return "identifier '" + std::string(interner_.Name(token.symbol)) + "'";
-    case TokenKind::kInteger: case TokenKind::kFloat: {
-      const std::string_view text = text_.substr(token.span.begin, token.span.end - token.span.begin);
+    case TokenKind::kInteger:
+    case TokenKind::kFloat: {
+      const std::string_view text =
+          text_.substr(token.span.begin, token.span.end - token.span.begin);
       return "number '" + std::string(text.substr(0, 40)) + "'";
     }
     default:
@@ -155,8 +195,10 @@ void Parser::Synchronize() {
   int blocks = 0;
   while (!Check(TokenKind::kEof)) {
     if (blocks == 0) {
-      if (StartsStatement(current_.kind) || Check(TokenKind::kEnd) || Check(TokenKind::kElse)) break;
-      if (Check(TokenKind::kIdentifier) && next_.kind == TokenKind::kLeftParen && AtLineStart()) break;
+      if (StartsStatement(current_.kind) || Check(TokenKind::kEnd) || Check(TokenKind::kElse))
+        break;
+      if (Check(TokenKind::kIdentifier) && next_.kind == TokenKind::kLeftParen && AtLineStart())
+        break;
     }
     if (OpensBlock(current_.kind)) {
       ++blocks;
@@ -204,7 +246,8 @@ bool Parser::Next(TopLevel& item) {
       item.procedure = ParseProcedure();
     } else if (Check(TokenKind::kEnd) || Check(TokenKind::kElse) || Check(TokenKind::kThen)) {
       const Token stray = current_;
-      ErrorAt(DiagnosticKind::ExpectedStatement, current_.span, Describe(current_) + " has no block to close here");
+      ErrorAt(DiagnosticKind::ExpectedStatement, current_.span,
+              Describe(current_) + " has no block to close here");
       Advance();
       panic_ = false;
       // A stray 'else' or 'then' still heads statements up to an 'end': read them as a
@@ -254,8 +297,8 @@ ProcDecl* Parser::ParseProcedure() {
   if (proc->broken) {
     // Skip the rest of the header, then read the body all the same: its 'end' closes this
     // procedure, and its statements are not mistaken for top-level ones.
-    while (!Check(TokenKind::kEof) && !Check(TokenKind::kRightParen) && !StartsStatement(current_.kind) &&
-           !Check(TokenKind::kEnd)) {
+    while (!Check(TokenKind::kEof) && !Check(TokenKind::kRightParen) &&
+           !StartsStatement(current_.kind) && !Check(TokenKind::kEnd)) {
       Advance();
     }
     Match(TokenKind::kRightParen);
@@ -278,7 +321,8 @@ bool Parser::ExpectName(const char* what, const char* context, Symbol& name, Spa
       sink_.Error(DiagnosticKind::ReservedWord, current_.span,
                   Describe(current_) + " is a reserved word and cannot name a " + what);
     }
-    name = interner_.Intern(text_.substr(current_.span.begin, current_.span.end - current_.span.begin));
+    name = interner_.Intern(
+        text_.substr(current_.span.begin, current_.span.end - current_.span.begin));
     reserved_name_ = true;
     span = current_.span;
     Advance();
@@ -311,7 +355,8 @@ bool Parser::ParseParameters(std::vector<Parameter>& parameters) {
       // A name without a type: report it, and keep the name (of unknown type) so that the
       // body's uses of it say nothing more.
       sink_.Error(DiagnosticKind::ExpectedToken, parameter.type_span,
-                  "parameter '" + std::string(interner_.Name(type)) + "' needs a type before its name, e.g. 'flottant " +
+                  "parameter '" + std::string(interner_.Name(type)) +
+                      "' needs a type before its name, e.g. 'flottant " +
                       std::string(interner_.Name(type)) + "'");
       parameter.type = Type::kError;
       parameter.name = type;
@@ -320,10 +365,22 @@ bool Parser::ParseParameters(std::vector<Parameter>& parameters) {
       continue;
     }
     switch (type) {
-      case kSymObjet: case kSymObject: parameter.type = Type::kObject; break;
-      case kSymFlottant: case kSymFloat: parameter.type = Type::kFloat; break;
-      case kSymEntier: case kSymInt: parameter.type = Type::kInt; break;
-      case kSymBooleen: case kSymBool: parameter.type = Type::kBool; break;
+      case kSymObjet:
+      case kSymObject:
+        parameter.type = Type::kObject;
+        break;
+      case kSymFlottant:
+      case kSymFloat:
+        parameter.type = Type::kFloat;
+        break;
+      case kSymEntier:
+      case kSymInt:
+        parameter.type = Type::kInt;
+        break;
+      case kSymBooleen:
+      case kSymBool:
+        parameter.type = Type::kBool;
+        break;
       default: {
         std::string message = "unknown type '" + std::string(interner_.Name(type)) + "'";
         std::vector<std::string_view> names;
@@ -336,7 +393,8 @@ bool Parser::ParseParameters(std::vector<Parameter>& parameters) {
         parameter.type = Type::kError;
       }
     }
-    if (!ExpectName("parameter", "after its type", parameter.name, parameter.name_span)) return false;
+    if (!ExpectName("parameter", "after its type", parameter.name, parameter.name_span))
+      return false;
     parameters.push_back(parameter);
   } while (Match(TokenKind::kComma));
   return Expect(TokenKind::kRightParen, "after the parameters");
@@ -344,8 +402,8 @@ bool Parser::ParseParameters(std::vector<Parameter>& parameters) {
 
 // Statements up to the 'end' (or 'else', when allowed) that closes the block opened at
 // `opener`; consumes that 'end' but not an 'else'.
-List<Stmt*> Parser::ParseBlockBody(Span opener, std::string_view name, bool top_level, bool allow_else,
-                                   bool* stopped_at_else) {
+List<Stmt*> Parser::ParseBlockBody(Span opener, std::string_view name, bool top_level,
+                                   bool allow_else, bool* stopped_at_else) {
   if (stopped_at_else) *stopped_at_else = false;
   const std::size_t mark = statement_stack_.size();
   if (!Enter()) {
@@ -406,8 +464,9 @@ Stmt* Parser::ParseStatement(bool top_level) {
       if (!Expect(TokenKind::kThen, "after the condition of 'if'")) {
         // Read the branches all the same, so that the 'end' closes this 'if': skip what is
         // left of the condition, up to 'then' or the first statement.
-        while (!Check(TokenKind::kEof) && !Check(TokenKind::kThen) && !StartsStatement(current_.kind) &&
-               !Check(TokenKind::kEnd) && !Check(TokenKind::kElse)) {
+        while (!Check(TokenKind::kEof) && !Check(TokenKind::kThen) &&
+               !StartsStatement(current_.kind) && !Check(TokenKind::kEnd) &&
+               !Check(TokenKind::kElse)) {
           Advance();
         }
         Match(TokenKind::kThen);
@@ -416,21 +475,25 @@ Stmt* Parser::ParseStatement(bool top_level) {
       }
       // Branches are not the top level: 'ambient' and 'camera' are not allowed in them.
       bool has_else = false;
-      statement->then_branch = ParseBlockBody(start, "if", /*top_level=*/false, /*allow_else=*/true, &has_else);
+      statement->then_branch =
+          ParseBlockBody(start, "if", /*top_level=*/false, /*allow_else=*/true, &has_else);
       // Only an 'else' that the then-branch stopped at belongs to this 'if': one after its
       // 'end' is an error for the enclosing block to report.
       if (has_else && Match(TokenKind::kElse)) {
-        statement->else_branch = ParseBlockBody(start, "if", /*top_level=*/false, /*allow_else=*/false);
+        statement->else_branch =
+            ParseBlockBody(start, "if", /*top_level=*/false, /*allow_else=*/false);
       }
       statement->span = {start.begin, previous_end_};
       return statement;
     }
-    case TokenKind::kAmbient: case TokenKind::kCamera: {
+    case TokenKind::kAmbient:
+    case TokenKind::kCamera: {
       const bool is_camera = Check(TokenKind::kCamera);
       if (!top_level) {
-        sink_.Error(DiagnosticKind::MisplacedDefinition, start,
-                    std::string("'") + (is_camera ? "camera" : "ambient") +
-                        "' may only appear at the top level of a file, outside procedures and 'if'");
+        sink_.Error(
+            DiagnosticKind::MisplacedDefinition, start,
+            std::string("'") + (is_camera ? "camera" : "ambient") +
+                "' may only appear at the top level of a file, outside procedures and 'if'");
       }
       Stmt* statement;
       if (is_camera) {
@@ -458,18 +521,21 @@ Stmt* Parser::ParseStatement(bool top_level) {
       const std::string name(interner_.Name(current_.symbol));
       if (next_.kind == TokenKind::kAssign) {
         ErrorAt(DiagnosticKind::ExpectedStatement, current_.span,
-                "expected a statement, found '" + name + " ='; a binding is written 'let " + name + " = …'");
+                "expected a statement, found '" + name + " ='; a binding is written 'let " + name +
+                    " = …'");
       } else {
         ErrorAt(DiagnosticKind::ExpectedStatement, current_.span,
                 "expected a statement, found identifier '" + name +
-                    "'; to place an object write 'put " + name + "', to call a procedure '" + name + "(…)'");
+                    "'; to place an object write 'put " + name + "', to call a procedure '" + name +
+                    "(…)'");
       }
       return nullptr;
     }
     default:
       if (!panic_ && current_.kind != TokenKind::kError) {
         ErrorAt(DiagnosticKind::ExpectedStatement, current_.span,
-                "expected a statement ('let', 'put', 'if', a procedure call…), found " + Describe(current_));
+                "expected a statement ('let', 'put', 'if', a procedure call…), found " +
+                    Describe(current_));
       }
       panic_ = true;
       Advance();
@@ -570,7 +636,8 @@ Expr* Parser::ParsePrimary() {
       literal->value = token.number;
       return literal;
     }
-    case TokenKind::kTrue: case TokenKind::kFalse: {
+    case TokenKind::kTrue:
+    case TokenKind::kFalse: {
       Advance();
       auto* literal = Node<BoolExpr>(ExprKind::kBool, token.span);
       literal->value = token.kind == TokenKind::kTrue;
@@ -606,13 +673,20 @@ Expr* Parser::ParsePrimary() {
       Advance();
       return inner;
     }
-    case TokenKind::kSphere: return ParseObject(ObjectKind::kSphere, token.span);
-    case TokenKind::kPlane: return ParseObject(ObjectKind::kPlane, token.span);
-    case TokenKind::kBox: return ParseObject(ObjectKind::kBox, token.span);
-    case TokenKind::kLight: return ParseObject(ObjectKind::kLight, token.span);
-    case TokenKind::kTranslate: return ParseTransform(TransformKind::kTranslate);
-    case TokenKind::kRotate: return ParseTransform(TransformKind::kRotate);
-    case TokenKind::kScale: return ParseTransform(TransformKind::kScale);
+    case TokenKind::kSphere:
+      return ParseObject(ObjectKind::kSphere, token.span);
+    case TokenKind::kPlane:
+      return ParseObject(ObjectKind::kPlane, token.span);
+    case TokenKind::kBox:
+      return ParseObject(ObjectKind::kBox, token.span);
+    case TokenKind::kLight:
+      return ParseObject(ObjectKind::kLight, token.span);
+    case TokenKind::kTranslate:
+      return ParseTransform(TransformKind::kTranslate);
+    case TokenKind::kRotate:
+      return ParseTransform(TransformKind::kRotate);
+    case TokenKind::kScale:
+      return ParseTransform(TransformKind::kScale);
     default:
       if (token.kind != TokenKind::kError) {
         ErrorAt(DiagnosticKind::ExpectedExpression, token.span,
@@ -679,7 +753,8 @@ Expr* Parser::ParseObject(ObjectKind kind, Span opener) {
       const bool known = FindProperty(kind, property.name) != nullptr;
       if (!known && !panic_) {
         std::vector<std::string_view> names;
-        for (const PropertySpec& spec : PropertiesOf(kind)) names.push_back(interner_.Name(spec.name));
+        for (const PropertySpec& spec : PropertiesOf(kind))
+          names.push_back(interner_.Name(spec.name));
         const std::string_view close = ClosestName(interner_.Name(property.name), names);
         std::string message = "unknown property '" + std::string(interner_.Name(property.name)) +
                               "' in '" + ObjectKindName(kind) + "'";
@@ -717,8 +792,9 @@ Expr* Parser::ParseObject(ObjectKind kind, Span opener) {
         // Recover inside the block: skip to its next property or its 'end'.
         int blocks = 0;
         while (!Check(TokenKind::kEof)) {
-          if (blocks == 0 && (Check(TokenKind::kEnd) || StartsStatement(current_.kind) ||
-                              (Check(TokenKind::kIdentifier) && FindProperty(kind, current_.symbol)))) {
+          if (blocks == 0 &&
+              (Check(TokenKind::kEnd) || StartsStatement(current_.kind) ||
+               (Check(TokenKind::kIdentifier) && FindProperty(kind, current_.symbol)))) {
             break;
           }
           if (OpensBlock(current_.kind)) ++blocks;

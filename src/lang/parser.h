@@ -84,7 +84,8 @@ class Parser {
   bool panic_ = false;
   bool nesting_reported_ = false;
   bool abandoned_ = false;
-  bool reserved_name_ = false;  // ExpectName met a reserved word (and reported it)  // after nesting-too-deep: the rest of the file is skipped
+  bool reserved_name_ = false;  // ExpectName met a reserved word (and reported it)  // after
+                                // nesting-too-deep: the rest of the file is skipped
   std::size_t depth_ = 0;
   std::vector<Expr*> expression_stack_;
   std::vector<Property> property_stack_;

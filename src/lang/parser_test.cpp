@@ -10,21 +10,28 @@ namespace {
 // Parses `text` and prints each top-level item as an S-expression, for compact expectations.
 class Parsed {
  public:
-  explicit Parsed(const std::string& text) : text_(text), parser_(text_, interner_, sink_, limits_) {
+  explicit Parsed(const std::string& text)
+      : text_(text), parser_(text_, interner_, sink_, limits_) {
     parser_.SetArena(&arena_);
     TopLevel item;
     while (parser_.Next(item)) items_.push_back(item);
   }
   std::string Expr(const lang::Expr* e) const {
     switch (e->kind) {
-      case ExprKind::kInteger: return std::to_string(static_cast<const IntegerExpr*>(e)->value);
-      case ExprKind::kFloat: return std::to_string(static_cast<const FloatExpr*>(e)->value).substr(0, 4);
-      case ExprKind::kBool: return static_cast<const BoolExpr*>(e)->value ? "true" : "false";
-      case ExprKind::kPi: return "pi";
-      case ExprKind::kName: return std::string(interner_.Name(static_cast<const NameExpr*>(e)->name));
+      case ExprKind::kInteger:
+        return std::to_string(static_cast<const IntegerExpr*>(e)->value);
+      case ExprKind::kFloat:
+        return std::to_string(static_cast<const FloatExpr*>(e)->value).substr(0, 4);
+      case ExprKind::kBool:
+        return static_cast<const BoolExpr*>(e)->value ? "true" : "false";
+      case ExprKind::kPi:
+        return "pi";
+      case ExprKind::kName:
+        return std::string(interner_.Name(static_cast<const NameExpr*>(e)->name));
       case ExprKind::kUnary: {
         const auto* u = static_cast<const UnaryExpr*>(e);
-        return std::string("(") + (u->op == Operator::kNegate ? "-" : "not") + " " + Expr(u->operand) + ")";
+        return std::string("(") + (u->op == Operator::kNegate ? "-" : "not") + " " +
+               Expr(u->operand) + ")";
       }
       case ExprKind::kBinary: {
         const auto* b = static_cast<const BinaryExpr*>(e);
@@ -47,21 +54,31 @@ class Parsed {
         const auto* t = static_cast<const TransformExpr*>(e);
         return "(transform " + Expr(t->target) + " by " + std::to_string(t->by.size) + ")";
       }
-      case ExprKind::kError: return "<error>";
+      case ExprKind::kError:
+        return "<error>";
     }
     return "?";
   }
   static std::string OperatorName(Operator op) {
     switch (op) {
-      case Operator::kAdd: return "+";
-      case Operator::kSubtract: return "-";
-      case Operator::kMultiply: return "*";
-      case Operator::kDivide: return "/";
-      case Operator::kLess: return "<";
-      case Operator::kEqual: return "==";
-      case Operator::kAnd: return "and";
-      case Operator::kOr: return "or";
-      default: return "op";
+      case Operator::kAdd:
+        return "+";
+      case Operator::kSubtract:
+        return "-";
+      case Operator::kMultiply:
+        return "*";
+      case Operator::kDivide:
+        return "/";
+      case Operator::kLess:
+        return "<";
+      case Operator::kEqual:
+        return "==";
+      case Operator::kAnd:
+        return "and";
+      case Operator::kOr:
+        return "or";
+      default:
+        return "op";
     }
   }
   // The value of the n-th top-level `let`.
@@ -102,7 +119,8 @@ TEST(Parser, ANameFollowedByAParenthesisIsACallEvenWithASpace) {
 }
 
 TEST(Parser, ObjectsAndTransformsNest) {
-  const Parsed parsed("let s = translate rotate sphere radius 1 center 0,0,0 end by 1,2,3 end by 4,5,6 end");
+  const Parsed parsed(
+      "let s = translate rotate sphere radius 1 center 0,0,0 end by 1,2,3 end by 4,5,6 end");
   EXPECT_EQ(parsed.LetValue(0), "(transform (transform (object radius center) by 3) by 3)");
 }
 
@@ -130,7 +148,8 @@ TEST(Parser, ASyntaxErrorGivesOneMessageAndParsingGoesOn) {
   EXPECT_EQ(parsed.sink().diagnostics()[0].kind, DiagnosticKind::ExpectedExpression);
   // 'put b' and 'put d' survive.
   int puts = 0;
-  for (const TopLevel& item : parsed.items()) puts += item.statement && item.statement->kind == StmtKind::kPut;
+  for (const TopLevel& item : parsed.items())
+    puts += item.statement && item.statement->kind == StmtKind::kPut;
   EXPECT_EQ(puts, 2);
 }
 

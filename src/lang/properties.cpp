@@ -4,28 +4,39 @@ namespace lancer::lang {
 namespace {
 
 // Texture properties shared by every shape.
-#define LANCER_TEXTURE                                                             \
-  {kSymKd, 1, 1, false}, {kSymKs, 1, 1, false}, {kSymPhong, 1, 1, false},          \
-      {kSymColor, 3, 3, false}, {kSymColour, 3, 3, false}, {kSymReflect, 1, 1, false}
+#define LANCER_TEXTURE                                                    \
+  {kSymKd, 1, 1, false}, {kSymKs, 1, 1, false}, {kSymPhong, 1, 1, false}, \
+      {kSymColor, 3, 3, false}, {kSymColour, 3, 3, false}, {              \
+    kSymReflect, 1, 1, false                                              \
+  }
 
-constexpr PropertySpec kSphere[] = {{kSymCenter, 3, 3, true}, {kSymRadius, 1, 1, true}, LANCER_TEXTURE};
-constexpr PropertySpec kPlane[] = {{kSymRotation, 3, 3, false}, {kSymShift, 1, 1, true}, LANCER_TEXTURE};
-constexpr PropertySpec kBox[] = {{kSymCenter, 3, 3, true}, {kSymRotation, 3, 3, false},
-                                 {kSymLength, 3, 3, true}, LANCER_TEXTURE};
+constexpr PropertySpec kSphere[] = {
+    {kSymCenter, 3, 3, true}, {kSymRadius, 1, 1, true}, LANCER_TEXTURE};
+constexpr PropertySpec kPlane[] = {
+    {kSymRotation, 3, 3, false}, {kSymShift, 1, 1, true}, LANCER_TEXTURE};
+constexpr PropertySpec kBox[] = {{kSymCenter, 3, 3, true},
+                                 {kSymRotation, 3, 3, false},
+                                 {kSymLength, 3, 3, true},
+                                 LANCER_TEXTURE};
 constexpr PropertySpec kLight[] = {{kSymRotation, 3, 3, false}, {kSymIntensity, 1, 3, true}};
-constexpr PropertySpec kCamera[] = {{kSymDistance, 1, 1, false}, {kSymAngle, 1, 1, false},
-                                    {kSymAperture, 1, 1, false}};
+constexpr PropertySpec kCamera[] = {
+    {kSymDistance, 1, 1, false}, {kSymAngle, 1, 1, false}, {kSymAperture, 1, 1, false}};
 #undef LANCER_TEXTURE
 
 }  // namespace
 
 std::span<const PropertySpec> PropertiesOf(ObjectKind kind) {
   switch (kind) {
-    case ObjectKind::kSphere: return kSphere;
-    case ObjectKind::kPlane: return kPlane;
-    case ObjectKind::kBox: return kBox;
-    case ObjectKind::kLight: return kLight;
-    case ObjectKind::kCamera: return kCamera;
+    case ObjectKind::kSphere:
+      return kSphere;
+    case ObjectKind::kPlane:
+      return kPlane;
+    case ObjectKind::kBox:
+      return kBox;
+    case ObjectKind::kLight:
+      return kLight;
+    case ObjectKind::kCamera:
+      return kCamera;
   }
   return {};
 }
@@ -39,11 +50,16 @@ const PropertySpec* FindProperty(ObjectKind kind, Symbol name) {
 
 const char* ObjectKindName(ObjectKind kind) {
   switch (kind) {
-    case ObjectKind::kSphere: return "sphere";
-    case ObjectKind::kPlane: return "plane";
-    case ObjectKind::kBox: return "box";
-    case ObjectKind::kLight: return "light";
-    case ObjectKind::kCamera: return "camera";
+    case ObjectKind::kSphere:
+      return "sphere";
+    case ObjectKind::kPlane:
+      return "plane";
+    case ObjectKind::kBox:
+      return "box";
+    case ObjectKind::kLight:
+      return "light";
+    case ObjectKind::kCamera:
+      return "camera";
   }
   return "?";
 }

@@ -37,8 +37,8 @@ SourceFile::~SourceFile() {
   if (mapping_) ::munmap(mapping_, mapping_size_);
 }
 
-bool SourceFile::Read(const std::string& path, std::size_t max_bytes, std::optional<SourceFile>& out,
-                      std::string& error) {
+bool SourceFile::Read(const std::string& path, std::size_t max_bytes,
+                      std::optional<SourceFile>& out, std::string& error) {
   const auto fail = [&](const char* reason) {
     error = "cannot read '" + path + "': " + reason;
     return false;
@@ -69,7 +69,8 @@ bool SourceFile::Read(const std::string& path, std::size_t max_bytes, std::optio
     const std::size_t mapping_size = (size / page + 1) * page;
     void* reserved = ::mmap(nullptr, mapping_size, PROT_READ, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
     if (reserved != MAP_FAILED) {
-      void* mapped = ::mmap(reserved, size, PROT_READ, MAP_PRIVATE | MAP_FIXED | MAP_POPULATE, fd, 0);
+      void* mapped =
+          ::mmap(reserved, size, PROT_READ, MAP_PRIVATE | MAP_FIXED | MAP_POPULATE, fd, 0);
       if (mapped != MAP_FAILED) {
         ::close(fd);
         out.emplace(SourceFile(path, mapped, mapping_size, size));

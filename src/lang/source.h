@@ -16,7 +16,9 @@ struct Span {
 };
 
 // Joins two spans into the smallest span covering both.
-inline Span Join(Span a, Span b) { return {a.begin < b.begin ? a.begin : b.begin, a.end > b.end ? a.end : b.end}; }
+inline Span Join(Span a, Span b) {
+  return {a.begin < b.begin ? a.begin : b.begin, a.end > b.end ? a.end : b.end};
+}
 
 // 1-based line and column; the column counts UTF-8 code points.
 struct LineColumn {

@@ -40,11 +40,29 @@ struct Value {
   std::shared_ptr<const Object> object;
 
   Value() : integer(0) {}
-  static Value Int(std::int64_t v) { Value r; r.type = Type::kInt; r.integer = v; return r; }
-  static Value Float(double v) { Value r; r.type = Type::kFloat; r.number = v; return r; }
-  static Value Bool(bool v) { Value r; r.type = Type::kBool; r.boolean = v; return r; }
+  static Value Int(std::int64_t v) {
+    Value r;
+    r.type = Type::kInt;
+    r.integer = v;
+    return r;
+  }
+  static Value Float(double v) {
+    Value r;
+    r.type = Type::kFloat;
+    r.number = v;
+    return r;
+  }
+  static Value Bool(bool v) {
+    Value r;
+    r.type = Type::kBool;
+    r.boolean = v;
+    return r;
+  }
   static Value Obj(std::shared_ptr<const Object> o) {
-    Value r; r.type = Type::kObject; r.object = std::move(o); return r;
+    Value r;
+    r.type = Type::kObject;
+    r.object = std::move(o);
+    return r;
   }
   // The numeric value as a double (entier or flottant).
   double AsNumber() const { return type == Type::kInt ? static_cast<double>(integer) : number; }

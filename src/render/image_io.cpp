@@ -171,8 +171,8 @@ void SyncFolder(const std::string& folder) {
   }
 }
 
-std::optional<std::string> WriteUnnamed(const std::string& path, const std::string& folder, Format format,
-                                        const Image& image) {
+std::optional<std::string> WriteUnnamed(const std::string& path, const std::string& folder,
+                                        Format format, const Image& image) {
   const int fd = open(folder.c_str(), O_TMPFILE | O_WRONLY | O_CLOEXEC, 0644);
   if (fd < 0) {
     if (errno == EOPNOTSUPP || errno == EISDIR || errno == EINVAL) return kNoUnnamedFiles;
@@ -224,7 +224,8 @@ std::optional<std::string> WriteUnnamed(const std::string& path, const std::stri
 
 std::optional<std::string> WriteNamed(const std::string& path, Format format, const Image& image) {
   const std::string temporary = path + ".tmp.XXXXXX";
-  if (temporary.size() >= sizeof g_temporary_path) return CannotWrite(path, std::strerror(ENAMETOOLONG));
+  if (temporary.size() >= sizeof g_temporary_path)
+    return CannotWrite(path, std::strerror(ENAMETOOLONG));
   std::memcpy(g_temporary_path, temporary.c_str(), temporary.size() + 1);
   errno = 0;
   const int fd = mkstemp(g_temporary_path);

@@ -1,9 +1,8 @@
 #include "render/tracer.h"
 
-#include <cstddef>
-
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 
 namespace lancer::render {
 namespace {
@@ -16,7 +15,8 @@ static_assert(offsetof(scene::Sphere, center) == offsetof(shapes::Sphere, center
               sizeof(shapes::Sphere) <= sizeof(scene::Sphere));
 
 accel::Accelerator BuildAccelerator(const scene::Scene& scene, int threads) {
-  const accel::SphereArray spheres(scene.spheres.data(), sizeof(scene::Sphere), scene.spheres.size());
+  const accel::SphereArray spheres(scene.spheres.data(), sizeof(scene::Sphere),
+                                   scene.spheres.size());
   std::vector<shapes::Box> boxes;
   boxes.reserve(scene.boxes.size());
   for (const scene::Box& b : scene.boxes)

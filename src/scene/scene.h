@@ -10,10 +10,10 @@ namespace lancer::scene {
 
 // Phong texture of a shape. Colours are RGB in [0,1] (the language's 0..255 divided by 255).
 struct Material {
-  double kd = 1.0;      // diffuse coefficient, 0..1
-  double ks = 0.0;      // specular (Phong highlight) coefficient, 0..1
-  double phong = 1.0;   // Phong exponent, > 0
-  double reflect = 0.0; // mirror weight, 0..1 (the language defaults it to ks)
+  double kd = 1.0;       // diffuse coefficient, 0..1
+  double ks = 0.0;       // specular (Phong highlight) coefficient, 0..1
+  double phong = 1.0;    // Phong exponent, > 0
+  double reflect = 0.0;  // mirror weight, 0..1 (the language defaults it to ks)
   Vec3 color{1, 1, 1};
   friend bool operator==(const Material&, const Material&) = default;
 };

@@ -21,7 +21,8 @@ inline constexpr double kParallelCosine = 1e-12;
 // to the plane, which never crosses it or lies in it and sees it edge-on).
 inline double IntersectPlane(const Plane& plane, const Ray& ray, double t_min, double t_max) {
   const double denominator = Dot(plane.normal, ray.direction);
-  if (denominator > -kParallelCosine * Length(ray.direction) && denominator < kParallelCosine * Length(ray.direction)) {
+  if (denominator > -kParallelCosine * Length(ray.direction) &&
+      denominator < kParallelCosine * Length(ray.direction)) {
     return kNoHit;
   }
   const double t = (plane.shift - Dot(plane.normal, ray.origin)) / denominator;
