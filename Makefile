@@ -3,7 +3,7 @@ BUILD ?= build/release
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: deps configure build demo test asan tsan fuzz bench clean
+.PHONY: deps configure build demo test asan tsan fuzz format-check bench clean
 
 deps:
 	./scripts/install-deps.sh
@@ -38,6 +38,10 @@ tsan: deps
 FUZZ_SECONDS ?= 60
 fuzz:
 	./scripts/fuzz.sh $(FUZZ_SECONDS)
+
+# Fails when a source file is not as clang-format (.clang-format) would write it.
+format-check:
+	clang-format --dry-run -Werror src/*/*.cpp src/*/*.h tests/*.cpp bench/*.cpp bench/*/*.cpp fuzz/*.cpp fuzz/*.h
 
 bench: build
 	./scripts/bench.sh

@@ -3,7 +3,8 @@
 # through sudo). Packages already present are left alone, so a ready machine needs no network.
 set -eu
 packages="g++ cmake ninja-build make pkg-config libpng-dev libgtest-dev libgmock-dev libbenchmark-dev"
-if [ "${LANCER_WITH_FUZZ:-0}" = 1 ]; then packages="$packages clang libclang-rt-14-dev"; fi
+# CI's extra tools: clang and its fuzzer runtime, clang-format.
+if [ "${LANCER_WITH_FUZZ:-0}" = 1 ]; then packages="$packages clang libclang-rt-14-dev clang-format"; fi
 missing=""
 for package in $packages; do
   dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" || missing="$missing $package"
