@@ -36,7 +36,8 @@ void Checker::Bind(Symbol name, Span span, Type type, const Value* constant, Slo
   if (in_procedure_) {
     slot = {Slot::Scope::kLocal, frame_size_++};
   } else {
-    slot = {Slot::Scope::kGlobal, global_count_++};  // never stored: see Interpreter::Execute
+    // Never stored: every top-level value is a constant (see Interpreter::Execute).
+    slot = {Slot::Scope::kGlobal, 0};
   }
   if (constant) {
     binding_constants_.push_back(*constant);
@@ -161,14 +162,13 @@ void Checker::CheckStatement(Stmt* statement) {
     case StmtKind::kLet: {
       auto* let = static_cast<LetStmt*>(statement);
       const Type type = CheckExpr(let->value);
-      Bind(let->name, let->name_span, type == Type::kVoid ? Type::kError : type,
-           let->value->constant, let->slot);
+      Bind(let->name, let->name_span, type, let->value->constant, let->slot);
       return;
     }
     case StmtKind::kPut: {
       auto* put = static_cast<PutStmt*>(statement);
       const Type type = CheckExpr(put->value);
-      if (type != Type::kObject && type != Type::kError && type != Type::kVoid) {
+      if (type != Type::kObject && type != Type::kError) {
         Report(DiagnosticKind::ObjectExpected, put->value->span,
                std::string("'put' needs an object, found '") + TypeName(type) + "'");
       }
@@ -180,7 +180,7 @@ void Checker::CheckStatement(Stmt* statement) {
     case StmtKind::kIf: {
       auto* branch = static_cast<IfStmt*>(statement);
       const Type type = CheckExpr(branch->condition);
-      if (type != Type::kBool && type != Type::kError && type != Type::kVoid) {
+      if (type != Type::kBool && type != Type::kError) {
         Report(DiagnosticKind::ConditionType, branch->condition->span,
                std::string("the condition of 'if' must be a 'booleen', found '") + TypeName(type) +
                    "'");
@@ -220,9 +220,7 @@ bool Checker::CheckNumbers(List<Expr*> values, Symbol property, const char* what
   bool all_numbers = true;
   for (Expr* value : values) {
     const Type type = CheckExpr(value);
-    if (type == Type::kVoid) {
-      all_numbers = false;
-    } else if (!IsNumeric(type)) {
+    if (!IsNumeric(type)) {
       const std::string subject = property == kNoSymbol ? what : Quoted(interner_.Name(property));
       Report(DiagnosticKind::PropertyType, value->span,
              subject + " needs a number, found '" + TypeName(type) + "'");
@@ -267,7 +265,7 @@ void Checker::CheckProcedureArguments(CallExpr* call, ProcDecl& procedure) {
   for (std::uint32_t i = 0; i < call->arguments.size; ++i) {
     const Parameter& parameter = procedure.parameters[i];
     const Type found = call->arguments[i]->type;
-    if (found == Type::kVoid || Accepts(parameter.type, found)) continue;
+    if (Accepts(parameter.type, found)) continue;
     Report(DiagnosticKind::ArgumentType, call->arguments[i]->span,
            "argument " + std::to_string(i + 1) + " of " + name + " must be '" +
                TypeName(parameter.type) + "', found '" + TypeName(found) + "'")
@@ -371,7 +369,7 @@ Type Checker::CheckName(NameExpr* name) {
 Type Checker::CheckUnary(UnaryExpr* unary) {
   const Type operand = CheckExpr(unary->operand);
   const bool is_not = unary->op == Operator::kNot;
-  if (operand == Type::kError || operand == Type::kVoid) {
+  if (operand == Type::kError) {
     unary->type = is_not ? Type::kBool : Type::kError;
     return unary->type;
   }
@@ -420,8 +418,7 @@ Type Checker::CheckBinary(BinaryExpr* binary) {
     result = left == Type::kInt && right == Type::kInt ? Type::kInt : Type::kFloat;
   }
   binary->type = result;
-  const bool unknown =
-      left == Type::kError || right == Type::kError || left == Type::kVoid || right == Type::kVoid;
+  const bool unknown = left == Type::kError || right == Type::kError;
   if (unknown) {
     if (!logical && !comparison) binary->type = Type::kError;
     return binary->type;
@@ -486,7 +483,7 @@ Type Checker::CheckCall(CallExpr* call) {
     return call->type;
   }
   for (std::uint32_t i = 0; i < call->arguments.size; ++i) {
-    if (types[i] == Type::kError || types[i] == Type::kVoid) return call->type;
+    if (types[i] == Type::kError) return call->type;
     if (!IsNumeric(types[i])) {
       Report(DiagnosticKind::ArgumentType, call->arguments[i]->span,
              "argument " + std::to_string(i + 1) + " of " + name + " must be a number, found '" +
@@ -604,7 +601,7 @@ Type Checker::CheckTransform(TransformExpr* transform) {
   transform->type = Type::kObject;
   bool valid = true;
   if (target != Type::kObject) {
-    if (target != Type::kError && target != Type::kVoid) {
+    if (target != Type::kError) {
       Report(DiagnosticKind::ObjectExpected, transform->target->span,
              std::string(name) + " needs an object, found '" + TypeName(target) + "'");
     }

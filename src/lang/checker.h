@@ -87,7 +87,6 @@ class Checker {
   std::uint32_t depth_ = 0;
   bool in_procedure_ = false;
   std::uint32_t frame_size_ = 0;
-  std::uint32_t global_count_ = 0;
   Span ambient_span_, camera_span_;
   bool has_ambient_ = false, has_camera_ = false;
   int suggestions_left_ = 100;

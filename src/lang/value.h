@@ -11,7 +11,8 @@ namespace lancer::lang {
 
 // The static types of the language. kError marks an expression whose type is unknown
 // because of an earlier error (it is compatible with everything, so one mistake gives one
-// message). kVoid is the "type" of a procedure call.
+// message). kVoid marks a procedure-call statement and the camera block,
+// which are not expressions.
 enum class Type : std::uint8_t { kError, kInt, kFloat, kBool, kObject, kVoid };
 
 // The language's name of a type: 'entier', 'flottant', 'booleen', 'objet'.
