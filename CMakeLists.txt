@@ -34,9 +34,11 @@ endif()
 
 find_package(Threads REQUIRED)
 find_package(PNG REQUIRED)
-find_package(GTest REQUIRED)
 include(CTest)
-include(GoogleTest)
+if(BUILD_TESTING)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
 
 # lancer_library(NAME DEPS...): src/NAME/*.cpp (minus tests) as lancer_NAME, and its
 # src/NAME/*_test.cpp as the test binary NAME_test.

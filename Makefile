@@ -3,18 +3,26 @@ BUILD ?= build/release
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: deps configure build demo test asan tsan fuzz format-check bench clean
+.PHONY: deps test-deps configure build demo test asan tsan fuzz format-check bench clean
 
 deps:
 	./scripts/install-deps.sh
 
-configure: deps
-	cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
+# What the tests and benchmarks need besides the build: GoogleTest, Google Benchmark, the
+# real clients the tests drive.
+test-deps:
+	./scripts/install-deps.sh --test
+
+configure: test-deps
+	cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=ON -DLANCER_BENCHMARKS=ON $(CMAKE_FLAGS)
 
 build: configure
 	cmake --build $(BUILD) -j $(JOBS)
 
-demo: build
+# Only what rendering needs: the lancer binary, without the tests and benchmarks.
+demo: deps
+	cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=OFF -DLANCER_BENCHMARKS=OFF $(CMAKE_FLAGS)
+	cmake --build $(BUILD) -j $(JOBS) --target lancer
 	./$(BUILD)/lancer check examples/annex-a.scn
 	./$(BUILD)/lancer render examples/annex-a.scn -o annex-a.png
 	@echo "wrote annex-a.png"
@@ -23,13 +31,13 @@ test: build
 	ctest --test-dir $(BUILD) -j $(JOBS) --output-on-failure
 
 # The whole suite under AddressSanitizer + UndefinedBehaviorSanitizer (CMake preset "asan").
-asan: deps
+asan: test-deps
 	cmake --preset asan
 	cmake --build build/asan -j $(JOBS)
 	ctest --test-dir build/asan -j $(JOBS) --output-on-failure
 
 # The renderer's tests under ThreadSanitizer (CMake preset "tsan").
-tsan: deps
+tsan: test-deps
 	cmake --preset tsan
 	cmake --build build/tsan -j $(JOBS) --target render_test accel_test
 	ctest --test-dir build/tsan -j $(JOBS) --output-on-failure -R '^(Renderer|Tracer|Camera|Bvh|Accelerator|Sampling|Shading)\.'
