@@ -141,8 +141,43 @@ const std::string kBall =
 TEST_F(Cli, CheckReportsOkWithCounts) {
   const Result run = Lancer({"check", kAnnexA});
   EXPECT_EQ(run.exit_code, 0);
-  EXPECT_EQ(run.out, kAnnexA + ": ok (7 objects, 1 lights)\n");
+  EXPECT_EQ(run.out, kAnnexA + ": ok (7 objects, 1 light)\n");
   EXPECT_EQ(run.err, "");
+}
+
+TEST_F(Cli, CheckSaysObjectAndLightInTheSingular) {
+  const std::string scene = Write("one.scn", kBall);
+  EXPECT_EQ(Lancer({"check", scene}).out, scene + ": ok (1 object, 1 light)\n");
+  const std::string two = Write("two.scn", std::string(kBall) + kBall);
+  EXPECT_EQ(Lancer({"check", two}).out, two + ": ok (2 objects, 2 lights)\n");
+}
+
+// The dump's values are worked out by hand: the colour 255, 0, 0 is 1, 0, 0; a light with no
+// rotation travels straight down; the defaults of section 5 of docs/language.md.
+TEST_F(Cli, CheckDumpPrintsTheEvaluatedSceneAfterTheOkLine) {
+  const std::string scene = Write(
+      "s.scn", std::string(kBall) + "camera angle 0.5 end\nambient 0.25\n" +
+                   "put plane shift -2 ks 0.5 end put box center 1, 2, 3 length 4, 5, 6 end\n");
+  const Result run = Lancer({"check", "--dump", scene});
+  EXPECT_EQ(run.exit_code, 0);
+  EXPECT_EQ(run.err, "");
+  const std::string texture = " kd 1 ks 0 phong 1 reflect 0 color ";
+  EXPECT_EQ(run.out, scene + ": ok (3 objects, 1 light)\n" +
+                         "ambient 0.25 0.25 0.25\n"
+                         "camera distance 1 angle 0.5 aperture 0\n"
+                         "light direction 0 -1 0 intensity 1 1 1\n"
+                         "sphere center 0 0 5 radius 1" +
+                         texture + "1 0 0\n" +
+                         "plane normal 0 1 0 shift -2 kd 1 ks 0.5 phong 1 reflect 0.5 color 1 1 1\n"
+                         "box center 1 2 3 lengths 4 5 6 axis_x 1 0 0 axis_y 0 1 0 axis_z 0 0 1" +
+                         texture + "1 1 1\n");
+}
+
+TEST_F(Cli, CheckDumpIsTextOnly) {
+  const Result run = Lancer({"check", "--dump", "--format=json", Write("s.scn", kBall)});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(run.err,
+            "lancer check: --dump prints text: it cannot be combined with --format=json\n");
 }
 
 TEST_F(Cli, CheckReportsEveryErrorClangStyleWithExitOne) {

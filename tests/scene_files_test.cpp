@@ -1,12 +1,15 @@
 // File tests: every .scn under tests/scenes states what `lancer check` must say about it,
 // in comments the runner reads:
 //   # expect: ok (N objects, M lights)        the scene is correct and builds this scene
+//   # expect-dump: sphere center …           a valid scene's `lancer check --dump`, one line
+//                                             each, in order (docs/language.md, "The scene dump")
 //   # expect-error: L:C message                one error, at line L, column C (in order)
 //   # expect-warning: L:C message              one warning (in order); warnings do not fail a scene
 //   # expect-note: L:C message                 when present, the notes must match too (in order)
 //   # args: --max-steps 1000                   front-end limits to run with
 // With LANCER_UPDATE_EXPECTATIONS=1 the runner rewrites the expectations of failing files
-// in place (when a message is improved on purpose); review the diff before committing.
+// in place (when a message is improved on purpose), and the dump blocks of valid files (moved
+// to the end of the file); review the diff before committing, like a golden image.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -21,6 +24,7 @@
 #include "cli/cli.h"
 #include "lang/diagnostic.h"
 #include "lang/load_scene.h"
+#include "scene/dump.h"
 
 namespace lancer {
 namespace {
@@ -41,6 +45,7 @@ struct Expectations {
   std::vector<std::string> errors;
   std::vector<std::string> warnings;
   std::vector<std::string> notes;
+  std::vector<std::string> dump;
   std::vector<std::string> args;
 };
 
@@ -64,6 +69,8 @@ Expectations ReadExpectations(const std::string& text) {
       expectations.warnings.push_back(value);
     else if (after("# expect-note: ", value))
       expectations.notes.push_back(value);
+    else if (after("# expect-dump: ", value))
+      expectations.dump.push_back(value);
     else if (after("# expect: ", value))
       expectations.ok = value;
     else if (after("# args: ", value)) {
@@ -84,8 +91,16 @@ struct Outcome {
   std::vector<std::string> errors;
   std::vector<std::string> warnings;
   std::vector<std::string> notes;
+  std::vector<std::string> dump;
   std::set<lang::DiagnosticKind> kinds;
 };
+
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
 
 Outcome Run(const fs::path& path, const Expectations& expectations) {
   cli::Arguments arguments(expectations.args);
@@ -99,8 +114,8 @@ Outcome Run(const fs::path& path, const Expectations& expectations) {
   const lang::LoadResult result = lang::LoadScene(source, options.limits);
   Outcome outcome;
   if (result.scene) {
-    outcome.ok = "ok (" + std::to_string(result.scene->ObjectCount()) + " objects, " +
-                 std::to_string(result.scene->lights.size()) + " lights)";
+    outcome.ok = "ok (" + scene::SceneSummary(*result.scene) + ")";
+    outcome.dump = Lines(scene::DumpScene(*result.scene));
   }
   for (const lang::Diagnostic& d : result.diagnostics) {
     (d.severity == lang::Severity::Error ? outcome.errors : outcome.warnings)
@@ -138,6 +153,32 @@ void Rewrite(const fs::path& path, const Outcome& outcome, bool with_notes) {
   for (const std::string& line : out) file << line << '\n';
 }
 
+// Replaces the dump block of a valid file by `dump`, at the end of the file.
+void RewriteDump(const fs::path& path, const std::vector<std::string>& dump) {
+  std::vector<std::string> out;
+  for (const std::string& line : Lines(ReadText(path))) {
+    if (line.find("# expect-dump: ") == std::string::npos) out.push_back(line);
+  }
+  std::ofstream file(path, std::ios::binary | std::ios::trunc);
+  for (const std::string& line : out) file << line << '\n';
+  for (const std::string& line : dump) file << "# expect-dump: " << line << '\n';
+}
+
+// The first line where two dumps differ (a whole 1000-line dump would drown it).
+void ExpectSameDump(const std::vector<std::string>& expected,
+                    const std::vector<std::string>& actual) {
+  for (std::size_t i = 0; i < std::max(expected.size(), actual.size()); ++i) {
+    const std::string none = "(no line)";
+    const std::string& want = i < expected.size() ? expected[i] : none;
+    const std::string& got = i < actual.size() ? actual[i] : none;
+    if (want != got) {
+      ADD_FAILURE() << "the scene dump differs at '# expect-dump:' line " << i + 1
+                    << "\n  expected: " << want << "\n  actual:   " << got;
+      return;
+    }
+  }
+}
+
 std::vector<fs::path> Scenes(const std::string& folder) {
   std::vector<fs::path> paths;
   for (const auto& entry :
@@ -164,6 +205,11 @@ std::set<lang::DiagnosticKind> RunFolder(const std::string& folder, bool must_fa
       if (expected.errors.empty()) continue;
     } else {
       EXPECT_FALSE(expected.ok.empty()) << "a valid scene must say '# expect: ok (…)'";
+      if (expected.dump != actual.dump && update && !actual.dump.empty()) {
+        RewriteDump(path, actual.dump);
+      } else {
+        ExpectSameDump(expected.dump, actual.dump);
+      }
     }
     const bool with_notes = !expected.notes.empty();
     const bool matches = expected.ok == actual.ok && expected.errors == actual.errors &&

@@ -2,6 +2,7 @@
 
 #include "cli/arguments.h"
 #include "cli/cli.h"
+#include "scene/dump.h"
 
 namespace lancer::cli {
 namespace {
@@ -16,6 +17,8 @@ constexpr const char* kCheckUsage =
     "\n"
     "options:\n"
     "  --format=text|json     diagnostics as text on stderr (default) or a JSON array on stdout\n"
+    "  --dump                 after the ok line, print the evaluated scene (the canonical text\n"
+    "                         of docs/language.md, 'The scene dump') on stdout\n"
     "  --color=auto|always|never\n"
     "                         colour the diagnostics (auto: on a terminal, unless NO_COLOR is "
     "set)\n"
@@ -33,12 +36,17 @@ int CheckCommand(const std::vector<std::string>& argument_list) {
   Arguments arguments(argument_list);
   FrontEndOptions options;
   std::vector<std::string> files;
+  bool dump = false;
   while (!arguments.Done()) {
     if (arguments.Flag("--help") || arguments.Flag("-h")) {
       std::fputs(kCheckUsage, stdout);
       return kExitOk;
     }
     if (arguments.FrontEndOption(options)) continue;
+    if (arguments.Flag("--dump")) {
+      dump = true;
+      continue;
+    }
     if (arguments.Peek().size() > 1 && arguments.Peek()[0] == '-') {
       arguments.Fail("unknown option '" + arguments.Peek() + "' (try 'lancer check --help')");
       break;
@@ -47,6 +55,8 @@ int CheckCommand(const std::vector<std::string>& argument_list) {
   }
   if (arguments.error().empty() && files.empty())
     arguments.Fail("no scene file given (try 'lancer check --help')");
+  if (arguments.error().empty() && dump && options.json)
+    arguments.Fail("--dump prints text: it cannot be combined with --format=json");
   if (!arguments.error().empty()) {
     std::fprintf(stderr, "lancer check: %s\n", arguments.error().c_str());
     return kExitUsage;
@@ -69,8 +79,8 @@ int CheckCommand(const std::vector<std::string>& argument_list) {
     } else {
       PrintDiagnostics(source, result.diagnostics, options);
       if (result.scene) {
-        std::printf("%s: ok (%zu objects, %zu lights)\n", path.c_str(), result.scene->ObjectCount(),
-                    result.scene->lights.size());
+        std::printf("%s: ok (%s)\n", path.c_str(), scene::SceneSummary(*result.scene).c_str());
+        if (dump) std::fputs(scene::DumpScene(*result.scene).c_str(), stdout);
       }
     }
     if (!result.scene && status == kExitOk) status = kExitSceneError;
