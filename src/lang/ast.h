@@ -30,6 +30,7 @@ enum class ExprKind : std::uint8_t {
   kInteger,
   kFloat,
   kBool,
+  kString,
   kPi,
   kName,
   kUnary,
@@ -76,6 +77,10 @@ struct FloatExpr : Expr {
 };
 struct BoolExpr : Expr {
   bool value;
+};
+// A string literal; `value` is its decoded text, interned.
+struct StringExpr : Expr {
+  Symbol value;
 };
 struct NameExpr : Expr {
   Symbol name;

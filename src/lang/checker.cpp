@@ -321,6 +321,10 @@ Type Checker::CheckExpr(Expr* expr) {
       expr->type = Type::kBool;
       expr->constant = Constant(Value::Bool(static_cast<BoolExpr*>(expr)->value));
       break;
+    case ExprKind::kString:
+      expr->type = Type::kString;
+      expr->constant = Constant(Value::String(static_cast<StringExpr*>(expr)->value));
+      break;
     case ExprKind::kError:
       expr->type = Type::kError;
       break;

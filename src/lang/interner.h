@@ -36,6 +36,8 @@ enum WellKnown : Symbol {
   kSymInt,
   kSymBooleen,
   kSymBool,
+  kSymChaine,
+  kSymString,
   // Built-in functions.
   kSymSin,
   kSymCos,

@@ -63,6 +63,7 @@ constexpr Spelling kSpellings[] = {
     {TokenKind::kIdentifier, "identifier"},
     {TokenKind::kInteger, "integer"},
     {TokenKind::kFloat, "number"},
+    {TokenKind::kString, "string"},
     {TokenKind::kLeftParen, "'('"},
     {TokenKind::kRightParen, "')'"},
     {TokenKind::kComma, "','"},
@@ -80,6 +81,10 @@ constexpr Spelling kSpellings[] = {
     {TokenKind::kAmpAmp, "'&&'"},
     {TokenKind::kPipePipe, "'||'"},
     {TokenKind::kBang, "'!'"},
+    {TokenKind::kLeftBracket, "'['"},
+    {TokenKind::kRightBracket, "']'"},
+    {TokenKind::kDot, "'.'"},
+    {TokenKind::kColon, "':'"},
     {TokenKind::kAmbient, "'ambient'"},
     {TokenKind::kCamera, "'camera'"},
     {TokenKind::kProc, "'proc'"},
@@ -103,15 +108,28 @@ constexpr Spelling kSpellings[] = {
     {TokenKind::kTrue, "'true'"},
     {TokenKind::kFalse, "'false'"},
     {TokenKind::kPi, "'pi'"},
+    {TokenKind::kFor, "'for'"},
+    {TokenKind::kFunc, "'func'"},
+    {TokenKind::kReturn, "'return'"},
+    {TokenKind::kInclude, "'include'"},
 };
 
 constexpr bool SpellingsFollowTheEnum() {
   for (std::size_t i = 0; i < std::size(kSpellings); ++i) {
     if (static_cast<std::size_t>(kSpellings[i].kind) != i) return false;
   }
-  return std::size(kSpellings) == static_cast<std::size_t>(TokenKind::kPi) + 1;
+  return std::size(kSpellings) == static_cast<std::size_t>(TokenKind::kInclude) + 1;
 }
 static_assert(SpellingsFollowTheEnum(), "kSpellings must list every TokenKind in order");
+
+// The reserved words added after the seed's ('for', 'func', 'return', 'include').
+TokenKind LateKeywordKind(std::string_view text) {
+  if (text == "for") return TokenKind::kFor;
+  if (text == "func") return TokenKind::kFunc;
+  if (text == "return") return TokenKind::kReturn;
+  if (text == "include") return TokenKind::kInclude;
+  return TokenKind::kIdentifier;
+}
 
 }  // namespace
 
@@ -128,6 +146,10 @@ TokenKind KeywordKind(std::string_view text) {
     return text == word ? kind : TokenKind::kIdentifier;
   };
   if (text.size() < 2 || text.size() > 9) return TokenKind::kIdentifier;
+  if (text.size() >= 3 && text.size() <= 7 &&
+      (text[0] == 'f' || text[0] == 'r' || text[0] == 'i')) {
+    if (const TokenKind kind = LateKeywordKind(text); kind != TokenKind::kIdentifier) return kind;
+  }
   switch (text[0]) {
     case 'a':
       if (text.size() == 3) return is("and", TokenKind::kAnd);
@@ -326,6 +348,16 @@ Token Lexer::Next() {
       return Make(TokenKind::kStar, begin);
     case '/':
       return Make(TokenKind::kSlash, begin);
+    case '[':
+      return Make(TokenKind::kLeftBracket, begin);
+    case ']':
+      return Make(TokenKind::kRightBracket, begin);
+    case '.':
+      return Make(TokenKind::kDot, begin);
+    case ':':
+      return Make(TokenKind::kColon, begin);
+    case '"':
+      return LexString(begin);
     case '=':
       return Make(follows('=') ? TokenKind::kEqual : TokenKind::kAssign, begin);
     case '!':

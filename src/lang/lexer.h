@@ -24,6 +24,10 @@ class Lexer {
   Token Error(DiagnosticKind kind, std::uint32_t begin, std::string message);
   Token LexNumber(std::uint32_t begin);
   Token LexIdentifier(std::uint32_t begin);
+  // A string literal (lexer_string.cpp); pos_ is just past its opening quote.
+  Token LexString(std::uint32_t begin);
+  // Reads one escape sequence after a backslash into `out`; false (reported) when malformed.
+  bool LexEscape(std::string& out);
   // Length of the valid UTF-8 sequence at pos_ (0 when invalid), and its code point.
   std::size_t Utf8Length(std::uint32_t* code_point) const;
 

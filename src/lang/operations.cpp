@@ -44,6 +44,8 @@ const char* TypeName(Type type) {
       return "objet";
     case Type::kVoid:
       return "nothing";
+    case Type::kString:
+      return "chaine";
   }
   return "?";
 }

@@ -146,6 +146,8 @@ std::string Parser::Describe(const Token& token) const {
           text_.substr(token.span.begin, token.span.end - token.span.begin);
       return "number '" + std::string(text.substr(0, 40)) + "'";
     }
+    case TokenKind::kString:
+      return "string \"" + std::string(interner_.Name(token.symbol).substr(0, 40)) + "\"";
     default:
       return std::string(TokenKindSpelling(token.kind));
   }
@@ -380,6 +382,10 @@ bool Parser::ParseParameters(std::vector<Parameter>& parameters) {
       case kSymBooleen:
       case kSymBool:
         parameter.type = Type::kBool;
+        break;
+      case kSymChaine:
+      case kSymString:
+        parameter.type = Type::kString;
         break;
       default: {
         std::string message = "unknown type '" + std::string(interner_.Name(type)) + "'";
@@ -646,6 +652,12 @@ Expr* Parser::ParsePrimary() {
     case TokenKind::kPi:
       Advance();
       return Node<Expr>(ExprKind::kPi, token.span);
+    case TokenKind::kString: {
+      Advance();
+      auto* literal = Node<StringExpr>(ExprKind::kString, token.span);
+      literal->value = token.symbol;
+      return literal;
+    }
     case TokenKind::kIdentifier: {
       Advance();
       if (Check(TokenKind::kLeftParen)) {

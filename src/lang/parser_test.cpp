@@ -26,6 +26,8 @@ class Parsed {
         return static_cast<const BoolExpr*>(e)->value ? "true" : "false";
       case ExprKind::kPi:
         return "pi";
+      case ExprKind::kString:
+        return "\"" + std::string(interner_.Name(static_cast<const StringExpr*>(e)->value)) + "\"";
       case ExprKind::kName:
         return std::string(interner_.Name(static_cast<const NameExpr*>(e)->name));
       case ExprKind::kUnary: {
@@ -104,6 +106,13 @@ TEST(Parser, PrecedenceFollowsTheTable) {
   EXPECT_EQ(parsed.LetValue(0), "(- (+ 1 (* 2 3)) 4)");
   EXPECT_EQ(parsed.LetValue(1), "(or (and (not x) y) z)");
   EXPECT_EQ(parsed.LetValue(2), "(< (* (- 2) 3) (+ 4 5))");
+}
+
+TEST(Parser, AStringIsAPrimary) {
+  Parsed parsed("let f = \"wood.png\"\nlet g = \"a\\tb\"");
+  EXPECT_EQ(parsed.LetValue(0), "\"wood.png\"");
+  EXPECT_EQ(parsed.LetValue(1), "\"a\tb\"");
+  EXPECT_TRUE(parsed.sink().empty());
 }
 
 TEST(Parser, BothSpellingsOfTheLogicalOperators) {

@@ -13,6 +13,7 @@ enum class TokenKind : std::uint8_t {
   kIdentifier,
   kInteger,
   kFloat,
+  kString,  // its decoded text is interned: `symbol`
   // Punctuation and operators.
   kLeftParen,
   kRightParen,
@@ -31,6 +32,10 @@ enum class TokenKind : std::uint8_t {
   kAmpAmp,
   kPipePipe,
   kBang,
+  kLeftBracket,
+  kRightBracket,
+  kDot,
+  kColon,
   // Reserved words.
   kAmbient,
   kCamera,
@@ -55,6 +60,10 @@ enum class TokenKind : std::uint8_t {
   kTrue,
   kFalse,
   kPi,
+  kFor,
+  kFunc,
+  kReturn,
+  kInclude,
 };
 
 // How a token reads in a message: "'end'", "end of file", "number '3.5'".

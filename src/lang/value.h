@@ -13,9 +13,9 @@ namespace lancer::lang {
 // because of an earlier error (it is compatible with everything, so one mistake gives one
 // message). kVoid marks a procedure-call statement and the camera block,
 // which are not expressions.
-enum class Type : std::uint8_t { kError, kInt, kFloat, kBool, kObject, kVoid };
+enum class Type : std::uint8_t { kError, kInt, kFloat, kBool, kObject, kVoid, kString };
 
-// The language's name of a type: 'entier', 'flottant', 'booleen', 'objet'.
+// The language's name of a type: 'entier', 'flottant', 'booleen', 'objet', 'chaine'.
 const char* TypeName(Type type);
 // An 'entier' is accepted wherever a 'flottant' is expected, never the reverse.
 inline bool IsNumeric(Type t) { return t == Type::kInt || t == Type::kFloat || t == Type::kError; }
@@ -37,6 +37,7 @@ struct Value {
     std::int64_t integer;
     double number;
     bool boolean;
+    std::uint32_t text;  // a 'chaine': its interned symbol (lang/interner.h)
   };
   std::shared_ptr<const Object> object;
 
@@ -57,6 +58,12 @@ struct Value {
     Value r;
     r.type = Type::kBool;
     r.boolean = v;
+    return r;
+  }
+  static Value String(std::uint32_t symbol) {
+    Value r;
+    r.type = Type::kString;
+    r.text = symbol;
     return r;
   }
   static Value Obj(std::shared_ptr<const Object> o) {
