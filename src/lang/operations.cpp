@@ -1,5 +1,6 @@
 #include "lang/operations.h"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -52,9 +53,10 @@ const char* TypeName(Type type) {
 
 std::string FormatNumber(const Value& value) {
   if (value.type == Type::kInt) return std::to_string(value.integer);
+  // The shortest text that reads back to the same double: 'kd 1.0000001' is never "found 1".
   char text[64];
-  std::snprintf(text, sizeof text, "%.6g", value.number);
-  return text;
+  const std::to_chars_result end = std::to_chars(text, text + sizeof text, value.number);
+  return std::string(text, end.ptr);
 }
 
 std::string OperatorSpelling(Operator op) {
