@@ -646,8 +646,13 @@ Type Checker::CheckTransform(TransformExpr* transform) {
     return transform->type;
   }
   if (all_constant) {
-    transform->constant = Constant(Value::Obj(std::make_shared<const Object>(ApplyTransform(
-        transform->transform, *transform->target->constant->object, {by, expected}))));
+    Object result;
+    if (auto error = ApplyTransform(transform->transform, *transform->target->constant->object,
+                                    {by, expected}, result)) {
+      Report(error->kind, transform->keyword_span, error->message);
+      return transform->type;
+    }
+    transform->constant = Constant(Value::Obj(std::make_shared<const Object>(std::move(result))));
   }
   return transform->type;
 }

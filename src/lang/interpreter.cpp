@@ -343,8 +343,13 @@ Value Interpreter::EvaluateTransform(const TransformExpr& transform) {
       }
     }
   }
-  return Value::Obj(std::make_shared<const Object>(
-      ApplyTransform(transform.transform, *target.object, {by, transform.by.size})));
+  Object result;
+  if (auto error =
+          ApplyTransform(transform.transform, *target.object, {by, transform.by.size}, result)) {
+    Fail(error->kind, transform.keyword_span, error->message);
+    return {};
+  }
+  return Value::Obj(std::make_shared<const Object>(std::move(result)));
 }
 
 }  // namespace lancer::lang

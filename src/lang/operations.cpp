@@ -308,6 +308,36 @@ std::optional<EvalError> CallBuiltin(Symbol name, const Interner& interner,
   return std::nullopt;
 }
 
+namespace {
+
+// Stored geometry must fit in float, where the accelerator keeps spheres and the bounds of
+// every shape: coordinates within ±FLT_MAX, sizes within FLT_MIN..FLT_MAX (a smaller one
+// would be 0 or a subnormal there).
+constexpr double kLargestStored = std::numeric_limits<float>::max();
+constexpr double kSmallestSize = std::numeric_limits<float>::min();
+
+std::string StoredRange(bool size) {
+  const std::string largest = FormatNumber(Value::Float(kLargestStored));
+  return size ? FormatNumber(Value::Float(kSmallestSize)) + ".." + largest
+              : "-" + largest + ".." + largest;
+}
+
+bool FitsStorage(double value, bool size) {
+  return size ? value >= kSmallestSize && value <= kLargestStored
+              : value >= -kLargestStored && value <= kLargestStored;
+}
+
+std::optional<EvalError> CheckStoredNumber(Symbol property, const Interner& interner, double value,
+                                           bool size) {
+  if (FitsStorage(value, size)) return std::nullopt;
+  return EvalError{DiagnosticKind::GeometryOutOfRange,
+                   "'" + std::string(interner.Name(property)) + "' must be in " +
+                       StoredRange(size) + " (the range of stored geometry), found " +
+                       FormatNumber(Value::Float(value))};
+}
+
+}  // namespace
+
 std::optional<EvalError> CheckPropertyValue(ObjectKind kind, Symbol property,
                                             const Interner& interner, double value) {
   const Value shown = Value::Float(value);
@@ -332,6 +362,11 @@ std::optional<EvalError> CheckPropertyValue(ObjectKind kind, Symbol property,
       return std::nullopt;
     case kSymRadius:
     case kSymLength:
+      if (!(value > 0)) return outside("greater than 0");
+      return CheckStoredNumber(property, interner, value, /*size=*/true);
+    case kSymCenter:
+    case kSymShift:
+      return CheckStoredNumber(property, interner, value, /*size=*/false);
     case kSymPhong:
     case kSymDistance:
       if (!(value > 0)) return outside("greater than 0");
@@ -356,10 +391,10 @@ std::optional<EvalError> CheckAmbientValue(double value) {
 }
 
 std::optional<EvalError> CheckScaleFactor(double value) {
-  if (value > 0) return std::nullopt;
-  return EvalError{
-      DiagnosticKind::ValueOutOfRange,
-      "the factor of 'scale' must be greater than 0, found " + FormatNumber(Value::Float(value))};
+  if (value != 0) return std::nullopt;
+  return EvalError{DiagnosticKind::ValueOutOfRange,
+                   "the factor of 'scale' must not be 0 (a negative factor is a point "
+                   "reflection)"};
 }
 
 namespace {
@@ -448,8 +483,45 @@ scene::Camera BuildCamera(std::span<const PropertyValues> properties) {
   return camera;
 }
 
-Object ApplyTransform(TransformKind kind, const Object& object, std::span<const double> by) {
-  Object result = object;
+namespace {
+
+const char* TransformName(TransformKind kind) {
+  switch (kind) {
+    case TransformKind::kTranslate:
+      return "'translate'";
+    case TransformKind::kRotate:
+      return "'rotate'";
+    default:
+      return "'scale'";
+  }
+}
+
+// The first stored number of `shape` out of its range, as "the radius of the sphere" and its
+// value; false when every number fits.
+bool OutOfStorage(const Object& object, std::string& what, double& value, bool& size) {
+  const auto test = [&](double v, bool is_size, const char* name) {
+    if (!what.empty() || FitsStorage(v, is_size)) return;
+    what = name;
+    value = v;
+    size = is_size;
+  };
+  if (const auto* s = std::get_if<scene::Sphere>(&object.shape)) {
+    for (int k = 0; k < 3; ++k) test(s->center[k], false, "the centre of the sphere");
+    test(s->radius, true, "the radius of the sphere");
+  } else if (const auto* p = std::get_if<scene::Plane>(&object.shape)) {
+    test(p->shift, false, "the shift of the plane");
+  } else if (const auto* b = std::get_if<scene::Box>(&object.shape)) {
+    for (int k = 0; k < 3; ++k) test(b->center[k], false, "the centre of the box");
+    for (int k = 0; k < 3; ++k) test(b->lengths[k], true, "the length of the box");
+  }
+  return !what.empty();
+}
+
+}  // namespace
+
+std::optional<EvalError> ApplyTransform(TransformKind kind, const Object& object,
+                                        std::span<const double> by, Object& result) {
+  result = object;
   std::visit(
       [&](auto& shape) {
         switch (kind) {
@@ -465,7 +537,19 @@ Object ApplyTransform(TransformKind kind, const Object& object, std::span<const 
         }
       },
       result.shape);
-  return result;
+  std::string what;
+  double value = 0;
+  bool size = false;
+  if (!OutOfStorage(result, what, value, size)) return std::nullopt;
+  const std::string name = TransformName(kind);
+  if (!std::isfinite(value)) {
+    return EvalError{DiagnosticKind::GeometryOutOfRange,
+                     name + " makes " + what + " infinite (the range of stored geometry is " +
+                         StoredRange(size) + ")"};
+  }
+  return EvalError{DiagnosticKind::GeometryOutOfRange,
+                   name + " makes " + what + " " + FormatNumber(Value::Float(value)) +
+                       ", outside " + StoredRange(size) + " (the range of stored geometry)"};
 }
 
 }  // namespace lancer::lang

@@ -49,7 +49,10 @@ struct PropertyValues {
 // Builds a shape or light from checked property values (texture defaults apply).
 Object BuildObject(ObjectKind kind, std::span<const PropertyValues> properties);
 scene::Camera BuildCamera(std::span<const PropertyValues> properties);
-// Applies a transformation to an object; `by` holds 3 values (1 for scale), checked.
-Object ApplyTransform(TransformKind kind, const Object& object, std::span<const double> by);
+// Applies a transformation to an object into `result`; `by` holds 3 values (1 for scale),
+// checked. An error when the transformed shape leaves the range of stored geometry (a
+// coordinate or a size that float cannot hold, or an infinity).
+std::optional<EvalError> ApplyTransform(TransformKind kind, const Object& object,
+                                        std::span<const double> by, Object& result);
 
 }  // namespace lancer::lang

@@ -1,10 +1,16 @@
 #include "scene/transform.h"
 
+#include <cmath>
+
 namespace lancer::scene {
 
 Sphere Translated(const Sphere& s, const Vec3& by) { return {s.center + by, s.radius, s.material}; }
 Sphere Rotated(const Sphere& s, const Mat3& r) { return {r * s.center, s.radius, s.material}; }
-Sphere Scaled(const Sphere& s, double f) { return {s.center * f, s.radius * f, s.material}; }
+// A negative f is a point reflection composed with a homothety of ratio |f|: the sphere's
+// centre moves to f * center, and its size is times |f|.
+Sphere Scaled(const Sphere& s, double f) {
+  return {s.center * f, s.radius * std::fabs(f), s.material};
+}
 
 // n.(p - by) = shift  <=>  n.p = shift + n.by
 Plane Translated(const Plane& p, const Vec3& by) {
@@ -20,12 +26,14 @@ Box Translated(const Box& b, const Vec3& by) {
 Box Rotated(const Box& b, const Mat3& r) {
   return {r * b.center, b.lengths, r * b.orientation, b.material};
 }
+// A box is symmetric about its centre: a point reflection keeps its axes.
 Box Scaled(const Box& b, double f) {
-  return {b.center * f, b.lengths * f, b.orientation, b.material};
+  return {b.center * f, b.lengths * std::fabs(f), b.orientation, b.material};
 }
 
 Light Translated(const Light& l, const Vec3&) { return l; }
 Light Rotated(const Light& l, const Mat3& r) { return {r * l.direction, l.intensity}; }
-Light Scaled(const Light& l, double) { return l; }
+// A point reflection (f < 0) reverses every direction, the light's too.
+Light Scaled(const Light& l, double f) { return f < 0 ? Light{-l.direction, l.intensity} : l; }
 
 }  // namespace lancer::scene

@@ -5,7 +5,8 @@
 #include "scene/scene.h"
 
 // The language's similarities, baked into world-space shapes: translate by a vector, rotate
-// about the world origin, scale (homothety of ratio f > 0) about the world origin.
+// about the world origin, scale (homothety of ratio f != 0) about the world origin; a negative
+// f is a point reflection through the origin followed by the homothety of ratio |f|.
 namespace lancer::scene {
 
 Sphere Translated(const Sphere& s, const Vec3& by);
@@ -20,7 +21,8 @@ Box Translated(const Box& b, const Vec3& by);
 Box Rotated(const Box& b, const Mat3& r);
 Box Scaled(const Box& b, double f);
 
-// A light is at infinity: only rotation changes it (its direction).
+// A light is at infinity: rotation turns its direction, a negative scale reverses it,
+// translation and a positive scale leave it as it is.
 Light Translated(const Light& l, const Vec3& by);
 Light Rotated(const Light& l, const Mat3& r);
 Light Scaled(const Light& l, double f);
