@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -31,6 +32,9 @@ struct Options {
   std::vector<std::string> environment;  // extra NAME=VALUE
   int signal_after_ms = -1;              // send `signal_to_send` after this long
   int signal_to_send = SIGTERM;
+  bool pipe_stdin = false;  // stdin is a pipe fed with `stdin_text` by a thread
+  std::string stdin_text;
+  std::string stdin_path;  // or stdin is this file opened for reading
 };
 
 // Runs the lancer binary with `arguments`, collecting stdout and stderr (60 s at most).
@@ -42,8 +46,23 @@ Result Lancer(const std::vector<std::string>& arguments, const Options& options 
   } else {
     EXPECT_EQ(pipe(err_pipe), 0);
   }
+  int in_pipe[2] = {-1, -1};
+  if (options.pipe_stdin) {
+    EXPECT_EQ(pipe(in_pipe), 0);
+  }
+  // A child that stops reading (a size limit) must not kill the test with SIGPIPE.
+  std::signal(SIGPIPE, SIG_IGN);
   const pid_t pid = fork();
   if (pid == 0) {
+    if (options.pipe_stdin) {
+      dup2(in_pipe[0], 0);
+      close(in_pipe[0]);
+      close(in_pipe[1]);
+    } else if (!options.stdin_path.empty()) {
+      const int fd = open(options.stdin_path.c_str(), O_RDONLY);
+      if (fd < 0) _exit(127);
+      dup2(fd, 0);
+    }
     dup2(out_pipe[1], 1);
     dup2(err_pipe[1], 2);
     close(out_pipe[0]);
@@ -62,6 +81,18 @@ Result Lancer(const std::vector<std::string>& arguments, const Options& options 
   }
   close(out_pipe[1]);
   close(err_pipe[1]);
+  std::thread feeder;
+  if (options.pipe_stdin) {
+    close(in_pipe[0]);
+    feeder = std::thread([fd = in_pipe[1], &text = options.stdin_text] {
+      for (std::size_t done = 0; done < text.size();) {
+        const ssize_t wrote = write(fd, text.data() + done, text.size() - done);
+        if (wrote <= 0) break;  // the reader has gone
+        done += static_cast<std::size_t>(wrote);
+      }
+      close(fd);
+    });
+  }
   Result run;
   const auto start = std::chrono::steady_clock::now();
   bool signalled = false;
@@ -96,6 +127,7 @@ Result Lancer(const std::vector<std::string>& arguments, const Options& options 
   }
   int status = 0;
   waitpid(pid, &status, 0);
+  if (feeder.joinable()) feeder.join();
   if (WIFEXITED(status)) run.exit_code = WEXITSTATUS(status);
   if (WIFSIGNALED(status)) run.signal = WTERMSIG(status);
   return run;
@@ -178,6 +210,83 @@ TEST_F(Cli, CheckDumpIsTextOnly) {
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_EQ(run.err,
             "lancer check: --dump prints text: it cannot be combined with --format=json\n");
+}
+
+Options Piped(std::string text) {
+  Options options;
+  options.pipe_stdin = true;
+  options.stdin_text = std::move(text);
+  return options;
+}
+
+TEST_F(Cli, CheckReadsStandardInputForADash) {
+  const Result run = Lancer({"check", "-"}, Piped(kBall));
+  EXPECT_EQ(run.exit_code, 0);
+  EXPECT_EQ(run.out, "<stdin>: ok (1 object, 1 light)\n");
+  const Result bad = Lancer({"check", "--color=never", "-"}, Piped("put boul\n"));
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_EQ(bad.err,
+            "<stdin>:1:5: error: unknown variable 'boul'\n"
+            "    1 | put boul\n"
+            "      |     ^~~~\n"
+            "<stdin>: 1 error\n");
+}
+
+// A pipe is read up to the limit and no further: the feeder of a megabyte is left unread.
+TEST_F(Cli, APipeLargerThanTheLimitIsRefusedWithoutReadingIt) {
+  std::string big;
+  while (big.size() < (1 << 20)) big += "# a comment line to make the scene large\n";
+  const Result run = Lancer({"check", "--max-file-bytes", "1000", "-"}, Piped(big));
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_EQ(run.err.rfind("<stdin>:1:1: error: the input has more than the limit of 1000 bytes "
+                          "(it was read no further)\n",
+                          0),
+            0u)
+      << run.err;
+  // Exactly at the limit is accepted.
+  const std::string scene = kBall;
+  const Result at_limit =
+      Lancer({"check", "--max-file-bytes", std::to_string(scene.size()), "-"}, Piped(scene));
+  EXPECT_EQ(at_limit.out, "<stdin>: ok (1 object, 1 light)\n") << at_limit.err;
+  const Result over =
+      Lancer({"check", "--max-file-bytes", std::to_string(scene.size() - 1), "-"}, Piped(scene));
+  EXPECT_EQ(over.exit_code, 1);
+}
+
+TEST_F(Cli, AnEndlessStreamStopsAtTheLimit) {
+  Options zero;
+  zero.stdin_path = "/dev/zero";
+  const Result run = Lancer({"check", "--max-file-bytes", "100000", "-"}, zero);
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.err.find("the input has more than the limit of 100000 bytes"), std::string::npos)
+      << run.err;
+}
+
+// The scene on stdin is the red ball 5 ahead, lit from straight above: the centre pixel sees
+// the side the light grazes, red from the ambient light alone (0.1 * 255 = 25.5); the corner
+// sees nothing (black). One sample per pixel: the ray through its centre.
+TEST_F(Cli, RenderReadsStandardInputForADash) {
+  const std::string image = (dir_ / "ball.ppm").string();
+  const Result run =
+      Lancer({"render", "-", "-o", image, "--width", "9", "--height", "9", "--spp", "1", "--quiet"},
+             Piped(kBall));
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  const std::string ppm = Read(image);
+  const std::string header = "P6\n9 9\n255\n";
+  ASSERT_EQ(ppm.size(), header.size() + 9 * 9 * 3);
+  EXPECT_EQ(ppm.substr(0, header.size()), header);
+  const std::size_t centre = header.size() + (4 * 9 + 4) * 3;
+  EXPECT_NEAR(static_cast<unsigned char>(ppm[centre]), 25.5, 0.5);
+  EXPECT_EQ(ppm[centre + 1], 0);
+  EXPECT_EQ(ppm[centre + 2], 0);
+  EXPECT_EQ(ppm.substr(header.size(), 3), std::string(3, '\0'));
+  // Without -o the image is stdin.png in the current folder.
+  Options in_dir = Piped(kBall);
+  in_dir.cwd = dir_.string();
+  fs::remove(image);
+  EXPECT_EQ(Lancer({"render", "-", "--width", "4", "--height", "4", "--quiet"}, in_dir).exit_code,
+            0);
+  EXPECT_EQ(Files(), std::vector<std::string>{"stdin.png"});
 }
 
 TEST_F(Cli, CheckReportsEveryErrorClangStyleWithExitOne) {

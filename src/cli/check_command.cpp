@@ -10,10 +10,9 @@ namespace {
 constexpr const char* kCheckUsage =
     "usage: lancer check [options] FILE...\n"
     "\n"
-    "Checks each scene file and reports every error in it; prints 'FILE: ok (N objects, M "
-    "lights)'\n"
-    "for a correct one. Exit status: 0 all correct, 1 some scene has errors, 2 bad usage or an\n"
-    "unreadable file.\n"
+    "Checks each scene file ('-': standard input) and reports every error in it; prints\n"
+    "'FILE: ok (N objects, M lights)' for a correct one. Exit status: 0 all correct, 1 some\n"
+    "scene has errors, 2 bad usage or an unreadable file.\n"
     "\n"
     "options:\n"
     "  --format=text|json     diagnostics as text on stderr (default) or a JSON array on stdout\n"
@@ -79,7 +78,8 @@ int CheckCommand(const std::vector<std::string>& argument_list) {
     } else {
       PrintDiagnostics(source, result.diagnostics, options);
       if (result.scene) {
-        std::printf("%s: ok (%s)\n", path.c_str(), scene::SceneSummary(*result.scene).c_str());
+        std::printf("%s: ok (%s)\n", source.name().c_str(),
+                    scene::SceneSummary(*result.scene).c_str());
         if (dump) std::fputs(scene::DumpScene(*result.scene).c_str(), stdout);
       }
     }

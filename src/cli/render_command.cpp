@@ -18,12 +18,13 @@ namespace {
 constexpr const char* kRenderUsage =
     "usage: lancer render SCENE [options]\n"
     "\n"
-    "Renders SCENE to an image. Exit status: 0 rendered, 1 the scene has errors, 2 bad usage,\n"
+    "Renders SCENE ('-': standard input) to an image. Exit status: 0 rendered, 1 the scene has "
+    "errors, 2 bad usage,\n"
     "an unreadable scene or an unwritable output.\n"
     "\n"
     "options:\n"
     "  -o, --output FILE      image to write, .png or .ppm (default: the scene's name with .png,\n"
-    "                         in the current folder); written atomically\n"
+    "                         in the current folder; stdin.png for '-'); written atomically\n"
     "  --width W, --height H  image size in pixels (default 800x600)\n"
     "  --spp N                samples per pixel, stratified (default 4)\n"
     "  --threads N            worker threads (default: all hardware threads)\n"
@@ -51,6 +52,7 @@ extern "C" void OnSignal(int signal_number) {
 }
 
 std::string DefaultOutput(const std::string& scene_path) {
+  if (scene_path == "-") return "stdin.png";
   std::string name = scene_path.substr(scene_path.find_last_of('/') + 1);
   const std::size_t dot = name.find_last_of('.');
   if (dot != std::string::npos && dot > 0) name.resize(dot);

@@ -203,6 +203,8 @@ TokenKind KeywordKind(std::string_view text) {
 Lexer::Lexer(std::string_view text, Interner& interner, DiagnosticSink& sink,
              std::size_t max_identifier_length)
     : text_(text),
+      // A UTF-8 byte-order mark at the start of a file (some editors write one) is skipped.
+      pos_(text.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0),
       interner_(interner),
       sink_(sink),
       max_identifier_length_(max_identifier_length) {}

@@ -96,13 +96,16 @@ LoadResult LoadScene(const SourceFile& source, const Limits& limits) {
   LoadResult result;
   if (source.size() > limits.max_file_bytes || source.size() >= 0xFFFFFFFFu ||
       source.size() != source.text().size()) {
-    result.diagnostics.push_back({DiagnosticKind::FileTooLarge,
-                                  Severity::Error,
-                                  {0, 0},
-                                  "the file is " + std::to_string(source.size()) +
-                                      " bytes, more than the limit of " +
-                                      std::to_string(limits.max_file_bytes),
-                                  {}});
+    result.diagnostics.push_back(
+        {DiagnosticKind::FileTooLarge,
+         Severity::Error,
+         {0, 0},
+         source.size_known()
+             ? "the file is " + std::to_string(source.size()) + " bytes, more than the limit of " +
+                   std::to_string(limits.max_file_bytes)
+             : "the input has more than the limit of " + std::to_string(limits.max_file_bytes) +
+                   " bytes (it was read no further)",
+         {}});
     return result;
   }
   const std::size_t stack = kBaseStack + limits.max_recursion_depth * kStackPerCall +

@@ -28,6 +28,7 @@ SourceFile::SourceFile(SourceFile&& other) noexcept
       mapping_size_(other.mapping_size_),
       text_(mapping_ ? other.text_ : std::string_view(owned_)),
       size_(other.size_),
+      size_known_(other.size_known_),
       line_starts_(std::move(other.line_starts_)) {
   other.mapping_ = nullptr;
   other.text_ = {};
@@ -37,31 +38,40 @@ SourceFile::~SourceFile() {
   if (mapping_) ::munmap(mapping_, mapping_size_);
 }
 
+namespace {
+
+constexpr std::string_view kByteOrderMark = "\xEF\xBB\xBF";
+
+}  // namespace
+
 bool SourceFile::Read(const std::string& path, std::size_t max_bytes,
                       std::optional<SourceFile>& out, std::string& error) {
-  const auto fail = [&](const char* reason) {
-    error = "cannot read '" + path + "': " + reason;
+  if (path == "-") return ReadDescriptor(STDIN_FILENO, "<stdin>", max_bytes, out, error);
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) {
+    error = "cannot read '" + path + "': " + std::strerror(errno);
+    return false;
+  }
+  const bool read = ReadDescriptor(fd, path, max_bytes, out, error);
+  ::close(fd);
+  return read;
+}
+
+bool SourceFile::ReadDescriptor(int fd, const std::string& name, std::size_t max_bytes,
+                                std::optional<SourceFile>& out, std::string& error) {
+  const auto fail = [&](int code) {
+    error = "cannot read '" + name + "': " + (code ? std::strerror(code) : "it is a directory");
     return false;
   };
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) return fail(std::strerror(errno));
   struct stat info;
-  if (::fstat(fd, &info) != 0) {
-    const int saved = errno;
-    ::close(fd);
-    return fail(std::strerror(saved));
-  }
-  if (S_ISDIR(info.st_mode)) {
-    ::close(fd);
-    return fail("it is a directory");
-  }
+  if (::fstat(fd, &info) != 0) return fail(errno);
+  if (S_ISDIR(info.st_mode)) return fail(0);
   if (S_ISREG(info.st_mode) && static_cast<std::uint64_t>(info.st_size) > max_bytes) {
-    ::close(fd);
-    out.emplace(path, std::string());
+    out.emplace(name, std::string());
     out->size_ = static_cast<std::uint64_t>(info.st_size);
     return true;
   }
-  if (S_ISREG(info.st_mode) && info.st_size > 0) {
+  if (S_ISREG(info.st_mode) && info.st_size > 0 && ::lseek(fd, 0, SEEK_CUR) == 0) {
     // Reserve the file's pages plus one zero page (the NUL after the text), then map the file
     // over the front of it.
     const std::size_t size = static_cast<std::size_t>(info.st_size);
@@ -72,36 +82,39 @@ bool SourceFile::Read(const std::string& path, std::size_t max_bytes,
       void* mapped =
           ::mmap(reserved, size, PROT_READ, MAP_PRIVATE | MAP_FIXED | MAP_POPULATE, fd, 0);
       if (mapped != MAP_FAILED) {
-        ::close(fd);
-        out.emplace(SourceFile(path, mapped, mapping_size, size));
+        out.emplace(SourceFile(name, mapped, mapping_size, size));
         return true;
       }
       ::munmap(reserved, mapping_size);
     }
   }
-  // Pipes, devices, empty files, or a failed mapping: read.
+  return ReadStream(fd, name, max_bytes, out, error);
+}
+
+bool SourceFile::ReadStream(int fd, const std::string& name, std::size_t max_bytes,
+                            std::optional<SourceFile>& out, std::string& error) {
+  // Pipes, devices, empty files, or a failed mapping: read, never more than max_bytes + 1.
   std::string text;
   char buffer[1 << 16];
   for (;;) {
-    const ssize_t got = ::read(fd, buffer, sizeof buffer);
+    const std::size_t room = std::min(sizeof buffer, max_bytes + 1 - text.size());
+    const ssize_t got = ::read(fd, buffer, room);
     if (got == 0) break;
     if (got < 0) {
       if (errno == EINTR) continue;
-      const int saved = errno;
-      ::close(fd);
-      return fail(std::strerror(saved));
+      error = "cannot read '" + name + "': " + std::strerror(errno);
+      return false;
     }
     text.append(buffer, static_cast<std::size_t>(got));
     if (text.size() > max_bytes) {
       // A stream with no end in sight (/dev/zero, a pipe): stop; it is too large anyway.
-      ::close(fd);
-      out.emplace(path, std::string());
+      out.emplace(name, std::string());
       out->size_ = text.size();
+      out->size_known_ = false;
       return true;
     }
   }
-  ::close(fd);
-  out.emplace(path, std::move(text));
+  out.emplace(name, std::move(text));
   return true;
 }
 
@@ -124,6 +137,7 @@ LineColumn SourceFile::Locate(std::uint32_t offset) const {
     from = last_offset_;
     column = last_position_.column;
   }
+  if (line == 1 && from == 0 && text_.substr(0, 3) == kByteOrderMark && offset >= 3) from = 3;
   for (std::uint32_t i = from; i < offset; ++i) {
     // Continuation bytes of a multi-byte character do not start a new column.
     if ((static_cast<unsigned char>(text_[i]) & 0xC0) != 0x80) ++column;
@@ -136,7 +150,8 @@ LineColumn SourceFile::Locate(std::uint32_t offset) const {
 std::string_view SourceFile::Line(int line) const {
   IndexLines();
   if (line < 1 || line > static_cast<int>(line_starts_.size())) return {};
-  const std::uint32_t begin = line_starts_[line - 1];
+  std::uint32_t begin = line_starts_[line - 1];
+  if (line == 1 && text_.substr(0, 3) == kByteOrderMark) begin = 3;
   std::uint32_t end = line < static_cast<int>(line_starts_.size())
                           ? line_starts_[line] - 1
                           : static_cast<std::uint32_t>(text_.size());

@@ -41,21 +41,31 @@ class SourceFile {
   // ("cannot read 'a.scn': No such file or directory").
   // A file larger than `max_bytes` is not read: its text is empty and size() tells how large
   // it is (for a pipe, that it has more than max_bytes), so that LoadScene reports it.
+  // The path "-" reads standard input, named "<stdin>" in messages.
   static bool Read(const std::string& path, std::size_t max_bytes, std::optional<SourceFile>& out,
                    std::string& error);
+  // Reads an open descriptor (a file, a pipe, a terminal) as Read does; does not close it.
+  static bool ReadDescriptor(int fd, const std::string& name, std::size_t max_bytes,
+                             std::optional<SourceFile>& out, std::string& error);
 
   const std::string& name() const { return name_; }
   std::string_view text() const { return text_; }
   // Bytes in the file: the text's size, unless the file was too large to be read.
   std::uint64_t size() const { return size_; }
+  // False for a stream (a pipe) that was too large: it was read no further, and size() is
+  // only how much was read.
+  bool size_known() const { return size_known_; }
 
-  // Line and column of a byte offset (computed on demand: only printing needs them).
+  // Line and column of a byte offset (computed on demand: only printing needs them). A
+  // byte-order mark at the start of the file takes no column.
   LineColumn Locate(std::uint32_t offset) const;
   // The text of a 1-based line, without its line break.
   std::string_view Line(int line) const;
 
  private:
   void IndexLines() const;
+  static bool ReadStream(int fd, const std::string& name, std::size_t max_bytes,
+                         std::optional<SourceFile>& out, std::string& error);
 
   SourceFile(std::string name, void* mapping, std::size_t mapping_size, std::size_t size);
 
@@ -65,6 +75,7 @@ class SourceFile {
   std::size_t mapping_size_ = 0;
   std::string_view text_;
   std::uint64_t size_ = 0;
+  bool size_known_ = true;
   mutable std::vector<std::uint32_t> line_starts_;
   // The last position located: diagnostics come in order, so columns are counted onward
   // from it rather than from the start of the line (a long line with many errors).
