@@ -38,7 +38,9 @@ enum class ExprKind : std::uint8_t {
   kCall,
   kObject,
   kTransform,
-  kError,  // what the parser leaves where an expression could not be parsed
+  kVector,     // [x, y, z]
+  kComponent,  // v.x, v.y, v.z
+  kError,      // what the parser leaves where an expression could not be parsed
 };
 
 // Built-in functions and operators share one numbering for the evaluator.
@@ -65,6 +67,7 @@ enum class TransformKind : std::uint8_t { kTranslate, kRotate, kScale };
 struct Expr {
   ExprKind kind;
   Type type = Type::kError;  // checked
+  bool checked = false;      // checked: CheckExpr has been through it (it is checked once)
   Span span;
   const Value* constant = nullptr;  // checked: the value, when known before running
 };
@@ -127,7 +130,25 @@ struct TransformExpr : Expr {
   List<Expr*> by;
 };
 
-enum class StmtKind : std::uint8_t { kLet, kPut, kCall, kIf, kAmbient, kCamera };
+struct VectorExpr : Expr {
+  Expr* components[3];
+};
+struct ComponentExpr : Expr {
+  Expr* target;
+  std::uint8_t index;  // 0, 1, 2 for x, y, z
+};
+
+enum class StmtKind : std::uint8_t {
+  kLet,
+  kPut,
+  kCall,
+  kIf,
+  kAmbient,
+  kCamera,
+  kFor,
+  kReturn,
+  kInclude
+};
 
 struct Stmt {
   StmtKind kind;
@@ -157,6 +178,29 @@ struct CameraStmt : Stmt {
   ObjectExpr* block;
 };
 
+// for variable = from to to [step step] [do] body end
+struct ForStmt : Stmt {
+  Symbol variable;
+  Span variable_span;
+  Expr* from;
+  Expr* to;
+  Expr* step;   // nullptr: 1
+  bool broken;  // its header had a syntax error (reported): the variable's type is unknown
+  List<Stmt*> body;
+  Slot slot;                     // checked: the variable's
+  Type type = Type::kInt;        // checked: the variable's, entier or flottant
+  std::uint32_t frame_size = 0;  // checked, at the top level: slots its body needs
+};
+// return value (in a function)
+struct ReturnStmt : Stmt {
+  Expr* value;
+};
+// include "path" (top level); LoadScene reads the file.
+struct IncludeStmt : Stmt {
+  Symbol path;
+  Span path_span;
+};
+
 struct Parameter {
   Type type;
   Symbol name;
@@ -174,6 +218,10 @@ struct ProcDecl {
   List<Stmt*> body;
   bool broken = false;  // its header had a syntax error (reported): the body is not checked
   std::uint32_t frame_size = 0;  // checked: parameters and lets of one activation
+  bool is_function = false;      // 'func … : type': it returns a value and puts nothing
+  Type result = Type::kVoid;     // a function's result type
+  Span result_span;
+  bool checked = false;  // checked: its body has been checked (a call may then be folded)
 };
 
 // What the parser hands over for each top-level item: a definition or a statement.

@@ -33,7 +33,7 @@ const Value* Checker::Constant(Value value) {
 }
 
 void Checker::Bind(Symbol name, Span span, Type type, const Value* constant, Slot& slot) {
-  if (in_procedure_) {
+  if (in_procedure_ || loop_depth_ > 0) {
     slot = {Slot::Scope::kLocal, frame_size_++};
   } else {
     // Never stored: every top-level value is a constant (see Interpreter::Execute).
@@ -81,7 +81,7 @@ std::string Checker::Suggest(Symbol name, bool variables, bool procedures) {
   if (procedures) {
     for (const auto& [symbol, info] : procedures_) names.push_back(interner_.Name(symbol));
   } else if (!variables) {
-    for (Symbol s = kFirstFunction; s < kWellKnownCount; ++s) names.push_back(interner_.Name(s));
+    for (Symbol s = kFirstFunction; s < kEndFunctions; ++s) names.push_back(interner_.Name(s));
   }
   const std::string_view close = ClosestName(interner_.Name(name), names);
   return close.empty() ? "" : "; did you mean '" + std::string(close) + "'?";
@@ -128,10 +128,15 @@ void Checker::CheckProcedure(ProcDecl* procedure, ConstantPool& constants) {
   }
   // Parameters live in their own scope so that a 'let' in the body may shadow one.
   EnterScope();
-  CheckBlock(procedure->body);
+  if (procedure->is_function) {
+    CheckFunctionBody(procedure);
+  } else {
+    CheckBlock(procedure->body);
+  }
   LeaveScope();
   LeaveScope();
   procedure->frame_size = frame_size_;
+  procedure->checked = true;
   in_procedure_ = false;
 }
 
@@ -150,6 +155,7 @@ void Checker::CheckTopLevel(Stmt* statement, ConstantPool& constants) {
     seen = true;
     first = {statement->span.begin, statement->span.begin + (camera ? 6u : 7u)};
   }
+  frame_size_ = 0;  // slots of the loops of this statement
   CheckStatement(statement);
 }
 
@@ -162,11 +168,13 @@ void Checker::CheckStatement(Stmt* statement) {
     case StmtKind::kLet: {
       auto* let = static_cast<LetStmt*>(statement);
       const Type type = CheckExpr(let->value);
+      RebindsLoopVariable(let);
       Bind(let->name, let->name_span, type, let->value->constant, let->slot);
       return;
     }
     case StmtKind::kPut: {
       auto* put = static_cast<PutStmt*>(statement);
+      ImpureInFunction(put->span, "'put'");
       const Type type = CheckExpr(put->value);
       if (type != Type::kObject && type != Type::kError) {
         Report(DiagnosticKind::ObjectExpected, put->value->span,
@@ -213,6 +221,14 @@ void Checker::CheckStatement(Stmt* statement) {
     case StmtKind::kCamera:
       CheckObject(static_cast<CameraStmt*>(statement)->block);
       return;
+    case StmtKind::kFor:
+      CheckFor(static_cast<ForStmt*>(statement));
+      return;
+    case StmtKind::kReturn:
+      CheckReturn(static_cast<ReturnStmt*>(statement));
+      return;
+    case StmtKind::kInclude:
+      return;  // LoadScene reads the file
   }
 }
 
@@ -245,6 +261,12 @@ void Checker::CheckCallStatement(CallExpr* call) {
     ++forward_calls_seen_;
     return;
   }
+  if (it->second.decl->is_function) {
+    Report(DiagnosticKind::FunctionAsStatement, call->name_span,
+           name + " is a function: its value would be lost here; use it in an expression");
+    return;
+  }
+  if (ImpureInFunction(call->span, "a procedure")) return;
   CheckProcedureArguments(call, *it->second.decl);
 }
 
@@ -299,6 +321,9 @@ void Checker::Resolve(const ForwardCall& forward) {
         Report(DiagnosticKind::UnknownFunction, call->name_span,
                "unknown function " + name + Suggest(call->name, false, false));
       }
+    } else if (!forward.is_statement && it->second.decl->is_function) {
+      Report(DiagnosticKind::UnknownFunction, call->name_span,
+             "function " + name + " is used above its definition; define it before its first use");
     } else if (!forward.is_statement) {
       ReportNoValue(call);
     } else {
@@ -308,6 +333,8 @@ void Checker::Resolve(const ForwardCall& forward) {
 }
 
 Type Checker::CheckExpr(Expr* expr) {
+  if (expr->checked) return expr->type;
+  expr->checked = true;
   switch (expr->kind) {
     case ExprKind::kInteger:
       expr->type = Type::kInt;
@@ -344,6 +371,10 @@ Type Checker::CheckExpr(Expr* expr) {
       return CheckObject(static_cast<ObjectExpr*>(expr));
     case ExprKind::kTransform:
       return CheckTransform(static_cast<TransformExpr*>(expr));
+    case ExprKind::kVector:
+      return CheckVector(static_cast<VectorExpr*>(expr));
+    case ExprKind::kComponent:
+      return CheckComponent(static_cast<ComponentExpr*>(expr));
   }
   return expr->type;
 }
@@ -377,7 +408,7 @@ Type Checker::CheckUnary(UnaryExpr* unary) {
     unary->type = is_not ? Type::kBool : Type::kError;
     return unary->type;
   }
-  if (is_not ? operand != Type::kBool : !IsNumeric(operand)) {
+  if (is_not ? operand != Type::kBool : !IsNumeric(operand) && operand != Type::kVector) {
     Report(DiagnosticKind::OperandType, unary->span,
            "operator " + OperatorSpelling(unary->op) + " needs " +
                (is_not ? "a 'booleen'" : "a number") + ", found '" + TypeName(operand) + "'");
@@ -427,6 +458,8 @@ Type Checker::CheckBinary(BinaryExpr* binary) {
     if (!logical && !comparison) binary->type = Type::kError;
     return binary->type;
   }
+  if (left == Type::kVector || right == Type::kVector)
+    return CheckVectorBinary(binary, left, right);
   bool fits;
   const char* needs;
   if (logical) {
@@ -470,7 +503,9 @@ Type Checker::CheckCall(CallExpr* call) {
   const std::string name = Quoted(interner_.Name(call->name));
   if (!IsBuiltinFunction(call->name)) {
     const auto it = procedures_.find(call->name);
-    if (it != procedures_.end()) {
+    if (it != procedures_.end() && it->second.decl->is_function) {
+      return CheckFunctionCall(call, *it->second.decl);
+    } else if (it != procedures_.end()) {
       ReportNoValue(call);
     } else {
       forward_calls_.push_back({call, false});
@@ -488,10 +523,11 @@ Type Checker::CheckCall(CallExpr* call) {
   }
   for (std::uint32_t i = 0; i < call->arguments.size; ++i) {
     if (types[i] == Type::kError) return call->type;
-    if (!IsNumeric(types[i])) {
+    const bool vector = BuiltinParameterType(call->name, static_cast<int>(i)) == Type::kVector;
+    if (vector ? types[i] != Type::kVector : !IsNumeric(types[i])) {
       Report(DiagnosticKind::ArgumentType, call->arguments[i]->span,
-             "argument " + std::to_string(i + 1) + " of " + name + " must be a number, found '" +
-                 TypeName(types[i]) + "'");
+             "argument " + std::to_string(i + 1) + " of " + name + " must be " +
+                 (vector ? "a 'vecteur'" : "a number") + ", found '" + TypeName(types[i]) + "'");
       return call->type;
     }
   }
@@ -540,6 +576,22 @@ Type Checker::CheckObject(ObjectExpr* object) {
       for (Expr* value : property.values) CheckExpr(value);
       valid = false;  // the parser reported the problem
       continue;
+    }
+    if (spec.max_values == 3) {
+      PropertyValues checked{property.name, 3, {0, 0, 0}};
+      bool constant = true, fits = true;
+      if (CheckVectorValues(property.values, 3, checked.values, constant, fits)) {
+        for (int k = 0; fits && constant && k < 3; ++k) {
+          if (auto error = CheckPropertyValue(kind, property.name, interner_, checked.values[k])) {
+            Report(error->kind, property.values[0]->span, error->message);
+            fits = false;
+          }
+        }
+        valid = valid && fits;
+        all_constant = all_constant && constant;
+        if (value_count < std::size(values)) values[value_count++] = checked;
+        continue;
+      }
     }
     // A property takes exactly min or max values ('intensity': 1 or 3, not 2).
     if (property.values.size != spec.min_values && property.values.size != spec.max_values) {
@@ -612,6 +664,17 @@ Type Checker::CheckTransform(TransformExpr* transform) {
     valid = false;
   }
   const std::uint32_t expected = transform->transform == TransformKind::kScale ? 1 : 3;
+  double vector_by[3] = {0, 0, 0};
+  bool vector_constant = true, vector_valid = true;
+  if (expected == 3 &&
+      CheckVectorValues(transform->by, 3, vector_by, vector_constant, vector_valid)) {
+    if (vector_valid && vector_constant && valid && transform->target->constant) {
+      transform->constant = Constant(Value::Obj(std::make_shared<const Object>(ApplyTransform(
+          transform->transform, *transform->target->constant->object, {vector_by, 3}))));
+    }
+    if (!valid) transform->type = target == Type::kObject ? Type::kObject : Type::kError;
+    return transform->type;
+  }
   if (transform->by.size != expected) {
     if (transform->by.size > 0) {
       Report(DiagnosticKind::WrongValueCount,

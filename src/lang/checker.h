@@ -1,6 +1,8 @@
 #pragma once
 
 #include <deque>
+#include <functional>
+#include <optional>
 #include <unordered_map>
 #include <vector>
 
@@ -26,6 +28,11 @@ class Checker {
   // Resolves calls to procedures defined after them; reports those still unknown.
   void Finish();
 
+  // Runs a call of a user function whose arguments are constants, so that its value is a
+  // constant too (functions are pure); set by LoadScene. Without it such calls run later.
+  using FunctionEvaluator = std::function<std::optional<Diagnostic>(const CallExpr&, Value&)>;
+  void SetFunctionEvaluator(FunctionEvaluator evaluator) { evaluator_ = std::move(evaluator); }
+
   // True once some call waits for a later definition: what follows cannot run yet.
   bool has_forward_calls() const { return !forward_calls_.empty(); }
   // Calls to procedures not yet defined met so far (whether resolved since or not).
@@ -39,6 +46,7 @@ class Checker {
     Span span;
     const Value* constant;  // in constants_, or nullptr
     std::uint32_t depth;    // scope depth that made it
+    bool is_loop_variable = false;
   };
   struct ProcInfo {
     ProcDecl* decl;
@@ -72,6 +80,23 @@ class Checker {
   // "; did you mean 'x'?" among visible variables, or procedures, or (neither) functions.
   std::string Suggest(Symbol name, bool variables, bool procedures);
   const Value* Constant(Value value);
+
+  // The extensions (checker_extensions.cpp).
+  void CheckFor(ForStmt* loop);
+  void CheckReturn(ReturnStmt* statement);
+  // Reports a 'let' that rebinds the variable of an enclosing 'for'; true when it did.
+  bool RebindsLoopVariable(const LetStmt* let);
+  // Reports what a function may not do ('put', calling a procedure); true when it did.
+  bool ImpureInFunction(Span span, const char* what);
+  void CheckFunctionBody(ProcDecl* function);
+  Type CheckFunctionCall(CallExpr* call, ProcDecl& function);
+  Type CheckVector(VectorExpr* vector);
+  Type CheckComponent(ComponentExpr* component);
+  Type CheckVectorBinary(BinaryExpr* binary, Type left, Type right);
+  // A property or 'by' given one 'vecteur' for its three numbers: checks it and, when it is a
+  // constant, stores its components in `out`. False when `values` is not a single vector.
+  bool CheckVectorValues(List<Expr*> values, std::uint32_t wanted, double* out, bool& constant,
+                         bool& valid);
   Diagnostic& Report(DiagnosticKind kind, Span span, std::string message);
 
   const Interner& interner_;
@@ -90,6 +115,9 @@ class Checker {
   Span ambient_span_, camera_span_;
   bool has_ambient_ = false, has_camera_ = false;
   int suggestions_left_ = 100;
+  std::uint32_t loop_depth_ = 0;
+  ProcDecl* function_ = nullptr;  // the function whose body is being checked
+  FunctionEvaluator evaluator_;
   // While positive, errors about values (not names or types) are dropped: the expression
   // being checked never runs.
   int quiet_values_ = 0;

@@ -38,6 +38,8 @@ enum WellKnown : Symbol {
   kSymBool,
   kSymChaine,
   kSymString,
+  kSymVecteur,
+  kSymVector,
   // Built-in functions.
   kSymSin,
   kSymCos,
@@ -56,8 +58,19 @@ enum WellKnown : Symbol {
   kSymPow,
   kSymExp,
   kSymLog,
+  kSymDot,
+  kSymCross,
+  kSymNormalize,
+  kSymRandom,
+  kSymNoise,
+  // Words with a meaning in one place only, not reserved: 'for i = 1 to n step 2 do'.
+  kSymTo,
+  kSymStep,
+  kSymDo,
   kWellKnownCount
 };
+// Built-in functions are [kFirstFunction, kEndFunctions), and 'length' (also a property).
+inline constexpr Symbol kEndFunctions = kSymTo;
 inline constexpr Symbol kFirstFunction = kSymSin;
 inline constexpr Symbol kFirstType = kSymObjet;
 inline constexpr Symbol kFirstProperty = kSymCenter;

@@ -92,7 +92,7 @@ std::optional<Diagnostic> Interpreter::Run(const Stmt& statement) {
 void Interpreter::ExecuteBlock(List<Stmt*> statements) {
   for (const Stmt* statement : statements) {
     Execute(*statement);
-    if (failure_) return;
+    if (failure_ || returning_) return;
   }
 }
 
@@ -134,6 +134,15 @@ void Interpreter::Execute(const Stmt& statement) {
     case StmtKind::kCamera:
       EvaluateCamera(*static_cast<const CameraStmt&>(statement).block);
       return;
+    case StmtKind::kFor:
+      ExecuteFor(static_cast<const ForStmt&>(statement));
+      return;
+    case StmtKind::kReturn:
+      return_value_ = Evaluate(*static_cast<const ReturnStmt&>(statement).value);
+      returning_ = !failure_;
+      return;
+    case StmtKind::kInclude:
+      return;  // LoadScene has read the file
   }
 }
 
@@ -273,22 +282,20 @@ Value Interpreter::Evaluate(const Expr& expr) {
     }
     case ExprKind::kCall: {
       const auto& call = static_cast<const CallExpr&>(expr);
-      Value arguments[2];
-      for (std::uint32_t i = 0; i < call.arguments.size; ++i) {
-        arguments[i] = Evaluate(*call.arguments[i]);
-        if (failure_) return {};
-      }
-      Value result;
-      if (auto error =
-              CallBuiltin(call.name, interner_, {arguments, call.arguments.size}, result)) {
-        Fail(error->kind, expr.span, error->message);
-      }
-      return result;
+      return call.procedure ? CallFunction(call) : EvaluateBuiltin(call);
     }
     case ExprKind::kObject:
       return EvaluateObject(static_cast<const ObjectExpr&>(expr));
     case ExprKind::kTransform:
       return EvaluateTransform(static_cast<const TransformExpr&>(expr));
+    case ExprKind::kVector:
+      return EvaluateVector(static_cast<const VectorExpr&>(expr));
+    case ExprKind::kComponent: {
+      const auto& component = static_cast<const ComponentExpr&>(expr);
+      const Value target = Evaluate(*component.target);
+      if (failure_) return {};
+      return Value::Float(target.vector[component.index]);
+    }
     default:
       break;
   }
@@ -303,6 +310,18 @@ std::uint32_t Interpreter::EvaluateProperties(const ObjectExpr& object, Property
     PropertyValues& out = values[count++];
     out.name = property.name;
     out.count = static_cast<std::uint8_t>(property.values.size);
+    if (property.values.size == 1 && property.values[0]->type == Type::kVector) {
+      out.count = 3;
+      if (!EvaluateVectorInto(*property.values[0], out.values)) return 0;
+      for (int k = 0; k < 3; ++k) {
+        if (auto error =
+                CheckPropertyValue(object.object, property.name, interner_, out.values[k])) {
+          Fail(error->kind, property.values[0]->span, error->message);
+          return 0;
+        }
+      }
+      continue;
+    }
     for (std::uint32_t k = 0; k < property.values.size; ++k) {
       out.values[k] = EvaluateNumber(*property.values[k]);
       if (failure_) return 0;
@@ -333,6 +352,11 @@ Value Interpreter::EvaluateTransform(const TransformExpr& transform) {
   const Value target = Evaluate(*transform.target);
   if (failure_) return {};
   double by[3] = {0, 0, 0};
+  if (transform.by.size == 1 && transform.by[0]->type == Type::kVector) {
+    if (!EvaluateVectorInto(*transform.by[0], by)) return {};
+    return Value::Obj(std::make_shared<const Object>(
+        ApplyTransform(transform.transform, *target.object, {by, 3})));
+  }
   for (std::uint32_t k = 0; k < transform.by.size; ++k) {
     by[k] = EvaluateNumber(*transform.by[k]);
     if (failure_) return {};

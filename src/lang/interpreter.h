@@ -22,6 +22,9 @@ class Interpreter {
   // Runs one top-level statement. A run-time error ends the run: it comes back as a
   // diagnostic with a note for the calls on the way to it.
   std::optional<Diagnostic> Run(const Stmt& statement);
+  // Evaluates a checked call of a user function whose arguments are constants, for the
+  // checker (functions are pure, so such a call is a constant); a failure comes back as for Run.
+  std::optional<Diagnostic> EvaluateConstantCall(const CallExpr& call, Value& result);
 
  private:
   // Records the first run-time error; every caller returns as soon as failure_ is set.
@@ -45,6 +48,19 @@ class Interpreter {
   [[gnu::noinline]] void EvaluateCamera(const ObjectExpr& object);
   [[gnu::noinline]] Value EvaluateTransform(const TransformExpr& transform);
   scene::MaterialId Intern(const scene::Material& material);
+
+  // The extensions (interpreter_extensions.cpp).
+  [[gnu::noinline]] void ExecuteFor(const ForStmt& loop);
+  [[gnu::noinline]] Value CallFunction(const CallExpr& call);
+  [[gnu::noinline]] Value EvaluateBuiltin(const CallExpr& call);
+  [[gnu::noinline]] Value EvaluateVector(const VectorExpr& vector);
+  // The three numbers of a property or a 'by' given as one 'vecteur'.
+  bool EvaluateVectorInto(const Expr& expr, double* out);
+  // Ends the run after a loop's step of 0 (known only when the loop starts).
+  void FailZeroStep(const ForStmt& loop);
+
+  bool returning_ = false;  // a 'return' has run: blocks stop until the function call ends
+  Value return_value_;
 
   const Interner& interner_;
   const Limits& limits_;

@@ -29,6 +29,9 @@ void Load(const SourceFile& source, const Limits& limits, LoadResult& result) {
   Parser parser(source.text(), interner, sink, limits);
   Checker checker(interner, sink);
   Interpreter interpreter(interner, limits, scene);
+  checker.SetFunctionEvaluator([&interpreter](const CallExpr& call, Value& result) {
+    return interpreter.EvaluateConstantCall(call, result);
+  });
 
   // Items that ran are forgotten: their nodes live in `scratch`, reset after each. Items
   // that must wait (or that later checks point into) move to `kept`.

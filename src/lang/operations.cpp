@@ -47,6 +47,8 @@ const char* TypeName(Type type) {
       return "nothing";
     case Type::kString:
       return "chaine";
+    case Type::kVector:
+      return "vecteur";
   }
   return "?";
 }
@@ -93,7 +95,9 @@ std::string OperatorSpelling(Operator op) {
   return "?";
 }
 
-bool IsBuiltinFunction(Symbol name) { return name >= kFirstFunction && name < kWellKnownCount; }
+bool IsBuiltinFunction(Symbol name) {
+  return (name >= kFirstFunction && name < kEndFunctions) || name == kSymLength;
+}
 
 int BuiltinArity(Symbol name) {
   switch (name) {
@@ -101,17 +105,25 @@ int BuiltinArity(Symbol name) {
     case kSymPow:
     case kSymMin:
     case kSymMax:
+    case kSymDot:
+    case kSymCross:
       return 2;
+    case kSymNoise:
+      return 3;
     default:
       return 1;
   }
 }
 
 Type BuiltinResultType(Symbol name, std::span<const Type> arguments) {
-  for (Type t : arguments) {
-    if (!IsNumeric(t)) return Type::kError;
+  for (std::size_t i = 0; i < arguments.size(); ++i) {
+    if (!Accepts(BuiltinParameterType(name, static_cast<int>(i)), arguments[i]))
+      return Type::kError;
   }
   switch (name) {
+    case kSymCross:
+    case kSymNormalize:
+      return Type::kVector;
     case kSymFloor:
     case kSymCeil:
     case kSymRound:
@@ -129,6 +141,10 @@ Type BuiltinResultType(Symbol name, std::span<const Type> arguments) {
 std::optional<EvalError> ApplyUnary(Operator op, const Value& operand, Value& result) {
   if (op == Operator::kNot) {
     result = Value::Bool(!operand.boolean);
+    return std::nullopt;
+  }
+  if (operand.type == Type::kVector) {
+    result = Value::Vector(-operand.vector[0], -operand.vector[1], -operand.vector[2]);
     return std::nullopt;
   }
   if (operand.type == Type::kInt) {
@@ -165,6 +181,8 @@ std::optional<EvalError> ApplyBinary(Operator op, const Value& left, const Value
     default:
       break;
   }
+  if (left.type == Type::kVector || right.type == Type::kVector)
+    return ApplyVectorBinary(op, left, right, result);
   const bool integers = left.type == Type::kInt && right.type == Type::kInt;
   if (op >= Operator::kLess && op <= Operator::kGreaterEqual) {
     bool answer;
@@ -219,6 +237,8 @@ std::optional<EvalError> ApplyBinary(Operator op, const Value& left, const Value
 
 std::optional<EvalError> CallBuiltin(Symbol name, const Interner& interner,
                                      std::span<const Value> arguments, Value& result) {
+  if ((name >= kSymDot && name < kEndFunctions) || name == kSymLength)
+    return CallVectorBuiltin(name, arguments, result);
   // The function's name, for messages only.
   const auto what = [&] { return "'" + std::string(interner.Name(name)) + "'"; };
   const double x = arguments[0].AsNumber();

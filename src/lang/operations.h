@@ -30,6 +30,20 @@ std::optional<EvalError> ApplyBinary(Operator op, const Value& left, const Value
                                      Value& result);
 std::optional<EvalError> CallBuiltin(Symbol name, const Interner& interner,
                                      std::span<const Value> arguments, Value& result);
+// Vectors and the built-ins added after the seed's (operations_vector.cpp).
+// The type of `left op right` when one side is a 'vecteur' (kError when it has none).
+Type VectorBinaryType(Operator op, Type left, Type right);
+std::optional<EvalError> ApplyVectorBinary(Operator op, const Value& left, const Value& right,
+                                           Value& result);
+// The type the argument `index` of a built-in function must have: kFloat (a number) or kVector.
+Type BuiltinParameterType(Symbol name, int index);
+std::optional<EvalError> CallVectorBuiltin(Symbol name, std::span<const Value> arguments,
+                                           Value& result);
+// Uniform in [0, 1), a function of the seed's value only (random(3) == random(3.0)).
+double RandomOf(const Value& seed);
+// Perlin's gradient noise (2002), in about -1..1; 0 at every point of integer coordinates.
+double PerlinNoise(double x, double y, double z);
+
 // The spelling of an operator in messages: "'+'", "'and'".
 std::string OperatorSpelling(Operator op);
 

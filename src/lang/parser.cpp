@@ -65,6 +65,10 @@ bool StartsStatement(TokenKind kind) {
     case TokenKind::kProc:
     case TokenKind::kAmbient:
     case TokenKind::kCamera:
+    case TokenKind::kFor:
+    case TokenKind::kFunc:
+    case TokenKind::kReturn:
+    case TokenKind::kInclude:
       return true;
     default:
       return false;
@@ -84,6 +88,8 @@ bool OpensBlock(TokenKind kind) {
     case TokenKind::kIf:
     case TokenKind::kCamera:
     case TokenKind::kProc:
+    case TokenKind::kFor:
+    case TokenKind::kFunc:
       return true;
     default:
       return false;
@@ -244,7 +250,7 @@ List<T> Parser::PopList(std::vector<T>& stack, std::size_t mark) {
 bool Parser::Next(TopLevel& item) {
   item = {};
   while (!Check(TokenKind::kEof)) {
-    if (Check(TokenKind::kProc)) {
+    if (Check(TokenKind::kProc) || Check(TokenKind::kFunc)) {
       item.procedure = ParseProcedure();
     } else if (Check(TokenKind::kEnd) || Check(TokenKind::kElse) || Check(TokenKind::kThen)) {
       const Token stray = current_;
@@ -274,8 +280,10 @@ bool Parser::Next(TopLevel& item) {
 // param     -> TYPE IDENT
 ProcDecl* Parser::ParseProcedure() {
   const Span opener = current_.span;
+  const bool is_function = Check(TokenKind::kFunc);
   Advance();
   ProcDecl* proc = arena_->Make<ProcDecl>();
+  proc->is_function = is_function;
   proc->name = kNoName;
   proc->name_span = current_.span;
   if (IsReservedWord(current_.kind)) {
@@ -293,6 +301,7 @@ ProcDecl* Parser::ParseProcedure() {
   std::vector<Parameter> parameters;
   reserved_name_ = false;
   if (!proc->broken && !ParseParameters(parameters)) proc->broken = true;
+  if (!proc->broken && is_function && !ParseResultType(proc)) proc->broken = true;
   // A parameter named by a reserved word cannot be used in the body ('put light' starts a
   // light): checking the body would only report the consequences.
   const bool header_reported = reserved_name_;
@@ -307,7 +316,8 @@ ProcDecl* Parser::ParseProcedure() {
     panic_ = false;
   }
   proc->parameters = PopList(parameters, 0);
-  proc->body = ParseBlockBody(opener, "proc", /*top_level=*/false, /*allow_else=*/false);
+  proc->body = ParseBlockBody(opener, is_function ? "func" : "proc", /*top_level=*/false,
+                              /*allow_else=*/false);
   proc->broken = proc->broken || header_reported;
   proc->span = {opener.begin, previous_end_};
   return proc;
@@ -387,6 +397,10 @@ bool Parser::ParseParameters(std::vector<Parameter>& parameters) {
       case kSymString:
         parameter.type = Type::kString;
         break;
+      case kSymVecteur:
+      case kSymVector:
+        parameter.type = Type::kVector;
+        break;
       default: {
         std::string message = "unknown type '" + std::string(interner_.Name(type)) + "'";
         std::vector<std::string_view> names;
@@ -422,7 +436,7 @@ List<Stmt*> Parser::ParseBlockBody(Span opener, std::string_view name, bool top_
       if (stopped_at_else) *stopped_at_else = true;
       break;
     }
-    if (Check(TokenKind::kEof) || Check(TokenKind::kProc) ||
+    if (Check(TokenKind::kEof) || Check(TokenKind::kProc) || Check(TokenKind::kFunc) ||
         (Check(TokenKind::kElse) && !allow_else)) {
       if (Check(TokenKind::kElse)) {
         ErrorAt(DiagnosticKind::ExpectedStatement, current_.span,
@@ -447,6 +461,12 @@ List<Stmt*> Parser::ParseBlockBody(Span opener, std::string_view name, bool top_
 Stmt* Parser::ParseStatement(bool top_level) {
   const Span start = current_.span;
   switch (current_.kind) {
+    case TokenKind::kFor:
+      return ParseFor();
+    case TokenKind::kReturn:
+      return ParseReturn();
+    case TokenKind::kInclude:
+      return ParseInclude(top_level);
     case TokenKind::kLet: {
       Advance();
       auto* let = Node<LetStmt>(StmtKind::kLet, start);
@@ -622,7 +642,7 @@ Expr* Parser::ParseUnary() {
     unary->operand = operand;
     return unary;
   }
-  return ParsePrimary();
+  return ParsePostfix(ParsePrimary());
 }
 
 // primary -> INTEGER | FLOAT | "true" | "false" | "pi" | IDENT [ "(" args ")" ] | "(" expr ")"
@@ -658,6 +678,8 @@ Expr* Parser::ParsePrimary() {
       literal->value = token.symbol;
       return literal;
     }
+    case TokenKind::kLeftBracket:
+      return ParseVector();
     case TokenKind::kIdentifier: {
       Advance();
       if (Check(TokenKind::kLeftParen)) {

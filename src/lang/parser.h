@@ -11,6 +11,9 @@
 
 namespace lancer::lang {
 
+// The type a type name ('flottant', 'float', 'vecteur', …) names; false for any other name.
+bool TypeFromName(Symbol name, Type& type);
+
 // Recursive-descent parser with panic-mode recovery: after a syntax error it reports nothing
 // more until it has resynchronised at a statement boundary, so one mistake gives one message.
 // It hands out one top-level item at a time, so a caller can run and forget each statement.
@@ -59,6 +62,19 @@ class Parser {
   List<Expr*> ParseValueList();
   List<Expr*> ParseArguments();
   Expr* ErrorExpr(Span span);
+
+  // Grammar of the extensions (parser_extensions.cpp).
+  Stmt* ParseFor();
+  Stmt* ParseReturn();
+  Stmt* ParseInclude(bool top_level);
+  // ": type" after a function's parameters; false after a reported error.
+  bool ParseResultType(ProcDecl* function);
+  Expr* ParseVector();
+  // primary { "." ( "x" | "y" | "z" ) }
+  Expr* ParsePostfix(Expr* expr);
+  bool CheckWord(Symbol word) const {
+    return current_.kind == TokenKind::kIdentifier && current_.symbol == word;
+  }
 
   // Moves stack[mark…] into the arena as a list. The stacks are reused by every list, so
   // that parsing makes no heap allocation per node list.

@@ -56,6 +56,16 @@ class Parsed {
         const auto* t = static_cast<const TransformExpr*>(e);
         return "(transform " + Expr(t->target) + " by " + std::to_string(t->by.size) + ")";
       }
+      case ExprKind::kVector: {
+        const auto* v = static_cast<const VectorExpr*>(e);
+        return "[" + Expr(v->components[0]) + " " + Expr(v->components[1]) + " " +
+               Expr(v->components[2]) + "]";
+      }
+      case ExprKind::kComponent: {
+        const auto* c = static_cast<const ComponentExpr*>(e);
+        return "(." + std::string(1, static_cast<char>('x' + c->index)) + " " + Expr(c->target) +
+               ")";
+      }
       case ExprKind::kError:
         return "<error>";
     }
@@ -113,6 +123,73 @@ TEST(Parser, AStringIsAPrimary) {
   EXPECT_EQ(parsed.LetValue(0), "\"wood.png\"");
   EXPECT_EQ(parsed.LetValue(1), "\"a\tb\"");
   EXPECT_TRUE(parsed.sink().empty());
+}
+
+TEST(Parser, VectorsAndComponents) {
+  Parsed parsed("let v = [1, 2 + 3, -x]\nlet c = -v.y * 2\nlet d = [1, 2, 3].z");
+  EXPECT_EQ(parsed.LetValue(0), "[1 (+ 2 3) (- x)]");
+  // A component binds tighter than the unary minus.
+  EXPECT_EQ(parsed.LetValue(1), "(* (- (.y v)) 2)");
+  EXPECT_EQ(parsed.LetValue(2), "(.z [1 2 3])");
+  EXPECT_TRUE(parsed.sink().empty());
+}
+
+TEST(Parser, AVectorHasThreeComponents) {
+  Parsed parsed("let v = [1, 2]\nlet w = [1, 2, 3, 4]\nlet u = v.w");
+  ASSERT_EQ(parsed.sink().diagnostics().size(), 3u);
+  EXPECT_EQ(parsed.sink().diagnostics()[0].message, "a vector has 3 components, found 2");
+  EXPECT_EQ(parsed.sink().diagnostics()[1].message, "a vector has 3 components, found 4");
+  EXPECT_EQ(parsed.sink().diagnostics()[2].message,
+            "expected 'x', 'y' or 'z' after '.', found identifier 'w'");
+}
+
+TEST(Parser, ForLoopsWithAndWithoutStepAndDo) {
+  Parsed parsed(
+      "for i = 1 to 5 put o end\n"
+      "for x = 0 to 1 step 0.25 do put o end\n"
+      "for k = 10 to 1 step -1 do end");
+  ASSERT_EQ(parsed.items().size(), 3u);
+  EXPECT_TRUE(parsed.sink().empty());
+  const auto* first = static_cast<const ForStmt*>(parsed.items()[0].statement);
+  EXPECT_EQ(first->kind, StmtKind::kFor);
+  EXPECT_EQ(parsed.Expr(first->from), "1");
+  EXPECT_EQ(parsed.Expr(first->to), "5");
+  EXPECT_EQ(first->step, nullptr);
+  EXPECT_EQ(first->body.size, 1u);
+  const auto* second = static_cast<const ForStmt*>(parsed.items()[1].statement);
+  EXPECT_EQ(parsed.Expr(second->step), "0.25");
+  const auto* third = static_cast<const ForStmt*>(parsed.items()[2].statement);
+  EXPECT_EQ(parsed.Expr(third->step), "(- 1)");
+  EXPECT_EQ(third->body.size, 0u);
+}
+
+TEST(Parser, ABrokenLoopHeaderStillClosesWithItsEnd) {
+  Parsed parsed("for i = 1 until 5 put o end\nput o");
+  ASSERT_EQ(parsed.sink().diagnostics().size(), 1u);
+  EXPECT_EQ(parsed.sink().diagnostics()[0].message,
+            "expected 'to' after the first value of 'for', found identifier 'until'");
+  EXPECT_EQ(parsed.items().size(), 2u);
+}
+
+TEST(Parser, FunctionsHaveAResultType) {
+  Parsed parsed("func sq(flottant x) : flottant\n  return x * x\nend\nlet y = sq(2)");
+  ASSERT_EQ(parsed.items().size(), 2u);
+  EXPECT_TRUE(parsed.sink().empty());
+  const ProcDecl* function = parsed.items()[0].procedure;
+  ASSERT_NE(function, nullptr);
+  EXPECT_TRUE(function->is_function);
+  EXPECT_EQ(function->result, Type::kFloat);
+  ASSERT_EQ(function->body.size, 1u);
+  EXPECT_EQ(function->body[0]->kind, StmtKind::kReturn);
+}
+
+TEST(Parser, IncludeTakesAString) {
+  Parsed parsed("include \"colors.scn\"\ninclude colors");
+  ASSERT_EQ(parsed.items().size(), 1u);
+  EXPECT_EQ(parsed.items()[0].statement->kind, StmtKind::kInclude);
+  ASSERT_EQ(parsed.sink().diagnostics().size(), 1u);
+  EXPECT_EQ(parsed.sink().diagnostics()[0].message,
+            "expected a file name in quotes after 'include', found identifier 'colors'");
 }
 
 TEST(Parser, BothSpellingsOfTheLogicalOperators) {

@@ -13,9 +13,9 @@ namespace lancer::lang {
 // because of an earlier error (it is compatible with everything, so one mistake gives one
 // message). kVoid marks a procedure-call statement and the camera block,
 // which are not expressions.
-enum class Type : std::uint8_t { kError, kInt, kFloat, kBool, kObject, kVoid, kString };
+enum class Type : std::uint8_t { kError, kInt, kFloat, kBool, kObject, kVoid, kString, kVector };
 
-// The language's name of a type: 'entier', 'flottant', 'booleen', 'objet', 'chaine'.
+// The language's name of a type: 'entier', 'flottant', 'booleen', 'objet', 'chaine', 'vecteur'.
 const char* TypeName(Type type);
 // An 'entier' is accepted wherever a 'flottant' is expected, never the reverse.
 inline bool IsNumeric(Type t) { return t == Type::kInt || t == Type::kFloat || t == Type::kError; }
@@ -38,6 +38,7 @@ struct Value {
     double number;
     bool boolean;
     std::uint32_t text;  // a 'chaine': its interned symbol (lang/interner.h)
+    double vector[3];    // a 'vecteur'
   };
   std::shared_ptr<const Object> object;
 
@@ -64,6 +65,14 @@ struct Value {
     Value r;
     r.type = Type::kString;
     r.text = symbol;
+    return r;
+  }
+  static Value Vector(double x, double y, double z) {
+    Value r;
+    r.type = Type::kVector;
+    r.vector[0] = x;
+    r.vector[1] = y;
+    r.vector[2] = z;
     return r;
   }
   static Value Obj(std::shared_ptr<const Object> o) {

@@ -1,0 +1,137 @@
+// Running the extensions: 'for' loops, calls of user functions, vectors.
+#include <cmath>
+
+#include "base/big_stack.h"
+#include "lang/interpreter.h"
+#include "lang/operations.h"
+
+namespace lancer::lang {
+namespace {
+
+// Stack kept free below the deepest call, as for procedure calls.
+constexpr std::size_t kStackReserve = 256 * 1024;
+
+}  // namespace
+
+void Interpreter::FailZeroStep(const ForStmt& loop) {
+  Fail(DiagnosticKind::LoopStepZero, loop.step->span,
+       "the step of 'for' is 0: the loop would never end");
+}
+
+void Interpreter::ExecuteFor(const ForStmt& loop) {
+  // At the top level, the loop's variables live in a frame of their own at the stack's base.
+  if (calls_.empty() && stack_.size() < loop.frame_size) stack_.resize(loop.frame_size);
+  const Value from = Evaluate(*loop.from);
+  if (failure_) return;
+  const Value to = Evaluate(*loop.to);
+  if (failure_) return;
+  const Value step = loop.step ? Evaluate(*loop.step) : Value::Int(1);
+  if (failure_) return;
+  const std::size_t slot = frame_base_ + loop.slot.index;
+  if (loop.type == Type::kInt) {
+    const std::int64_t last = to.integer, stride = step.integer;
+    if (stride == 0) return FailZeroStep(loop);
+    for (std::int64_t i = from.integer; stride > 0 ? i <= last : i >= last;) {
+      if (!Step(loop.span)) return;
+      stack_[slot] = Value::Int(i);
+      ExecuteBlock(loop.body);
+      if (failure_ || returning_) return;
+      if (__builtin_add_overflow(i, stride, &i)) break;  // past the last entier
+    }
+    return;
+  }
+  const double first = from.AsNumber(), stride = step.AsNumber();
+  if (stride == 0) return FailZeroStep(loop);
+  // The k-th value is first + k * stride, not a running sum, so that no rounding accumulates;
+  // the slack lets 'for x = 0 to 1 step 0.1' reach 1 despite 0.1 not being exact.
+  const double count = std::floor((to.AsNumber() - first) / stride + 1e-9);
+  for (double k = 0; k <= count; ++k) {
+    if (!Step(loop.span)) return;
+    stack_[slot] = Value::Float(first + k * stride);
+    ExecuteBlock(loop.body);
+    if (failure_ || returning_) return;
+  }
+}
+
+Value Interpreter::CallFunction(const CallExpr& call) {
+  const ProcDecl& function = *call.procedure;
+  if (StackLeft() < kStackReserve) {
+    FailTooDeep(call, /*out_of_stack=*/true);
+    return {};
+  }
+  if (calls_.size() >= limits_.max_recursion_depth) {
+    FailTooDeep(call, /*out_of_stack=*/false);
+    return {};
+  }
+  const std::size_t base = stack_.size();
+  stack_.resize(base + function.frame_size);
+  for (std::uint32_t i = 0; i < call.arguments.size; ++i) {
+    Value argument = Evaluate(*call.arguments[i]);
+    if (failure_) {
+      stack_.resize(base);
+      return {};
+    }
+    if (function.parameters[i].type == Type::kFloat && argument.type == Type::kInt) {
+      argument = Value::Float(static_cast<double>(argument.integer));
+    }
+    stack_[base + i] = std::move(argument);
+  }
+  const std::size_t saved_base = frame_base_;
+  frame_base_ = base;
+  calls_.push_back(&call);
+  ExecuteBlock(function.body);
+  calls_.pop_back();
+  frame_base_ = saved_base;
+  stack_.resize(base);
+  if (failure_) return {};
+  returning_ = false;
+  Value result = std::move(return_value_);
+  return_value_ = Value();
+  if (function.result == Type::kFloat && result.type == Type::kInt) {
+    result = Value::Float(static_cast<double>(result.integer));
+  }
+  return result;
+}
+
+std::optional<Diagnostic> Interpreter::EvaluateConstantCall(const CallExpr& call, Value& result) {
+  result = CallFunction(call);
+  if (!failure_) return std::nullopt;
+  std::optional<Diagnostic> failure = std::move(failure_);
+  failure_.reset();
+  calls_.clear();
+  stack_.clear();
+  frame_base_ = 0;
+  returning_ = false;
+  return failure;
+}
+
+Value Interpreter::EvaluateBuiltin(const CallExpr& call) {
+  Value arguments[3];
+  for (std::uint32_t i = 0; i < call.arguments.size; ++i) {
+    arguments[i] = Evaluate(*call.arguments[i]);
+    if (failure_) return {};
+  }
+  Value result;
+  if (auto error = CallBuiltin(call.name, interner_, {arguments, call.arguments.size}, result)) {
+    Fail(error->kind, call.span, error->message);
+  }
+  return result;
+}
+
+Value Interpreter::EvaluateVector(const VectorExpr& vector) {
+  double components[3];
+  for (int i = 0; i < 3; ++i) {
+    components[i] = EvaluateNumber(*vector.components[i]);
+    if (failure_) return {};
+  }
+  return Value::Vector(components[0], components[1], components[2]);
+}
+
+bool Interpreter::EvaluateVectorInto(const Expr& expr, double* out) {
+  const Value value = Evaluate(expr);
+  if (failure_) return false;
+  for (int k = 0; k < 3; ++k) out[k] = value.vector[k];
+  return true;
+}
+
+}  // namespace lancer::lang
