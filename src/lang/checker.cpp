@@ -669,8 +669,13 @@ Type Checker::CheckTransform(TransformExpr* transform) {
   if (expected == 3 &&
       CheckVectorValues(transform->by, 3, vector_by, vector_constant, vector_valid)) {
     if (vector_valid && vector_constant && valid && transform->target->constant) {
-      transform->constant = Constant(Value::Obj(std::make_shared<const Object>(ApplyTransform(
-          transform->transform, *transform->target->constant->object, {vector_by, 3}))));
+      Object result;
+      if (auto error = ApplyTransform(transform->transform, *transform->target->constant->object,
+                                      {vector_by, 3}, result)) {
+        Report(error->kind, transform->keyword_span, error->message);
+        return transform->type;
+      }
+      transform->constant = Constant(Value::Obj(std::make_shared<const Object>(std::move(result))));
     }
     if (!valid) transform->type = target == Type::kObject ? Type::kObject : Type::kError;
     return transform->type;

@@ -352,12 +352,12 @@ Value Interpreter::EvaluateTransform(const TransformExpr& transform) {
   const Value target = Evaluate(*transform.target);
   if (failure_) return {};
   double by[3] = {0, 0, 0};
+  std::size_t count = transform.by.size;
   if (transform.by.size == 1 && transform.by[0]->type == Type::kVector) {
     if (!EvaluateVectorInto(*transform.by[0], by)) return {};
-    return Value::Obj(std::make_shared<const Object>(
-        ApplyTransform(transform.transform, *target.object, {by, 3})));
+    count = 3;
   }
-  for (std::uint32_t k = 0; k < transform.by.size; ++k) {
+  for (std::uint32_t k = 0; count == transform.by.size && k < transform.by.size; ++k) {
     by[k] = EvaluateNumber(*transform.by[k]);
     if (failure_) return {};
     if (transform.transform == TransformKind::kScale) {
@@ -368,8 +368,7 @@ Value Interpreter::EvaluateTransform(const TransformExpr& transform) {
     }
   }
   Object result;
-  if (auto error =
-          ApplyTransform(transform.transform, *target.object, {by, transform.by.size}, result)) {
+  if (auto error = ApplyTransform(transform.transform, *target.object, {by, count}, result)) {
     Fail(error->kind, transform.keyword_span, error->message);
     return {};
   }

@@ -406,8 +406,10 @@ bool Parser::ParseParameters(std::vector<Parameter>& parameters) {
         std::vector<std::string_view> names;
         for (Symbol s = kFirstType; s < kFirstFunction; ++s) names.push_back(interner_.Name(s));
         const std::string_view close = ClosestName(interner_.Name(type), names);
-        message += close.empty() ? "; the types are 'objet', 'flottant', 'entier' and 'booleen'"
-                                 : "; did you mean '" + std::string(close) + "'?";
+        message +=
+            close.empty()
+                ? "; the types are 'objet', 'flottant', 'entier', 'booleen', 'chaine' and 'vecteur'"
+                : "; did you mean '" + std::string(close) + "'?";
         // Reported, but parsing goes on: the type is simply unknown.
         sink_.Error(DiagnosticKind::UnknownType, parameter.type_span, std::move(message));
         parameter.type = Type::kError;
