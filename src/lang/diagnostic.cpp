@@ -219,24 +219,29 @@ std::string_view ClosestName(std::string_view name,
   // At most one edit per three characters: a one- or two-letter name has no plausible typo.
   std::string_view best;
   std::size_t best_distance = name.size() / 3 + 1;  // strictly below counts
-  std::vector<std::size_t> row;
+  std::vector<std::size_t> before, previous, row;
   for (std::string_view candidate : candidates) {
     if (candidate == name) continue;
     const std::size_t n = candidate.size();
     if ((n > name.size() ? n - name.size() : name.size() - n) >= best_distance) continue;
-    // Levenshtein distance, one row at a time.
+    // Edit distance with transpositions (optimal string alignment: 'ligth' is one edit from
+    // 'light'), one row at a time, keeping the two rows before.
+    before.assign(n + 1, 0);
+    previous.resize(n + 1);
     row.resize(n + 1);
-    for (std::size_t j = 0; j <= n; ++j) row[j] = j;
+    for (std::size_t j = 0; j <= n; ++j) previous[j] = j;
     for (std::size_t i = 1; i <= name.size(); ++i) {
-      std::size_t diagonal = row[0];
       row[0] = i;
       for (std::size_t j = 1; j <= n; ++j) {
-        const std::size_t above = row[j];
         const std::size_t cost = name[i - 1] == candidate[j - 1] ? 0 : 1;
-        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + cost});
-        diagonal = above;
+        row[j] = std::min({previous[j] + 1, row[j - 1] + 1, previous[j - 1] + cost});
+        if (i > 1 && j > 1 && name[i - 1] == candidate[j - 2] && name[i - 2] == candidate[j - 1])
+          row[j] = std::min(row[j], before[j - 2] + 1);
       }
+      std::swap(before, previous);
+      std::swap(previous, row);
     }
+    row.swap(previous);
     if (row[n] < best_distance) {
       best_distance = row[n];
       best = candidate;

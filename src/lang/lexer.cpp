@@ -282,6 +282,41 @@ std::size_t Lexer::Utf8Length(std::uint32_t* code_point) const {
   return Utf8Sequence(text_, pos_, code_point);
 }
 
+bool Lexer::SkipForeignSyntax() {
+  const char c = text_[pos_];
+  const char next = text_.data()[pos_ + 1];
+  const std::uint32_t begin = pos_;
+  const auto report = [&](std::uint32_t length, std::string message) {
+    const int habit = c == '/' ? 0 : c == ';' ? 1 : 2;
+    if (foreign_reported_[habit]) return;
+    foreign_reported_[habit] = true;
+    sink_.Error(DiagnosticKind::ForeignSyntax, {begin, begin + length}, std::move(message));
+  };
+  if (c == '/' && (next == '/' || next == '*')) {
+    // Read as the comment it was meant to be, so that nothing in it is checked.
+    if (next == '/') {
+      while (pos_ < text_.size() && text_[pos_] != '\n') ++pos_;
+    } else {
+      const std::size_t close = text_.find("*/", pos_ + 2);
+      pos_ = close == std::string_view::npos ? static_cast<std::uint32_t>(text_.size())
+                                             : static_cast<std::uint32_t>(close + 2);
+    }
+    report(2, std::string("'") + c + next + "' does not start a comment; comments start with '#'");
+    return true;
+  }
+  if (c == ';') {
+    ++pos_;
+    report(1, "a statement needs no ';' at its end; remove it (and every other ';')");
+    return true;
+  }
+  if (c == '{') {
+    ++pos_;
+    report(1, "blocks are not written with braces: a block is closed by 'end'");
+    return true;
+  }
+  return false;
+}
+
 Token Lexer::Next() {
   // Skip white space and comments.
   // The text is followed by a NUL byte (see the header), which belongs to no class: the scans
@@ -291,6 +326,8 @@ Token Lexer::Next() {
     if (ClassOf(c) & kSpace) {
       ++pos_;
       while (ClassOf(text_.data()[pos_]) & kSpace) ++pos_;
+    } else if (SkipForeignSyntax()) {
+      continue;
     } else if (c == '#') {
       while (pos_ < text_.size() && text_[pos_] != '\n') {
         // Comments are text too: their bytes must be UTF-8.
@@ -336,6 +373,14 @@ Token Lexer::Next() {
     return false;
   };
   switch (c) {
+    case '}':
+      // Read as the 'end' it stands for; the brace that opened it was reported.
+      if (!foreign_reported_[2]) {
+        foreign_reported_[2] = true;
+        sink_.Error(DiagnosticKind::ForeignSyntax, {begin, begin + 1},
+                    "blocks are not written with braces: a block is closed by 'end'");
+      }
+      return Make(TokenKind::kEnd, begin);
     case '(':
       return Make(TokenKind::kLeftParen, begin);
     case ')':

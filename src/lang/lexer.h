@@ -23,6 +23,9 @@ class Lexer {
   Token Make(TokenKind kind, std::uint32_t begin);
   Token Error(DiagnosticKind kind, std::uint32_t begin, std::string message);
   Token LexNumber(std::uint32_t begin);
+  // Habits from other languages ('//' and '/* */' comments, ';', '{'): reported once per
+  // file each, then skipped as if they were not there. True when something was skipped.
+  bool SkipForeignSyntax();
   Token LexIdentifier(std::uint32_t begin);
   // A string literal (lexer_string.cpp); pos_ is just past its opening quote.
   Token LexString(std::uint32_t begin);
@@ -37,6 +40,7 @@ class Lexer {
   DiagnosticSink& sink_;
   std::size_t max_identifier_length_;
   bool warned_comment_encoding_ = false;
+  bool foreign_reported_[3] = {false, false, false};  // '//' or '/*', ';', braces
 };
 
 }  // namespace lancer::lang

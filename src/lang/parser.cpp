@@ -1,5 +1,7 @@
 #include "lang/parser.h"
 
+#include <algorithm>
+
 #include "base/big_stack.h"
 #include "lang/properties.h"
 
@@ -168,15 +170,117 @@ Diagnostic* Parser::ErrorExpected(std::string_view what, const char* context) {
 
 void Parser::UnclosedBlock(Span opener, std::string_view name) {
   if (panic_) return;
-  // Only error paths count lines, so a plain scan is fine.
-  int line = 1;
-  for (std::uint32_t i = 0; i < opener.begin; ++i) line += text_[i] == '\n';
+  const int line = LineOf(opener.begin);
   // At the end of the file, point just past the last token rather than at trailing blank lines.
   const Span at = Check(TokenKind::kEof) ? Span{previous_end_, previous_end_} : current_.span;
   Diagnostic* error = ErrorAt(DiagnosticKind::UnclosedBlock, at,
                               "expected 'end' to close '" + std::string(name) + "' from line " +
                                   std::to_string(line) + ", found " + Describe(current_));
   if (error) error->notes.push_back({opener, "'" + std::string(name) + "' opened here"});
+}
+
+int Parser::LineOf(std::uint32_t offset) const {
+  // Only error paths count lines, so a plain scan is fine.
+  int line = 1;
+  for (std::uint32_t i = 0; i < offset; ++i) line += text_[i] == '\n';
+  return line;
+}
+
+std::uint32_t Parser::LineIndent(std::uint32_t offset) const {
+  std::uint32_t start = offset;
+  while (start > 0 && text_[start - 1] != '\n') --start;
+  std::uint32_t end = start;
+  while (end < offset && (text_[end] == ' ' || text_[end] == '\t')) ++end;
+  return end - start;
+}
+
+bool Parser::Respell(std::initializer_list<TokenKind> candidates) {
+  if (!Check(TokenKind::kIdentifier)) return false;
+  std::vector<std::string_view> words;
+  for (TokenKind kind : candidates) {
+    const std::string_view quoted = TokenKindSpelling(kind);
+    words.push_back(quoted.substr(1, quoted.size() - 2));
+  }
+  const std::string_view name = interner_.Name(current_.symbol);
+  const std::string_view close = ClosestName(name, words);
+  if (close.empty()) return false;
+  if (!panic_ && !abandoned_) {
+    sink_.Error(DiagnosticKind::UnknownKeyword, current_.span,
+                "unknown keyword '" + std::string(name) + "'; did you mean '" + std::string(close) +
+                    "'?");
+  }
+  current_.kind = KeywordKind(close);
+  return true;
+}
+
+void Parser::RespellStatementKeyword(bool in_block, bool allow_else) {
+  // A name followed by '(' is a call, by '=' an assignment: those are not misspelt keywords.
+  if (!Check(TokenKind::kIdentifier) || next_.kind == TokenKind::kLeftParen ||
+      next_.kind == TokenKind::kAssign) {
+    return;
+  }
+  if (Respell({TokenKind::kLet, TokenKind::kPut, TokenKind::kIf, TokenKind::kProc,
+               TokenKind::kAmbient, TokenKind::kCamera, TokenKind::kFor, TokenKind::kFunc,
+               TokenKind::kReturn, TokenKind::kInclude})) {
+    return;
+  }
+  if (in_block && (allow_else ? Respell({TokenKind::kEnd, TokenKind::kElse})
+                              : Respell({TokenKind::kEnd}))) {
+    return;
+  }
+}
+
+bool Parser::LooksLikeMisspeltBlock() const {
+  // An expression's name followed on the same line by a name or a block keyword is never
+  // valid, except a property value followed by the next property of the open block.
+  if (next_.kind == TokenKind::kLeftParen || next_.span.begin == next_.span.end) return false;
+  for (std::uint32_t i = current_.span.end; i < next_.span.begin; ++i) {
+    if (text_[i] == '\n' || text_[i] == '#') return false;
+  }
+  if (next_.kind == TokenKind::kIdentifier) {
+    for (std::size_t i = open_blocks_.size(); i-- > 0;) {
+      if (open_blocks_[i].object < 0) continue;
+      return !FindProperty(static_cast<ObjectKind>(open_blocks_[i].object), next_.symbol);
+    }
+    return true;
+  }
+  return OpensBlock(next_.kind) && next_.kind != TokenKind::kIf && next_.kind != TokenKind::kProc;
+}
+
+void Parser::OpenBlockAt(Span opener, std::string_view name, int object) {
+  open_blocks_.push_back({opener, name, LineIndent(opener.begin), object});
+}
+
+bool Parser::BelongsToEnclosingBlock() {
+  const std::size_t self = open_blocks_.size() - 1;
+  if (closing_for_ != kNoBlock) {
+    if (closing_for_ < self) return true;
+    closing_for_ = kNoBlock;  // this block is the one it closes
+    return false;
+  }
+  if (!(Check(TokenKind::kEnd) || Check(TokenKind::kElse)) || !AtLineStart()) return false;
+  const std::uint32_t indent = LineIndent(current_.span.begin);
+  const OpenBlock& inner = open_blocks_[self];
+  if (indent >= inner.indent) return false;
+  for (std::size_t i = self; i-- > 0;) {
+    const OpenBlock& outer = open_blocks_[i];
+    if (outer.indent < indent) return false;
+    if (outer.indent != indent || (Check(TokenKind::kElse) && outer.name != "if")) continue;
+    const std::string word(Check(TokenKind::kEnd) ? "end" : "else");
+    Diagnostic* error = ErrorAt(
+        DiagnosticKind::UnclosedBlock, current_.span,
+        "expected 'end' to close '" + std::string(inner.name) + "' from line " +
+            std::to_string(LineOf(inner.opener.begin)) + " before this '" + word +
+            "', which lines up with '" + std::string(outer.name) + "' from line " +
+            std::to_string(LineOf(outer.opener.begin)));
+    if (error) {
+      error->notes.push_back(
+          {inner.opener, "'" + std::string(inner.name) + "' opened here is never closed"});
+    }
+    closing_for_ = i;
+    return true;
+  }
+  return false;
 }
 
 bool Parser::Enter() {
@@ -250,22 +354,24 @@ List<T> Parser::PopList(std::vector<T>& stack, std::size_t mark) {
 bool Parser::Next(TopLevel& item) {
   item = {};
   while (!Check(TokenKind::kEof)) {
+    RespellStatementKeyword(/*in_block=*/false, /*allow_else=*/false);
     if (Check(TokenKind::kProc) || Check(TokenKind::kFunc)) {
       item.procedure = ParseProcedure();
+    } else if (Check(TokenKind::kEnd) && stray_openers_ > 0) {
+      // The 'end' of what a stray 'else' or 'then' seemed to open: already reported.
+      --stray_openers_;
+      Advance();
+      continue;
     } else if (Check(TokenKind::kEnd) || Check(TokenKind::kElse) || Check(TokenKind::kThen)) {
-      const Token stray = current_;
+      // A stray keyword opens nothing: one error, and the statements after it are read as
+      // the top-level statements they are.
+      const bool is_end = Check(TokenKind::kEnd);
       ErrorAt(DiagnosticKind::ExpectedStatement, current_.span,
-              Describe(current_) + " has no block to close here");
+              is_end ? Describe(current_) + " has no block to close here"
+                     : Describe(current_) + " without a matching 'if'");
+      if (!is_end) ++stray_openers_;
       Advance();
       panic_ = false;
-      // A stray 'else' or 'then' still heads statements up to an 'end': read them as a
-      // block (they are checked), so that its 'end' is not a second stray.
-      if (stray.kind != TokenKind::kEnd) {
-        const bool was_abandoned = abandoned_;
-        ParseBlockBody(stray.span, TokenKindSpelling(stray.kind).substr(1, 4), false, false);
-        abandoned_ = was_abandoned;
-      }
-      Synchronize();
       continue;
     } else {
       item.statement = ParseStatement(/*top_level=*/true);
@@ -432,7 +538,10 @@ List<Stmt*> Parser::ParseBlockBody(Span opener, std::string_view name, bool top_
     Leave();
     return {};
   }
+  OpenBlockAt(opener, name);
   for (;;) {
+    RespellStatementKeyword(/*in_block=*/true, allow_else);
+    if (BelongsToEnclosingBlock()) break;
     if (Match(TokenKind::kEnd)) break;
     if (allow_else && Check(TokenKind::kElse)) {
       if (stopped_at_else) *stopped_at_else = true;
@@ -453,6 +562,7 @@ List<Stmt*> Parser::ParseBlockBody(Span opener, std::string_view name, bool top_
     if (Stmt* statement = ParseStatement(top_level)) statement_stack_.push_back(statement);
     Synchronize();
   }
+  CloseBlock();
   Leave();
   return PopList(statement_stack_, mark);
 }
@@ -489,6 +599,7 @@ Stmt* Parser::ParseStatement(bool top_level) {
       Advance();
       auto* statement = Node<IfStmt>(StmtKind::kIf, start);
       statement->condition = ParseExpression();
+      Respell({TokenKind::kThen});
       if (!Expect(TokenKind::kThen, "after the condition of 'if'")) {
         // Read the branches all the same, so that the 'end' closes this 'if': skip what is
         // left of the condition, up to 'then' or the first statement.
@@ -594,7 +705,8 @@ Expr* Parser::ParseBinary(int min_precedence) {
   const auto leave_chain = [&] {
     for (; chain > 0; --chain) Leave();
   };
-  while (BinaryOf(current_.kind, info) && info.precedence >= min_precedence) {
+  while (BinaryOf(current_.kind, info) && info.precedence >= min_precedence &&
+         !(angle_vector_ > 0 && Check(TokenKind::kGreater))) {
     const Span op_span = current_.span;
     Advance();
     ++chain;
@@ -683,6 +795,11 @@ Expr* Parser::ParsePrimary() {
     case TokenKind::kLeftBracket:
       return ParseVector();
     case TokenKind::kIdentifier: {
+      if (LooksLikeMisspeltBlock() &&
+          Respell({TokenKind::kSphere, TokenKind::kPlane, TokenKind::kBox, TokenKind::kLight,
+                   TokenKind::kTranslate, TokenKind::kRotate, TokenKind::kScale})) {
+        return ParsePrimary();
+      }
       Advance();
       if (Check(TokenKind::kLeftParen)) {
         auto* call = Node<CallExpr>(ExprKind::kCall, token.span);
@@ -758,10 +875,25 @@ List<Expr*> Parser::ParseArguments() {
 // values -> expr { "," expr }
 List<Expr*> Parser::ParseValueList() {
   const std::size_t mark = expression_stack_.size();
+  const bool angled = Check(TokenKind::kLess);
+  if (angled) {
+    // POV-Ray's '<x, y, z>': said once, then read as the plain values it stands for.
+    const Span open = current_.span;
+    Advance();
+    if (!panic_) {
+      sink_.Error(DiagnosticKind::ForeignSyntax, open,
+                  "values are written 'x, y, z', without '<' and '>'");
+    }
+    ++angle_vector_;
+  }
   do {
     Expr* value = ParseExpression();
     expression_stack_.push_back(value);
   } while (!panic_ && Match(TokenKind::kComma));
+  if (angled) {
+    --angle_vector_;
+    Match(TokenKind::kGreater);
+  }
   return PopList(expression_stack_, mark);
 }
 
@@ -778,67 +910,27 @@ Expr* Parser::ParseObject(ObjectKind kind, Span opener) {
     Leave();
     return ErrorExpr(opener);
   }
+  OpenBlockAt(opener, ObjectKindName(kind), static_cast<int>(kind));
   const std::size_t mark = property_stack_.size();
   for (;;) {
+    if (BelongsToEnclosingBlock()) break;
     if (Match(TokenKind::kEnd)) {
       object->closed = true;
       break;
     }
+    // A name followed by '(' or '=' starts a statement, not a property: the block was left open.
+    if (Check(TokenKind::kIdentifier) &&
+        (next_.kind == TokenKind::kLeftParen || next_.kind == TokenKind::kAssign)) {
+      UnclosedBlock(opener, ObjectKindName(kind));
+      break;
+    }
+    if (Check(TokenKind::kIdentifier) && !FindProperty(kind, current_.symbol) &&
+        !StartsValueOnSameLine() && SuggestProperty(kind, current_.symbol).empty() &&
+        Respell({TokenKind::kEnd})) {
+      continue;
+    }
     if (Check(TokenKind::kIdentifier)) {
-      Property property{current_.symbol, current_.span, {}, false};
-      const bool known = FindProperty(kind, property.name) != nullptr;
-      if (!known && !panic_) {
-        std::vector<std::string_view> names;
-        for (const PropertySpec& spec : PropertiesOf(kind))
-          names.push_back(interner_.Name(spec.name));
-        const std::string_view close = ClosestName(interner_.Name(property.name), names);
-        std::string message = "unknown property '" + std::string(interner_.Name(property.name)) +
-                              "' in '" + ObjectKindName(kind) + "'";
-        if (!close.empty()) {
-          message += "; did you mean '" + std::string(close) + "'?";
-        } else {
-          message += "; it takes";
-          for (std::size_t i = 0; i < names.size(); ++i) {
-            message += (i == 0 ? " '" : (i + 1 == names.size() ? "' and '" : "', '"));
-            message += names[i];
-          }
-          message += "'";
-        }
-        sink_.Error(DiagnosticKind::UnknownProperty, property.name_span, std::move(message));
-        object->has_unknown_property = true;
-        // Its values are skipped quietly.
-        panic_ = true;
-      }
-      Advance();
-      // Every property takes a value, so what follows its name is one, even a name that
-      // spells a property ('radius radius' with a variable called radius).
-      if (Check(TokenKind::kEnd) || Check(TokenKind::kEof)) {
-        if (known) {
-          ErrorAt(DiagnosticKind::ExpectedExpression, current_.span,
-                  "expected a value for '" + std::string(interner_.Name(property.name)) +
-                      "', found " + Describe(current_));
-        }
-        property.broken = true;
-      } else {
-        property.values = ParseValueList();
-        property.broken = panic_;
-      }
-      if (known) property_stack_.push_back(property);
-      if (panic_) {
-        // Recover inside the block: skip to its next property or its 'end'.
-        int blocks = 0;
-        while (!Check(TokenKind::kEof)) {
-          if (blocks == 0 &&
-              (Check(TokenKind::kEnd) || StartsStatement(current_.kind) ||
-               (Check(TokenKind::kIdentifier) && FindProperty(kind, current_.symbol)))) {
-            break;
-          }
-          if (OpensBlock(current_.kind)) ++blocks;
-          if (Check(TokenKind::kEnd)) --blocks;
-          Advance();
-        }
-        panic_ = false;
-      }
+      ParseProperty(kind, *object);
       continue;
     }
     if (Check(TokenKind::kEof) || StartsStatement(current_.kind) || Check(TokenKind::kElse)) {
@@ -853,10 +945,106 @@ Expr* Parser::ParseObject(ObjectKind kind, Span opener) {
     }
     panic_ = false;
   }
+  CloseBlock();
   Leave();
   object->properties = PopList(property_stack_, mark);
   object->span = {opener.begin, previous_end_};
   return object;
+}
+
+bool Parser::StartsValueOnSameLine() const {
+  for (std::uint32_t i = current_.span.end; i < next_.span.begin; ++i) {
+    if (text_[i] == '\n' || text_[i] == '#') return false;
+  }
+  switch (next_.kind) {
+    case TokenKind::kInteger:
+    case TokenKind::kFloat:
+    case TokenKind::kIdentifier:
+    case TokenKind::kLeftParen:
+    case TokenKind::kMinus:
+    case TokenKind::kNot:
+    case TokenKind::kBang:
+    case TokenKind::kTrue:
+    case TokenKind::kFalse:
+    case TokenKind::kPi:
+    case TokenKind::kLess:
+      return true;
+    default:
+      return OpensBlock(next_.kind) && !StartsStatement(next_.kind);
+  }
+}
+
+std::string Parser::SuggestProperty(ObjectKind kind, Symbol name) const {
+  // Names other renderers use, and what Lancer calls them (when this block has that property).
+  static constexpr std::pair<std::string_view, std::string_view> kAliases[] = {
+      {"location", "position"}, {"sky", "up"},       {"diffuse", "kd"},    {"specular", "ks"},
+      {"reflection", "reflect"}, {"pigment", "color"}, {"rgb", "color"},     {"size", "length"},
+  };
+  const std::string_view spelled = interner_.Name(name);
+  std::vector<std::string_view> names;
+  for (const PropertySpec& spec : PropertiesOf(kind)) names.push_back(interner_.Name(spec.name));
+  for (const auto& [alias, ours] : kAliases) {
+    if (alias == spelled && std::find(names.begin(), names.end(), ours) != names.end()) {
+      return "; Lancer calls it '" + std::string(ours) + "'";
+    }
+  }
+  const std::string_view close = ClosestName(spelled, names);
+  return close.empty() ? "" : "; did you mean '" + std::string(close) + "'?";
+}
+
+// One `name values` line of a block at `object`; an unknown name is reported and its values
+// read all the same, so that the next property is checked too.
+void Parser::ParseProperty(ObjectKind kind, ObjectExpr& object) {
+  Property property{current_.symbol, current_.span, {}, false};
+  const bool known = FindProperty(kind, property.name) != nullptr;
+  if (!known && !panic_) {
+    std::string message = "unknown property '" + std::string(interner_.Name(property.name)) +
+                          "' in '" + ObjectKindName(kind) + "'";
+    const std::string suggestion = SuggestProperty(kind, property.name);
+    if (!suggestion.empty()) {
+      message += suggestion;
+    } else {
+      message += "; it takes";
+      const std::span<const PropertySpec> specs = PropertiesOf(kind);
+      for (std::size_t i = 0; i < specs.size(); ++i) {
+        message += (i == 0 ? " '" : (i + 1 == specs.size() ? "' and '" : "', '"));
+        message += interner_.Name(specs[i].name);
+      }
+      message += "'";
+    }
+    sink_.Error(DiagnosticKind::UnknownProperty, property.name_span, std::move(message));
+    object.has_unknown_property = true;
+  }
+  Advance();
+  // Every property takes a value, so what follows its name is one, even a name that
+  // spells a property ('radius radius' with a variable called radius).
+  if (Check(TokenKind::kEnd) || Check(TokenKind::kEof) || StartsStatement(current_.kind)) {
+    if (known) {
+      ErrorAt(DiagnosticKind::ExpectedExpression, current_.span,
+              "expected a value for '" + std::string(interner_.Name(property.name)) +
+                  "', found " + Describe(current_));
+    }
+    property.broken = true;
+  } else {
+    property.values = ParseValueList();
+    property.broken = panic_;
+  }
+  if (known) property_stack_.push_back(property);
+  if (panic_) {
+    // Recover inside the block: skip to its next property or its 'end'.
+    int blocks = 0;
+    while (!Check(TokenKind::kEof)) {
+      if (blocks == 0 &&
+          (Check(TokenKind::kEnd) || StartsStatement(current_.kind) ||
+           (Check(TokenKind::kIdentifier) && FindProperty(kind, current_.symbol)))) {
+        break;
+      }
+      if (OpensBlock(current_.kind)) ++blocks;
+      if (Check(TokenKind::kEnd)) --blocks;
+      Advance();
+    }
+    panic_ = false;
+  }
 }
 
 // transform -> ( "translate" | "rotate" | "scale" ) expr "by" expr { "," expr } "end"
@@ -873,18 +1061,24 @@ Expr* Parser::ParseTransform(TransformKind kind) {
     Leave();
     return ErrorExpr(opener);
   }
+  OpenBlockAt(opener, name);
   transform->target = ParseExpression();
   if (!panic_) {
+    Respell({TokenKind::kBy});
     if (Match(TokenKind::kBy)) {
       transform->by = ParseValueList();
-      if (!panic_ && !Match(TokenKind::kEnd)) UnclosedBlock(opener, name);
+      if (!panic_ && !BelongsToEnclosingBlock() && !Match(TokenKind::kEnd)) {
+        UnclosedBlock(opener, name);
+      }
     } else {
       ErrorExpected("'by'", (std::string("after the object of '") + name + "'").c_str());
     }
   }
+  CloseBlock();
   if (panic_) {
-    // The error is reported; this block's own 'end' must not look like a stray one.
-    SkipToEnd();
+    // The error is reported; this block's own 'end' must not look like a stray one (unless
+    // indentation gave that 'end' to an enclosing block).
+    if (closing_for_ == kNoBlock) SkipToEnd();
     panic_ = false;
     transform->type = Type::kError;
     Leave();

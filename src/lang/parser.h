@@ -1,5 +1,6 @@
 #pragma once
 
+#include <initializer_list>
 #include <vector>
 
 #include "base/arena.h"
@@ -40,6 +41,30 @@ class Parser {
   Diagnostic* ErrorExpected(std::string_view what, const char* context);
   std::string Describe(const Token& token) const;
   void UnclosedBlock(Span opener, std::string_view name);
+  // Misspelt keywords: when the identifier at current_ is a plausible typo of one of
+  // `candidates`, reports "did you mean" and turns the token into that keyword, so that
+  // parsing goes on as the user meant.
+  bool Respell(std::initializer_list<TokenKind> candidates);
+  // At a statement's start: a misspelt statement keyword (and 'end', 'else' in a block).
+  void RespellStatementKeyword(bool in_block, bool allow_else);
+  // Indentation-guided recovery (as rustc's for unclosed delimiters): an 'end' or 'else' that
+  // starts a line left of the innermost open block's line and lines up with an enclosing
+  // block belongs to that one. Reports the innermost block as the one never closed.
+  struct OpenBlock {
+    Span opener;
+    std::string_view name;
+    std::uint32_t indent;  // of the line that opens it
+    int object;            // the ObjectKind of an object block, or -1
+  };
+  // The name at current_ reads as a misspelt object or transform keyword ('sphre center').
+  bool LooksLikeMisspeltBlock() const;
+  void OpenBlockAt(Span opener, std::string_view name, int object = -1);
+  void CloseBlock() { open_blocks_.pop_back(); }
+  // True when the current 'end'/'else' closes an enclosing block (reported for the innermost
+  // one; the blocks between give way silently): the caller stops without consuming it.
+  bool BelongsToEnclosingBlock();
+  std::uint32_t LineIndent(std::uint32_t offset) const;
+  int LineOf(std::uint32_t offset) const;
   void Synchronize();
   void SkipToEnd();
   bool Enter();
@@ -59,6 +84,11 @@ class Parser {
   // The block after its keyword (at `opener`, the current token).
   Expr* ParseObject(ObjectKind kind, Span opener);
   Expr* ParseTransform(TransformKind kind);
+  void ParseProperty(ObjectKind kind, ObjectExpr& object);
+  // "; did you mean 'x'?" (or the name Lancer uses for another renderer's) for a property.
+  std::string SuggestProperty(ObjectKind kind, Symbol name) const;
+  // The token after current_ can start a value, on the same line.
+  bool StartsValueOnSameLine() const;
   List<Expr*> ParseValueList();
   List<Expr*> ParseArguments();
   Expr* ErrorExpr(Span span);
@@ -103,6 +133,15 @@ class Parser {
   bool reserved_name_ = false;  // ExpectName met a reserved word (and reported it)  // after
                                 // nesting-too-deep: the rest of the file is skipped
   std::size_t depth_ = 0;
+  std::vector<OpenBlock> open_blocks_;
+  // The open block an indentation-matched 'end' belongs to (blocks inside it give way).
+  static constexpr std::size_t kNoBlock = ~std::size_t{0};
+  std::size_t closing_for_ = kNoBlock;
+  // Stray 'else'/'then' at the top level: that many stray 'end's after them close nothing
+  // and say nothing more.
+  int stray_openers_ = 0;
+  // Inside '<…>' written as a vector: '>' ends the values instead of comparing.
+  int angle_vector_ = 0;
   std::vector<Expr*> expression_stack_;
   std::vector<Property> property_stack_;
   std::vector<Stmt*> statement_stack_;
