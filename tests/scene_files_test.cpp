@@ -131,24 +131,30 @@ Outcome Run(const fs::path& path, const Expectations& expectations) {
 void Rewrite(const fs::path& path, const Outcome& outcome, bool with_notes) {
   std::istringstream lines(ReadText(path));
   std::vector<std::string> out;
-  std::size_t error = 0, note = 0;
+  struct Marker {
+    std::string text;
+    const std::vector<std::string>* actual;
+    std::size_t used = 0;
+  };
+  Marker markers[] = {{"# expect-error: ", &outcome.errors},
+                      {"# expect-warning: ", &outcome.warnings},
+                      {"# expect-note: ", &outcome.notes}};
   for (std::string line; std::getline(lines, line);) {
-    for (const std::string marker : {"# expect-error: ", "# expect-note: "}) {
-      const std::size_t at = line.find(marker);
+    for (Marker& marker : markers) {
+      const std::size_t at = line.find(marker.text);
       if (at == std::string::npos) continue;
-      const bool is_error = marker[9] == 'e';
-      const std::vector<std::string>& actual = is_error ? outcome.errors : outcome.notes;
-      std::size_t& index = is_error ? error : note;
-      line =
-          index < actual.size() ? line.substr(0, at) + marker + actual[index] : line.substr(0, at);
-      ++index;
+      const std::vector<std::string>& actual = *marker.actual;
+      line = marker.used < actual.size() ? line.substr(0, at) + marker.text + actual[marker.used]
+                                         : line.substr(0, at);
+      ++marker.used;
     }
     out.push_back(line);
   }
-  for (; error < outcome.errors.size(); ++error)
-    out.push_back("# expect-error: " + outcome.errors[error]);
-  for (; with_notes && note < outcome.notes.size(); ++note)
-    out.push_back("# expect-note: " + outcome.notes[note]);
+  for (Marker& marker : markers) {
+    if (&marker == &markers[2] && !with_notes) continue;
+    for (; marker.used < marker.actual->size(); ++marker.used)
+      out.push_back(marker.text + (*marker.actual)[marker.used]);
+  }
   std::ofstream file(path, std::ios::binary | std::ios::trunc);
   for (const std::string& line : out) file << line << '\n';
 }
@@ -215,7 +221,7 @@ std::set<lang::DiagnosticKind> RunFolder(const std::string& folder, bool must_fa
     const bool matches = expected.ok == actual.ok && expected.errors == actual.errors &&
                          expected.warnings == actual.warnings &&
                          (!with_notes || expected.notes == actual.notes);
-    if (!matches && update && must_fail) {
+    if (!matches && update && expected.ok == actual.ok) {
       Rewrite(path, actual, with_notes);
       continue;
     }
@@ -244,7 +250,10 @@ TEST(SceneFiles, ExamplesAreValid) {
 // The catalogue names every diagnostic kind, in docs/language.md under headings
 // "### `kind-name`", and each one has an invalid scene that triggers it.
 TEST(SceneFiles, EveryCataloguedDiagnosticHasAScene) {
-  const std::set<lang::DiagnosticKind> triggered = RunFolder("invalid", /*must_fail=*/true);
+  // Errors come from the invalid scenes, warnings from valid ones (a warning does not fail).
+  std::set<lang::DiagnosticKind> triggered = RunFolder("invalid", /*must_fail=*/true);
+  const std::set<lang::DiagnosticKind> warned = RunFolder("valid", /*must_fail=*/false);
+  triggered.insert(warned.begin(), warned.end());
   const std::string doc = ReadText(SourceDir() / "docs" / "language.md");
   std::set<std::string> documented;
   std::istringstream lines(doc);
@@ -257,7 +266,7 @@ TEST(SceneFiles, EveryCataloguedDiagnosticHasAScene) {
     const std::string name(lang::KindName(kind));
     EXPECT_TRUE(documented.count(name)) << "docs/language.md does not document '" << name << "'";
     EXPECT_TRUE(triggered.count(kind))
-        << "no scene in tests/scenes/invalid triggers '" << name << "'";
+        << "no scene in tests/scenes triggers '" << name << "'";
     documented.erase(name);
   }
   for (const std::string& stale : documented) {

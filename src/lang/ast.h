@@ -217,6 +217,9 @@ struct ProcDecl {
   List<Parameter> parameters;
   List<Stmt*> body;
   bool broken = false;  // its header had a syntax error (reported): the body is not checked
+  // checked: its definition had an error, or uses one; a call to it does not run (silently:
+  // the error is reported where it is)
+  bool faulty = false;
   std::uint32_t frame_size = 0;  // checked: parameters and lets of one activation
   bool is_function = false;      // 'func … : type': it returns a value and puts nothing
   Type result = Type::kVoid;     // a function's result type

@@ -32,7 +32,8 @@ const Value* Checker::Constant(Value value) {
   return &pool_->back();
 }
 
-void Checker::Bind(Symbol name, Span span, Type type, const Value* constant, Slot& slot) {
+void Checker::Bind(Symbol name, Span span, Type type, const Value* constant, Slot& slot,
+                   bool broken) {
   if (in_procedure_ || loop_depth_ > 0) {
     slot = {Slot::Scope::kLocal, frame_size_++};
   } else {
@@ -44,7 +45,7 @@ void Checker::Bind(Symbol name, Span span, Type type, const Value* constant, Slo
     constant = &binding_constants_.back();
   }
   std::vector<Binding>& stack = bindings_[name];
-  const Binding binding{name, type, slot, span, constant, depth_};
+  const Binding binding{name, type, slot, span, constant, depth_, broken};
   if (!stack.empty() && stack.back().depth == depth_) {
     // A new 'let' of a name in the same scope shadows the old one for good.
     stack.back() = binding;
@@ -54,12 +55,44 @@ void Checker::Bind(Symbol name, Span span, Type type, const Value* constant, Slo
   }
 }
 
-void Checker::LeaveScope() {
+void Checker::LeaveScope(Span branch_end) {
   while (!undo_.empty() && undo_.back().second == depth_) {
-    bindings_[undo_.back().first].pop_back();
+    std::vector<Binding>& stack = bindings_[undo_.back().first];
+    gone_[undo_.back().first] = {stack.back().span, procedure_, branch_end};
+    stack.pop_back();
     undo_.pop_back();
   }
   --depth_;
+}
+
+bool Checker::ExplainUnknownName(Diagnostic& diagnostic, Symbol name, Symbol used_in) {
+  const std::string quoted = Quoted(interner_.Name(name));
+  if (const Binding* binding = Lookup(name); binding && binding->depth == 0 && used_in != kNoName) {
+    diagnostic.notes.push_back(
+        {binding->span, quoted + " is defined here, below the procedure: a procedure sees only "
+                                 "the top-level 'let's above it"});
+    return true;
+  }
+  const auto it = gone_.find(name);
+  if (it == gone_.end()) return false;
+  const GoneBinding& gone = it->second;
+  if (gone.procedure != kNoName && gone.procedure != used_in) {
+    diagnostic.notes.push_back(
+        {gone.span, quoted + " is a local of procedure " + Quoted(interner_.Name(gone.procedure)) +
+                        (used_in == kNoName
+                             ? ", not visible outside it"
+                             : ": a procedure sees only its parameters, its own 'let's and the "
+                               "top-level 'let's above it, not the variables of its callers")});
+    return true;
+  }
+  if (gone.branch_end.end > gone.branch_end.begin) {
+    diagnostic.notes.push_back(
+        {gone.span, quoted + " is defined here, inside an 'if' branch: it is visible only "
+                             "until the branch ends"});
+    diagnostic.notes.push_back({gone.branch_end, "the branch ends here"});
+    return true;
+  }
+  return false;
 }
 
 const Checker::Binding* Checker::Lookup(Symbol name) const {
@@ -89,6 +122,7 @@ std::string Checker::Suggest(Symbol name, bool variables, bool procedures) {
 
 void Checker::CheckProcedure(ProcDecl* procedure, ConstantPool& constants) {
   pool_ = &constants;
+  tainted_ = false;
   if (procedure->name == kNoName) return;
   const std::string_view name = interner_.Name(procedure->name);
   if (IsBuiltinFunction(procedure->name)) {
@@ -111,6 +145,7 @@ void Checker::CheckProcedure(ProcDecl* procedure, ConstantPool& constants) {
   // A broken header was reported; checking the body against it would only add noise.
   if (procedure->broken) return;
   in_procedure_ = true;
+  procedure_ = procedure->name;
   frame_size_ = 0;
   EnterScope();
   for (std::uint32_t i = 0; i < procedure->parameters.size; ++i) {
@@ -138,10 +173,12 @@ void Checker::CheckProcedure(ProcDecl* procedure, ConstantPool& constants) {
   procedure->frame_size = frame_size_;
   procedure->checked = true;
   in_procedure_ = false;
+  procedure_ = kNoName;
 }
 
 void Checker::CheckTopLevel(Stmt* statement, ConstantPool& constants) {
   pool_ = &constants;
+  tainted_ = false;
   if (statement->kind == StmtKind::kAmbient || statement->kind == StmtKind::kCamera) {
     const bool camera = statement->kind == StmtKind::kCamera;
     Span& first = camera ? camera_span_ : ambient_span_;
@@ -167,9 +204,16 @@ void Checker::CheckStatement(Stmt* statement) {
   switch (statement->kind) {
     case StmtKind::kLet: {
       auto* let = static_cast<LetStmt*>(statement);
+      const std::size_t errors = sink_.error_count();
+      const bool was_tainted = tainted_;
+      tainted_ = false;
       const Type type = CheckExpr(let->value);
       RebindsLoopVariable(let);
-      Bind(let->name, let->name_span, type, let->value->constant, let->slot);
+      // A top-level value is a constant: without one (an error in it), it cannot be used.
+      const bool broken = sink_.error_count() != errors || tainted_ || type == Type::kError ||
+                          (!in_procedure_ && loop_depth_ == 0 && !let->value->constant);
+      tainted_ = tainted_ || was_tainted;
+      Bind(let->name, let->name_span, type, let->value->constant, let->slot, broken);
       return;
     }
     case StmtKind::kPut: {
@@ -193,12 +237,14 @@ void Checker::CheckStatement(Stmt* statement) {
                std::string("the condition of 'if' must be a 'booleen', found '") + TypeName(type) +
                    "'");
       }
+      const Span end = {branch->span.end >= 3 ? branch->span.end - 3 : branch->span.end,
+                        branch->span.end};
       EnterScope();
       CheckBlock(branch->then_branch);
-      LeaveScope();
+      LeaveScope(end);
       EnterScope();
       CheckBlock(branch->else_branch);
-      LeaveScope();
+      LeaveScope(end);
       return;
     }
     case StmtKind::kAmbient: {
@@ -278,6 +324,7 @@ void Checker::CheckProcedureArguments(CallExpr* call, ProcDecl& procedure) {
     const auto plural = [](std::uint32_t n) {
       return std::to_string(n) + (n == 1 ? " argument" : " arguments");
     };
+    call->procedure = nullptr;  // a wrong call never runs
     Report(DiagnosticKind::WrongArgumentCount, call->span,
            name + " takes " + plural(procedure.parameters.size) + ", found " +
                std::to_string(call->arguments.size))
@@ -288,6 +335,7 @@ void Checker::CheckProcedureArguments(CallExpr* call, ProcDecl& procedure) {
     const Parameter& parameter = procedure.parameters[i];
     const Type found = call->arguments[i]->type;
     if (Accepts(parameter.type, found)) continue;
+    call->procedure = nullptr;  // a wrong call never runs
     Report(DiagnosticKind::ArgumentType, call->arguments[i]->span,
            "argument " + std::to_string(i + 1) + " of " + name + " must be '" +
                TypeName(parameter.type) + "', found '" + TypeName(found) + "'")
@@ -306,6 +354,11 @@ void Checker::ReportNoValue(const CallExpr* call) {
 void Checker::Finish() {
   for (const ForwardCall& forward : forward_calls_) Resolve(forward);
   forward_calls_.clear();
+  // Names unknown where they were used, that a definition further down explains.
+  for (const UnexplainedName& unexplained : unexplained_) {
+    ExplainUnknownName(sink_.at(unexplained.diagnostic), unexplained.name, unexplained.procedure);
+  }
+  unexplained_.clear();
 }
 
 void Checker::Resolve(const ForwardCall& forward) {
@@ -391,10 +444,16 @@ Type Checker::CheckName(NameExpr* name) {
     } else {
       message += Suggest(name->name, true, false);
     }
-    Report(DiagnosticKind::UnknownVariable, name->span, std::move(message));
+    const std::size_t index = sink_.diagnostics().size();
+    Diagnostic& error = Report(DiagnosticKind::UnknownVariable, name->span, std::move(message));
+    if (!ExplainUnknownName(error, name->name, procedure_) && unexplained_.size() < 100 &&
+        sink_.diagnostics().size() > index) {
+      unexplained_.push_back({index, name->name, procedure_});
+    }
     name->type = Type::kError;
     return name->type;
   }
+  if (binding->broken) tainted_ = true;
   name->slot = binding->slot;
   name->type = binding->type;
   name->constant = binding->constant;
@@ -502,6 +561,8 @@ Type Checker::CheckCall(CallExpr* call) {
   call->type = Type::kError;
   const std::string name = Quoted(interner_.Name(call->name));
   if (!IsBuiltinFunction(call->name)) {
+    // Reported now or when the file ends: either way the statement cannot run.
+    tainted_ = true;
     const auto it = procedures_.find(call->name);
     if (it != procedures_.end() && it->second.decl->is_function) {
       return CheckFunctionCall(call, *it->second.decl);
@@ -623,6 +684,11 @@ Type Checker::CheckObject(ObjectExpr* object) {
         valid = false;
       }
     }
+    if (valid && (property.name == kSymColor || property.name == kSymColour) &&
+        property.values.size == 3 && property.values[0]->constant &&
+        property.values[1]->constant && property.values[2]->constant) {
+      WarnUnitColour(checked.values, Join(property.name_span, property.values[2]->span));
+    }
     if (value_count < std::size(values)) values[value_count++] = checked;
   }
   for (const PropertySpec& spec : PropertiesOf(kind)) {
@@ -647,6 +713,19 @@ Type Checker::CheckObject(ObjectExpr* object) {
         Value::Obj(std::make_shared<const Object>(BuildObject(kind, {values, value_count}))));
   }
   return object->type;
+}
+
+void Checker::WarnUnitColour(const double rgb[3], Span span) {
+  if (!LooksLikeUnitColour(rgb)) return;
+  std::string scaled;
+  for (int i = 0; i < 3; ++i) {
+    scaled += (i ? ", " : "") + FormatNumber(Value::Float(rgb[i] * 255));
+  }
+  sink_.Warning(DiagnosticKind::ColourScale, span,
+                "colour " + FormatNumber(Value::Float(rgb[0])) + ", " +
+                    FormatNumber(Value::Float(rgb[1])) + ", " + FormatNumber(Value::Float(rgb[2])) +
+                    " looks like a 0..1 colour, but components are 0..255: it is almost black; "
+                    "did you mean " + scaled + "?");
 }
 
 Type Checker::CheckTransform(TransformExpr* transform) {

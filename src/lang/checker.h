@@ -33,6 +33,9 @@ class Checker {
   using FunctionEvaluator = std::function<std::optional<Diagnostic>(const CallExpr&, Value&)>;
   void SetFunctionEvaluator(FunctionEvaluator evaluator) { evaluator_ = std::move(evaluator); }
 
+  // True when the item just checked uses a definition that failed (a 'let' whose value had
+  // an error): it must not run, though it has no error of its own.
+  bool tainted() const { return tainted_; }
   // True once some call waits for a later definition: what follows cannot run yet.
   bool has_forward_calls() const { return !forward_calls_.empty(); }
   // Calls to procedures not yet defined met so far (whether resolved since or not).
@@ -46,7 +49,20 @@ class Checker {
     Span span;
     const Value* constant;  // in constants_, or nullptr
     std::uint32_t depth;    // scope depth that made it
+    bool broken = false;  // its value had an error: what uses it cannot run
     bool is_loop_variable = false;
+  };
+  // A binding whose scope has ended, kept to explain why a later use cannot see it.
+  struct GoneBinding {
+    Span span;
+    Symbol procedure;  // the procedure it was local to, or kNoName
+    Span branch_end;   // the 'end' of the 'if' whose branch made it, or empty
+  };
+  // An unknown name that a later definition may explain (a caller's local, a 'let' below).
+  struct UnexplainedName {
+    std::size_t diagnostic;  // index in the sink
+    Symbol name;
+    Symbol procedure;  // where it was used, or kNoName
   };
   struct ProcInfo {
     ProcDecl* decl;
@@ -72,10 +88,16 @@ class Checker {
   Type CheckTransform(TransformExpr* transform);
   // Checks that the values of a property (or, when `property` is ~0, of `what`) are numbers.
   bool CheckNumbers(List<Expr*> values, Symbol property, const char* what = "");
+  // Warns about a texture colour written on POV-Ray's 0..1 scale.
+  void WarnUnitColour(const double rgb[3], Span span);
 
-  void Bind(Symbol name, Span span, Type type, const Value* constant, Slot& slot);
+  void Bind(Symbol name, Span span, Type type, const Value* constant, Slot& slot,
+            bool broken = false);
   void EnterScope() { ++depth_; }
-  void LeaveScope();
+  // `branch_end`: the 'end' of the 'if' whose branch the scope is, or empty.
+  void LeaveScope(Span branch_end = {});
+  // Adds the note that says why an unknown name is not visible; false when nothing explains it.
+  bool ExplainUnknownName(Diagnostic& diagnostic, Symbol name, Symbol used_in);
   const Binding* Lookup(Symbol name) const;
   // "; did you mean 'x'?" among visible variables, or procedures, or (neither) functions.
   std::string Suggest(Symbol name, bool variables, bool procedures);
@@ -112,6 +134,10 @@ class Checker {
   std::uint32_t depth_ = 0;
   bool in_procedure_ = false;
   std::uint32_t frame_size_ = 0;
+  Symbol procedure_ = kNoName;  // the procedure being checked
+  bool tainted_ = false;
+  std::unordered_map<Symbol, GoneBinding> gone_;
+  std::vector<UnexplainedName> unexplained_;
   Span ambient_span_, camera_span_;
   bool has_ambient_ = false, has_camera_ = false;
   int suggestions_left_ = 100;

@@ -45,6 +45,7 @@ class DiagnosticSink {
   std::size_t error_count() const { return error_count_; }
   bool empty() const { return diagnostics_.empty(); }
   const std::vector<Diagnostic>& diagnostics() const { return diagnostics_; }
+  Diagnostic& at(std::size_t index) { return diagnostics_[index]; }
   // The diagnostics ordered by position (stable for equal positions).
   std::vector<Diagnostic> TakeSorted();
 

@@ -76,9 +76,23 @@ bool Interpreter::Step(Span span) {
   return false;
 }
 
+void Interpreter::Abandon() {
+  if (failure_) return;
+  failure_ = Diagnostic{};
+  abandoned_ = true;
+}
+
 std::optional<Diagnostic> Interpreter::Run(const Stmt& statement) {
   Execute(statement);
   if (!failure_) return std::nullopt;
+  if (abandoned_) {
+    abandoned_ = false;
+    failure_.reset();
+    calls_.clear();
+    stack_.clear();
+    frame_base_ = 0;
+    return std::nullopt;
+  }
   // A failure unwinds by returning (no exception: unwinding a very deep stack is slow, and
   // sanitizers mis-handle it); every frame has been popped on the way.
   std::optional<Diagnostic> failure = std::move(failure_);
@@ -173,6 +187,8 @@ void Interpreter::FailTooDeep(const CallExpr& call, bool out_of_stack) {
 }
 
 void Interpreter::Call(const CallExpr& call) {
+  // A call into a definition that failed (reported where it is) ends this statement quietly.
+  if (!call.procedure || call.procedure->faulty) return Abandon();
   const ProcDecl& procedure = *call.procedure;
   if (StackLeft() < kStackReserve) return FailTooDeep(call, /*out_of_stack=*/true);
   if (calls_.size() >= limits_.max_recursion_depth)
@@ -228,11 +244,42 @@ scene::MaterialId Interpreter::Intern(const scene::Material& material) {
   return id;
 }
 
+std::vector<Diagnostic> Interpreter::TakeWarnings() {
+  if (camera_after_puts_) {
+    std::erase_if(warnings_,
+                  [](const Diagnostic& d) { return d.kind == DiagnosticKind::BehindCamera; });
+  } else {
+    for (const auto& [begin, site] : put_sites_) {
+      if (site.all_behind) WarnBehind(site.span);
+    }
+  }
+  put_sites_.clear();
+  return std::move(warnings_);
+}
+
+void Interpreter::WarnBehind(Span span) {
+  warnings_.push_back({DiagnosticKind::BehindCamera,
+                       Severity::Warning,
+                       span,
+                       "what this 'put' places is entirely behind the camera, which looks along "
+                       "+z from the origin: it cannot be seen",
+                       {}});
+}
+
 void Interpreter::Put(const Object& object, Span span) {
   if (++objects_ > limits_.max_objects) {
     return Fail(DiagnosticKind::TooManyObjects, span,
                 "the scene puts more than " + std::to_string(limits_.max_objects) +
                     " shapes and lights (raise the limit with --max-objects)");
+  }
+  if (!camera_after_puts_ && !std::holds_alternative<scene::Light>(object.shape)) {
+    const bool behind = BehindCamera(object, scene_.camera);
+    if (calls_.empty()) {
+      if (behind) WarnBehind(span);
+    } else {
+      auto [site, added] = put_sites_.try_emplace(span.begin, PutSite{span, behind});
+      site->second.all_behind = site->second.all_behind && behind;
+    }
   }
   std::visit(
       [&](const auto& shape) {
@@ -346,6 +393,7 @@ void Interpreter::EvaluateCamera(const ObjectExpr& object) {
   const std::uint32_t count = EvaluateProperties(object, values);
   if (failure_) return;
   scene_.camera = BuildCamera({values, count});
+  camera_after_puts_ = camera_after_puts_ || objects_ > 0;
 }
 
 Value Interpreter::EvaluateTransform(const TransformExpr& transform) {

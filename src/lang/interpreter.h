@@ -1,6 +1,7 @@
 #pragma once
 
 #include <optional>
+#include <unordered_map>
 #include <vector>
 
 #include "lang/ast.h"
@@ -19,16 +20,20 @@ class Interpreter {
  public:
   Interpreter(const Interner& interner, const Limits& limits, scene::Scene& scene);
 
-  // Runs one top-level statement. A run-time error ends the run: it comes back as a
+  // Runs one top-level statement. A run-time error ends the statement: it comes back as a
   // diagnostic with a note for the calls on the way to it.
   std::optional<Diagnostic> Run(const Stmt& statement);
   // Evaluates a checked call of a user function whose arguments are constants, for the
   // checker (functions are pure, so such a call is a constant); a failure comes back as for Run.
   std::optional<Diagnostic> EvaluateConstantCall(const CallExpr& call, Value& result);
+  // The warnings of the whole run (a 'put' whose objects are all behind the camera).
+  std::vector<Diagnostic> TakeWarnings();
 
  private:
   // Records the first run-time error; every caller returns as soon as failure_ is set.
   void Fail(DiagnosticKind kind, Span span, std::string message);
+  // Ends the statement without an error of its own (it depends on one reported elsewhere).
+  void Abandon();
   // Counts one statement; false (and failed) past the limit.
   bool Step(Span span);
 
@@ -38,6 +43,7 @@ class Interpreter {
   // Rare statements, kept out of line so that Execute, on every level of a recursion, has a
   // small frame.
   [[gnu::noinline]] void Put(const Object& object, Span span);
+  void WarnBehind(Span span);
   [[gnu::noinline]] void ExecuteAmbient(const AmbientStmt& ambient);
   [[gnu::noinline]] void FailTooDeep(const CallExpr& call, bool out_of_stack);
   Value Evaluate(const Expr& expr);
@@ -69,8 +75,18 @@ class Interpreter {
   std::size_t frame_base_ = 0;
   std::vector<const CallExpr*> calls_;  // the calls in progress, outermost first
   std::optional<Diagnostic> failure_;
+  bool abandoned_ = false;  // failure_ is an Abandon(), not an error
   std::uint64_t steps_ = 0;
   std::uint64_t objects_ = 0;
+  // 'put's inside procedures run many times: each is warned about once, at the end, if all
+  // it placed was behind the camera (top-level ones run once, and are warned about at once).
+  struct PutSite {
+    Span span;
+    bool all_behind;
+  };
+  std::unordered_map<std::uint32_t, PutSite> put_sites_;
+  std::vector<Diagnostic> warnings_;
+  bool camera_after_puts_ = false;  // objects were placed before the camera was set
 
   // Open-addressing set of material ids (kNoMaterial = empty), keyed by the material's value:
   // a million distinct textures cost 8 bytes each here, not a map node each.

@@ -19,6 +19,23 @@ constexpr std::size_t kStackPerCall = 1024 * kStackScale;
 constexpr std::size_t kStackPerNesting = 2048 * kStackScale;
 constexpr std::size_t kBaseStack = (std::size_t{16} << 20) * kStackScale;
 
+// A correct scene that will draw nothing, or only by its ambient light.
+void WarnAboutTheWholeScene(const scene::Scene& scene, DiagnosticSink& sink) {
+  if (scene.ObjectCount() == 0) {
+    sink.Warning(DiagnosticKind::EmptyScene, {0, 0},
+                 "the scene puts no object: the picture will be empty");
+  } else if (scene.lights.empty()) {
+    sink.Warning(DiagnosticKind::NoLight, {0, 0},
+                 "the scene has objects but no light: only the ambient light will show them "
+                 "(add 'put light … end')");
+  }
+}
+
+bool IsLimit(DiagnosticKind kind) {
+  return kind == DiagnosticKind::TooManySteps || kind == DiagnosticKind::TooManyObjects ||
+         kind == DiagnosticKind::RecursionTooDeep;
+}
+
 void Load(const SourceFile& source, const Limits& limits, LoadResult& result) {
   DiagnosticSink sink;
   Interner interner;
@@ -39,38 +56,48 @@ void Load(const SourceFile& source, const Limits& limits, LoadResult& result) {
   auto scratch_constants = std::make_unique<ConstantPool>();
   std::vector<std::unique_ptr<ConstantPool>> kept_constants;
   std::vector<const Stmt*> waiting;
-  std::optional<Diagnostic> failure;
+  std::vector<Diagnostic> failures;
+  bool stopped = false;  // a limit was reached: nothing more runs
   const auto keep = [&] {
     scratch.GiveBlocksTo(kept);
     kept_constants.push_back(std::move(scratch_constants));
     scratch_constants = std::make_unique<ConstantPool>();
   };
-
+  // Every statement that checked cleanly runs, whatever errors other statements have: its
+  // run-time errors are reported in the same run. Only a limit stops the rest.
+  const auto run = [&](const Stmt& statement) {
+    if (stopped) return;
+    if (std::optional<Diagnostic> failure = interpreter.Run(statement)) {
+      stopped = IsLimit(failure->kind);
+      failures.push_back(std::move(*failure));
+    }
+  };
   // Runs the statements that waited, in order, once nothing they call is unknown.
   const auto run_waiting = [&] {
-    for (const Stmt* statement : waiting) {
-      if (failure) break;
-      failure = interpreter.Run(*statement);
-    }
+    for (const Stmt* statement : waiting) run(*statement);
     waiting.clear();
   };
 
   parser.SetArena(&scratch);
   TopLevel item;
-  while (parser.Next(item)) {
+  for (;;) {
+    const std::size_t errors_before = sink.error_count();
+    if (!parser.Next(item)) break;
     if (item.procedure) {
       checker.CheckProcedure(item.procedure, *scratch_constants);
+      item.procedure->faulty = item.procedure->broken || sink.error_count() != errors_before ||
+                               checker.tainted();
       keep();
       // Its definition may have been what the waiting statements called.
-      if (sink.error_count() == 0 && !failure && !checker.has_forward_calls()) run_waiting();
+      if (!checker.has_forward_calls()) run_waiting();
       continue;
     }
     const std::size_t forward_calls = checker.forward_calls_seen();
     checker.CheckTopLevel(item.statement, *scratch_constants);
-    const bool clean = sink.error_count() == 0 && !failure;
+    const bool clean = sink.error_count() == errors_before && !checker.tainted();
     // Statements run in order: once one waits, all that follow wait too.
     if (clean && !checker.has_forward_calls() && waiting.empty()) {
-      failure = interpreter.Run(*item.statement);
+      run(*item.statement);
       scratch.Reset();
       scratch_constants->clear();
     } else if (clean) {
@@ -84,11 +111,15 @@ void Load(const SourceFile& source, const Limits& limits, LoadResult& result) {
     }
   }
   checker.Finish();
-  if (sink.error_count() == 0 && !failure) run_waiting();
-  if (failure) {
-    Diagnostic& reported = sink.Error(failure->kind, failure->span, failure->message);
-    reported.notes = std::move(failure->notes);
+  run_waiting();
+  for (Diagnostic& failure : failures) {
+    Diagnostic& reported = sink.Error(failure.kind, failure.span, std::move(failure.message));
+    reported.notes = std::move(failure.notes);
   }
+  for (Diagnostic& warning : interpreter.TakeWarnings()) {
+    sink.Warning(warning.kind, warning.span, std::move(warning.message));
+  }
+  if (sink.error_count() == 0) WarnAboutTheWholeScene(scene, sink);
   if (sink.error_count() == 0) result.scene = std::move(scene);
   result.diagnostics = sink.TakeSorted();
 }

@@ -572,4 +572,31 @@ std::optional<EvalError> ApplyTransform(TransformKind kind, const Object& object
                        ", outside " + StoredRange(size) + " (the range of stored geometry)"};
 }
 
+bool LooksLikeUnitColour(const double rgb[3]) {
+  double largest = 0;
+  bool fractional = false;
+  for (int i = 0; i < 3; ++i) {
+    if (rgb[i] < 0 || rgb[i] > 1) return false;
+    largest = std::max(largest, rgb[i]);
+    fractional = fractional || (rgb[i] > 0 && rgb[i] < 1);
+  }
+  return fractional || largest == 1;
+}
+
+bool BehindCamera(const Object& object, const scene::Camera& camera) {
+  if (camera.angle >= kPi) return false;
+  // The eye is at the origin looking along +z: behind means z <= 0 everywhere.
+  if (const auto* sphere = std::get_if<scene::Sphere>(&object.shape)) {
+    return sphere->center.z + sphere->radius <= 0;
+  }
+  if (const auto* box = std::get_if<scene::Box>(&object.shape)) {
+    double reach = 0;  // half the box's extent along z
+    for (int axis = 0; axis < 3; ++axis) {
+      reach += std::abs(box->orientation.Column(axis).z) * box->lengths[axis] / 2;
+    }
+    return box->center.z + reach <= 0;
+  }
+  return false;
+}
+
 }  // namespace lancer::lang

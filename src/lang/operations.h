@@ -62,6 +62,12 @@ struct PropertyValues {
 
 // Builds a shape or light from checked property values (texture defaults apply).
 Object BuildObject(ObjectKind kind, std::span<const PropertyValues> properties);
+// A colour that reads as POV-Ray's 0..1 scale: every component within 0..1, and some
+// fractional or the largest exactly 1 (black, 0, 0, 0, is meant as it is).
+bool LooksLikeUnitColour(const double rgb[3]);
+// True when every point of the shape is behind the camera's eye (a plane or a light never is;
+// neither is anything for a camera that sees all around, angle >= pi).
+bool BehindCamera(const Object& object, const scene::Camera& camera);
 scene::Camera BuildCamera(std::span<const PropertyValues> properties);
 // Applies a transformation to an object into `result`; `by` holds 3 values (1 for scale),
 // checked. An error when the transformed shape leaves the range of stored geometry (a
