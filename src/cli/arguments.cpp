@@ -77,6 +77,13 @@ bool Arguments::FrontEndOption(FrontEndOptions& options) {
       options.color = lang::ColorMode::Never;
     else
       Fail("--color takes 'auto', 'always' or 'never', found '" + value + "'");
+  } else if (Option("--warnings", &value)) {
+    if (value == "error")
+      options.warnings_as_errors = true;
+    else if (value == "warn")
+      options.warnings_as_errors = false;
+    else
+      Fail("--warnings takes 'warn' or 'error', found '" + value + "'");
   } else if (Option("--format", &value)) {
     if (value == "json")
       options.json = true;

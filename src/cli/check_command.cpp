@@ -18,6 +18,7 @@ constexpr const char* kCheckUsage =
     "  --format=text|json     diagnostics as text on stderr (default) or a JSON array on stdout\n"
     "  --dump                 after the ok line, print the evaluated scene (the canonical text\n"
     "                         of docs/language.md, 'The scene dump') on stdout\n"
+    "  --warnings=warn|error  report warnings as warnings (default) or as errors (exit 1)\n"
     "  --color=auto|always|never\n"
     "                         colour the diagnostics (auto: on a terminal, unless NO_COLOR is "
     "set)\n"
@@ -72,7 +73,7 @@ int CheckCommand(const std::vector<std::string>& argument_list) {
       continue;
     }
     const lang::SourceFile& source = *file;
-    const lang::LoadResult result = lang::LoadScene(source, options.limits);
+    const lang::LoadResult result = Load(source, options);
     if (options.json) {
       lang::AppendJson(source, result.diagnostics, json, first);
     } else {

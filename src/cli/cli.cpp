@@ -27,6 +27,18 @@ constexpr const char* kUsage =
 
 }  // namespace
 
+lang::LoadResult Load(const lang::SourceFile& source, const FrontEndOptions& options) {
+  lang::LoadResult result = lang::LoadScene(source, options.limits);
+  if (!options.warnings_as_errors) return result;
+  for (lang::Diagnostic& diagnostic : result.diagnostics) {
+    if (diagnostic.severity != lang::Severity::Warning) continue;
+    diagnostic.severity = lang::Severity::Error;
+    diagnostic.message += " [--warnings=error]";
+    result.scene.reset();
+  }
+  return result;
+}
+
 void PrintDiagnostics(const lang::SourceFile& source,
                       const std::vector<lang::Diagnostic>& diagnostics,
                       const FrontEndOptions& options) {

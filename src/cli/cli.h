@@ -22,7 +22,11 @@ struct FrontEndOptions {
   lang::Limits limits;
   lang::ColorMode color = lang::ColorMode::Auto;
   bool json = false;
+  bool warnings_as_errors = false;  // --warnings=error
 };
+
+// LoadScene with the options: under --warnings=error a warning is an error (and no scene).
+lang::LoadResult Load(const lang::SourceFile& source, const FrontEndOptions& options);
 
 // Prints the diagnostics of one file to stderr (text) or appends them to `json`.
 void PrintDiagnostics(const lang::SourceFile& source,

@@ -196,7 +196,7 @@ int RenderCommand(const std::vector<std::string>& argument_list) {
     // The source text is dropped at the end of this block, before rendering: only
     // diagnostics need it.
     const lang::SourceFile& source = *file;
-    lang::LoadResult result = lang::LoadScene(source, front_end.limits);
+    lang::LoadResult result = Load(source, front_end);
     if (!result.scene) {
       if (front_end.json) {
         std::string json = "[";
