@@ -210,13 +210,15 @@ TEST_F(Cli, CheckDumpIsTextOnly) {
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_EQ(run.err,
             "lancer check: --dump prints text: it cannot be combined with --format=json\n");
+}
+
 TEST_F(Cli, WarningsKeepExitZeroUnlessWarningsAreErrors) {
   const std::string scene = Write("dim.scn",
                                   "put light rotation 0,0,0 intensity 1 end\n"
                                   "put sphere center 0,0,5 radius 1 color 1, 0.5, 0 end\n");
   const Result warned = Lancer({"check", "--color=never", scene});
   EXPECT_EQ(warned.exit_code, 0);
-  EXPECT_NE(warned.err.find(scene + ":2:36: warning: colour 1, 0.5, 0 looks like a 0..1 colour"),
+  EXPECT_NE(warned.err.find(scene + ":2:34: warning: colour 1, 0.5, 0 looks like a 0..1 colour"),
             std::string::npos)
       << warned.err;
   EXPECT_EQ(warned.out, scene + ": ok (1 object, 1 light)\n");
@@ -226,7 +228,7 @@ TEST_F(Cli, WarningsKeepExitZeroUnlessWarningsAreErrors) {
   EXPECT_NE(json.out.find("colour-scale"), std::string::npos) << json.out;
   const Result strict = Lancer({"check", "--color=never", "--warnings=error", scene});
   EXPECT_EQ(strict.exit_code, 1);
-  EXPECT_NE(strict.err.find(":2:36: error: colour 1, 0.5, 0"), std::string::npos) << strict.err;
+  EXPECT_NE(strict.err.find(":2:34: error: colour 1, 0.5, 0"), std::string::npos) << strict.err;
   EXPECT_EQ(strict.out, "");
   const Result render = Lancer({"render", "--warnings=error", scene, "-o",
                                 (dir_ / "dim.png").string(), "--width", "8", "--height", "6"});

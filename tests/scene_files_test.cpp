@@ -265,8 +265,7 @@ TEST(SceneFiles, EveryCataloguedDiagnosticHasAScene) {
   for (lang::DiagnosticKind kind : lang::AllKinds()) {
     const std::string name(lang::KindName(kind));
     EXPECT_TRUE(documented.count(name)) << "docs/language.md does not document '" << name << "'";
-    EXPECT_TRUE(triggered.count(kind))
-        << "no scene in tests/scenes triggers '" << name << "'";
+    EXPECT_TRUE(triggered.count(kind)) << "no scene in tests/scenes triggers '" << name << "'";
     documented.erase(name);
   }
   for (const std::string& stale : documented) {

@@ -78,11 +78,11 @@ bool Checker::ExplainUnknownName(Diagnostic& diagnostic, Symbol name, Symbol use
   const GoneBinding& gone = it->second;
   if (gone.procedure != kNoName && gone.procedure != used_in) {
     diagnostic.notes.push_back(
-        {gone.span, quoted + " is a local of procedure " + Quoted(interner_.Name(gone.procedure)) +
-                        (used_in == kNoName
-                             ? ", not visible outside it"
-                             : ": a procedure sees only its parameters, its own 'let's and the "
-                               "top-level 'let's above it, not the variables of its callers")});
+        {gone.span,
+         quoted + " is a local of procedure " + Quoted(interner_.Name(gone.procedure)) +
+             (used_in == kNoName ? ", not visible outside it"
+                                 : ": a procedure sees only its parameters, its own 'let's and the "
+                                   "top-level 'let's above it, not the variables of its callers")});
     return true;
   }
   if (gone.branch_end.end > gone.branch_end.begin) {
@@ -685,8 +685,8 @@ Type Checker::CheckObject(ObjectExpr* object) {
       }
     }
     if (valid && (property.name == kSymColor || property.name == kSymColour) &&
-        property.values.size == 3 && property.values[0]->constant &&
-        property.values[1]->constant && property.values[2]->constant) {
+        property.values.size == 3 && property.values[0]->constant && property.values[1]->constant &&
+        property.values[2]->constant) {
       WarnUnitColour(checked.values, Join(property.name_span, property.values[2]->span));
     }
     if (value_count < std::size(values)) values[value_count++] = checked;
@@ -725,7 +725,8 @@ void Checker::WarnUnitColour(const double rgb[3], Span span) {
                 "colour " + FormatNumber(Value::Float(rgb[0])) + ", " +
                     FormatNumber(Value::Float(rgb[1])) + ", " + FormatNumber(Value::Float(rgb[2])) +
                     " looks like a 0..1 colour, but components are 0..255: it is almost black; "
-                    "did you mean " + scaled + "?");
+                    "did you mean " +
+                    scaled + "?");
 }
 
 Type Checker::CheckTransform(TransformExpr* transform) {

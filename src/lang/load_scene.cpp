@@ -85,8 +85,8 @@ void Load(const SourceFile& source, const Limits& limits, LoadResult& result) {
     if (!parser.Next(item)) break;
     if (item.procedure) {
       checker.CheckProcedure(item.procedure, *scratch_constants);
-      item.procedure->faulty = item.procedure->broken || sink.error_count() != errors_before ||
-                               checker.tainted();
+      item.procedure->faulty =
+          item.procedure->broken || sink.error_count() != errors_before || checker.tainted();
       keep();
       // Its definition may have been what the waiting statements called.
       if (!checker.has_forward_calls()) run_waiting();

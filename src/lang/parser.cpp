@@ -205,9 +205,9 @@ bool Parser::Respell(std::initializer_list<TokenKind> candidates) {
   const std::string_view close = ClosestName(name, words);
   if (close.empty()) return false;
   if (!panic_ && !abandoned_) {
-    sink_.Error(DiagnosticKind::UnknownKeyword, current_.span,
-                "unknown keyword '" + std::string(name) + "'; did you mean '" + std::string(close) +
-                    "'?");
+    sink_.Error(
+        DiagnosticKind::UnknownKeyword, current_.span,
+        "unknown keyword '" + std::string(name) + "'; did you mean '" + std::string(close) + "'?");
   }
   current_.kind = KeywordKind(close);
   return true;
@@ -224,8 +224,8 @@ void Parser::RespellStatementKeyword(bool in_block, bool allow_else) {
                TokenKind::kReturn, TokenKind::kInclude})) {
     return;
   }
-  if (in_block && (allow_else ? Respell({TokenKind::kEnd, TokenKind::kElse})
-                              : Respell({TokenKind::kEnd}))) {
+  if (in_block &&
+      (allow_else ? Respell({TokenKind::kEnd, TokenKind::kElse}) : Respell({TokenKind::kEnd}))) {
     return;
   }
 }
@@ -267,12 +267,12 @@ bool Parser::BelongsToEnclosingBlock() {
     if (outer.indent < indent) return false;
     if (outer.indent != indent || (Check(TokenKind::kElse) && outer.name != "if")) continue;
     const std::string word(Check(TokenKind::kEnd) ? "end" : "else");
-    Diagnostic* error = ErrorAt(
-        DiagnosticKind::UnclosedBlock, current_.span,
-        "expected 'end' to close '" + std::string(inner.name) + "' from line " +
-            std::to_string(LineOf(inner.opener.begin)) + " before this '" + word +
-            "', which lines up with '" + std::string(outer.name) + "' from line " +
-            std::to_string(LineOf(outer.opener.begin)));
+    Diagnostic* error =
+        ErrorAt(DiagnosticKind::UnclosedBlock, current_.span,
+                "expected 'end' to close '" + std::string(inner.name) + "' from line " +
+                    std::to_string(LineOf(inner.opener.begin)) + " before this '" + word +
+                    "', which lines up with '" + std::string(outer.name) + "' from line " +
+                    std::to_string(LineOf(outer.opener.begin)));
     if (error) {
       error->notes.push_back(
           {inner.opener, "'" + std::string(inner.name) + "' opened here is never closed"});
@@ -977,8 +977,8 @@ bool Parser::StartsValueOnSameLine() const {
 std::string Parser::SuggestProperty(ObjectKind kind, Symbol name) const {
   // Names other renderers use, and what Lancer calls them (when this block has that property).
   static constexpr std::pair<std::string_view, std::string_view> kAliases[] = {
-      {"location", "position"}, {"sky", "up"},       {"diffuse", "kd"},    {"specular", "ks"},
-      {"reflection", "reflect"}, {"pigment", "color"}, {"rgb", "color"},     {"size", "length"},
+      {"location", "position"},  {"sky", "up"},        {"diffuse", "kd"}, {"specular", "ks"},
+      {"reflection", "reflect"}, {"pigment", "color"}, {"rgb", "color"},  {"size", "length"},
   };
   const std::string_view spelled = interner_.Name(name);
   std::vector<std::string_view> names;
@@ -1021,8 +1021,8 @@ void Parser::ParseProperty(ObjectKind kind, ObjectExpr& object) {
   if (Check(TokenKind::kEnd) || Check(TokenKind::kEof) || StartsStatement(current_.kind)) {
     if (known) {
       ErrorAt(DiagnosticKind::ExpectedExpression, current_.span,
-              "expected a value for '" + std::string(interner_.Name(property.name)) +
-                  "', found " + Describe(current_));
+              "expected a value for '" + std::string(interner_.Name(property.name)) + "', found " +
+                  Describe(current_));
     }
     property.broken = true;
   } else {
@@ -1034,9 +1034,8 @@ void Parser::ParseProperty(ObjectKind kind, ObjectExpr& object) {
     // Recover inside the block: skip to its next property or its 'end'.
     int blocks = 0;
     while (!Check(TokenKind::kEof)) {
-      if (blocks == 0 &&
-          (Check(TokenKind::kEnd) || StartsStatement(current_.kind) ||
-           (Check(TokenKind::kIdentifier) && FindProperty(kind, current_.symbol)))) {
+      if (blocks == 0 && (Check(TokenKind::kEnd) || StartsStatement(current_.kind) ||
+                          (Check(TokenKind::kIdentifier) && FindProperty(kind, current_.symbol)))) {
         break;
       }
       if (OpensBlock(current_.kind)) ++blocks;
