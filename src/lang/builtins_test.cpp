@@ -17,7 +17,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 struct Evaluated {
-  bool ok = false;  // no diagnostic at all
+  bool ok = false;  // no error
   std::vector<DiagnosticKind> kinds;
   double value = 0;         // the number, when ok
   bool is_integer = false;  // the value is an 'entier' (accepted by an 'entier' parameter)
@@ -34,6 +34,15 @@ std::vector<DiagnosticKind> Kinds(const LoadResult& result) {
 }
 
 LoadResult Load(const std::string& text) { return LoadScene(SourceFile("t.scn", text), {}); }
+
+// No error (these scenes exist to compute a value: warnings about what they draw, such as
+// 'no light', do not concern them).
+bool NoErrors(const LoadResult& result) {
+  for (const Diagnostic& d : result.diagnostics) {
+    if (d.severity == Severity::Error) return false;
+  }
+  return true;
+}
 
 bool IsIntegerLiteral(const std::string& text) {
   if (text.empty()) return false;
@@ -87,7 +96,7 @@ Evaluated EvaluateOne(const std::string& pattern, const std::vector<std::string>
   const LoadResult number =
       Load(Scene(pattern, arguments, at_run_time, "put sphere center VALUE, 0, 0 radius 1 end"));
   out.kinds = Kinds(number);
-  out.ok = number.scene.has_value() && number.diagnostics.empty();
+  out.ok = number.scene.has_value() && NoErrors(number);
   if (!out.ok) return out;
   out.value = number.scene->spheres.at(0).center.x;
   out.is_integer = Load(Scene(pattern, arguments, at_run_time, "whole(VALUE)")).scene.has_value();
@@ -103,7 +112,7 @@ std::pair<bool, bool> Holds(const std::string& pattern, const std::vector<std::s
   const auto one = [&](bool at_run_time) {
     const LoadResult result =
         Load(Scene(pattern, arguments, at_run_time, "if VALUE then put light intensity 1 end end"));
-    EXPECT_TRUE(result.diagnostics.empty()) << pattern;
+    EXPECT_TRUE(NoErrors(result)) << pattern;
     return result.scene && result.scene->lights.size() == 1;
   };
   return {one(false), one(true)};
@@ -342,12 +351,12 @@ TEST(Operators, ComparisonsAndLogic) {
 
 TEST(Operators, AndOrEvaluateTheirRightOperandOnlyWhenItDecides) {
   // With n = 0 the right operand would divide by zero.
-  EXPECT_TRUE(Load("proc p(entier n) if n != 0 and 1 / n > 0 then put light intensity 1 end end "
-                   "end p(0)")
-                  .diagnostics.empty());
-  EXPECT_TRUE(Load("proc p(entier n) if n == 0 or 1 / n > 0 then put light intensity 1 end end "
-                   "end p(0)")
-                  .diagnostics.empty());
+  EXPECT_TRUE(
+      NoErrors(Load("proc p(entier n) if n != 0 and 1 / n > 0 then put light intensity 1 "
+                    "end end end p(0)")));
+  EXPECT_TRUE(
+      NoErrors(Load("proc p(entier n) if n == 0 or 1 / n > 0 then put light intensity 1 "
+                    "end end end p(0)")));
 }
 
 }  // namespace

@@ -919,7 +919,7 @@ Expr* Parser::ParseObject(ObjectKind kind, Span opener) {
       break;
     }
     // A name followed by '(' or '=' starts a statement, not a property: the block was left open.
-    if (Check(TokenKind::kIdentifier) &&
+    if (Check(TokenKind::kIdentifier) && !FindProperty(kind, current_.symbol) &&
         (next_.kind == TokenKind::kLeftParen || next_.kind == TokenKind::kAssign)) {
       UnclosedBlock(opener, ObjectKindName(kind));
       break;
