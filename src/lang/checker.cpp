@@ -561,12 +561,13 @@ Type Checker::CheckCall(CallExpr* call) {
   call->type = Type::kError;
   const std::string name = Quoted(interner_.Name(call->name));
   if (!IsBuiltinFunction(call->name)) {
-    // Reported now or when the file ends: either way the statement cannot run.
-    tainted_ = true;
     const auto it = procedures_.find(call->name);
     if (it != procedures_.end() && it->second.decl->is_function) {
       return CheckFunctionCall(call, *it->second.decl);
-    } else if (it != procedures_.end()) {
+    }
+    // Reported now or when the file ends: either way the statement cannot run.
+    tainted_ = true;
+    if (it != procedures_.end()) {
       ReportNoValue(call);
     } else {
       forward_calls_.push_back({call, false});

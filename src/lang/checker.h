@@ -49,7 +49,7 @@ class Checker {
     Span span;
     const Value* constant;  // in constants_, or nullptr
     std::uint32_t depth;    // scope depth that made it
-    bool broken = false;  // its value had an error: what uses it cannot run
+    bool broken = false;    // its value had an error: what uses it cannot run
     bool is_loop_variable = false;
   };
   // A binding whose scope has ended, kept to explain why a later use cannot see it.

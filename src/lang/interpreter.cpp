@@ -329,7 +329,13 @@ Value Interpreter::Evaluate(const Expr& expr) {
     }
     case ExprKind::kCall: {
       const auto& call = static_cast<const CallExpr&>(expr);
-      return call.procedure ? CallFunction(call) : EvaluateBuiltin(call);
+      if (call.procedure && !call.procedure->faulty) return CallFunction(call);
+      // A user function whose definition failed (reported there): the statement ends quietly.
+      if (call.procedure || !IsBuiltinFunction(call.name)) {
+        Abandon();
+        return {};
+      }
+      return EvaluateBuiltin(call);
     }
     case ExprKind::kObject:
       return EvaluateObject(static_cast<const ObjectExpr&>(expr));
