@@ -147,7 +147,8 @@ enum class StmtKind : std::uint8_t {
   kCamera,
   kFor,
   kReturn,
-  kInclude
+  kInclude,
+  kBackground
 };
 
 struct Stmt {
@@ -171,6 +172,7 @@ struct IfStmt : Stmt {
   List<Stmt*> then_branch;
   List<Stmt*> else_branch;
 };
+// 'ambient' and 'background' (StmtKind tells which).
 struct AmbientStmt : Stmt {
   List<Expr*> values;
 };

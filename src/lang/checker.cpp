@@ -275,6 +275,24 @@ void Checker::CheckStatement(Stmt* statement) {
       return;
     case StmtKind::kInclude:
       return;  // LoadScene reads the file
+    case StmtKind::kBackground: {
+      auto* background = static_cast<AmbientStmt*>(statement);
+      if (background->values.size != 3) {
+        Report(DiagnosticKind::WrongValueCount, background->span,
+               "'background' takes 3 values (r, g, b), found " +
+                   std::to_string(background->values.size));
+      }
+      if (CheckNumbers(background->values, kNoSymbol, "'background'")) {
+        for (Expr* value : background->values) {
+          if (!value->constant) continue;
+          if (auto error = CheckPropertyValue(ObjectKind::kCamera, kSymColor, interner_,
+                                              value->constant->AsNumber())) {
+            Report(error->kind, value->span, error->message);
+          }
+        }
+      }
+      return;
+    }
   }
 }
 
@@ -607,13 +625,44 @@ Type Checker::CheckCall(CallExpr* call) {
   return call->type;
 }
 
+bool Checker::CheckWord(Property& property) {
+  const std::span<const char* const> words = WordsOf(property.name);
+  Expr* value = property.values[0];
+  const auto list = [&] {
+    std::string text;
+    for (std::size_t i = 0; i < words.size(); ++i)
+      text += std::string(i == 0 ? "'" : "', '") + words[i];
+    return text + "'";
+  };
+  const std::string what = Quoted(interner_.Name(property.name));
+  if (property.values.size != 1 || value->kind != ExprKind::kName) {
+    Report(DiagnosticKind::UnknownWord, value->span, what + " takes one of " + list());
+    return false;
+  }
+  const std::string_view name = interner_.Name(static_cast<NameExpr*>(value)->name);
+  std::vector<std::string_view> candidates(words.begin(), words.end());
+  for (std::size_t i = 0; i < words.size(); ++i) {
+    if (name == words[i]) {
+      value->type = Type::kInt;
+      value->constant = Constant(Value::Int(static_cast<std::int64_t>(i)));
+      return true;
+    }
+  }
+  const std::string_view close = ClosestName(name, candidates);
+  Report(DiagnosticKind::UnknownWord, value->span,
+         "unknown " + what + " '" + std::string(name) + "'" +
+             (close.empty() ? "; it takes one of " + list()
+                            : "; did you mean '" + std::string(close) + "'?"));
+  return false;
+}
+
 Type Checker::CheckObject(ObjectExpr* object) {
   const ObjectKind kind = object->object;
   object->type = kind == ObjectKind::kCamera ? Type::kVoid : Type::kObject;
   bool all_constant = true;
   bool valid = true;
   // A valid block has each property once, so the values fit in a fixed array.
-  PropertyValues values[16];
+  PropertyValues values[32];
   std::uint32_t value_count = 0;
   for (std::uint32_t i = 0; i < object->properties.size; ++i) {
     Property& property = object->properties[i];
@@ -634,9 +683,22 @@ Type Checker::CheckObject(ObjectExpr* object) {
         break;
       }
     }
+    if (spec.max_values == 0) {
+      if (value_count < std::size(values)) values[value_count++] = {property.name, 0, {0, 0, 0}};
+      continue;
+    }
     if (property.broken || property.values.size == 0) {
       for (Expr* value : property.values) CheckExpr(value);
       valid = false;  // the parser reported the problem
+      continue;
+    }
+    if (spec.kind == ValueKind::kWord) {
+      if (!CheckWord(property)) {
+        valid = false;
+        continue;
+      }
+      const double word = property.values[0]->constant->AsNumber();
+      if (value_count < std::size(values)) values[value_count++] = {property.name, 1, {word, 0, 0}};
       continue;
     }
     if (spec.max_values == 3) {
@@ -710,6 +772,11 @@ Type Checker::CheckObject(ObjectExpr* object) {
     return object->type;
   }
   if (all_constant && kind != ObjectKind::kCamera) {
+    if (auto error = CheckCombination(kind, {values, value_count})) {
+      Report(error->error.kind, PropertySpan(*object, error->property), error->error.message);
+      object->type = Type::kError;
+      return object->type;
+    }
     object->constant = Constant(
         Value::Obj(std::make_shared<const Object>(BuildObject(kind, {values, value_count}))));
   }

@@ -85,6 +85,9 @@ class Checker {
   Type CheckBinary(BinaryExpr* binary);
   Type CheckCall(CallExpr* call);
   Type CheckObject(ObjectExpr* object);
+  // A kWord property: its one value is a name from its list; sets the value's constant (the
+  // word's index). Reports and returns false otherwise.
+  bool CheckWord(Property& property);
   Type CheckTransform(TransformExpr* transform);
   // Checks that the values of a property (or, when `property` is ~0, of `what`) are numbers.
   bool CheckNumbers(List<Expr*> values, Symbol property, const char* what = "");

@@ -7,13 +7,18 @@ namespace lancer::lang {
 Interner::Interner() {
   // Order must follow enum WellKnown.
   static constexpr std::string_view kWellKnown[] = {
-      "center", "radius",   "rotation", "shift",     "length",   "kd",      "ks",        "phong",
-      "color",  "colour",   "reflect",  "intensity", "distance", "angle",   "aperture",  "objet",
-      "object", "flottant", "float",    "entier",    "int",      "booleen", "bool",      "chaine",
-      "string", "vecteur",  "vector",   "sin",       "cos",      "tan",     "asin",      "acos",
-      "atan",   "atan2",    "sqrt",     "abs",       "min",      "max",     "floor",     "ceil",
-      "round",  "pow",      "exp",      "log",       "dot",      "cross",   "normalize", "random",
-      "noise",  "to",       "step",     "do"};
+      "center",   "radius",        "rotation",   "shift",         "length",       "kd",
+      "ks",       "phong",         "color",      "colour",        "reflect",      "intensity",
+      "distance", "angle",         "aperture",   "position",      "look_at",      "up",
+      "falloff",  "fade_distance", "fade_power", "samples",       "transparency", "ior",
+      "fresnel",  "pattern",       "color2",     "pattern_scale", "turbulence",   "image",
+      "mapping",  "background",    "objet",      "object",        "flottant",     "float",
+      "entier",   "int",           "booleen",    "bool",          "chaine",       "string",
+      "vecteur",  "vector",        "sin",        "cos",           "tan",          "asin",
+      "acos",     "atan",          "atan2",      "sqrt",          "abs",          "min",
+      "max",      "floor",         "ceil",       "round",         "pow",          "exp",
+      "log",      "dot",           "cross",      "normalize",     "random",       "noise",
+      "to",       "step",          "do"};
   static_assert(std::size(kWellKnown) == kWellKnownCount);
   for (std::string_view name : kWellKnown) Intern(name);
 }

@@ -10,7 +10,7 @@ namespace lancer::lang {
 namespace {
 
 // A checked block has each of its properties once; no kind has more than this.
-constexpr std::size_t kMaxProperties = 16;
+constexpr std::size_t kMaxProperties = 32;
 
 // Stack kept free below the deepest call, for the work of reporting the error.
 constexpr std::size_t kStackReserve = 256 * 1024;
@@ -30,7 +30,19 @@ std::uint64_t Mix(std::uint64_t x) {
 }
 
 std::uint64_t HashMaterial(const scene::Material& m) {
-  const double fields[] = {m.kd, m.ks, m.phong, m.reflect, m.color.x, m.color.y, m.color.z};
+  const double fields[] = {m.kd,
+                           m.ks,
+                           m.phong,
+                           m.reflect,
+                           m.color.x,
+                           m.color.y,
+                           m.color.z,
+                           m.transparency,
+                           m.ior,
+                           static_cast<double>(m.pattern.kind),
+                           m.pattern.to_object.offset.x,
+                           m.pattern.to_object.offset.y,
+                           m.pattern.to_object.offset.z};
   std::uint64_t hash = 0;
   for (double field : fields) {
     std::uint64_t bits;
@@ -143,6 +155,7 @@ void Interpreter::Execute(const Stmt& statement) {
       return;
     }
     case StmtKind::kAmbient:
+    case StmtKind::kBackground:
       ExecuteAmbient(static_cast<const AmbientStmt&>(statement));
       return;
     case StmtKind::kCamera:
@@ -165,8 +178,14 @@ void Interpreter::ExecuteAmbient(const AmbientStmt& ambient) {
   for (std::uint32_t i = 0; i < ambient.values.size; ++i) {
     values[i] = EvaluateNumber(*ambient.values[i]);
     if (failure_) return;
-    if (auto error = CheckAmbientValue(values[i]))
-      return Fail(error->kind, ambient.values[i]->span, error->message);
+    auto error = ambient.kind == StmtKind::kBackground
+                     ? CheckPropertyValue(ObjectKind::kCamera, kSymColor, interner_, values[i])
+                     : CheckAmbientValue(values[i]);
+    if (error) return Fail(error->kind, ambient.values[i]->span, error->message);
+  }
+  if (ambient.kind == StmtKind::kBackground) {
+    scene_.background = Vec3{values[0], values[1], values[2]} / 255.0;
+    return;
   }
   scene_.ambient = ambient.values.size == 3 ? Vec3{values[0], values[1], values[2]}
                                             : Vec3{values[0], values[0], values[0]};
@@ -391,6 +410,10 @@ Value Interpreter::EvaluateObject(const ObjectExpr& object) {
   PropertyValues values[kMaxProperties];
   const std::uint32_t count = EvaluateProperties(object, values);
   if (failure_) return {};
+  if (auto error = CheckCombination(object.object, {values, count})) {
+    Fail(error->error.kind, PropertySpan(object, error->property), error->error.message);
+    return {};
+  }
   return Value::Obj(std::make_shared<const Object>(BuildObject(object.object, {values, count})));
 }
 
@@ -398,6 +421,9 @@ void Interpreter::EvaluateCamera(const ObjectExpr& object) {
   PropertyValues values[kMaxProperties];
   const std::uint32_t count = EvaluateProperties(object, values);
   if (failure_) return;
+  if (auto error = CheckCombination(ObjectKind::kCamera, {values, count})) {
+    return Fail(error->error.kind, PropertySpan(object, error->property), error->error.message);
+  }
   scene_.camera = BuildCamera({values, count});
   camera_after_puts_ = camera_after_puts_ || objects_ > 0;
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <utility>
 
 #include "geometry/rotation.h"
 #include "scene/transform.h"
@@ -12,6 +13,10 @@ namespace lancer::lang {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+// POV-Ray's spotlight defaults: radius 30 degrees, falloff 45 degrees.
+constexpr double kDefaultSpotAngle = kPi / 6;
+constexpr double kDefaultSpotFalloff = kPi / 4;
+constexpr int kDefaultAreaSamples = 16;
 
 EvalError NotFinite(const std::string& what) {
   return {DiagnosticKind::NotFinite, "the result of " + what + " is not a finite number"};
@@ -369,6 +374,7 @@ std::optional<EvalError> CheckPropertyValue(ObjectKind kind, Symbol property,
   switch (property) {
     case kSymColor:
     case kSymColour:
+    case kSymColor2:
       if (!(value >= 0 && value <= 255)) {
         return EvalError{DiagnosticKind::ColourOutOfRange,
                          "colour component " + FormatNumber(shown) + " is outside 0..255"};
@@ -378,9 +384,16 @@ std::optional<EvalError> CheckPropertyValue(ObjectKind kind, Symbol property,
     case kSymKs:
     case kSymReflect:
     case kSymIntensity:
+    case kSymTransparency:
       if (!(value >= 0 && value <= 1)) return outside("in 0..1");
       return std::nullopt;
     case kSymRadius:
+      if (kind == ObjectKind::kLight) {
+        if (!(value >= 0)) return outside("at least 0");
+        return std::nullopt;
+      }
+      if (!(value > 0)) return outside("greater than 0");
+      return std::nullopt;
     case kSymLength:
       if (!(value > 0)) return outside("greater than 0");
       return CheckStoredNumber(property, interner, value, /*size=*/true);
@@ -388,16 +401,32 @@ std::optional<EvalError> CheckPropertyValue(ObjectKind kind, Symbol property,
     case kSymShift:
       return CheckStoredNumber(property, interner, value, /*size=*/false);
     case kSymPhong:
-    case kSymDistance:
+    case kSymIor:
+    case kSymPatternScale:
+    case kSymFadeDistance:
+    case kSymFadePower:
       if (!(value > 0)) return outside("greater than 0");
       return std::nullopt;
     case kSymAperture:
+    case kSymDistance:
+    case kSymTurbulence:
       if (!(value >= 0)) return outside("at least 0");
       return std::nullopt;
-    case kSymAngle:
-      if (kind == ObjectKind::kCamera && !(value > 0 && value < kPi)) {
-        return outside("between 0 and pi radians (both excluded)");
+    case kSymSamples:
+      if (!(value >= 1 && value <= 1024 && value == std::floor(value))) {
+        return outside("a whole number in 1..1024");
       }
+      return std::nullopt;
+    case kSymAngle:
+      if (kind == ObjectKind::kCamera && !(value > 0 && value <= 2 * kPi)) {
+        return outside("greater than 0 and at most 2 pi radians");
+      }
+      if (kind == ObjectKind::kLight && !(value >= 0 && value < kPi)) {
+        return outside("at least 0 and less than pi radians");
+      }
+      return std::nullopt;
+    case kSymFalloff:
+      if (!(value > 0 && value < kPi)) return outside("greater than 0 and less than pi radians");
       return std::nullopt;
     default:
       return std::nullopt;
@@ -424,13 +453,101 @@ Vec3 ToVec3(const PropertyValues& p) {
                       : Vec3{p.values[0], p.values[0], p.values[0]};
 }
 
-}  // namespace
+const PropertyValues* Find(std::span<const PropertyValues> properties, Symbol name) {
+  for (const PropertyValues& p : properties) {
+    if (p.name == name) return &p;
+  }
+  return nullptr;
+}
 
-Object BuildObject(ObjectKind kind, std::span<const PropertyValues> properties) {
+PropertyError Conflict(Symbol property, std::string message) {
+  return {{DiagnosticKind::PropertyConflict, std::move(message)}, property};
+}
+
+PropertyError Degenerate(Symbol property, std::string message) {
+  return {{DiagnosticKind::DegenerateDirection, std::move(message)}, property};
+}
+
+// True when a and b are parallel (or one is zero), relative to their lengths.
+bool Parallel(const Vec3& a, const Vec3& b) {
+  return Length(Cross(a, b)) <= 1e-12 * Length(a) * Length(b);
+}
+
+std::optional<PropertyError> CheckLight(std::span<const PropertyValues> properties) {
+  const bool positioned = Find(properties, kSymPosition) != nullptr;
+  const PropertyValues* look_at = Find(properties, kSymLookAt);
+  if (positioned && Find(properties, kSymRotation)) {
+    return Conflict(kSymRotation,
+                    "'rotation' aims a light at infinity; a light with a 'position' is aimed "
+                    "with 'look_at'");
+  }
+  static constexpr std::pair<Symbol, const char*> kNeedPosition[] = {
+      {kSymLookAt, "look_at"},
+      {kSymFadeDistance, "fade_distance"},
+      {kSymFadePower, "fade_power"},
+      {kSymRadius, "radius"},
+      {kSymSamples, "samples"}};
+  for (const auto& [name, spelling] : kNeedPosition) {
+    if (!positioned && Find(properties, name)) {
+      return Conflict(
+          name, std::string("'") + spelling + "' needs a 'position': a light at infinity has none");
+    }
+  }
+  for (Symbol cone : {kSymAngle, kSymFalloff}) {
+    if (!look_at && Find(properties, cone)) {
+      return Conflict(cone, std::string("'") + (cone == kSymAngle ? "angle" : "falloff") +
+                                "' is the cone of a spot light: give its 'look_at' too");
+    }
+  }
+  if (Find(properties, kSymFadePower) && !Find(properties, kSymFadeDistance)) {
+    return Conflict(kSymFadePower, "'fade_power' needs a 'fade_distance'");
+  }
+  if (look_at && ToVec3(*look_at) == ToVec3(*Find(properties, kSymPosition))) {
+    return Degenerate(kSymLookAt, "'look_at' is the light's own 'position': it gives no direction");
+  }
+  const PropertyValues* angle = Find(properties, kSymAngle);
+  const PropertyValues* falloff = Find(properties, kSymFalloff);
+  const double full = angle ? angle->values[0] : kDefaultSpotAngle;
+  if (falloff && falloff->values[0] < full) {
+    return PropertyError{
+        {DiagnosticKind::ValueOutOfRange, "'falloff' must be at least the 'angle' (" +
+                                              FormatNumber(Value::Float(full)) + "), found " +
+                                              FormatNumber(Value::Float(falloff->values[0]))},
+        kSymFalloff};
+  }
+  if (angle && !falloff && angle->values[0] > kDefaultSpotFalloff) {
+    return Conflict(kSymAngle, "an 'angle' wider than the default 'falloff' (" +
+                                   FormatNumber(Value::Float(kDefaultSpotFalloff)) +
+                                   ") needs a 'falloff' of its own");
+  }
+  return std::nullopt;
+}
+
+std::optional<PropertyError> CheckCamera(std::span<const PropertyValues> properties) {
+  const scene::Camera camera = BuildCamera(properties);
+  const Vec3 forward = camera.look_at - camera.position;
+  if (forward == Vec3{0, 0, 0}) {
+    return Degenerate(kSymLookAt, "'look_at' is the camera's 'position': it gives no direction");
+  }
+  if (camera.up == Vec3{0, 0, 0}) return Degenerate(kSymUp, "'up' is the zero vector");
+  if (Parallel(camera.up, forward)) {
+    return Degenerate(kSymUp,
+                      "'up' is parallel to the view direction (from 'position' to 'look_at'): "
+                      "it cannot say which way is up");
+  }
+  if (camera.aperture > 0 && camera.distance == 0) {
+    return PropertyError{{DiagnosticKind::ValueOutOfRange,
+                          "a thin lens ('aperture' greater than 0) needs a focus 'distance' "
+                          "greater than 0"},
+                         kSymDistance};
+  }
+  return std::nullopt;
+}
+
+// The texture properties of a block, over the defaults.
+scene::Material BuildMaterial(std::span<const PropertyValues> properties) {
   scene::Material material;
   bool reflect_given = false;
-  Vec3 center, rotation, lengths{1, 1, 1}, intensity{1, 1, 1};
-  double radius = 1, shift = 0;
   for (const PropertyValues& p : properties) {
     switch (p.name) {
       case kSymKd:
@@ -450,23 +567,26 @@ Object BuildObject(ObjectKind kind, std::span<const PropertyValues> properties) 
       case kSymColour:
         material.color = ToVec3(p) / 255.0;
         break;
-      case kSymCenter:
-        center = ToVec3(p);
+      case kSymTransparency:
+        material.transparency = p.values[0];
         break;
-      case kSymRotation:
-        rotation = ToVec3(p);
+      case kSymIor:
+        material.ior = p.values[0];
         break;
-      case kSymLength:
-        lengths = ToVec3(p);
+      case kSymFresnel:
+        material.fresnel = true;
         break;
-      case kSymIntensity:
-        intensity = ToVec3(p);
+      case kSymPattern:
+        material.pattern.kind = static_cast<scene::PatternKind>(1 + p.values[0]);
         break;
-      case kSymRadius:
-        radius = p.values[0];
+      case kSymColor2:
+        material.pattern.color2 = ToVec3(p) / 255.0;
         break;
-      case kSymShift:
-        shift = p.values[0];
+      case kSymPatternScale:
+        material.pattern.scale = p.values[0];
+        break;
+      case kSymTurbulence:
+        material.pattern.turbulence = p.values[0];
         break;
       default:
         break;
@@ -474,8 +594,87 @@ Object BuildObject(ObjectKind kind, std::span<const PropertyValues> properties) 
   }
   // The seed's model has one specular coefficient for the highlight and the mirror.
   if (!reflect_given) material.reflect = material.ks;
+  return material;
+}
+
+scene::Light BuildLight(std::span<const PropertyValues> properties) {
+  scene::Light light;
+  Vec3 rotation;
+  const PropertyValues* look_at = Find(properties, kSymLookAt);
+  for (const PropertyValues& p : properties) {
+    switch (p.name) {
+      case kSymRotation:
+        rotation = ToVec3(p);
+        break;
+      case kSymIntensity:
+        light.intensity = ToVec3(p);
+        break;
+      case kSymPosition:
+        light.kind = look_at ? scene::LightKind::kSpot : scene::LightKind::kPoint;
+        light.position = ToVec3(p);
+        break;
+      case kSymFadeDistance:
+        light.fade_distance = p.values[0];
+        break;
+      case kSymFadePower:
+        light.fade_power = p.values[0];
+        break;
+      case kSymRadius:
+        light.radius = p.values[0];
+        break;
+      case kSymSamples:
+        light.samples = static_cast<int>(p.values[0]);
+        break;
+      default:
+        break;
+    }
+  }
+  light.direction = RotationXYZ(rotation) * Vec3{0, -1, 0};
+  if (light.kind == scene::LightKind::kSpot) {
+    light.direction = Normalize(ToVec3(*look_at) - light.position);
+    const PropertyValues* angle = Find(properties, kSymAngle);
+    const PropertyValues* falloff = Find(properties, kSymFalloff);
+    light.angle = angle ? angle->values[0] : kDefaultSpotAngle;
+    light.falloff = falloff ? falloff->values[0] : kDefaultSpotFalloff;
+  }
+  if (light.radius > 0 && !Find(properties, kSymSamples)) light.samples = kDefaultAreaSamples;
+  return light;
+}
+
+}  // namespace
+
+std::optional<PropertyError> CheckCombination(ObjectKind kind,
+                                              std::span<const PropertyValues> properties) {
+  if (kind == ObjectKind::kLight) return CheckLight(properties);
+  if (kind == ObjectKind::kCamera) return CheckCamera(properties);
+  return std::nullopt;
+}
+
+Span PropertySpan(const ObjectExpr& object, Symbol name) {
+  for (const Property& property : object.properties) {
+    if (property.name != name) continue;
+    if (property.values.size == 0) return property.name_span;
+    return {property.values[0]->span.begin, property.values[property.values.size - 1]->span.end};
+  }
+  return object.keyword_span;
+}
+
+Object BuildObject(ObjectKind kind, std::span<const PropertyValues> properties) {
   Object object;
-  object.material = material;
+  if (kind == ObjectKind::kLight) {
+    object.shape = BuildLight(properties);
+    return object;
+  }
+  object.material = BuildMaterial(properties);
+  Vec3 center, rotation, lengths{1, 1, 1};
+  double radius = 1, shift = 0;
+  for (const PropertyValues& p : properties) {
+    if (p.name == kSymCenter) center = ToVec3(p);
+    if (p.name == kSymRotation) rotation = ToVec3(p);
+    if (p.name == kSymLength) lengths = ToVec3(p);
+    if (p.name == kSymRadius) radius = p.values[0];
+    if (p.name == kSymShift) shift = p.values[0];
+  }
   switch (kind) {
     case ObjectKind::kSphere:
       object.shape = scene::Sphere{center, radius, 0};
@@ -483,11 +682,8 @@ Object BuildObject(ObjectKind kind, std::span<const PropertyValues> properties) 
     case ObjectKind::kPlane:
       object.shape = scene::Plane{RotationXYZ(rotation) * Vec3{0, 1, 0}, shift, 0};
       break;
-    case ObjectKind::kBox:
-      object.shape = scene::Box{center, lengths, RotationXYZ(rotation), 0};
-      break;
     default:
-      object.shape = scene::Light{RotationXYZ(rotation) * Vec3{0, -1, 0}, intensity};
+      object.shape = scene::Box{center, lengths, RotationXYZ(rotation), 0};
       break;
   }
   return object;
@@ -495,11 +691,19 @@ Object BuildObject(ObjectKind kind, std::span<const PropertyValues> properties) 
 
 scene::Camera BuildCamera(std::span<const PropertyValues> properties) {
   scene::Camera camera;
+  bool look_at_given = false;
   for (const PropertyValues& p : properties) {
     if (p.name == kSymDistance) camera.distance = p.values[0];
     if (p.name == kSymAngle) camera.angle = p.values[0];
     if (p.name == kSymAperture) camera.aperture = p.values[0];
+    if (p.name == kSymPosition) camera.position = ToVec3(p);
+    if (p.name == kSymUp) camera.up = ToVec3(p);
+    if (p.name == kSymLookAt) {
+      camera.look_at = ToVec3(p);
+      look_at_given = true;
+    }
   }
+  if (!look_at_given) camera.look_at = camera.position + Vec3{0, 0, 1};
   return camera;
 }
 
@@ -557,6 +761,17 @@ std::optional<EvalError> ApplyTransform(TransformKind kind, const Object& object
         }
       },
       result.shape);
+  switch (kind) {
+    case TransformKind::kTranslate:
+      result.material = scene::Translated(object.material, Vec3{by[0], by[1], by[2]});
+      break;
+    case TransformKind::kRotate:
+      result.material = scene::Rotated(object.material, RotationXYZ({by[0], by[1], by[2]}));
+      break;
+    case TransformKind::kScale:
+      result.material = scene::Scaled(object.material, by[0]);
+      break;
+  }
   std::string what;
   double value = 0;
   bool size = false;

@@ -60,6 +60,19 @@ struct PropertyValues {
   double values[3];
 };
 
+// An error about how a block's properties go together, at the property it names.
+struct PropertyError {
+  EvalError error;
+  Symbol property;
+};
+// The rules between properties of one block (a spot light's 'falloff' at least its 'angle', a
+// camera whose 'look_at' is not its 'position', …); nullopt when they hold.
+std::optional<PropertyError> CheckCombination(ObjectKind kind,
+                                              std::span<const PropertyValues> properties);
+
+// The span of the values of property `name` of the block (its keyword when not given).
+Span PropertySpan(const ObjectExpr& object, Symbol name);
+
 // Builds a shape or light from checked property values (texture defaults apply).
 Object BuildObject(ObjectKind kind, std::span<const PropertyValues> properties);
 // A colour that reads as POV-Ray's 0..1 scale: every component within 0..1, and some

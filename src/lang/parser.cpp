@@ -650,6 +650,20 @@ Stmt* Parser::ParseStatement(bool top_level) {
       return top_level ? statement : nullptr;
     }
     case TokenKind::kIdentifier: {
+      // 'background r, g, b' is a global statement; the word is not reserved.
+      if (current_.symbol == kSymBackground && next_.kind != TokenKind::kLeftParen &&
+          next_.kind != TokenKind::kAssign) {
+        Advance();
+        if (!top_level) {
+          sink_.Error(DiagnosticKind::MisplacedDefinition, start,
+                      "'background' may only appear at the top level of a file, outside "
+                      "procedures and 'if'");
+        }
+        auto* background = Node<AmbientStmt>(StmtKind::kBackground, start);
+        background->values = ParseValueList();
+        background->span = {start.begin, previous_end_};
+        return top_level ? background : nullptr;
+      }
       if (next_.kind == TokenKind::kLeftParen) {
         auto* call = Node<CallStmt>(StmtKind::kCall, start);
         call->call = static_cast<CallExpr*>(ParsePrimary());
@@ -1016,6 +1030,11 @@ void Parser::ParseProperty(ObjectKind kind, ObjectExpr& object) {
     object.has_unknown_property = true;
   }
   Advance();
+  // A flag ('fresnel') takes no value: what follows is the next property.
+  if (known && FindProperty(kind, property.name)->max_values == 0) {
+    property_stack_.push_back(property);
+    return;
+  }
   // Every property takes a value, so what follows its name is one, even a name that
   // spells a property ('radius radius' with a variable called radius).
   if (Check(TokenKind::kEnd) || Check(TokenKind::kEof) || StartsStatement(current_.kind)) {

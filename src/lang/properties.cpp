@@ -4,10 +4,13 @@ namespace lancer::lang {
 namespace {
 
 // Texture properties shared by every shape.
-#define LANCER_TEXTURE                                                    \
-  {kSymKd, 1, 1, false}, {kSymKs, 1, 1, false}, {kSymPhong, 1, 1, false}, \
-      {kSymColor, 3, 3, false}, {kSymColour, 3, 3, false}, {              \
-    kSymReflect, 1, 1, false                                              \
+#define LANCER_TEXTURE                                                                     \
+  {kSymKd, 1, 1, false}, {kSymKs, 1, 1, false}, {kSymPhong, 1, 1, false},                  \
+      {kSymColor, 3, 3, false}, {kSymColour, 3, 3, false}, {kSymReflect, 1, 1, false},     \
+      {kSymTransparency, 1, 1, false}, {kSymIor, 1, 1, false}, {kSymFresnel, 0, 0, false}, \
+      {kSymPattern, 1, 1, false, ValueKind::kWord}, {kSymColor2, 3, 3, false},             \
+      {kSymPatternScale, 1, 1, false}, {                                                   \
+    kSymTurbulence, 1, 1, false                                                            \
   }
 
 constexpr PropertySpec kSphere[] = {
@@ -18,9 +21,18 @@ constexpr PropertySpec kBox[] = {{kSymCenter, 3, 3, true},
                                  {kSymRotation, 3, 3, false},
                                  {kSymLength, 3, 3, true},
                                  LANCER_TEXTURE};
-constexpr PropertySpec kLight[] = {{kSymRotation, 3, 3, false}, {kSymIntensity, 1, 3, true}};
-constexpr PropertySpec kCamera[] = {
-    {kSymDistance, 1, 1, false}, {kSymAngle, 1, 1, false}, {kSymAperture, 1, 1, false}};
+constexpr PropertySpec kLight[] = {{kSymRotation, 3, 3, false},     {kSymIntensity, 1, 3, true},
+                                   {kSymPosition, 3, 3, false},     {kSymLookAt, 3, 3, false},
+                                   {kSymAngle, 1, 1, false},        {kSymFalloff, 1, 1, false},
+                                   {kSymFadeDistance, 1, 1, false}, {kSymFadePower, 1, 1, false},
+                                   {kSymRadius, 1, 1, false},       {kSymSamples, 1, 1, false}};
+constexpr PropertySpec kCamera[] = {{kSymDistance, 1, 1, false}, {kSymAngle, 1, 1, false},
+                                    {kSymAperture, 1, 1, false}, {kSymPosition, 3, 3, false},
+                                    {kSymLookAt, 3, 3, false},   {kSymUp, 3, 3, false}};
+
+// In the order of scene::PatternKind after kNone.
+constexpr const char* kPatternWords[] = {"checker", "stripes", "rings", "gradient",
+                                         "noise",   "marble",  "wood"};
 #undef LANCER_TEXTURE
 
 }  // namespace
@@ -46,6 +58,11 @@ const PropertySpec* FindProperty(ObjectKind kind, Symbol name) {
     if (spec.name == name) return &spec;
   }
   return nullptr;
+}
+
+std::span<const char* const> WordsOf(Symbol property) {
+  if (property == kSymPattern) return kPatternWords;
+  return {};
 }
 
 const char* ObjectKindName(ObjectKind kind) {

@@ -5,14 +5,59 @@
 
 namespace lancer::render {
 
+CameraFrame MakeCameraFrame(const scene::Camera& camera, int width, int height) {
+  CameraFrame frame;
+  frame.origin = camera.position;
+  frame.forward = Normalize(camera.look_at - camera.position);
+  frame.right = Normalize(Cross(camera.up, frame.forward));
+  frame.up = Cross(frame.forward, frame.right);
+  frame.fisheye = camera.angle >= std::numbers::pi;
+  frame.half_angle = camera.angle / 2;
+  frame.half_width = frame.fisheye ? 0 : std::tan(camera.angle / 2);
+  frame.half_height = frame.half_width * height / width;
+  frame.aspect = static_cast<double>(height) / width;
+  frame.distance = camera.distance;
+  frame.aperture = camera.aperture;
+  return frame;
+}
+
+bool CameraRay(const CameraFrame& frame, int width, int height, double x, double y, double lens_u,
+               double lens_v, shapes::Ray* ray) {
+  Vec3 through;
+  if (!frame.fisheye) {
+    through = frame.right * ((2 * x / width - 1) * frame.half_width) +
+              frame.up * ((1 - 2 * y / height) * frame.half_height) + frame.forward;
+  } else {
+    const double u = 2 * x / width - 1, v = (1 - 2 * y / height) * frame.aspect;
+    const double r = std::sqrt(u * u + v * v);
+    const double theta = r * frame.half_angle;
+    if (theta > std::numbers::pi) return false;
+    through = frame.forward * std::cos(theta);
+    if (r > 0) through += (frame.right * u + frame.up * v) * (std::sin(theta) / r);
+  }
+  if (frame.aperture <= 0) {
+    *ray = {frame.origin, Normalize(through)};
+    return true;
+  }
+  double radius, phi;
+  ConcentricDiscPolar(lens_u, lens_v, &radius, &phi);
+  radius *= frame.aperture / 2;
+  const Vec3 lens = frame.right * (radius * std::cos(phi)) + frame.up * (radius * std::sin(phi));
+  // Rectilinear: focused on the plane at depth `distance`; fisheye: on the sphere of that radius.
+  const Vec3 focus = (frame.fisheye ? Normalize(through) : through) * frame.distance;
+  *ray = {frame.origin + lens, Normalize(focus - lens)};
+  return true;
+}
+
 shapes::Ray CameraRay(const scene::Camera& camera, int width, int height, double x, double y,
                       double lens_u, double lens_v) {
-  const double half_width = std::tan(camera.angle / 2);
-  const double half_height = half_width * height / width;
-  const Vec3 through{(2 * x / width - 1) * half_width, (1 - 2 * y / height) * half_height, 1};
-  if (camera.aperture <= 0) return {{0, 0, 0}, Normalize(through)};
-  // Concentric mapping of the unit square onto the disk (Shirley and Chiu).
-  const double a = 2 * lens_u - 1, b = 2 * lens_v - 1;
+  shapes::Ray ray{camera.position, Normalize(camera.look_at - camera.position)};
+  CameraRay(MakeCameraFrame(camera, width, height), width, height, x, y, lens_u, lens_v, &ray);
+  return ray;
+}
+
+void ConcentricDiscPolar(double u, double v, double* radius_out, double* phi_out) {
+  const double a = 2 * u - 1, b = 2 * v - 1;
   double radius = 0, phi = 0;
   if (a != 0 || b != 0) {
     if (std::abs(a) > std::abs(b)) {
@@ -23,10 +68,15 @@ shapes::Ray CameraRay(const scene::Camera& camera, int width, int height, double
       phi = std::numbers::pi / 2 - std::numbers::pi / 4 * (a / b);
     }
   }
-  radius *= camera.aperture / 2;
-  const Vec3 lens{radius * std::cos(phi), radius * std::sin(phi), 0};
-  const Vec3 focus = through * camera.distance;
-  return {lens, Normalize(focus - lens)};
+  *radius_out = radius;
+  *phi_out = phi;
+}
+
+void ConcentricDisc(double u, double v, double* x, double* y) {
+  double radius, phi;
+  ConcentricDiscPolar(u, v, &radius, &phi);
+  *x = radius * std::cos(phi);
+  *y = radius * std::sin(phi);
 }
 
 void SampleOffset(int index, int count, double* u, double* v) {

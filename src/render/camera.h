@@ -7,16 +7,45 @@
 
 namespace lancer::render {
 
+// What a camera needs per ray, computed once: its orthonormal frame (right = up x forward,
+// left-handed) and the image's scale.
+struct CameraFrame {
+  Vec3 origin, right, up, forward;
+  double half_width = 0, half_height = 0;  // rectilinear: tan(angle / 2) and its vertical share
+  bool fisheye = false;                    // angle >= pi: equidistant fisheye
+  double half_angle = 0;                   // fisheye: angle / 2, reached at the image's side
+  double aspect = 1;                       // height / width
+  double distance = 1, aperture = 0;
+};
+
+// The frame of a valid camera (look_at != position, up not parallel to the view) for a
+// width x height image.
+CameraFrame MakeCameraFrame(const scene::Camera& camera, int width, int height);
+
 // The primary ray through image position (x, y), in pixel units from the top-left corner of
-// a width x height image (pixel (i, j) covers [i, i+1) x [j, j+1)). (lens_u, lens_v) in [0,1)^2
-// pick the point on the thin lens when camera.aperture > 0 (the lens diameter); the ray then
-// still meets the pinhole ray at depth z = camera.distance. The direction is unit length.
+// a width x height image (pixel (i, j) covers [i, i+1) x [j, j+1)). Below pi the projection is
+// rectilinear (a pinhole); from pi on it is an equidistant fisheye: the angle from the view
+// direction grows linearly with the distance from the image centre, angle / 2 at the left and
+// right edges, and a position whose angle would pass pi sees no scene (false: the background).
+// (lens_u, lens_v) in [0,1)^2 pick the point on the thin lens when aperture > 0 (the lens
+// diameter); the ray then still meets the pinhole ray at `distance` along it (rectilinear:
+// at depth `distance`). The direction is unit length.
+bool CameraRay(const CameraFrame& frame, int width, int height, double x, double y, double lens_u,
+               double lens_v, shapes::Ray* ray);
+
+// The same for a camera given whole (computes its frame; for tests and tools).
 shapes::Ray CameraRay(const scene::Camera& camera, int width, int height, double x, double y,
                       double lens_u, double lens_v);
 
 // Position in [0,1)^2 of sample `index` of `count` inside a pixel: the centres of a
 // sqrt(count) x sqrt(count) grid when count is a square, else an R2 low-discrepancy sequence.
 void SampleOffset(int index, int count, double* u, double* v);
+
+// The point of the unit disc for (u, v) in [0,1)^2 (Shirley and Chiu's concentric mapping:
+// strata of the square stay strata of the disc).
+void ConcentricDisc(double u, double v, double* x, double* y);
+// The same point in polar form: radius in [0,1] (signed as the mapping gives it) and angle.
+void ConcentricDiscPolar(double u, double v, double* radius, double* phi);
 
 // A deterministic pseudo-random number in [0,1) for the given integers (no shared state).
 double HashToUnit(std::uint32_t a, std::uint32_t b, std::uint32_t c, std::uint32_t stream);

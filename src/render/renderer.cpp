@@ -67,6 +67,7 @@ Image Render(const scene::Scene& scene, const RenderOptions& options, RenderStat
   std::atomic<std::uint64_t> total_rays{0};
   ProgressReporter reporter(progress, tile_count);
   const bool lens = scene.camera.aperture > 0;
+  const CameraFrame frame = MakeCameraFrame(scene.camera, width, height);
 
   RunOnThreads(std::min(threads, tile_count), [&](int) {
     std::uint64_t rays = 0;
@@ -87,9 +88,12 @@ Image Render(const scene::Scene& scene, const RenderOptions& options, RenderStat
               lens_u = HashToUnit(i, j, s, 0);
               lens_v = HashToUnit(i, j, s, 1);
             }
-            const shapes::Ray ray =
-                CameraRay(scene.camera, width, height, i + u, j + v, lens_u, lens_v);
-            sum += tracer.Trace(ray, depth, &rays);
+            shapes::Ray ray;
+            if (CameraRay(frame, width, height, i + u, j + v, lens_u, lens_v, &ray)) {
+              sum += tracer.Trace(ray, depth, &rays);
+            } else {
+              sum += scene.background;
+            }
           }
           sum *= 1.0 / samples;
           std::uint8_t* pixel = &image.rgb[(static_cast<std::size_t>(j) * width + i) * 3];

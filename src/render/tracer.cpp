@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstddef>
 
+#include "render/patterns.h"
+
 namespace lancer::render {
 namespace {
 
@@ -33,16 +35,6 @@ Vec3 Saturate(const Vec3& c) {
   return {std::clamp(c.x, 0.0, 1.0), std::clamp(c.y, 0.0, 1.0), std::clamp(c.z, 0.0, 1.0)};
 }
 
-Vec3 LightContribution(const scene::Material& material, const Vec3& normal, const Vec3& to_light,
-                       const Vec3& to_eye, const Vec3& intensity) {
-  const double n_dot_l = Dot(normal, to_light);
-  const Vec3 mirrored = normal * (2 * n_dot_l) - to_light;
-  const double r_dot_v = std::max(0.0, Dot(mirrored, to_eye));
-  const double highlight = material.ks > 0 ? material.ks * std::pow(r_dot_v, material.phong) : 0;
-  const Vec3 diffuse = material.color * (material.kd * std::max(0.0, n_dot_l));
-  return intensity * (diffuse + Vec3{highlight, highlight, highlight});
-}
-
 double SurfaceOffset(const Vec3& origin, const Vec3& point) {
   // Double rounding of a hit point is ~1e-16 of these magnitudes; 1e-9 leaves a wide margin
   // and stays far below anything visible (5e-6 at the coordinates ~5000 of Annex A).
@@ -50,7 +42,12 @@ double SurfaceOffset(const Vec3& origin, const Vec3& point) {
 }
 
 Tracer::Tracer(const scene::Scene& scene, int build_threads)
-    : scene_(scene), accelerator_(BuildAccelerator(scene, build_threads)) {}
+    : scene_(scene), accelerator_(BuildAccelerator(scene, build_threads)) {
+  for (const scene::Light& light : scene.lights)
+    directional_only_ = directional_only_ && light.kind == scene::LightKind::kDirectional;
+  for (const scene::Material& material : scene.materials)
+    has_transparent_ = has_transparent_ || material.transparency > 0;
+}
 
 const scene::Material& Tracer::MaterialOf(const accel::Hit& hit) const {
   scene::MaterialId id = 0;
@@ -71,8 +68,13 @@ const scene::Material& Tracer::MaterialOf(const accel::Hit& hit) const {
 Vec3 Tracer::Trace(const shapes::Ray& ray, int depth, std::uint64_t* rays, double weight) const {
   ++*rays;
   accel::Hit hit;
-  if (!accelerator_.Intersect(ray, 0, shapes::kNoHit, &hit)) return {0, 0, 0};
+  if (!accelerator_.Intersect(ray, 0, shapes::kNoHit, &hit)) return scene_.background;
   const scene::Material& material = MaterialOf(hit);
+  // The seed's surfaces keep the seed's path, unchanged: opaque, one colour, lights at infinity.
+  if (!directional_only_ || has_transparent_ ||
+      material.pattern.kind != scene::PatternKind::kNone || material.fresnel) {
+    return ShadeGeneral(ray, hit, material, depth, rays, weight);
+  }
   const Vec3 direction = Normalize(ray.direction);
   const Vec3 point = ray.At(hit.t);
   // Both sides of every surface are lit: use the normal on the viewer's side.
@@ -95,6 +97,45 @@ Vec3 Tracer::Trace(const shapes::Ray& ray, int depth, std::uint64_t* rays, doubl
     const Vec3 mirror = direction - normal * (2 * Dot(direction, normal));
     colour += Trace({origin, mirror}, depth - 1, rays, reflected_weight) * material.reflect;
   }
+  return Saturate(colour);
+}
+
+Vec3 Tracer::ShadeGeneral(const shapes::Ray& ray, const accel::Hit& hit,
+                          const scene::Material& material, int depth, std::uint64_t* rays,
+                          double weight) const {
+  const Vec3 direction = Normalize(ray.direction);
+  const Vec3 point = ray.At(hit.t);
+  const bool entering = Dot(hit.normal, direction) <= 0;
+  const Vec3 normal = entering ? hit.normal : -hit.normal;
+  const double offset = SurfaceOffset(ray.origin, point);
+  const Vec3 origin = point + normal * offset;
+  const Vec3 colour_here = SurfaceColour(material, point, scene_);
+  const double t = material.transparency;
+  Vec3 colour = DirectLight(material, colour_here, 1 - t, origin, normal, -direction, rays);
+  // n2 / n1 across this surface: into the shape from the air, or out of it into the air.
+  const double relative_ior = entering ? material.ior : 1 / material.ior;
+  double reflect = material.reflect;
+  if (material.fresnel) reflect *= FresnelReflectance(-Dot(direction, normal), relative_ior);
+  const Vec3 mirror = direction - normal * (2 * Dot(direction, normal));
+  if (t > 0 && depth > 0) {
+    // Light through the surface, filtered by its colour; with Fresnel, what is not reflected.
+    const Vec3 filter = colour_here * (t * (material.fresnel ? 1 - reflect : 1));
+    const double filter_weight = weight * std::max({filter.x, filter.y, filter.z});
+    if (filter_weight >= kBailout) {
+      Vec3 refracted = direction;
+      if (material.ior != 1 && !Refract(direction, normal, 1 / relative_ior, &refracted)) {
+        // Total internal reflection: the light that would pass is reflected, unfiltered (as
+        // POV-Ray does).
+        colour += Trace({origin, mirror}, depth - 1, rays, filter_weight);
+      } else {
+        colour +=
+            filter * Trace({point - normal * offset, refracted}, depth - 1, rays, filter_weight);
+      }
+    }
+  }
+  const double reflected_weight = weight * reflect;
+  if (depth > 0 && reflect > 0 && reflected_weight >= kBailout)
+    colour += Trace({origin, mirror}, depth - 1, rays, reflected_weight) * reflect;
   return Saturate(colour);
 }
 

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "accel/accelerator.h"
+#include "render/materials.h"
 #include "scene/scene.h"
 #include "shapes/ray.h"
 
@@ -12,26 +13,22 @@ namespace lancer::render {
 // Component-wise clamp to [0,1].
 Vec3 Saturate(const Vec3& colour);
 
-// The Phong contribution of one light that reaches the point, before clamping:
-// intensity * (kd * max(0, N.L) * C + ks * max(0, R.V)^phong), R the mirror of L about N.
-// normal faces the viewer, to_light and to_eye are unit.
-Vec3 LightContribution(const scene::Material& material, const Vec3& normal, const Vec3& to_light,
-                       const Vec3& to_eye, const Vec3& intensity);
-
 // How far to move a ray's origin off the surface at `point`, reached from `origin`, so that
 // it cannot hit that surface again: relative to the magnitudes involved.
 double SurfaceOffset(const Vec3& origin, const Vec3& point);
 
-// Whitted-style tracing of one scene: hard shadows from lights at infinity, mirror reflection.
+// Whitted-style tracing of one scene: shadows (hard, soft from area lights, tinted through
+// transparent shapes), mirror reflection, refraction.
 class Tracer {
  public:
   // Builds the accelerator over the scene's shapes.
   Tracer(const scene::Scene& scene, int build_threads);
 
-  // The colour (clamped to [0,1]) seen along the ray, following up to `depth` reflection
-  // bounces. `weight` is the share of the pixel this ray stands for (the product of the
-  // mirror weights on its way): a bounce whose weight falls below kBailout, which could not
-  // change the pixel by a whole level, is not traced (POV-Ray's adc_bailout, 1/255).
+  // The colour (clamped to [0,1]) seen along the ray, following up to `depth` reflection and
+  // refraction bounces. `weight` is the share of the pixel this ray stands for (the product of
+  // the mirror and transmission weights on its way): a bounce whose weight falls below
+  // kBailout, which could not change the pixel by a whole level, is not traced (POV-Ray's
+  // adc_bailout, 1/255). A ray that hits nothing sees the scene's background.
   // Adds the rays it traces to *rays.
   Vec3 Trace(const shapes::Ray& ray, int depth, std::uint64_t* rays, double weight = 1.0) const;
 
@@ -41,10 +38,26 @@ class Tracer {
 
  private:
   const scene::Material& MaterialOf(const accel::Hit& hit) const;
+  // Everything but the seed's opaque, plain, directionally lit surface: patterns, point, spot
+  // and area lights, transparency, refraction, Fresnel.
+  Vec3 ShadeGeneral(const shapes::Ray& ray, const accel::Hit& hit, const scene::Material& material,
+                    int depth, std::uint64_t* rays, double weight) const;
+  // Ambient plus every light's Phong terms at a point (lights.cpp); origin is the point moved
+  // off the surface, normal faces the viewer. The diffuse and ambient terms are times opacity.
+  Vec3 DirectLight(const scene::Material& material, const Vec3& colour, double opacity,
+                   const Vec3& origin, const Vec3& normal, const Vec3& to_eye,
+                   std::uint64_t* rays) const;
+  // The share of light that travels from origin along the unit direction for `distance`
+  // (lights.cpp): 0 past an opaque shape, the product of colour * transparency of each
+  // transparent surface crossed. Counts the rays it traces past the first.
+  Vec3 Transmittance(const Vec3& origin, const Vec3& direction, double distance,
+                     std::uint64_t* rays) const;
 
   const scene::Scene& scene_;
   accel::Accelerator accelerator_;
   scene::Material default_material_;
+  bool directional_only_ = true;  // every light is at infinity
+  bool has_transparent_ = false;  // some material lets light through
 };
 
 }  // namespace lancer::render

@@ -5,6 +5,7 @@
 
 #include "geometry/rotation.h"
 #include "geometry/vec3.h"
+#include "scene/pattern.h"
 
 namespace lancer::scene {
 
@@ -15,6 +16,10 @@ struct Material {
   double phong = 1.0;    // Phong exponent, > 0
   double reflect = 0.0;  // mirror weight, 0..1 (the language defaults it to ks)
   Vec3 color{1, 1, 1};
+  double transparency = 0;  // share of light passing through, tinted by the colour, 0..1
+  double ior = 1;           // index of refraction inside the shape, > 0
+  bool fresnel = false;     // mirror weight times the Fresnel reflectance; transmission the rest
+  Pattern pattern;          // colour varying over the surface (none by default)
   friend bool operator==(const Material&, const Material&) = default;
 };
 
@@ -43,23 +48,47 @@ struct Box {
   MaterialId material = 0;
 };
 
-// A light at infinity: light travels along `direction` (unit); colour intensity in [0,1]^3.
+enum class LightKind : std::uint8_t { kDirectional, kPoint, kSpot };
+
+// A light at infinity (kDirectional: light travels along `direction`, unit), or at `position`
+// (kPoint; kSpot: aimed along `direction`, full intensity within `angle` of it, none past
+// `falloff`, smooth in between). Colour intensity in [0,1]^3. A `radius` > 0 makes a point or
+// spot light a disc facing the lit point, sampled `samples` times (soft shadows).
 struct Light {
+  Light() = default;
+  // A directional light.
+  Light(const Vec3& direction_, const Vec3& intensity_)
+      : direction(direction_), intensity(intensity_) {}
+
   Vec3 direction{0, -1, 0};
   Vec3 intensity{1, 1, 1};
+  LightKind kind = LightKind::kDirectional;
+  Vec3 position;
+  double angle = 0;          // spot: half-angle of full intensity (radians)
+  double falloff = 0;        // spot: half-angle where the intensity reaches 0 (radians)
+  double fade_distance = 0;  // 0: no attenuation with distance
+  double fade_power = 2;
+  double radius = 0;
+  int samples = 1;
 };
 
-// Eye at the origin looking along +z; `angle` is the horizontal field of view in radians.
-// `distance` is the focus distance of the thin lens when aperture > 0 (pinhole otherwise).
+// The eye at `position` looking at `look_at`, `up` the image's up (made orthogonal to the view
+// direction); `angle` is the horizontal field of view in radians (rectilinear below pi, an
+// equidistant fisheye from pi to 2 pi). `distance` is the focus distance of the thin lens when
+// aperture > 0 (pinhole otherwise).
 struct Camera {
   double distance = 1;
   double angle = 0.8;
   double aperture = 0;
+  Vec3 position{0, 0, 0};
+  Vec3 look_at{0, 0, 1};
+  Vec3 up{0, 1, 0};
 };
 
 // Everything the renderer draws, in world space (left-handed: +x right, +y up, +z forward).
 struct Scene {
   Vec3 ambient{0.1, 0.1, 0.1};
+  Vec3 background{0, 0, 0};  // the colour of rays that hit nothing
   Camera camera;
   std::vector<Material> materials;
   std::vector<Sphere> spheres;

@@ -31,9 +31,50 @@ Box Scaled(const Box& b, double f) {
   return {b.center * f, b.lengths * std::fabs(f), b.orientation, b.material};
 }
 
-Light Translated(const Light& l, const Vec3&) { return l; }
-Light Rotated(const Light& l, const Mat3& r) { return {r * l.direction, l.intensity}; }
-// A point reflection (f < 0) reverses every direction, the light's too.
-Light Scaled(const Light& l, double f) { return f < 0 ? Light{-l.direction, l.intensity} : l; }
+Light Translated(const Light& l, const Vec3& by) {
+  Light moved = l;
+  if (l.kind != LightKind::kDirectional) moved.position = l.position + by;
+  return moved;
+}
+Light Rotated(const Light& l, const Mat3& r) {
+  Light turned = l;
+  turned.direction = r * l.direction;
+  if (l.kind != LightKind::kDirectional) turned.position = r * l.position;
+  return turned;
+}
+Light Scaled(const Light& l, double f) {
+  Light scaled = l;
+  // A point reflection (f < 0) reverses every direction, the light's too.
+  if (f < 0) scaled.direction = -l.direction;
+  if (l.kind != LightKind::kDirectional) {
+    scaled.position = l.position * f;
+    scaled.radius = l.radius * std::abs(f);
+  }
+  return scaled;
+}
+
+// The new world-to-object map is the old one after the inverse of the transformation.
+Material Translated(const Material& m, const Vec3& by) {
+  if (m.pattern.kind == PatternKind::kNone) return m;
+  Material moved = m;
+  Affine& a = moved.pattern.to_object;
+  a.offset = a.offset - a.linear * by;
+  return moved;
+}
+Material Rotated(const Material& m, const Mat3& r) {
+  if (m.pattern.kind == PatternKind::kNone) return m;
+  Material turned = m;
+  Affine& a = turned.pattern.to_object;
+  a.linear = a.linear * r.Transposed();
+  return turned;
+}
+Material Scaled(const Material& m, double f) {
+  if (m.pattern.kind == PatternKind::kNone) return m;
+  Material scaled = m;
+  Affine& a = scaled.pattern.to_object;
+  for (auto& row : a.linear.m)
+    for (double& x : row) x /= f;
+  return scaled;
+}
 
 }  // namespace lancer::scene

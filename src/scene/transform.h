@@ -21,10 +21,19 @@ Box Translated(const Box& b, const Vec3& by);
 Box Rotated(const Box& b, const Mat3& r);
 Box Scaled(const Box& b, double f);
 
-// A light is at infinity: rotation turns its direction, a negative scale reverses it,
-// translation and a positive scale leave it as it is.
+// A directional light is at infinity: rotation turns its direction, a negative scale (a point
+// reflection) reverses it, translation and a positive scale leave it as it is. A point or spot
+// light's position moves with all three; rotation turns a spot's axis and a negative scale
+// reverses it; scale multiplies an area light's radius by |f| (not its fade distance, as in
+// POV-Ray).
 Light Translated(const Light& l, const Vec3& by);
 Light Rotated(const Light& l, const Mat3& r);
 Light Scaled(const Light& l, double f);
+
+// A patterned material follows its shape: the transformation composes into the pattern's
+// world-to-object map. A material without a pattern is returned unchanged.
+Material Translated(const Material& m, const Vec3& by);
+Material Rotated(const Material& m, const Mat3& r);
+Material Scaled(const Material& m, double f);
 
 }  // namespace lancer::scene

@@ -1,0 +1,36 @@
+#pragma once
+
+#include "scene/scene.h"
+
+// Where light comes from: the directions, distances and intensities of each light's samples.
+namespace lancer::render {
+
+// One shadow ray's worth of a light, as seen from a point.
+struct LightSample {
+  Vec3 to_light;    // unit
+  double distance;  // to the light's sample point; infinity for a light at infinity
+  Vec3 intensity;   // arriving there before shadows: spot cone and fade applied, 1/n of it each
+};
+
+// How many samples a light takes: `samples` for an area light (radius > 0), else 1.
+int SampleCount(const scene::Light& light);
+
+// Sample `index` of SampleCount(light) seen from `point`. An area light is a disc of its radius
+// centred on its position and facing the point, its samples the strata of SampleOffset mapped
+// onto the disc (concentric mapping), turned by the angle 2 pi * spin.
+LightSample SampleLight(const scene::Light& light, const Vec3& point, int index, double spin);
+
+// A spot light's cone: 1 within `angle` of its axis, 0 past `falloff`, and in between
+// s = (cos a - cos falloff) / (cos angle - cos falloff), (3 - 2 s) s^2 (POV-Ray's spotlight,
+// tightness 0). to_light is the unit direction from the lit point to the light. 1 otherwise.
+double SpotFactor(const scene::Light& light, const Vec3& to_light);
+
+// Attenuation with distance: 2 / (1 + (d / fade_distance)^fade_power) when fade_distance > 0
+// (POV-Ray's fade_distance / fade_power), else 1.
+double FadeFactor(const scene::Light& light, double distance);
+
+// A number in [0,1) from the bits of a point: a per-point turn of the area-light samples, so
+// that their strata do not line up into bands (deterministic: the same point, the same turn).
+double PointSpin(const Vec3& point);
+
+}  // namespace lancer::render
