@@ -25,6 +25,58 @@ void Append(std::string& out, const char* name, const Vec3& v) {
   Append(out, v.z);
 }
 
+const char* PatternName(PatternKind kind) {
+  static constexpr const char* kNames[] = {"none",  "checker", "stripes", "rings", "gradient",
+                                           "noise", "marble",  "wood",    "image"};
+  return kNames[static_cast<int>(kind)];
+}
+
+void AppendPattern(std::string& out, const Pattern& p) {
+  out += " pattern ";
+  out += PatternName(p.kind);
+  Append(out, "color2", p.color2);
+  Append(out, "scale", p.scale);
+  Append(out, "turbulence", p.turbulence);
+  if (p.kind == PatternKind::kImage) {
+    static constexpr const char* kMappings[] = {"planar", "spherical", "cylindrical"};
+    Append(out, "image", static_cast<double>(p.image));
+    out += " mapping ";
+    out += kMappings[static_cast<int>(p.mapping)];
+  }
+  out += " to_object";
+  for (const auto& row : p.to_object.linear.m) {
+    for (double x : row) Append(out, x);
+  }
+  Append(out, "offset", p.to_object.offset);
+}
+
+void AppendLight(std::string& out, const Light& l) {
+  out += "light";
+  if (l.kind == LightKind::kDirectional) {
+    Append(out, "direction", l.direction);
+    Append(out, "intensity", l.intensity);
+    out += '\n';
+    return;
+  }
+  out += l.kind == LightKind::kSpot ? " spot" : " point";
+  Append(out, "position", l.position);
+  Append(out, "intensity", l.intensity);
+  if (l.kind == LightKind::kSpot) {
+    Append(out, "direction", l.direction);
+    Append(out, "angle", l.angle);
+    Append(out, "falloff", l.falloff);
+  }
+  if (l.fade_distance > 0) {
+    Append(out, "fade_distance", l.fade_distance);
+    Append(out, "fade_power", l.fade_power);
+  }
+  if (l.radius > 0) {
+    Append(out, "radius", l.radius);
+    Append(out, "samples", l.samples);
+  }
+  out += '\n';
+}
+
 void AppendMaterial(std::string& out, const Scene& scene, MaterialId id) {
   const Material& m = scene.materials.at(id);
   Append(out, "kd", m.kd);
@@ -32,6 +84,12 @@ void AppendMaterial(std::string& out, const Scene& scene, MaterialId id) {
   Append(out, "phong", m.phong);
   Append(out, "reflect", m.reflect);
   Append(out, "color", m.color);
+  if (m.transparency != 0 || m.ior != 1 || m.fresnel) {
+    Append(out, "transparency", m.transparency);
+    Append(out, "ior", m.ior);
+    if (m.fresnel) out += " fresnel";
+  }
+  if (m.pattern.kind != PatternKind::kNone) AppendPattern(out, m.pattern);
   out += '\n';
 }
 
@@ -50,13 +108,22 @@ std::string DumpScene(const Scene& scene) {
   Append(out, "distance", scene.camera.distance);
   Append(out, "angle", scene.camera.angle);
   Append(out, "aperture", scene.camera.aperture);
+  const Camera seed;
+  if (scene.camera.position != seed.position || scene.camera.look_at != seed.look_at ||
+      scene.camera.up != seed.up) {
+    Append(out, "position", scene.camera.position);
+    Append(out, "look_at", scene.camera.look_at);
+    Append(out, "up", scene.camera.up);
+  }
   out += '\n';
-  for (const Light& l : scene.lights) {
-    out += "light";
-    Append(out, "direction", l.direction);
-    Append(out, "intensity", l.intensity);
+  if (scene.background != Vec3{0, 0, 0}) {
+    out += "background";
+    Append(out, scene.background.x);
+    Append(out, scene.background.y);
+    Append(out, scene.background.z);
     out += '\n';
   }
+  for (const Light& l : scene.lights) AppendLight(out, l);
   for (const Sphere& s : scene.spheres) {
     out += "sphere";
     Append(out, "center", s.center);
