@@ -393,7 +393,7 @@ std::optional<EvalError> CheckPropertyValue(ObjectKind kind, Symbol property,
         return std::nullopt;
       }
       if (!(value > 0)) return outside("greater than 0");
-      return std::nullopt;
+      return CheckStoredNumber(property, interner, value, /*size=*/true);
     case kSymLength:
       if (!(value > 0)) return outside("greater than 0");
       return CheckStoredNumber(property, interner, value, /*size=*/true);
