@@ -381,6 +381,87 @@ TEST_F(Cli, JsonDiagnosticsOnStdout) {
   EXPECT_EQ(Lancer({"check", "--format=json", kAnnexA}).out, "[]\n");
 }
 
+// Well-formed UTF-8, decoded by hand: the lead byte gives the length, each continuation byte
+// is 10xxxxxx, no overlong form, no surrogate, nothing past U+10FFFF.
+bool IsUtf8(const std::string& text) {
+  for (std::size_t i = 0; i < text.size();) {
+    const unsigned char lead = static_cast<unsigned char>(text[i]);
+    int length = lead < 0x80         ? 1
+                 : (lead >> 5) == 6  ? 2
+                 : (lead >> 4) == 14 ? 3
+                 : (lead >> 3) == 30 ? 4
+                                     : 0;
+    if (length == 0 || i + length > text.size()) return false;
+    std::uint32_t code = length == 1 ? lead : lead & (0x7F >> length);
+    for (int k = 1; k < length; ++k) {
+      const unsigned char next = static_cast<unsigned char>(text[i + k]);
+      if ((next & 0xC0) != 0x80) return false;
+      code = code << 6 | (next & 0x3F);
+    }
+    const std::uint32_t smallest[] = {0, 0, 0x80, 0x800, 0x10000};
+    if (code < smallest[length] || code > 0x10FFFF || (code >= 0xD800 && code <= 0xDFFF))
+      return false;
+    i += length;
+  }
+  return true;
+}
+
+// JSON allows no raw control character inside a string; the array's lines end with \n.
+bool HasRawControlCharacters(const std::string& json) {
+  for (char c : json) {
+    if (static_cast<unsigned char>(c) < 0x20 && c != '\n') return true;
+  }
+  return false;
+}
+
+TEST_F(Cli, JsonIsUtf8WhateverTheBytesOfTheFileNameAndSource) {
+  // A Latin-1 file name, and a source with a stray byte, a NUL, a control character and an
+  // invalid sequence in an identifier.
+  const char source[] = "put 1\nlet caf\xE9 = 2\n\x7F\x02put \0 z\n";
+  const std::string scene = Write(
+      "d\xE9"
+      "cor\x01.scn",
+      std::string(source, sizeof source - 1));
+  const Result run = Lancer({"check", "--format=json", scene});
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_TRUE(IsUtf8(run.out)) << run.out;
+  EXPECT_FALSE(HasRawControlCharacters(run.out)) << run.out;
+  // The file name's bad byte is U+FFFD, its control character escaped.
+  const std::string name = (dir_ /
+                            "d\xEF\xBF\xBD"
+                            "cor\\u0001.scn")
+                               .string();
+  EXPECT_NE(run.out.find("\"file\":\"" + name + "\""), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("\"kind\":\"invalid-utf8\""), std::string::npos) << run.out;
+  // Render reports the same way.
+  const Result render = Lancer({"render", "--format=json", scene, "-o", (dir_ / "x.png").string()});
+  EXPECT_EQ(render.exit_code, 1);
+  EXPECT_EQ(render.out, run.out);
+}
+
+TEST_F(Cli, RenderJsonPrintsTheDiagnosticsArrayFirst) {
+  const std::string bad = Write("bad.scn", "put sphere center 0,0,0 radius 0 end\n");
+  const Result failed = Lancer({"render", "--format=json", bad, "-o", (dir_ / "bad.png").string()});
+  EXPECT_EQ(failed.exit_code, 1);
+  EXPECT_EQ(failed.err, "");
+  EXPECT_EQ(failed.out,
+            "[{\"file\":\"" + bad +
+                "\",\"severity\":\"error\",\"kind\":\"value-out-of-range\",\"message\":\"'radius' "
+                "must be greater than 0, found 0\",\"line\":1,\"column\":32,\"end_line\":1,"
+                "\"end_column\":33,\"begin\":31,\"end\":32,\"notes\":[]}]\n");
+  EXPECT_FALSE(fs::exists(dir_ / "bad.png"));
+  // A clean scene: the empty array, then the summary line.
+  const std::string good = Write("good.scn", kBall);
+  const std::string image = (dir_ / "good.ppm").string();
+  const Result rendered =
+      Lancer({"render", "--format=json", good, "-o", image, "--width", "8", "--height", "6"});
+  EXPECT_EQ(rendered.exit_code, 0) << rendered.err;
+  EXPECT_EQ(rendered.out.substr(0, rendered.out.find('\n') + 1), "[]\n");
+  EXPECT_EQ(rendered.out.rfind(image + ": 8x6, 4 spp, ", std::string::npos),
+            rendered.out.find('\n') + 1);
+  EXPECT_TRUE(fs::exists(image));
+}
+
 TEST_F(Cli, UnreadableInputsAreOneLineAndExitTwo) {
   Result run = Lancer({"check", (dir_ / "missing.scn").string()});
   EXPECT_EQ(run.exit_code, 2);

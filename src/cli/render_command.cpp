@@ -197,26 +197,17 @@ int RenderCommand(const std::vector<std::string>& argument_list) {
     // diagnostics need it.
     const lang::SourceFile& source = *file;
     lang::LoadResult result = Load(source, front_end);
-    if (!result.scene) {
-      if (front_end.json) {
-        std::string json = "[";
-        bool first = true;
-        lang::AppendJson(source, result.diagnostics, json, first);
-        std::printf("%s]\n", json.c_str());
-      } else {
-        PrintDiagnostics(source, result.diagnostics, front_end);
-      }
-      return kExitSceneError;
-    }
-    // Warnings (the scene is correct).
-    if (!result.diagnostics.empty() && front_end.json) {
+    // Errors, or the warnings of a correct scene; in JSON always the array (`[]` when clean),
+    // as the first line of stdout.
+    if (front_end.json) {
       std::string json = "[";
       bool first = true;
       lang::AppendJson(source, result.diagnostics, json, first);
       std::printf("%s]\n", json.c_str());
-    } else if (!result.diagnostics.empty()) {
+    } else {
       PrintDiagnostics(source, result.diagnostics, front_end);
     }
+    if (!result.scene) return kExitSceneError;
     scene = std::move(result.scene);
   }
   const double load_seconds = Seconds(load_start);
