@@ -582,6 +582,38 @@ TEST_F(Cli, HugeImagesAndSampleCountsAreRefused) {
   EXPECT_TRUE(Files().empty());
 }
 
+// A message states the range in force: the limits given, in whatever order, or the defaults
+// (--max-spp 4096, --max-pixels 100000000).
+TEST_F(Cli, RangesInMessagesAreTheLimitsInForce) {
+  const std::string out = (dir_ / "x.png").string();
+  const auto error = [&](std::vector<std::string> options) {
+    std::vector<std::string> arguments = {"render", kAnnexA, "-o", out};
+    arguments.insert(arguments.end(), options.begin(), options.end());
+    const Result run = Lancer(arguments);
+    EXPECT_EQ(run.exit_code, 2);
+    return run.err;
+  };
+  EXPECT_EQ(error({"--spp", "0"}), "lancer render: --spp must be between 1 and 4096, found 0\n");
+  EXPECT_EQ(error({"--spp", "5000000000"}),
+            "lancer render: --spp must be between 1 and 4096, found 5000000000 (raise the limit "
+            "with --max-spp)\n");
+  const std::string seventeen =
+      "lancer render: --spp must be between 1 and 16, found 17 (raise the limit with "
+      "--max-spp)\n";
+  EXPECT_EQ(error({"--max-spp", "16", "--spp", "17"}), seventeen);
+  EXPECT_EQ(error({"--spp", "17", "--max-spp", "16"}), seventeen);
+  EXPECT_EQ(error({"--width", "0"}),
+            "lancer render: --width must be between 1 and 100000000, found 0\n");
+  EXPECT_EQ(error({"--width", "1", "--height", "101", "--max-pixels", "100"}),
+            "lancer render: --height must be between 1 and 100, found 101 (raise the limit with "
+            "--max-pixels)\n");
+  EXPECT_EQ(error({"--max-pixels", "100000000000", "--width", "2000000000"}),
+            "lancer render: --width must be between 1 and 1000000000, found 2000000000\n");
+  EXPECT_EQ(error({"--threads", "0"}),
+            "lancer render: --threads must be between 1 and 1024, found 0\n");
+  EXPECT_TRUE(Files().empty());
+}
+
 // A render interrupted by a signal (a large image, so that it is still running) leaves no file,
 // and an existing output as it was.
 TEST_F(Cli, InterruptedRenderLeavesNoFileAndKeepsTheOldOne) {

@@ -131,7 +131,18 @@ TEST(HostileInputs, RandomTokenSoupGivesDiagnosticsNotCrashes) {
     const int count = 1 + static_cast<int>(random() % 300);
     for (int i = 0; i < count; ++i) text += std::string(words[random() % std::size(words)]) + " ";
     const lang::LoadResult result = Load(text, limits);
-    lang::RenderText(lang::SourceFile("hostile.scn", text), result.diagnostics, false);
+    // A scene exactly when there is no error; every span inside the text; all of it printable.
+    std::size_t errors = 0;
+    for (const lang::Diagnostic& d : result.diagnostics) {
+      errors += d.severity == lang::Severity::Error;
+      EXPECT_LE(d.span.begin, d.span.end) << text;
+      EXPECT_LE(d.span.end, text.size()) << text;
+      for (const lang::Note& note : d.notes) EXPECT_LE(note.span.end, text.size()) << text;
+    }
+    EXPECT_EQ(result.scene.has_value(), errors == 0) << text;
+    const std::string printed =
+        lang::RenderText(lang::SourceFile("hostile.scn", text), result.diagnostics, false);
+    EXPECT_EQ(printed.empty(), result.diagnostics.empty()) << text;
   }
 }
 

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <limits>
 #include <string>
 
 #include "cli/arguments.h"
@@ -49,6 +50,21 @@ extern "C" void OnSignal(int signal_number) {
   render::RemoveTemporaryOnSignal();
   std::signal(signal_number, SIG_DFL);
   std::raise(signal_number);
+}
+
+constexpr std::int64_t kAnyInteger = std::numeric_limits<std::int64_t>::min();
+constexpr std::int64_t kAnyIntegerMax = std::numeric_limits<std::int64_t>::max();
+// Image sides are ints; no side is longer than this whatever --max-pixels allows.
+constexpr std::int64_t kLargestSide = 1'000'000'000;
+
+// `value` within 1..max, the range in force once every option is read; the message names the
+// option that raises the limit.
+void CheckRange(Arguments& arguments, const std::string& name, std::int64_t value, std::int64_t max,
+                const std::string& raise) {
+  if (!arguments.error().empty() || (value >= 1 && value <= max)) return;
+  arguments.Fail(
+      name + " must be between 1 and " + std::to_string(max) + ", found " + std::to_string(value) +
+      (value > max && max != kLargestSide ? " (raise the limit with " + raise + ")" : ""));
 }
 
 std::string DefaultOutput(const std::string& scene_path) {
@@ -124,12 +140,13 @@ int RenderCommand(const std::vector<std::string>& argument_list) {
     }
     if (arguments.FrontEndOption(front_end)) continue;
     if (arguments.Option("-o", &output) || arguments.Option("--output", &output)) continue;
+    // The ranges of --width, --height and --spp depend on limits that may come later.
     if (arguments.Option("--width", &value)) {
-      width = arguments.Integer("--width", value, 1, 1'000'000'000);
+      width = arguments.Integer("--width", value, kAnyInteger, kAnyIntegerMax);
     } else if (arguments.Option("--height", &value)) {
-      height = arguments.Integer("--height", value, 1, 1'000'000'000);
+      height = arguments.Integer("--height", value, kAnyInteger, kAnyIntegerMax);
     } else if (arguments.Option("--spp", &value)) {
-      spp = arguments.Integer("--spp", value, 1, 1'000'000'000);
+      spp = arguments.Integer("--spp", value, kAnyInteger, kAnyIntegerMax);
     } else if (arguments.Option("--threads", &value)) {
       options.threads = static_cast<int>(arguments.Integer("--threads", value, 1, 1024));
     } else if (arguments.Option("--depth", &value)) {
@@ -158,14 +175,13 @@ int RenderCommand(const std::vector<std::string>& argument_list) {
   }
   if (arguments.error().empty() && scene_path.empty())
     arguments.Fail("no scene file given (try 'lancer render --help')");
+  CheckRange(arguments, "--width", width, std::min(kLargestSide, max_pixels), "--max-pixels");
+  CheckRange(arguments, "--height", height, std::min(kLargestSide, max_pixels), "--max-pixels");
+  CheckRange(arguments, "--spp", spp, max_spp, "--max-spp");
   if (arguments.error().empty() && width * height > max_pixels) {
     arguments.Fail("an image of " + std::to_string(width) + "x" + std::to_string(height) +
                    " has more than " + std::to_string(max_pixels) +
                    " pixels (raise the limit with --max-pixels)");
-  }
-  if (arguments.error().empty() && spp > max_spp) {
-    arguments.Fail("--spp " + std::to_string(spp) + " is more than " + std::to_string(max_spp) +
-                   " samples per pixel (raise the limit with --max-spp)");
   }
   if (output.empty() && !scene_path.empty()) output = DefaultOutput(scene_path);
   if (arguments.error().empty() && !HasImageExtension(output)) {

@@ -42,6 +42,8 @@ char g_temporary_path[4096];
 std::atomic<bool> g_temporary_exists{false};
 static_assert(std::atomic<bool>::is_always_lock_free);
 std::mutex g_write_mutex;
+// Guarded by g_write_mutex.
+WriteTesting g_testing;
 
 std::string CannotWrite(const std::string& path, const std::string& reason) {
   return "cannot write '" + path + "': " + reason;
@@ -207,6 +209,7 @@ std::optional<std::string> WriteUnnamed(const std::string& path, const std::stri
       break;
     }
     g_temporary_exists.store(true);
+    if (g_testing.while_temporary_exists) g_testing.while_temporary_exists();
     close(fd);
     if (std::rename(g_temporary_path, path.c_str()) != 0) {
       const std::string failure = std::strerror(errno);
@@ -231,6 +234,7 @@ std::optional<std::string> WriteNamed(const std::string& path, Format format, co
   const int fd = mkstemp(g_temporary_path);
   if (fd < 0) return CannotWrite(path, std::strerror(errno));
   g_temporary_exists.store(true);
+  if (g_testing.while_temporary_exists) g_testing.while_temporary_exists();
   const auto fail = [&](const std::string& reason) {
     unlink(g_temporary_path);
     g_temporary_exists.store(false);
@@ -265,7 +269,8 @@ std::optional<std::string> WriteImage(const std::string& path, const Image& imag
   // First choice: an unnamed file in the target's folder (O_TMPFILE), given its name only once
   // it is complete. Even SIGKILL then leaves nothing behind: an unnamed file vanishes with
   // the process. Where the file system cannot do that, a named temporary (mkstemp) is used.
-  std::optional<std::string> result = WriteUnnamed(path, folder, format, image);
+  std::optional<std::string> result =
+      g_testing.unnamed_files ? WriteUnnamed(path, folder, format, image) : kNoUnnamedFiles;
   if (!result.has_value() || *result != kNoUnnamedFiles) {
     if (!result.has_value()) SyncFolder(folder);
     return result;
@@ -273,6 +278,13 @@ std::optional<std::string> WriteImage(const std::string& path, const Image& imag
   result = WriteNamed(path, format, image);
   if (!result.has_value()) SyncFolder(folder);
   return result;
+}
+
+WriteTesting SetWriteTesting(const WriteTesting& testing) {
+  std::lock_guard<std::mutex> lock(g_write_mutex);
+  const WriteTesting previous = g_testing;
+  g_testing = testing;
+  return previous;
 }
 
 void RemoveTemporaryOnSignal() {

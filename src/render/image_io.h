@@ -18,6 +18,18 @@ std::optional<std::string> WriteImage(const std::string& path, const Image& imag
 // SIGINT/SIGTERM handler calls it before re-raising).
 void RemoveTemporaryOnSignal();
 
+// For tests: the paths of WriteImage that a given machine may never take.
+struct WriteTesting {
+  // false: behave as on a file system without unnamed files (O_TMPFILE), which writes a named
+  // temporary (mkstemp) and renames it.
+  bool unnamed_files = true;
+  // Called while a named temporary exists (its name is taken, the image not yet renamed over
+  // the target), as a signal could arrive then.
+  void (*while_temporary_exists)() = nullptr;
+};
+// Sets how later WriteImage calls behave; returns the previous setting.
+WriteTesting SetWriteTesting(const WriteTesting& testing);
+
 // Reads a PNG (any colour type, as 8-bit RGB: the stored values, no gamma conversion) or a
 // PPM (P6, maxval 255, comments allowed), chosen by the file's contents. On failure returns
 // std::nullopt and, when error is not null, sets *error ("cannot read 'a.png': ...").

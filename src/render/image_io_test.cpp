@@ -168,9 +168,109 @@ TEST(ImageIo, WritesLeaveOnlyTheTargetBehind) {
   EXPECT_EQ(ReadImage(path, nullptr)->width, 5);
 }
 
+// What the folder of the write in progress held while its temporary existed.
+std::string g_watched_folder;
+std::vector<std::string> g_seen_while_writing;
+std::string g_old_contents_while_writing;
+bool g_remove_as_a_signal_would = false;
+
+void WatchTheTemporary() {
+  g_seen_while_writing = ListDirectory(g_watched_folder);
+  g_old_contents_while_writing = Contents(g_watched_folder + "/g.ppm");
+  if (g_remove_as_a_signal_would) RemoveTemporaryOnSignal();
+}
+
+// Forces the path taken where the file system has no O_TMPFILE, and watches the temporary;
+// restores the default at the end of the test.
+class NamedTemporaryWrite {
+ public:
+  NamedTemporaryWrite(const std::string& folder, bool unnamed_files = false) {
+    g_watched_folder = folder;
+    g_seen_while_writing.clear();
+    g_old_contents_while_writing.clear();
+    g_remove_as_a_signal_would = false;
+    previous_ = SetWriteTesting({unnamed_files, &WatchTheTemporary});
+  }
+  ~NamedTemporaryWrite() { SetWriteTesting(previous_); }
+
+ private:
+  WriteTesting previous_;
+};
+
+bool IsTemporaryOf(const std::string& name, const std::string& target) {
+  return name.rfind(target + ".tmp.", 0) == 0;
+}
+
+TEST(ImageIo, WithoutUnnamedFilesANewImageGoesThroughANamedTemporary) {
+  const TemporaryDirectory temporary("named_new");
+  const NamedTemporaryWrite named(temporary.path());
+  const std::string path = temporary.path() + "/g.png";
+  ASSERT_EQ(WriteImage(path, Gradient(6, 4)), std::nullopt);
+  ASSERT_EQ(g_seen_while_writing.size(), 1u);
+  EXPECT_TRUE(IsTemporaryOf(g_seen_while_writing[0], "g.png")) << g_seen_while_writing[0];
+  EXPECT_EQ(ListDirectory(temporary.path()), std::vector<std::string>{"g.png"});
+  const std::optional<Image> back = ReadImage(path, nullptr);
+  ASSERT_TRUE(back.has_value());
+  EXPECT_EQ(back->rgb, Gradient(6, 4).rgb);
+  struct stat info;
+  ASSERT_EQ(stat(path.c_str(), &info), 0);
+  EXPECT_EQ(info.st_mode & 0777, 0644u);  // not mkstemp's 0600
+}
+
+TEST(ImageIo, WithoutUnnamedFilesTheOldImageStaysWholeUntilTheRename) {
+  const TemporaryDirectory temporary("named_replace");
+  const std::string path = temporary.path() + "/g.ppm";
+  ASSERT_EQ(WriteImage(path, Gradient(2, 2)), std::nullopt);
+  const std::string before = Contents(path);
+  const NamedTemporaryWrite named(temporary.path());
+  ASSERT_EQ(WriteImage(path, Gradient(3, 1)), std::nullopt);
+  EXPECT_EQ(g_old_contents_while_writing, before);
+  EXPECT_EQ(g_seen_while_writing.size(), 2u);
+  EXPECT_EQ(ListDirectory(temporary.path()), std::vector<std::string>{"g.ppm"});
+  EXPECT_EQ(ReadImage(path, nullptr)->width, 3);
+}
+
+// With unnamed files, replacing an existing image also passes through a short-lived name.
+TEST(ImageIo, ReplacingAnImageKeepsTheOldOneWholeUntilTheRename) {
+  const TemporaryDirectory temporary("unnamed_replace");
+  const std::string path = temporary.path() + "/g.ppm";
+  ASSERT_EQ(WriteImage(path, Gradient(2, 2)), std::nullopt);
+  const std::string before = Contents(path);
+  const NamedTemporaryWrite watched(temporary.path(), /*unnamed_files=*/true);
+  ASSERT_EQ(WriteImage(path, Gradient(4, 1)), std::nullopt);
+  EXPECT_EQ(g_old_contents_while_writing, before);
+  EXPECT_EQ(ListDirectory(temporary.path()), std::vector<std::string>{"g.ppm"});
+  EXPECT_EQ(ReadImage(path, nullptr)->width, 4);
+}
+
+// The signal handler's cleanup, run while the temporary exists: nothing is left, and the
+// write reports that it could not finish.
+TEST(ImageIo, RemoveTemporaryOnSignalRemovesTheTemporaryOfAWriteInProgress) {
+  const TemporaryDirectory temporary("signal");
+  const NamedTemporaryWrite named(temporary.path());
+  g_remove_as_a_signal_would = true;
+  const std::string path = temporary.path() + "/g.png";
+  const std::optional<std::string> error = WriteImage(path, Gradient(4, 4));
+  ASSERT_NE(error, std::nullopt);
+  EXPECT_EQ(error->rfind("cannot write '" + path + "': ", 0), 0u) << *error;
+  EXPECT_EQ(ListDirectory(temporary.path()), std::vector<std::string>{});
+}
+
+// Once a write is over, the handler must not remove a file that now has its old temporary's
+// name.
 TEST(ImageIo, RemoveTemporaryOnSignalWithoutAWriteIsHarmless) {
+  const TemporaryDirectory temporary("harmless");
+  std::string old_temporary;
+  {
+    const NamedTemporaryWrite named(temporary.path());
+    ASSERT_EQ(WriteImage(temporary.path() + "/g.png", Gradient(4, 4)), std::nullopt);
+    ASSERT_EQ(g_seen_while_writing.size(), 1u);
+    old_temporary = temporary.path() + "/" + g_seen_while_writing[0];
+  }
+  std::ofstream(old_temporary) << "someone else's file";
   RemoveTemporaryOnSignal();
   RemoveTemporaryOnSignal();
+  EXPECT_EQ(Contents(old_temporary), "someone else's file");
 }
 
 TEST(ImageIo, ReadingGarbageOrAMissingFileFailsWithAMessage) {

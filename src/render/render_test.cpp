@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -289,15 +290,21 @@ TEST(Renderer, ImageIsByteIdenticalForOneTwoAndThreeThreads) {
 TEST(Renderer, CountsPrimaryShadowAndReflectionRays) {
   scene::Scene scene = OneSphere();
   RenderStats stats;
+  const auto start = std::chrono::steady_clock::now();
   Render(scene, {.width = 40, .height = 30, .samples_per_pixel = 1, .threads = 2, .depth = 0},
          &stats, {}, nullptr);
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  // The phases are timed inside the call: each took some time, together no more than it.
+  EXPECT_GT(stats.render_seconds, 0);
+  EXPECT_GE(stats.build_seconds, 0);
+  EXPECT_LE(stats.build_seconds + stats.render_seconds, elapsed);
   // Every pixel traces a primary ray; each hit on the sphere adds one shadow ray.
   EXPECT_GT(stats.rays, 40u * 30);
   scene.lights.clear();
   Render(scene, {.width = 40, .height = 30, .samples_per_pixel = 4, .threads = 2, .depth = 0},
          &stats, {}, nullptr);
   EXPECT_EQ(stats.rays, 40u * 30 * 4);
-  EXPECT_GE(stats.render_seconds, 0);
 }
 
 TEST(Renderer, ProgressRisesToOneAtMostAHundredTimes) {
