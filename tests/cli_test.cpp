@@ -634,3 +634,30 @@ TEST_F(Cli, InterruptedRenderLeavesNoFileAndKeepsTheOldOne) {
 
 }  // namespace
 }  // namespace lancer
+
+namespace lancer {
+namespace {
+
+// The background 51, 51, 51 (0.2) seen by every pixel: linear keeps 51; sRGB encodes 0.2 as
+// 1.055 * 0.2^(1/2.4) - 0.055 = 0.48453, 124 of 255.
+TEST_F(Cli, RenderGammaSrgbEncodesThePixels) {
+  const std::string scene = Write("grey.scn", "background 51, 51, 51\n");
+  const std::string linear = (dir_ / "linear.ppm").string(), srgb = (dir_ / "srgb.ppm").string();
+  const std::vector<std::string> size = {"--width", "2", "--height", "2", "--quiet"};
+  std::vector<std::string> args = {"render", scene, "-o", linear};
+  args.insert(args.end(), size.begin(), size.end());
+  ASSERT_EQ(Lancer(args).exit_code, 0);
+  args = {"render", scene, "-o", srgb, "--gamma", "srgb"};
+  args.insert(args.end(), size.begin(), size.end());
+  ASSERT_EQ(Lancer(args).exit_code, 0);
+  const std::string header = "P6\n2 2\n255\n";
+  EXPECT_EQ(static_cast<unsigned char>(Read(linear)[header.size()]), 51);
+  EXPECT_EQ(static_cast<unsigned char>(Read(srgb)[header.size()]), 124);
+  const Result bad = Lancer({"render", scene, "-o", srgb, "--gamma", "2.2"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--gamma takes 'linear' or 'srgb', found '2.2'"), std::string::npos)
+      << bad.err;
+}
+
+}  // namespace
+}  // namespace lancer

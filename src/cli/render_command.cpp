@@ -29,7 +29,10 @@ constexpr const char* kRenderUsage =
     "  --width W, --height H  image size in pixels (default 800x600)\n"
     "  --spp N                samples per pixel, stratified (default 4)\n"
     "  --threads N            worker threads (default: all hardware threads)\n"
-    "  --depth N              mirror bounces after the primary ray (default 5; 0: none)\n"
+    "  --depth N              mirror and refraction bounces after the primary ray (default 5;\n"
+    "                         0: none)\n"
+    "  --gamma linear|srgb    pixel encoding: linear, round(255 c) (default, as the seed), or\n"
+    "                         sRGB for viewing on a screen\n"
     "  --quiet                no progress bar and no summary line\n"
     "  --stats[=json]         time of each phase, shapes, rays and peak memory; json: one\n"
     "                         JSON object on the last line of stdout\n"
@@ -151,6 +154,14 @@ int RenderCommand(const std::vector<std::string>& argument_list) {
       options.threads = static_cast<int>(arguments.Integer("--threads", value, 1, 1024));
     } else if (arguments.Option("--depth", &value)) {
       options.depth = static_cast<int>(arguments.Integer("--depth", value, 0, 100));
+    } else if (arguments.Option("--gamma", &value)) {
+      if (value == "srgb") {
+        options.encoding = render::RenderOptions::Encoding::kSrgb;
+      } else if (value == "linear") {
+        options.encoding = render::RenderOptions::Encoding::kLinear;
+      } else {
+        arguments.Fail("--gamma takes 'linear' or 'srgb', found '" + value + "'");
+      }
     } else if (arguments.Option("--max-pixels", &value)) {
       max_pixels = arguments.Integer("--max-pixels", value, 1, std::int64_t{1} << 40);
     } else if (arguments.Option("--max-spp", &value)) {

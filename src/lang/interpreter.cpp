@@ -277,11 +277,20 @@ std::vector<Diagnostic> Interpreter::TakeWarnings() {
 }
 
 void Interpreter::WarnBehind(Span span) {
+  const scene::Camera& camera = scene_.camera;
+  const bool seed = camera.position == Vec3{0, 0, 0} && camera.look_at == Vec3{0, 0, 1};
+  const auto point = [](const Vec3& v) {
+    return FormatNumber(Value::Float(v.x)) + ", " + FormatNumber(Value::Float(v.y)) + ", " +
+           FormatNumber(Value::Float(v.z));
+  };
+  const std::string looks =
+      seed ? "looks along +z from the origin"
+           : "looks from " + point(camera.position) + " toward " + point(camera.look_at);
   warnings_.push_back({DiagnosticKind::BehindCamera,
                        Severity::Warning,
                        span,
-                       "what this 'put' places is entirely behind the camera, which looks along "
-                       "+z from the origin: it cannot be seen",
+                       "what this 'put' places is entirely behind the camera, which " + looks +
+                           ": it cannot be seen",
                        {}});
 }
 

@@ -800,16 +800,17 @@ bool LooksLikeUnitColour(const double rgb[3]) {
 
 bool BehindCamera(const Object& object, const scene::Camera& camera) {
   if (camera.angle >= kPi) return false;
-  // The eye is at the origin looking along +z: behind means z <= 0 everywhere.
+  // Behind means on the far side of the plane through the eye across its view direction F.
+  const Vec3 forward = Normalize(camera.look_at - camera.position);
   if (const auto* sphere = std::get_if<scene::Sphere>(&object.shape)) {
-    return sphere->center.z + sphere->radius <= 0;
+    return Dot(sphere->center - camera.position, forward) + sphere->radius <= 0;
   }
   if (const auto* box = std::get_if<scene::Box>(&object.shape)) {
-    double reach = 0;  // half the box's extent along z
+    double reach = 0;  // half the box's extent along F
     for (int axis = 0; axis < 3; ++axis) {
-      reach += std::abs(box->orientation.Column(axis).z) * box->lengths[axis] / 2;
+      reach += std::abs(Dot(box->orientation.Column(axis), forward)) * box->lengths[axis] / 2;
     }
-    return box->center.z + reach <= 0;
+    return Dot(box->center - camera.position, forward) + reach <= 0;
   }
   return false;
 }

@@ -64,6 +64,13 @@ LightSample SampleLight(const scene::Light& light, const Vec3& point, int index,
     const Vec3 a = Orthogonal(w), b = Cross(w, a);
     double u, v, x, y;
     SampleOffset(index, count, &u, &v);
+    // Jittered within its stratum (a square grid's cell), from the same per-point seed.
+    const int side = static_cast<int>(std::lround(std::sqrt(static_cast<double>(count))));
+    if (side * side == count) {
+      const std::uint32_t seed = Fold(spin);
+      u += (HashToUnit(seed, index, 0, 0x51) - 0.5) / side;
+      v += (HashToUnit(seed, index, 1, 0x51) - 0.5) / side;
+    }
     ConcentricDisc(u, v, &x, &y);
     const double turn = 2 * std::numbers::pi * spin;
     const double c = std::cos(turn), s = std::sin(turn);

@@ -16,8 +16,9 @@ struct LightSample {
 int SampleCount(const scene::Light& light);
 
 // Sample `index` of SampleCount(light) seen from `point`. An area light is a disc of its radius
-// centred on its position and facing the point, its samples the strata of SampleOffset mapped
-// onto the disc (concentric mapping), turned by the angle 2 pi * spin.
+// centred on its position and facing the point, its samples the strata of SampleOffset
+// (jittered inside their cell by a hash of `spin` when n is a square) mapped onto the disc
+// (concentric mapping), turned by the angle 2 pi * spin.
 LightSample SampleLight(const scene::Light& light, const Vec3& point, int index, double spin);
 
 // A spot light's cone: 1 within `angle` of its axis, 0 past `falloff`, and in between

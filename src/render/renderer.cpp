@@ -38,6 +38,15 @@ class ProgressReporter {
   int reported_ = 0;
 };
 
+}  // namespace
+
+double EncodeSrgb(double linear) {
+  const double c = std::clamp(linear, 0.0, 1.0);
+  return c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1 / 2.4) - 0.055;
+}
+
+namespace {
+
 std::uint8_t ToByte(double c) {
   return static_cast<std::uint8_t>(std::lround(255 * std::clamp(c, 0.0, 1.0)));
 }
@@ -67,6 +76,7 @@ Image Render(const scene::Scene& scene, const RenderOptions& options, RenderStat
   std::atomic<std::uint64_t> total_rays{0};
   ProgressReporter reporter(progress, tile_count);
   const bool lens = scene.camera.aperture > 0;
+  const bool srgb = options.encoding == RenderOptions::Encoding::kSrgb;
   const CameraFrame frame = MakeCameraFrame(scene.camera, width, height);
 
   RunOnThreads(std::min(threads, tile_count), [&](int) {
@@ -96,6 +106,7 @@ Image Render(const scene::Scene& scene, const RenderOptions& options, RenderStat
             }
           }
           sum *= 1.0 / samples;
+          if (srgb) sum = {EncodeSrgb(sum.x), EncodeSrgb(sum.y), EncodeSrgb(sum.z)};
           std::uint8_t* pixel = &image.rgb[(static_cast<std::size_t>(j) * width + i) * 3];
           pixel[0] = ToByte(sum.x);
           pixel[1] = ToByte(sum.y);

@@ -17,7 +17,14 @@ struct RenderOptions {
   int samples_per_pixel = 4;
   int threads = 0;  // 0 = all hardware threads
   int depth = 5;    // reflection bounces after the primary ray; 0 = no reflection
+  // How a pixel's colour in [0,1] becomes a byte: round(255 c) (the seed's, POV-Ray's
+  // File_Gamma=1.0), or the sRGB transfer function for viewing (12.92 c up to 0.0031308,
+  // then 1.055 c^(1/2.4) - 0.055), applied to the pixel's average.
+  enum class Encoding : std::uint8_t { kLinear, kSrgb } encoding = Encoding::kLinear;
 };
+
+// The sRGB encoding of a linear value in [0,1].
+double EncodeSrgb(double linear);
 
 // 8-bit RGB pixels, row-major, top row first.
 struct Image {
