@@ -12,7 +12,8 @@ namespace lancer::lang {
 namespace {
 
 // Character classes, one table lookup per byte.
-enum : std::uint8_t { kSpace = 1, kDigit = 2, kLetter = 4 };
+// kForeign: the first byte of another language's habit ('//', '/*', ';', '{').
+enum : std::uint8_t { kSpace = 1, kDigit = 2, kLetter = 4, kForeign = 8 };
 constexpr auto kClasses = [] {
   std::array<std::uint8_t, 256> classes{};
   for (char c : {' ', '\n', '\t', '\r', '\f', '\v'})
@@ -21,6 +22,7 @@ constexpr auto kClasses = [] {
   for (int c = 'a'; c <= 'z'; ++c) classes[c] = kLetter;
   for (int c = 'A'; c <= 'Z'; ++c) classes[c] = kLetter;
   classes['_'] = kLetter;
+  for (char c : {'/', ';', '{'}) classes[static_cast<unsigned char>(c)] = kForeign;
   return classes;
 }();
 inline std::uint8_t ClassOf(char c) { return kClasses[static_cast<unsigned char>(c)]; }
@@ -326,7 +328,7 @@ Token Lexer::Next() {
     if (ClassOf(c) & kSpace) {
       ++pos_;
       while (ClassOf(text_.data()[pos_]) & kSpace) ++pos_;
-    } else if (SkipForeignSyntax()) {
+    } else if ((ClassOf(c) & kForeign) && SkipForeignSyntax()) {
       continue;
     } else if (c == '#') {
       while (pos_ < text_.size() && text_[pos_] != '\n') {

@@ -25,7 +25,7 @@ class Lexer {
   Token LexNumber(std::uint32_t begin);
   // Habits from other languages ('//' and '/* */' comments, ';', '{'): reported once per
   // file each, then skipped as if they were not there. True when something was skipped.
-  bool SkipForeignSyntax();
+  [[gnu::cold]] bool SkipForeignSyntax();
   Token LexIdentifier(std::uint32_t begin);
   // A string literal (lexer_string.cpp); pos_ is just past its opening quote.
   Token LexString(std::uint32_t begin);

@@ -248,10 +248,16 @@ bool Parser::LooksLikeMisspeltBlock() const {
 }
 
 void Parser::OpenBlockAt(Span opener, std::string_view name, int object) {
-  open_blocks_.push_back({opener, name, LineIndent(opener.begin), object});
+  // The indentation is worked out only when an 'end' starting a line needs it.
+  open_blocks_.push_back({opener, name, kUnknownIndent, object});
 }
 
-bool Parser::BelongsToEnclosingBlock() {
+std::uint32_t Parser::IndentOf(OpenBlock& block) const {
+  if (block.indent == kUnknownIndent) block.indent = LineIndent(block.opener.begin);
+  return block.indent;
+}
+
+bool Parser::EndLinesUpWithEnclosingBlock() {
   const std::size_t self = open_blocks_.size() - 1;
   if (closing_for_ != kNoBlock) {
     if (closing_for_ < self) return true;
@@ -260,12 +266,13 @@ bool Parser::BelongsToEnclosingBlock() {
   }
   if (!(Check(TokenKind::kEnd) || Check(TokenKind::kElse)) || !AtLineStart()) return false;
   const std::uint32_t indent = LineIndent(current_.span.begin);
-  const OpenBlock& inner = open_blocks_[self];
-  if (indent >= inner.indent) return false;
+  OpenBlock& inner = open_blocks_[self];
+  if (indent >= IndentOf(inner)) return false;
   for (std::size_t i = self; i-- > 0;) {
-    const OpenBlock& outer = open_blocks_[i];
-    if (outer.indent < indent) return false;
-    if (outer.indent != indent || (Check(TokenKind::kElse) && outer.name != "if")) continue;
+    OpenBlock& outer = open_blocks_[i];
+    const std::uint32_t outer_indent = IndentOf(outer);
+    if (outer_indent < indent) return false;
+    if (outer_indent != indent || (Check(TokenKind::kElse) && outer.name != "if")) continue;
     const std::string word(Check(TokenKind::kEnd) ? "end" : "else");
     Diagnostic* error =
         ErrorAt(DiagnosticKind::UnclosedBlock, current_.span,
@@ -932,19 +939,19 @@ Expr* Parser::ParseObject(ObjectKind kind, Span opener) {
       object->closed = true;
       break;
     }
-    // A name followed by '(' or '=' starts a statement, not a property: the block was left open.
-    if (Check(TokenKind::kIdentifier) && !FindProperty(kind, current_.symbol) &&
-        (next_.kind == TokenKind::kLeftParen || next_.kind == TokenKind::kAssign)) {
-      UnclosedBlock(opener, ObjectKindName(kind));
-      break;
-    }
-    if (Check(TokenKind::kIdentifier) && !FindProperty(kind, current_.symbol) &&
-        !StartsValueOnSameLine() && SuggestProperty(kind, current_.symbol).empty() &&
-        Respell({TokenKind::kEnd})) {
-      continue;
-    }
     if (Check(TokenKind::kIdentifier)) {
-      ParseProperty(kind, *object);
+      const PropertySpec* spec = FindProperty(kind, current_.symbol);
+      // A name followed by '(' or '=' starts a statement, not a property: the block was left
+      // open.
+      if (!spec && (next_.kind == TokenKind::kLeftParen || next_.kind == TokenKind::kAssign)) {
+        UnclosedBlock(opener, ObjectKindName(kind));
+        break;
+      }
+      if (!spec && !StartsValueOnSameLine() && SuggestProperty(kind, current_.symbol).empty() &&
+          Respell({TokenKind::kEnd})) {
+        continue;
+      }
+      ParseProperty(kind, spec, *object);
       continue;
     }
     if (Check(TokenKind::kEof) || StartsStatement(current_.kind) || Check(TokenKind::kElse)) {
@@ -1006,32 +1013,34 @@ std::string Parser::SuggestProperty(ObjectKind kind, Symbol name) const {
   return close.empty() ? "" : "; did you mean '" + std::string(close) + "'?";
 }
 
+void Parser::ReportUnknownProperty(ObjectKind kind, Symbol name, Span span, ObjectExpr& object) {
+  std::string message = "unknown property '" + std::string(interner_.Name(name)) + "' in '" +
+                        ObjectKindName(kind) + "'";
+  const std::string suggestion = SuggestProperty(kind, name);
+  if (!suggestion.empty()) {
+    message += suggestion;
+  } else {
+    message += "; it takes";
+    const std::span<const PropertySpec> specs = PropertiesOf(kind);
+    for (std::size_t i = 0; i < specs.size(); ++i) {
+      message += (i == 0 ? " '" : (i + 1 == specs.size() ? "' and '" : "', '"));
+      message += interner_.Name(specs[i].name);
+    }
+    message += "'";
+  }
+  sink_.Error(DiagnosticKind::UnknownProperty, span, std::move(message));
+  object.has_unknown_property = true;
+}
+
 // One `name values` line of a block at `object`; an unknown name is reported and its values
 // read all the same, so that the next property is checked too.
-void Parser::ParseProperty(ObjectKind kind, ObjectExpr& object) {
+void Parser::ParseProperty(ObjectKind kind, const PropertySpec* spec, ObjectExpr& object) {
   Property property{current_.symbol, current_.span, {}, false};
-  const bool known = FindProperty(kind, property.name) != nullptr;
-  if (!known && !panic_) {
-    std::string message = "unknown property '" + std::string(interner_.Name(property.name)) +
-                          "' in '" + ObjectKindName(kind) + "'";
-    const std::string suggestion = SuggestProperty(kind, property.name);
-    if (!suggestion.empty()) {
-      message += suggestion;
-    } else {
-      message += "; it takes";
-      const std::span<const PropertySpec> specs = PropertiesOf(kind);
-      for (std::size_t i = 0; i < specs.size(); ++i) {
-        message += (i == 0 ? " '" : (i + 1 == specs.size() ? "' and '" : "', '"));
-        message += interner_.Name(specs[i].name);
-      }
-      message += "'";
-    }
-    sink_.Error(DiagnosticKind::UnknownProperty, property.name_span, std::move(message));
-    object.has_unknown_property = true;
-  }
+  const bool known = spec != nullptr;
+  if (!known && !panic_) ReportUnknownProperty(kind, property.name, property.name_span, object);
   Advance();
   // A flag ('fresnel') takes no value: what follows is the next property.
-  if (known && FindProperty(kind, property.name)->max_values == 0) {
+  if (known && spec->max_values == 0) {
     property_stack_.push_back(property);
     return;
   }

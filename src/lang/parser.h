@@ -9,6 +9,7 @@
 #include "lang/interner.h"
 #include "lang/lexer.h"
 #include "lang/limits.h"
+#include "lang/properties.h"
 
 namespace lancer::lang {
 
@@ -53,7 +54,7 @@ class Parser {
   struct OpenBlock {
     Span opener;
     std::string_view name;
-    std::uint32_t indent;  // of the line that opens it
+    std::uint32_t indent;  // of the line that opens it (kUnknownIndent until needed)
     int object;            // the ObjectKind of an object block, or -1
   };
   // The name at current_ reads as a misspelt object or transform keyword ('sphre center').
@@ -62,7 +63,13 @@ class Parser {
   void CloseBlock() { open_blocks_.pop_back(); }
   // True when the current 'end'/'else' closes an enclosing block (reported for the innermost
   // one; the blocks between give way silently): the caller stops without consuming it.
-  bool BelongsToEnclosingBlock();
+  bool BelongsToEnclosingBlock() {
+    return (closing_for_ != kNoBlock || Check(TokenKind::kEnd) || Check(TokenKind::kElse)) &&
+           EndLinesUpWithEnclosingBlock();
+  }
+  bool EndLinesUpWithEnclosingBlock();
+  static constexpr std::uint32_t kUnknownIndent = ~std::uint32_t{0};
+  std::uint32_t IndentOf(OpenBlock& block) const;
   std::uint32_t LineIndent(std::uint32_t offset) const;
   int LineOf(std::uint32_t offset) const;
   void Synchronize();
@@ -84,7 +91,10 @@ class Parser {
   // The block after its keyword (at `opener`, the current token).
   Expr* ParseObject(ObjectKind kind, Span opener);
   Expr* ParseTransform(TransformKind kind);
-  void ParseProperty(ObjectKind kind, ObjectExpr& object);
+  // `spec`: the block's property of that name, or nullptr.
+  void ParseProperty(ObjectKind kind, const PropertySpec* spec, ObjectExpr& object);
+  [[gnu::cold]] void ReportUnknownProperty(ObjectKind kind, Symbol name, Span span,
+                                           ObjectExpr& object);
   // "; did you mean 'x'?" (or the name Lancer uses for another renderer's) for a property.
   std::string SuggestProperty(ObjectKind kind, Symbol name) const;
   // The token after current_ can start a value, on the same line.
