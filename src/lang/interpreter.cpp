@@ -55,7 +55,7 @@ std::uint64_t HashMaterial(const scene::Material& m) {
 }  // namespace
 
 Interpreter::Interpreter(const Interner& interner, const Limits& limits, scene::Scene& scene)
-    : interner_(interner), limits_(limits), scene_(scene) {}
+    : interner_(interner), limits_(limits), scene_(scene), view_(ViewPlaneOf(scene.camera)) {}
 
 void Interpreter::Fail(DiagnosticKind kind, Span span, std::string message) {
   if (failure_) return;
@@ -273,6 +273,7 @@ std::vector<Diagnostic> Interpreter::TakeWarnings() {
     }
   }
   put_sites_.clear();
+  last_site_ = nullptr;
   return std::move(warnings_);
 }
 
@@ -301,12 +302,16 @@ void Interpreter::Put(const Object& object, Span span) {
                     " shapes and lights (raise the limit with --max-objects)");
   }
   if (!camera_after_puts_ && !std::holds_alternative<scene::Light>(object.shape)) {
-    const bool behind = BehindCamera(object, scene_.camera);
+    const bool behind = BehindCamera(object, view_);
     if (calls_.empty()) {
       if (behind) WarnBehind(span);
+    } else if (last_site_ && last_site_->span.begin == span.begin) {
+      // A recursion usually puts from the same place again and again.
+      last_site_->all_behind = last_site_->all_behind && behind;
     } else {
       auto [site, added] = put_sites_.try_emplace(span.begin, PutSite{span, behind});
       site->second.all_behind = site->second.all_behind && behind;
+      last_site_ = &site->second;
     }
   }
   std::visit(
@@ -434,6 +439,7 @@ void Interpreter::EvaluateCamera(const ObjectExpr& object) {
     return Fail(error->error.kind, PropertySpan(object, error->property), error->error.message);
   }
   scene_.camera = BuildCamera({values, count});
+  view_ = ViewPlaneOf(scene_.camera);
   camera_after_puts_ = camera_after_puts_ || objects_ > 0;
 }
 

@@ -8,6 +8,7 @@
 #include "lang/diagnostic.h"
 #include "lang/interner.h"
 #include "lang/limits.h"
+#include "lang/operations.h"
 #include "scene/scene.h"
 
 namespace lancer::lang {
@@ -84,7 +85,9 @@ class Interpreter {
     Span span;
     bool all_behind;
   };
-  std::unordered_map<std::uint32_t, PutSite> put_sites_;
+  std::unordered_map<std::uint32_t, PutSite> put_sites_;  // node-based: pointers stay valid
+  PutSite* last_site_ = nullptr;
+  ViewPlane view_;  // of scene_.camera
   std::vector<Diagnostic> warnings_;
   bool camera_after_puts_ = false;  // objects were placed before the camera was set
 

@@ -798,19 +798,23 @@ bool LooksLikeUnitColour(const double rgb[3]) {
   return fractional || largest == 1;
 }
 
-bool BehindCamera(const Object& object, const scene::Camera& camera) {
-  if (camera.angle >= kPi) return false;
+ViewPlane ViewPlaneOf(const scene::Camera& camera) {
+  return {camera.position, Normalize(camera.look_at - camera.position), camera.angle >= kPi};
+}
+
+bool BehindCamera(const Object& object, const ViewPlane& view) {
+  if (view.sees_all_around) return false;
   // Behind means on the far side of the plane through the eye across its view direction F.
-  const Vec3 forward = Normalize(camera.look_at - camera.position);
+  const Vec3& forward = view.forward;
   if (const auto* sphere = std::get_if<scene::Sphere>(&object.shape)) {
-    return Dot(sphere->center - camera.position, forward) + sphere->radius <= 0;
+    return Dot(sphere->center - view.eye, forward) + sphere->radius <= 0;
   }
   if (const auto* box = std::get_if<scene::Box>(&object.shape)) {
     double reach = 0;  // half the box's extent along F
     for (int axis = 0; axis < 3; ++axis) {
       reach += std::abs(Dot(box->orientation.Column(axis), forward)) * box->lengths[axis] / 2;
     }
-    return Dot(box->center - camera.position, forward) + reach <= 0;
+    return Dot(box->center - view.eye, forward) + reach <= 0;
   }
   return false;
 }

@@ -80,7 +80,13 @@ Object BuildObject(ObjectKind kind, std::span<const PropertyValues> properties);
 bool LooksLikeUnitColour(const double rgb[3]);
 // True when every point of the shape is behind the camera's eye (a plane or a light never is;
 // neither is anything for a camera that sees all around, angle >= pi).
-bool BehindCamera(const Object& object, const scene::Camera& camera);
+struct ViewPlane {
+  Vec3 eye;
+  Vec3 forward;  // unit
+  bool sees_all_around;
+};
+ViewPlane ViewPlaneOf(const scene::Camera& camera);
+bool BehindCamera(const Object& object, const ViewPlane& view);
 scene::Camera BuildCamera(std::span<const PropertyValues> properties);
 // Applies a transformation to an object into `result`; `by` holds 3 values (1 for scale),
 // checked. An error when the transformed shape leaves the range of stored geometry (a
