@@ -61,6 +61,14 @@ lancer_library(base Threads::Threads)
 lancer_library(geometry)
 lancer_library(scene lancer_geometry)
 lancer_library(lang lancer_base lancer_scene)
+# The standard library of scenes (include "colors.scn"): found next to an installed binary,
+# else in the source tree (a binary of the build tree).
+include(GNUInstallDirs)
+file(RELATIVE_PATH lancer_stdlib_from_binary "${CMAKE_INSTALL_FULL_BINDIR}"
+     "${CMAKE_INSTALL_FULL_DATADIR}/lancer/stdlib")
+target_compile_definitions(lancer_lang PRIVATE
+  LANCER_STDLIB_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/stdlib"
+  LANCER_STDLIB_FROM_BINARY="${lancer_stdlib_from_binary}")
 lancer_library(shapes lancer_geometry)
 lancer_library(accel lancer_shapes lancer_base)
 lancer_library(render lancer_accel lancer_scene lancer_base PNG::PNG)
@@ -69,6 +77,8 @@ lancer_library(cli lancer_lang lancer_render)
 add_executable(lancer src/cli/main.cpp)
 target_link_libraries(lancer PRIVATE lancer_cli)
 set_target_properties(lancer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+install(TARGETS lancer RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY stdlib/ DESTINATION ${CMAKE_INSTALL_DATADIR}/lancer/stdlib FILES_MATCHING PATTERN "*.scn")
 
 if(BUILD_TESTING)
   add_subdirectory(tests)

@@ -5,7 +5,8 @@ if(file_tests)
   add_executable(file_tests ${file_tests})
   target_link_libraries(file_tests PRIVATE lancer_cli GTest::gtest_main util)
   target_compile_definitions(file_tests PRIVATE LANCER_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-                                                LANCER_BINARY="$<TARGET_FILE:lancer>")
+                                                LANCER_BINARY="$<TARGET_FILE:lancer>"
+                                                LANCER_BUILD_DIR="${CMAKE_BINARY_DIR}")
   add_dependencies(file_tests lancer)
   gtest_discover_tests(file_tests DISCOVERY_TIMEOUT 60)
 endif()

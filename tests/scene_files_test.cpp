@@ -86,6 +86,17 @@ std::string At(const lang::SourceFile& source, lang::Span span, const std::strin
   return std::to_string(at.line) + ":" + std::to_string(at.column) + " " + message;
 }
 
+// The same for a span of any file of a load; one in an included file is prefixed by its name.
+std::string At(const lang::LoadResult& result, lang::Span span, const std::string& message) {
+  std::size_t file = 0;
+  for (std::size_t i = 1; i < result.files.size(); ++i) {
+    if (result.files[i].base <= span.begin) file = i;
+  }
+  const lang::SourceRange& range = result.files[file];
+  const std::string at = At(*range.file, {span.begin - range.base, span.end - range.base}, message);
+  return file == 0 ? at : range.file->name() + ":" + at;
+}
+
 struct Outcome {
   std::string ok;
   std::vector<std::string> errors;
@@ -111,7 +122,12 @@ Outcome Run(const fs::path& path, const Expectations& expectations) {
     if (!arguments.error().empty() || arguments.Done()) break;
   }
   const lang::SourceFile source(path.filename().string(), ReadText(path));
-  const lang::LoadResult result = lang::LoadScene(source, options.limits);
+  // Included files are named relative to the scene's folder, as the scene is named by its file
+  // name alone.
+  const fs::path here = fs::current_path();
+  fs::current_path(path.parent_path());
+  const lang::LoadResult result = lang::LoadScene(source, options.limits, options.load);
+  fs::current_path(here);
   Outcome outcome;
   if (result.scene) {
     outcome.ok = "ok (" + scene::SceneSummary(*result.scene) + ")";
@@ -119,10 +135,10 @@ Outcome Run(const fs::path& path, const Expectations& expectations) {
   }
   for (const lang::Diagnostic& d : result.diagnostics) {
     (d.severity == lang::Severity::Error ? outcome.errors : outcome.warnings)
-        .push_back(At(source, d.span, d.message));
+        .push_back(At(result, d.span, d.message));
     outcome.kinds.insert(d.kind);
     for (const lang::Note& note : d.notes)
-      outcome.notes.push_back(At(source, note.span, note.message));
+      outcome.notes.push_back(At(result, note.span, note.message));
   }
   return outcome;
 }
@@ -315,13 +331,22 @@ TEST(SceneFiles, CatalogueExamplesSayWhatTheCatalogueShows) {
     while (!arguments.Done() && arguments.FrontEndOption(options)) {
     }
     EXPECT_TRUE(arguments.Done() && arguments.error().empty()) << "bad options in 'Run as'";
+    // The example is also a file scene.scn in a folder of its own, so that it may include
+    // itself (include-cycle).
+    const fs::path folder = fs::temp_directory_path() / ("lancer_catalogue_" + kind);
+    fs::create_directories(folder);
+    std::ofstream(folder / "scene.scn", std::ios::binary) << scene;
+    const fs::path here = fs::current_path();
+    fs::current_path(folder);
     const lang::SourceFile source("scene.scn", scene);
-    const lang::LoadResult result = lang::LoadScene(source, options.limits);
+    const lang::LoadResult result = lang::LoadScene(source, options.limits, options.load);
+    fs::current_path(here);
+    fs::remove_all(folder);
     if (result.diagnostics.empty()) {
       ADD_FAILURE() << "the example reports nothing";
       continue;
     }
-    const std::string text = lang::RenderText(source, result.diagnostics, false);
+    const std::string text = lang::RenderText(result.files, result.diagnostics, false);
     EXPECT_EQ(text.substr(0, text.find('\n')), expected);
     EXPECT_EQ(lang::KindName(result.diagnostics[0].kind), kind);
     ++examples;

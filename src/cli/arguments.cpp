@@ -68,6 +68,16 @@ bool Arguments::FrontEndOption(FrontEndOptions& options) {
   } else if (Option("--max-file-bytes", &value)) {
     options.limits.max_file_bytes =
         static_cast<std::size_t>(Integer("--max-file-bytes", value, 0, 0xFFFFFFFEll));
+  } else if (Option("-I", &value) || Option("--include-dir", &value)) {
+    options.load.include_folders.push_back(value);
+  } else if (Peek().size() > 2 && Peek().compare(0, 2, "-I") == 0) {
+    options.load.include_folders.push_back(Take().substr(2));
+  } else if (Option("--set", &value)) {
+    const std::size_t equals = value.find('=');
+    if (equals == std::string::npos || equals == 0)
+      Fail("--set takes NAME=VALUE, found '" + value + "'");
+    else
+      options.load.overrides.emplace_back(value.substr(0, equals), value.substr(equals + 1));
   } else if (Option("--color", &value)) {
     if (value == "auto")
       options.color = lang::ColorMode::Auto;

@@ -22,6 +22,9 @@ constexpr const char* kCheckUsage =
     "  --color=auto|always|never\n"
     "                         colour the diagnostics (auto: on a terminal, unless NO_COLOR is "
     "set)\n"
+    "  -I DIR                 also look for included files in DIR (repeatable; after the\n"
+    "                         including file's folder, before the standard library)\n"
+    "  --set NAME=VALUE       replace the value of the top-level 'let NAME' (repeatable)\n"
     "  --max-nesting N        nesting depth of expressions and blocks (default 1000)\n"
     "  --max-recursion N      procedure calls in progress at once (default 200000)\n"
     "  --max-steps N          statements executed in all (default 100000000)\n"
@@ -75,12 +78,15 @@ int CheckCommand(const std::vector<std::string>& argument_list) {
     const lang::SourceFile& source = *file;
     const lang::LoadResult result = Load(source, options);
     if (options.json) {
-      lang::AppendJson(source, result.diagnostics, json, first);
+      lang::AppendJson(result.files, result.diagnostics, json, first);
     } else {
-      PrintDiagnostics(source, result.diagnostics, options);
+      PrintDiagnostics(result, options);
       if (result.scene) {
-        std::printf("%s: ok (%s)\n", source.name().c_str(),
-                    scene::SceneSummary(*result.scene).c_str());
+        std::string included;
+        for (std::size_t i = 1; i < result.files.size(); ++i)
+          included += (i == 1 ? "; includes " : ", ") + result.files[i].file->name();
+        std::printf("%s: ok (%s%s)\n", source.name().c_str(),
+                    scene::SceneSummary(*result.scene).c_str(), included.c_str());
         if (dump) std::fputs(scene::DumpScene(*result.scene).c_str(), stdout);
       }
     }

@@ -28,7 +28,7 @@ constexpr const char* kUsage =
 }  // namespace
 
 lang::LoadResult Load(const lang::SourceFile& source, const FrontEndOptions& options) {
-  lang::LoadResult result = lang::LoadScene(source, options.limits);
+  lang::LoadResult result = lang::LoadScene(source, options.limits, options.load);
   if (!options.warnings_as_errors) return result;
   for (lang::Diagnostic& diagnostic : result.diagnostics) {
     if (diagnostic.severity != lang::Severity::Warning) continue;
@@ -39,9 +39,9 @@ lang::LoadResult Load(const lang::SourceFile& source, const FrontEndOptions& opt
   return result;
 }
 
-void PrintDiagnostics(const lang::SourceFile& source,
-                      const std::vector<lang::Diagnostic>& diagnostics,
-                      const FrontEndOptions& options) {
+void PrintDiagnostics(const lang::LoadResult& result, const FrontEndOptions& options) {
+  const lang::SourceFile& source = *result.files.front().file;
+  const std::vector<lang::Diagnostic>& diagnostics = result.diagnostics;
   bool color = false;
   if (options.color == lang::ColorMode::Always) {
     color = true;
@@ -49,7 +49,7 @@ void PrintDiagnostics(const lang::SourceFile& source,
     const char* no_color = std::getenv("NO_COLOR");
     color = ::isatty(STDERR_FILENO) && !(no_color && *no_color);
   }
-  const std::string text = lang::RenderText(source, diagnostics, color);
+  const std::string text = lang::RenderText(result.files, diagnostics, color);
   std::fwrite(text.data(), 1, text.size(), stderr);
   std::size_t errors = 0;
   for (const lang::Diagnostic& d : diagnostics) errors += d.severity == lang::Severity::Error;

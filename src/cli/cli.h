@@ -23,15 +23,14 @@ struct FrontEndOptions {
   lang::ColorMode color = lang::ColorMode::Auto;
   bool json = false;
   bool warnings_as_errors = false;  // --warnings=error
+  lang::LoadOptions load;           // -I folders, --set parameters
 };
 
 // LoadScene with the options: under --warnings=error a warning is an error (and no scene).
 lang::LoadResult Load(const lang::SourceFile& source, const FrontEndOptions& options);
 
 // Prints the diagnostics of one file to stderr (text) or appends them to `json`.
-void PrintDiagnostics(const lang::SourceFile& source,
-                      const std::vector<lang::Diagnostic>& diagnostics,
-                      const FrontEndOptions& options);
+void PrintDiagnostics(const lang::LoadResult& result, const FrontEndOptions& options);
 
 // The commands: each takes the arguments after its name.
 int CheckCommand(const std::vector<std::string>& arguments);

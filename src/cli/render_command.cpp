@@ -38,7 +38,7 @@ constexpr const char* kRenderUsage =
     "                         JSON object on the last line of stdout\n"
     "  --max-pixels N         largest image accepted, width x height (default 100000000)\n"
     "  --max-spp N            most samples per pixel accepted (default 4096)\n"
-    "  --color, --format, --max-nesting, --max-recursion, --max-steps, --max-objects,\n"
+    "  -I, --set, --color, --format, --max-nesting, --max-recursion, --max-steps, --max-objects,\n"
     "  --max-file-bytes, --max-identifier-length\n"
     "                         as for 'lancer check'\n";
 
@@ -229,10 +229,10 @@ int RenderCommand(const std::vector<std::string>& argument_list) {
     if (front_end.json) {
       std::string json = "[";
       bool first = true;
-      lang::AppendJson(source, result.diagnostics, json, first);
+      lang::AppendJson(result.files, result.diagnostics, json, first);
       std::printf("%s]\n", json.c_str());
     } else {
-      PrintDiagnostics(source, result.diagnostics, front_end);
+      PrintDiagnostics(result, front_end);
     }
     if (!result.scene) return kExitSceneError;
     scene = std::move(result.scene);

@@ -209,6 +209,7 @@ void Checker::CheckStatement(Stmt* statement) {
       tainted_ = false;
       const Type type = CheckExpr(let->value);
       RebindsLoopVariable(let);
+      if (depth_ == 0 && !in_procedure_ && loop_depth_ == 0) ApplyOverride(let);
       // A top-level value is a constant: without one (an error in it), it cannot be used.
       const bool broken = sink_.error_count() != errors || tainted_ || type == Type::kError ||
                           (!in_procedure_ && loop_depth_ == 0 && !let->value->constant);
@@ -377,6 +378,7 @@ void Checker::Finish() {
     ExplainUnknownName(sink_.at(unexplained.diagnostic), unexplained.name, unexplained.procedure);
   }
   unexplained_.clear();
+  ReportUnusedOverrides();
 }
 
 void Checker::Resolve(const ForwardCall& forward) {

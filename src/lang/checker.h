@@ -36,6 +36,10 @@ class Checker {
   // True when the item just checked uses a definition that failed (a 'let' whose value had
   // an error): it must not run, though it has no error of its own.
   bool tainted() const { return tainted_; }
+
+  // --set name=value: replaces the value of each top-level 'let name' (LoadOptions::overrides).
+  void SetOverrides(const std::vector<std::pair<std::string, std::string>>& overrides);
+
   // True once some call waits for a later definition: what follows cannot run yet.
   bool has_forward_calls() const { return !forward_calls_.empty(); }
   // Calls to procedures not yet defined met so far (whether resolved since or not).
@@ -108,6 +112,10 @@ class Checker {
 
   // The extensions (checker_extensions.cpp).
   void CheckFor(ForStmt* loop);
+  // Replaces the value of a top-level 'let' named by --set; reports a value of the wrong type.
+  void ApplyOverride(LetStmt* let);
+  // Reports the --set names that no top-level 'let' had.
+  void ReportUnusedOverrides();
   void CheckReturn(ReturnStmt* statement);
   // Reports a 'let' that rebinds the variable of an enclosing 'for'; true when it did.
   bool RebindsLoopVariable(const LetStmt* let);
@@ -147,6 +155,12 @@ class Checker {
   std::uint32_t loop_depth_ = 0;
   ProcDecl* function_ = nullptr;  // the function whose body is being checked
   FunctionEvaluator evaluator_;
+  struct Override {
+    std::string name, value;
+    bool used = false;
+  };
+  std::vector<Override> overrides_;
+  std::vector<std::string_view> top_level_names_;  // of the top-level lets, for suggestions
   // While positive, errors about values (not names or types) are dropped: the expression
   // being checked never runs.
   int quiet_values_ = 0;

@@ -1,4 +1,8 @@
 // Static checks of the extensions: 'for' loops, functions and 'return', vectors.
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+
 #include "lang/checker.h"
 #include "lang/operations.h"
 
@@ -210,6 +214,98 @@ bool Checker::CheckVectorValues(List<Expr*> values, std::uint32_t wanted, double
     for (int k = 0; k < 3; ++k) out[k] = values[0]->constant->vector[k];
   }
   return true;
+}
+
+}  // namespace lancer::lang
+
+namespace lancer::lang {
+namespace {
+
+// The value of `text` as a `type`, for --set; nullopt when it is not one.
+std::optional<Value> ParseOverride(Type type, const std::string& text) {
+  const auto number = [](std::string_view part, double& out) {
+    while (!part.empty() && part.front() == ' ') part.remove_prefix(1);
+    while (!part.empty() && part.back() == ' ') part.remove_suffix(1);
+    const std::string copy(part);
+    char* end = nullptr;
+    out = std::strtod(copy.c_str(), &end);
+    return !copy.empty() && end == copy.c_str() + copy.size() && std::isfinite(out);
+  };
+  switch (type) {
+    case Type::kInt: {
+      std::int64_t value = 0;
+      const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+      if (error != std::errc() || end != text.data() + text.size() || text.empty()) break;
+      return Value::Int(value);
+    }
+    case Type::kFloat: {
+      double value;
+      if (!number(text, value)) break;
+      return Value::Float(value);
+    }
+    case Type::kBool:
+      if (text == "true" || text == "false") return Value::Bool(text == "true");
+      break;
+    case Type::kVector: {
+      std::string_view inside = text;
+      if (inside.size() >= 2 && inside.front() == '[' && inside.back() == ']')
+        inside = inside.substr(1, inside.size() - 2);
+      double parts[3];
+      for (int i = 0; i < 3; ++i) {
+        const std::size_t comma = i < 2 ? inside.find(',') : inside.size();
+        if (comma == std::string_view::npos || !number(inside.substr(0, comma), parts[i]))
+          return std::nullopt;
+        inside = i < 2 ? inside.substr(comma + 1) : std::string_view();
+      }
+      return Value::Vector(parts[0], parts[1], parts[2]);
+    }
+    default:
+      break;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+void Checker::SetOverrides(const std::vector<std::pair<std::string, std::string>>& overrides) {
+  for (const auto& [name, value] : overrides) overrides_.push_back({name, value, false});
+}
+
+void Checker::ApplyOverride(LetStmt* let) {
+  if (overrides_.empty()) return;
+  const std::string_view name = interner_.Name(let->name);
+  top_level_names_.push_back(name);
+  for (Override& override : overrides_) {
+    if (override.name != name) continue;
+    override.used = true;
+    const Type type = let->value->type;
+    if (type == Type::kError) return;
+    const std::optional<Value> value = type == Type::kString || type == Type::kObject
+                                           ? std::nullopt
+                                           : ParseOverride(type, override.value);
+    const std::string what = "'--set " + override.name + "=" + override.value + "': ";
+    if (!value) {
+      const char* article = type == Type::kInt || type == Type::kObject ? "an '" : "a '";
+      Report(DiagnosticKind::SetType, let->name_span,
+             what + Quoted(name) + " is " + article + TypeName(type) + "'" +
+                 (type == Type::kObject || type == Type::kString
+                      ? ", which cannot be set from the command line"
+                      : ""));
+      return;
+    }
+    let->value->constant = Constant(*value);
+  }
+}
+
+void Checker::ReportUnusedOverrides() {
+  for (const Override& override : overrides_) {
+    if (override.used) continue;
+    const std::string_view close = ClosestName(override.name, top_level_names_);
+    Report(DiagnosticKind::SetUnknown, {0, 0},
+           "'--set " + override.name + "=" + override.value +
+               "': the scene has no top-level 'let " + override.name + "'" +
+               (close.empty() ? "" : "; did you mean '" + std::string(close) + "'?"));
+  }
 }
 
 }  // namespace lancer::lang

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <tuple>
 
 #include "lang/utf8.h"
 
@@ -219,6 +220,63 @@ void AppendJson(const SourceFile& source, const std::vector<Diagnostic>& diagnos
       out += '}';
     }
     out += "]}";
+  }
+}
+
+namespace {
+
+// The file a span is in, and the span as an offset in that file.
+std::pair<const SourceFile*, Span> Localize(const std::vector<SourceRange>& files, Span span) {
+  const SourceRange* in = &files.front();
+  for (const SourceRange& range : files) {
+    if (range.base <= span.begin && range.base >= in->base) in = &range;
+  }
+  return {in->file, {span.begin - in->base, span.end - in->base}};
+}
+
+Diagnostic Localized(const std::vector<SourceRange>& files, const Diagnostic& d,
+                     const SourceFile*& file) {
+  Diagnostic local = d;
+  std::tie(file, local.span) = Localize(files, d.span);
+  local.notes.clear();
+  return local;
+}
+
+}  // namespace
+
+std::string RenderText(const std::vector<SourceRange>& files,
+                       const std::vector<Diagnostic>& diagnostics, bool color) {
+  if (files.size() == 1) return RenderText(*files[0].file, diagnostics, color);
+  std::string out;
+  for (const Diagnostic& d : diagnostics) {
+    const bool error = d.severity == Severity::Error;
+    const auto [file, span] = Localize(files, d.span);
+    AppendHeader(*file, span, error ? "error:" : "warning:", error ? kRed : kCyan, d.message, color,
+                 out);
+    AppendExcerpt(*file, span, color, out);
+    for (const Note& note : d.notes) {
+      const auto [note_file, note_span] = Localize(files, note.span);
+      AppendHeader(*note_file, note_span, "note:", kCyan, note.message, color, out);
+      AppendExcerpt(*note_file, note_span, color, out);
+    }
+  }
+  return out;
+}
+
+void AppendJson(const std::vector<SourceRange>& files, const std::vector<Diagnostic>& diagnostics,
+                std::string& out, bool& first) {
+  if (files.size() == 1) return AppendJson(*files[0].file, diagnostics, out, first);
+  for (const Diagnostic& d : diagnostics) {
+    const SourceFile* file = nullptr;
+    Diagnostic local = Localized(files, d, file);
+    // Notes in another file than their diagnostic are shown at their place in theirs.
+    for (const Note& note : d.notes) {
+      const auto [note_file, note_span] = Localize(files, note.span);
+      local.notes.push_back(
+          {note_file == file ? note_span : Span{0, 0},
+           note_file == file ? note.message : note_file->name() + ": " + note.message});
+    }
+    AppendJson(*file, {local}, out, first);
   }
 }
 

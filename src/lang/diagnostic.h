@@ -56,10 +56,22 @@ class DiagnosticSink {
 
 enum class ColorMode { Auto, Always, Never };
 
+// One file of a load and the offset of its spans (an included file's spans start past those
+// of the files before it, so that a span alone says which file it is in).
+struct SourceRange {
+  const SourceFile* file;
+  std::uint32_t base;
+};
+
 // Prints diagnostics clang-style: "file:line:col: error: message", the source line, a ^~~
 // underline of the span, then each note the same way.
 std::string RenderText(const SourceFile& source, const std::vector<Diagnostic>& diagnostics,
                        bool color);
+// The same over the files of one load (LoadResult::files): each span is shown in its file.
+std::string RenderText(const std::vector<SourceRange>& files,
+                       const std::vector<Diagnostic>& diagnostics, bool color);
+void AppendJson(const std::vector<SourceRange>& files, const std::vector<Diagnostic>& diagnostics,
+                std::string& out, bool& first);
 // Appends the diagnostics as JSON objects (without the enclosing brackets), comma-separated;
 // `first` tracks whether a comma is owed across files.
 void AppendJson(const SourceFile& source, const std::vector<Diagnostic>& diagnostics,

@@ -203,23 +203,24 @@ TokenKind KeywordKind(std::string_view text) {
 }
 
 Lexer::Lexer(std::string_view text, Interner& interner, DiagnosticSink& sink,
-             std::size_t max_identifier_length)
+             std::size_t max_identifier_length, std::uint32_t base)
     : text_(text),
       // A UTF-8 byte-order mark at the start of a file (some editors write one) is skipped.
       pos_(text.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0),
       interner_(interner),
       sink_(sink),
-      max_identifier_length_(max_identifier_length) {}
+      max_identifier_length_(max_identifier_length),
+      base_(base) {}
 
 Token Lexer::Make(TokenKind kind, std::uint32_t begin) {
   Token token;
   token.kind = kind;
-  token.span = {begin, pos_};
+  token.span = At(begin, pos_);
   return token;
 }
 
 Token Lexer::Error(DiagnosticKind kind, std::uint32_t begin, std::string message) {
-  sink_.Error(kind, {begin, pos_}, std::move(message));
+  sink_.Error(kind, At(begin, pos_), std::move(message));
   return Make(TokenKind::kError, begin);
 }
 
@@ -343,7 +344,7 @@ Token Lexer::Next() {
               char code[8];
               std::snprintf(code, sizeof code, "0x%02x", static_cast<unsigned char>(text_[pos_]));
               sink_.Warning(
-                  DiagnosticKind::InvalidUtf8, {pos_, pos_ + 1},
+                  DiagnosticKind::InvalidUtf8, At(pos_, pos_ + 1),
                   std::string("invalid UTF-8 byte ") + code +
                       " in a comment; scene files are UTF-8 text (was this one saved as Latin-1?)");
             }
@@ -522,7 +523,7 @@ Token Lexer::LexIdentifier(std::uint32_t begin) {
                (IsIdentifierPart(text_[pos_]) || static_cast<unsigned char>(text_[pos_]) >= 0x80)) {
           ++pos_;
         }
-        sink_.Error(DiagnosticKind::InvalidUtf8, {bad, bad + 1},
+        sink_.Error(DiagnosticKind::InvalidUtf8, At(bad, bad + 1),
                     std::string("invalid UTF-8 byte ") + code + " (scene files are UTF-8 text)");
         return Make(TokenKind::kError, begin);
       }

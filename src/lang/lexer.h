@@ -14,13 +14,15 @@ namespace lancer::lang {
 // as the text of a std::string (SourceFile's) or a string literal is.
 class Lexer {
  public:
+  // Spans are offset by `base`: the offset of this file among the files of one load.
   Lexer(std::string_view text, Interner& interner, DiagnosticSink& sink,
-        std::size_t max_identifier_length);
+        std::size_t max_identifier_length, std::uint32_t base = 0);
 
   Token Next();
 
  private:
   Token Make(TokenKind kind, std::uint32_t begin);
+  Span At(std::uint32_t begin, std::uint32_t end) const { return {base_ + begin, base_ + end}; }
   Token Error(DiagnosticKind kind, std::uint32_t begin, std::string message);
   Token LexNumber(std::uint32_t begin);
   // Habits from other languages ('//' and '/* */' comments, ';', '{'): reported once per
@@ -41,6 +43,7 @@ class Lexer {
   std::size_t max_identifier_length_;
   bool warned_comment_encoding_ = false;
   bool foreign_reported_[3] = {false, false, false};  // '//' or '/*', ';', braces
+  std::uint32_t base_ = 0;
 };
 
 }  // namespace lancer::lang

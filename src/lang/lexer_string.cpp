@@ -59,7 +59,7 @@ bool Lexer::LexEscape(std::string& out) {
       // One bad escape: report the backslash and the character after it (if printable).
       if (static_cast<unsigned char>(c) >= 0x20 && static_cast<unsigned char>(c) < 0x7F) ++pos_;
       const std::string spelled(text_.substr(begin, pos_ - begin));
-      sink_.Error(DiagnosticKind::InvalidEscape, {begin, pos_},
+      sink_.Error(DiagnosticKind::InvalidEscape, At(begin, pos_),
                   "unknown escape '" + spelled +
                       "' in a string; the escapes are \\\", \\\\, \\n, \\t and \\u{…}");
       return false;
@@ -78,7 +78,7 @@ bool Lexer::LexEscape(std::string& out) {
   }
   if (!braced || digits == 0 || digits > 6 || code > 0x10FFFF ||
       (code >= 0xD800 && code <= 0xDFFF)) {
-    sink_.Error(DiagnosticKind::InvalidEscape, {begin, pos_},
+    sink_.Error(DiagnosticKind::InvalidEscape, At(begin, pos_),
                 "invalid escape '" + std::string(text_.substr(begin, pos_ - begin)) +
                     "'; write \\u{…} with 1 to 6 hexadecimal digits of a Unicode scalar value "
                     "(at most 10FFFF, not D800..DFFF)");
@@ -94,7 +94,7 @@ Token Lexer::LexString(std::uint32_t begin) {
   bool valid = true;
   for (;;) {
     if (pos_ >= text_.size() || text_[pos_] == '\n' || text_[pos_] == '\r') {
-      sink_.Error(DiagnosticKind::UnterminatedString, {begin, pos_},
+      sink_.Error(DiagnosticKind::UnterminatedString, At(begin, pos_),
                   "this string has no closing '\"' before the end of the line");
       return Make(TokenKind::kError, begin);
     }
@@ -112,7 +112,7 @@ Token Lexer::LexString(std::uint32_t begin) {
       if (length == 0) {
         char code[8];
         std::snprintf(code, sizeof code, "0x%02x", byte);
-        sink_.Error(DiagnosticKind::InvalidUtf8, {pos_, pos_ + 1},
+        sink_.Error(DiagnosticKind::InvalidUtf8, At(pos_, pos_ + 1),
                     std::string("invalid UTF-8 byte ") + code +
                         " in a string (scene files are UTF-8 text)");
         ++pos_;
@@ -124,7 +124,7 @@ Token Lexer::LexString(std::uint32_t begin) {
     } else if ((byte < 0x20 && c != '\t') || byte == 0x7F) {
       char code[8];
       std::snprintf(code, sizeof code, "0x%02x", byte);
-      sink_.Error(DiagnosticKind::InvalidCharacter, {pos_, pos_ + 1},
+      sink_.Error(DiagnosticKind::InvalidCharacter, At(pos_, pos_ + 1),
                   std::string("control character ") + code +
                       " in a string; write it as an escape (\\n, \\t, \\u{…})");
       ++pos_;

@@ -101,12 +101,14 @@ bool OpensBlock(TokenKind kind) {
 }  // namespace
 
 Parser::Parser(std::string_view text, Interner& interner, DiagnosticSink& sink,
-               const Limits& limits)
-    : lexer_(text, interner, sink, limits.max_identifier_length),
+               const Limits& limits, std::uint32_t base)
+    : lexer_(text, interner, sink, limits.max_identifier_length, base),
       interner_(interner),
       sink_(sink),
       limits_(limits),
-      text_(text) {
+      text_(text),
+      base_(base) {
+  previous_end_ = base;
   current_ = lexer_.Next();
   next_ = lexer_.Next();
 }
@@ -133,9 +135,9 @@ bool Parser::Expect(TokenKind kind, const char* context) {
 
 bool Parser::AtLineStart() const {
   for (std::uint32_t i = current_.span.begin; i > previous_end_; --i) {
-    if (text_[i - 1] == '\n') return true;
+    if (CharAt(i - 1) == '\n') return true;
   }
-  return previous_end_ == 0;
+  return previous_end_ == base_;
 }
 
 Diagnostic* Parser::ErrorAt(DiagnosticKind kind, Span span, std::string message) {
@@ -150,8 +152,7 @@ std::string Parser::Describe(const Token& token) const {
       return "identifier '" + std::string(interner_.Name(token.symbol)) + "'";
     case TokenKind::kInteger:
     case TokenKind::kFloat: {
-      const std::string_view text =
-          text_.substr(token.span.begin, token.span.end - token.span.begin);
+      const std::string_view text = TextOf(token.span);
       return "number '" + std::string(text.substr(0, 40)) + "'";
     }
     case TokenKind::kString:
@@ -182,15 +183,15 @@ void Parser::UnclosedBlock(Span opener, std::string_view name) {
 int Parser::LineOf(std::uint32_t offset) const {
   // Only error paths count lines, so a plain scan is fine.
   int line = 1;
-  for (std::uint32_t i = 0; i < offset; ++i) line += text_[i] == '\n';
+  for (std::uint32_t i = base_; i < offset; ++i) line += CharAt(i) == '\n';
   return line;
 }
 
 std::uint32_t Parser::LineIndent(std::uint32_t offset) const {
   std::uint32_t start = offset;
-  while (start > 0 && text_[start - 1] != '\n') --start;
+  while (start > base_ && CharAt(start - 1) != '\n') --start;
   std::uint32_t end = start;
-  while (end < offset && (text_[end] == ' ' || text_[end] == '\t')) ++end;
+  while (end < offset && (CharAt(end) == ' ' || CharAt(end) == '\t')) ++end;
   return end - start;
 }
 
@@ -235,7 +236,7 @@ bool Parser::LooksLikeMisspeltBlock() const {
   // valid, except a property value followed by the next property of the open block.
   if (next_.kind == TokenKind::kLeftParen || next_.span.begin == next_.span.end) return false;
   for (std::uint32_t i = current_.span.end; i < next_.span.begin; ++i) {
-    if (text_[i] == '\n' || text_[i] == '#') return false;
+    if (CharAt(i) == '\n' || CharAt(i) == '#') return false;
   }
   if (next_.kind == TokenKind::kIdentifier) {
     for (std::size_t i = open_blocks_.size(); i-- > 0;) {
@@ -446,8 +447,7 @@ bool Parser::ExpectName(const char* what, const char* context, Symbol& name, Spa
       sink_.Error(DiagnosticKind::ReservedWord, current_.span,
                   Describe(current_) + " is a reserved word and cannot name a " + what);
     }
-    name = interner_.Intern(
-        text_.substr(current_.span.begin, current_.span.end - current_.span.begin));
+    name = interner_.Intern(TextOf(current_.span));
     reserved_name_ = true;
     span = current_.span;
     Advance();
@@ -975,7 +975,7 @@ Expr* Parser::ParseObject(ObjectKind kind, Span opener) {
 
 bool Parser::StartsValueOnSameLine() const {
   for (std::uint32_t i = current_.span.end; i < next_.span.begin; ++i) {
-    if (text_[i] == '\n' || text_[i] == '#') return false;
+    if (CharAt(i) == '\n' || CharAt(i) == '#') return false;
   }
   switch (next_.kind) {
     case TokenKind::kInteger:

@@ -21,7 +21,9 @@ bool TypeFromName(Symbol name, Type& type);
 // It hands out one top-level item at a time, so a caller can run and forget each statement.
 class Parser {
  public:
-  Parser(std::string_view text, Interner& interner, DiagnosticSink& sink, const Limits& limits);
+  // Spans are offset by `base`, the file's offset among the files of one load (0: the first).
+  Parser(std::string_view text, Interner& interner, DiagnosticSink& sink, const Limits& limits,
+         std::uint32_t base = 0);
 
   // Nodes of the following items are allocated in `arena`.
   void SetArena(Arena* arena) { arena_ = arena; }
@@ -133,6 +135,13 @@ class Parser {
   DiagnosticSink& sink_;
   const Limits& limits_;
   std::string_view text_;
+  std::uint32_t base_ = 0;
+  // The character at a (global) offset of this file.
+  char CharAt(std::uint32_t offset) const { return text_[offset - base_]; }
+  // The source text of a span of this file.
+  std::string_view TextOf(Span span) const {
+    return text_.substr(span.begin - base_, span.end - span.begin);
+  }
   Arena* arena_ = nullptr;
   Token current_;
   Token next_;
