@@ -694,6 +694,18 @@ Type Checker::CheckObject(ObjectExpr* object) {
       valid = false;  // the parser reported the problem
       continue;
     }
+    if (spec.kind == ValueKind::kString) {
+      // The file is read when the block runs (the interpreter): never a constant object.
+      const Type type = CheckExpr(property.values[0]);
+      if (property.values.size != 1 || (type != Type::kString && type != Type::kError)) {
+        Report(DiagnosticKind::PropertyType, property.values[0]->span,
+               Quoted(interner_.Name(property.name)) +
+                   " needs a 'chaine' (a file name in quotes), found '" + TypeName(type) + "'");
+        valid = false;
+      }
+      all_constant = false;
+      continue;
+    }
     if (spec.kind == ValueKind::kWord) {
       if (!CheckWord(property)) {
         valid = false;

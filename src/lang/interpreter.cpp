@@ -3,7 +3,9 @@
 #include <cstring>
 
 #include "base/big_stack.h"
+#include "lang/image_file.h"
 #include "lang/operations.h"
+#include "lang/paths.h"
 #include "lang/properties.h"
 
 namespace lancer::lang {
@@ -390,6 +392,24 @@ Value Interpreter::Evaluate(const Expr& expr) {
   return {};
 }
 
+double Interpreter::LoadImage(const Expr& file) {
+  const Value name = Evaluate(file);
+  if (failure_) return 0;
+  const std::string path = ResolveFromScene(scene_file_, interner_.Name(name.text));
+  const auto [known, added] = image_ids_.try_emplace(path, scene_.images.size());
+  if (!added) return static_cast<double>(known->second);
+  std::string error;
+  std::optional<scene::TextureImage> image = ReadTextureImage(path, &error);
+  if (!image) {
+    image_ids_.erase(known);
+    Fail(DiagnosticKind::ImageFile, file.span,
+         "cannot read image '" + std::string(interner_.Name(name.text)) + "': " + error);
+    return 0;
+  }
+  scene_.images.push_back(std::move(*image));
+  return static_cast<double>(known->second);
+}
+
 std::uint32_t Interpreter::EvaluateProperties(const ObjectExpr& object, PropertyValues* values) {
   std::uint32_t count = 0;
   for (const Property& property : object.properties) {
@@ -406,6 +426,11 @@ std::uint32_t Interpreter::EvaluateProperties(const ObjectExpr& object, Property
           return 0;
         }
       }
+      continue;
+    }
+    if (property.name == kSymImage) {
+      out.values[0] = LoadImage(*property.values[0]);
+      if (failure_) return 0;
       continue;
     }
     for (std::uint32_t k = 0; k < property.values.size; ++k) {

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <optional>
+#include <string>
 #include <unordered_map>
 #include <vector>
 
@@ -20,6 +21,8 @@ struct PropertyValues;  // lang/operations.h
 class Interpreter {
  public:
   Interpreter(const Interner& interner, const Limits& limits, scene::Scene& scene);
+  // The scene's file name: texture images are found relative to it.
+  void set_scene_file(std::string name) { scene_file_ = std::move(name); }
 
   // Runs one top-level statement. A run-time error ends the statement: it comes back as a
   // diagnostic with a note for the calls on the way to it.
@@ -51,6 +54,9 @@ class Interpreter {
   double EvaluateNumber(const Expr& expr) { return Evaluate(expr).AsNumber(); }
   // Evaluates and range-checks a block's property values into `values`; returns their count.
   std::uint32_t EvaluateProperties(const ObjectExpr& object, PropertyValues* values);
+  // Reads the image a texture's 'image' names (once per file; relative to the scene file)
+  // into the scene; its index, or fails at the string.
+  double LoadImage(const Expr& file);
   [[gnu::noinline]] Value EvaluateObject(const ObjectExpr& object);
   [[gnu::noinline]] void EvaluateCamera(const ObjectExpr& object);
   [[gnu::noinline]] Value EvaluateTransform(const TransformExpr& transform);
@@ -69,6 +75,8 @@ class Interpreter {
   bool returning_ = false;  // a 'return' has run: blocks stop until the function call ends
   Value return_value_;
 
+  std::string scene_file_;
+  std::unordered_map<std::string, std::size_t> image_ids_;  // resolved path -> Scene::images
   const Interner& interner_;
   const Limits& limits_;
   scene::Scene& scene_;

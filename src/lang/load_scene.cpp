@@ -51,6 +51,7 @@ class Loader {
     // A flat file cannot put more than one sphere per ~64 bytes; reserving that much address
     // space spares the copies of a growing vector, and costs no memory until it is used.
     scene_.spheres.reserve(std::min<std::size_t>(source.text().size() / 64, limits.max_objects));
+    interpreter_.set_scene_file(source.name());
     checker_.SetFunctionEvaluator([this](const CallExpr& call, Value& result) {
       return interpreter_.EvaluateConstantCall(call, result);
     });

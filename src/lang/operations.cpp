@@ -588,6 +588,13 @@ scene::Material BuildMaterial(std::span<const PropertyValues> properties) {
       case kSymTurbulence:
         material.pattern.turbulence = p.values[0];
         break;
+      case kSymImage:
+        material.pattern.kind = scene::PatternKind::kImage;
+        material.pattern.image = static_cast<std::uint32_t>(p.values[0]);
+        break;
+      case kSymMapping:
+        material.pattern.mapping = static_cast<scene::Mapping>(p.values[0]);
+        break;
       default:
         break;
     }
@@ -647,6 +654,12 @@ std::optional<PropertyError> CheckCombination(ObjectKind kind,
                                               std::span<const PropertyValues> properties) {
   if (kind == ObjectKind::kLight) return CheckLight(properties);
   if (kind == ObjectKind::kCamera) return CheckCamera(properties);
+  if (Find(properties, kSymImage) && Find(properties, kSymPattern)) {
+    return Conflict(kSymPattern, "a texture has either a 'pattern' or an 'image', not both");
+  }
+  if (Find(properties, kSymMapping) && !Find(properties, kSymImage)) {
+    return Conflict(kSymMapping, "'mapping' says how an 'image' wraps: give the 'image' too");
+  }
   return std::nullopt;
 }
 

@@ -9,7 +9,8 @@ namespace {
       {kSymColor, 3, 3, false}, {kSymColour, 3, 3, false}, {kSymReflect, 1, 1, false},     \
       {kSymTransparency, 1, 1, false}, {kSymIor, 1, 1, false}, {kSymFresnel, 0, 0, false}, \
       {kSymPattern, 1, 1, false, ValueKind::kWord}, {kSymColor2, 3, 3, false},             \
-      {kSymPatternScale, 1, 1, false}, {                                                   \
+      {kSymPatternScale, 1, 1, false}, {kSymImage, 1, 1, false, ValueKind::kString},       \
+      {kSymMapping, 1, 1, false, ValueKind::kWord}, {                                      \
     kSymTurbulence, 1, 1, false                                                            \
   }
 
@@ -33,6 +34,8 @@ constexpr PropertySpec kCamera[] = {{kSymDistance, 1, 1, false}, {kSymAngle, 1, 
 // In the order of scene::PatternKind after kNone.
 constexpr const char* kPatternWords[] = {"checker", "stripes", "rings", "gradient",
                                          "noise",   "marble",  "wood"};
+// In the order of scene::Mapping.
+constexpr const char* kMappingWords[] = {"planar", "spherical", "cylindrical"};
 #undef LANCER_TEXTURE
 
 }  // namespace
@@ -62,6 +65,7 @@ const PropertySpec* FindProperty(ObjectKind kind, Symbol name) {
 
 std::span<const char* const> WordsOf(Symbol property) {
   if (property == kSymPattern) return kPatternWords;
+  if (property == kSymMapping) return kMappingWords;
   return {};
 }
 

@@ -8,9 +8,9 @@
 
 namespace lancer::lang {
 
-// What a property's values are: numbers (expressions), or one word from a fixed list
-// (`pattern checker`), read as a name and never looked up as a variable.
-enum class ValueKind : std::uint8_t { kNumber, kWord };
+// What a property's values are: numbers (expressions), one word from a fixed list
+// (`pattern checker`), read as a name and never looked up as a variable, or a string.
+enum class ValueKind : std::uint8_t { kNumber, kWord, kString };
 
 // One property a block accepts: how many values it takes and whether it must be given. A
 // property with max_values 0 is a flag (`fresnel`).

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "render/textures.h"
+
 namespace lancer::render {
 namespace {
 
@@ -104,10 +106,16 @@ double PatternValue(const scene::Pattern& pattern, const Vec3& p) {
   }
 }
 
-Vec3 SurfaceColour(const scene::Material& material, const Vec3& point, const scene::Scene&) {
+Vec3 SurfaceColour(const scene::Material& material, const Vec3& point, const scene::Scene& scene) {
   const scene::Pattern& pattern = material.pattern;
   if (pattern.kind == scene::PatternKind::kNone) return material.color;
   const Vec3 p = pattern.to_object.Apply(point) / pattern.scale;
+  if (pattern.kind == scene::PatternKind::kImage) {
+    if (pattern.image >= scene.images.size()) return material.color;
+    double u, v;
+    ImageCoordinates(pattern.mapping, p, &u, &v);
+    return ImageColour(scene.images[pattern.image], u, v);
+  }
   const double t = PatternValue(pattern, p);
   return material.color * (1 - t) + pattern.color2 * t;
 }

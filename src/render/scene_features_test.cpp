@@ -12,6 +12,7 @@
 #include "render/materials.h"
 #include "render/patterns.h"
 #include "render/renderer.h"
+#include "render/textures.h"
 #include "render/tracer.h"
 #include "scene/transform.h"
 
@@ -342,6 +343,31 @@ TEST(Patterns, MarbleAndWoodAreTriangleWaves) {
   EXPECT_NEAR(PatternValue(p, {2, 3, 3}), 0, 1e-12);
   p.kind = scene::PatternKind::kWood;
   EXPECT_NEAR(PatternValue(p, {0.6, 0.8, 5}), 1, 1e-12);  // radius 1 about z
+}
+
+TEST(Textures, PlanarImageCoversTheUnitSquareOfXyWithTheTopRowUp) {
+  scene::Scene s;
+  s.images = {{"quad.png", 2, 2, {255, 0, 0, 0, 255, 0, 0, 0, 255, 255, 255, 255}}};
+  scene::Material m;
+  m.pattern.kind = scene::PatternKind::kImage;
+  ExpectVecNear(SurfaceColour(m, {0.25, 0.75, 0}, s), {1, 0, 0});   // top left
+  ExpectVecNear(SurfaceColour(m, {0.75, 0.75, 0}, s), {0, 1, 0});   // top right
+  ExpectVecNear(SurfaceColour(m, {0.25, 0.25, 9}, s), {0, 0, 1});   // bottom left, any z
+  ExpectVecNear(SurfaceColour(m, {1.75, -0.75, 0}, s), {1, 1, 1});  // repeated
+}
+
+TEST(Textures, SphericalAndCylindricalMappings) {
+  double u, v;
+  ImageCoordinates(scene::Mapping::kSpherical, {0, 1, 0}, &u, &v);
+  EXPECT_NEAR(v, 1, 1e-12);  // the north pole is the top row
+  ImageCoordinates(scene::Mapping::kSpherical, {0, 0, -1}, &u, &v);
+  EXPECT_NEAR(u, 0.5, 1e-12);  // longitude 0 toward -z, the image's middle
+  EXPECT_NEAR(v, 0.5, 1e-12);  // the equator
+  ImageCoordinates(scene::Mapping::kSpherical, {1, 0, 0}, &u, &v);
+  EXPECT_NEAR(u, 0.75, 1e-12);
+  ImageCoordinates(scene::Mapping::kCylindrical, {-1, 2.25, 0}, &u, &v);
+  EXPECT_NEAR(u, 0.25, 1e-12);
+  EXPECT_NEAR(v, 0.25, 1e-12);
 }
 
 }  // namespace

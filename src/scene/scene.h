@@ -5,6 +5,7 @@
 
 #include "geometry/rotation.h"
 #include "geometry/vec3.h"
+#include "scene/image.h"
 #include "scene/pattern.h"
 
 namespace lancer::scene {
@@ -95,6 +96,7 @@ struct Scene {
   std::vector<Plane> planes;
   std::vector<Box> boxes;
   std::vector<Light> lights;
+  std::vector<TextureImage> images;  // Pattern::image indexes them
 
   // Shapes put into the scene (lights excluded).
   std::size_t ObjectCount() const { return spheres.size() + planes.size() + boxes.size(); }
