@@ -20,6 +20,8 @@ constexpr const char* kUsage =
     "commands:\n"
     "  check FILE...     check scene files and report every error\n"
     "  render FILE       render a scene to an image (PNG or PPM)\n"
+    "  watch FILE        live preview in the browser, re-rendered on every save\n"
+    "  lsp               language server for editors (stdin/stdout)\n"
     "\n"
     "  lancer check --help and lancer render --help list their options.\n"
     "  --help            show this help\n"
@@ -76,6 +78,8 @@ int Main(int argc, char** argv) {
   }
   if (command == "check") return CheckCommand(arguments);
   if (command == "render") return RenderCommand(arguments);
+  if (command == "watch") return WatchCommand(arguments);
+  if (command == "lsp") return LspCommand(arguments);
   std::fprintf(stderr, "lancer: unknown command '%s' (try 'lancer --help')\n", command.c_str());
   return kExitUsage;
 }

@@ -1,0 +1,156 @@
+#include "serve/language_help.h"
+
+#include "lang/interner.h"
+#include "lang/properties.h"
+
+namespace lancer::serve {
+namespace {
+
+struct Entry {
+  std::string_view name;
+  std::string_view text;
+};
+
+// From docs/language.md, section 5.
+constexpr Entry kPropertyMeanings[] = {
+    {"center", "the centre `cx, cy, cz`"},
+    {"radius", "the radius; > 0"},
+    {"rotation", "rotation angles `rx, ry, rz` in radians; default `0, 0, 0`"},
+    {"shift", "the distance of the plane from the origin along its normal"},
+    {"length", "the edge lengths `lx, ly, lz`; each > 0"},
+    {"kd", "diffuse coefficient; 0..1; default 1"},
+    {"ks", "specular coefficient (Phong highlight and mirror reflection); 0..1; default 0"},
+    {"phong", "Phong exponent; > 0; default 1"},
+    {"color", "surface colour `r, g, b`, components in 0..255; default `255, 255, 255`"},
+    {"colour", "surface colour `r, g, b`, components in 0..255; default `255, 255, 255`"},
+    {"reflect", "mirror weight apart from `ks`; 0..1; default the value of `ks`"},
+    {"intensity", "light intensity `i` or `r, g, b`, each in 0..1"},
+    {"distance", "distance from the eye to the screen; > 0; default 1"},
+    {"angle", "field of view in radians, strictly between 0 and pi; default 0.8"},
+    {"aperture", "lens aperture (depth of field); >= 0; default 0"},
+};
+
+constexpr Entry kFunctions[] = {
+    {"sin", "sin(x: flottant) -> flottant — radians"},
+    {"cos", "cos(x: flottant) -> flottant — radians"},
+    {"tan", "tan(x: flottant) -> flottant — radians"},
+    {"asin", "asin(x: flottant) -> flottant — x in -1..1"},
+    {"acos", "acos(x: flottant) -> flottant — x in -1..1"},
+    {"atan", "atan(x: flottant) -> flottant"},
+    {"atan2", "atan2(y: flottant, x: flottant) -> flottant"},
+    {"sqrt", "sqrt(x: flottant) -> flottant — x >= 0"},
+    {"exp", "exp(x: flottant) -> flottant"},
+    {"log", "log(x: flottant) -> flottant — x > 0"},
+    {"pow", "pow(x: flottant, y: flottant) -> flottant — the result must be finite"},
+    {"abs", "abs(x) -> the type of x"},
+    {"min", "min(a, b) -> entier if both are, else flottant"},
+    {"max", "max(a, b) -> entier if both are, else flottant"},
+    {"floor", "floor(x: flottant) -> entier"},
+    {"ceil", "ceil(x: flottant) -> entier"},
+    {"round", "round(x: flottant) -> entier — halves away from zero"},
+};
+
+constexpr Entry kKeywords[] = {
+    {"ambient", "`ambient I` or `ambient r, g, b`: the ambient light, in 0..1 (top level only)"},
+    {"camera", "`camera distance d angle a [aperture k] end`: the camera (top level only)"},
+    {"proc", "`proc name(type name, …) statements end`: defines a procedure"},
+    {"end", "closes a procedure, an `if`, a block or a transformation"},
+    {"let", "`let name = expression`: binds a name to the end of the enclosing block"},
+    {"put", "`put object`: places an object (a shape or a light) in the scene"},
+    {"if", "`if condition then … [else …] end`: the condition is a booleen"},
+    {"then", "starts the branch of an `if` taken when its condition holds"},
+    {"else", "starts the branch of an `if` taken when its condition fails"},
+    {"sphere", "`sphere center cx, cy, cz radius r [texture] end`"},
+    {"plane", "`plane [rotation rx, ry, rz] shift s [texture] end`"},
+    {"box", "`box center cx, cy, cz [rotation rx, ry, rz] length lx, ly, lz [texture] end`"},
+    {"light", "`light [rotation rx, ry, rz] intensity i end`: a directional light"},
+    {"translate", "`translate object by dx, dy, dz end`: a moved copy of the object"},
+    {"rotate", "`rotate object by rx, ry, rz end`: a turned copy (radians)"},
+    {"scale", "`scale object by s end` or `by sx, sy, sz end`: a scaled copy"},
+    {"by", "separates a transformation's object from its amounts"},
+    {"and", "logical and (also `&&`): the right operand is evaluated only when it decides"},
+    {"or", "logical or (also `||`): the right operand is evaluated only when it decides"},
+    {"not", "logical negation (also `!`)"},
+    {"true", "the booleen true"},
+    {"false", "the booleen false"},
+    {"pi", "the constant π (flottant)"},
+};
+
+std::string_view Find(const Entry* begin, const Entry* end, std::string_view name) {
+  for (const Entry* entry = begin; entry != end; ++entry) {
+    if (entry->name == name) return entry->text;
+  }
+  return {};
+}
+
+const lang::Interner& WellKnownNames() {
+  static const lang::Interner interner;
+  return interner;
+}
+
+}  // namespace
+
+std::vector<PropertyHelp> PropertiesHelp(lang::ObjectKind kind) {
+  std::vector<PropertyHelp> help;
+  const char* block = lang::ObjectKindName(kind);
+  for (const lang::PropertySpec& spec : lang::PropertiesOf(kind)) {
+    PropertyHelp entry;
+    entry.name = std::string(WellKnownNames().Name(spec.name));
+    std::string count = std::to_string(spec.min_values);
+    if (spec.max_values != spec.min_values) count += " or " + std::to_string(spec.max_values);
+    entry.detail = std::string(block) + " property: " + count +
+                   (spec.max_values == 1 ? " value" : " values") +
+                   (spec.required ? ", required" : ", optional");
+    entry.documentation =
+        std::string(Find(std::begin(kPropertyMeanings), std::end(kPropertyMeanings), entry.name));
+    help.push_back(std::move(entry));
+  }
+  return help;
+}
+
+std::string PropertyHover(lang::ObjectKind kind, std::string_view name) {
+  for (const PropertyHelp& property : PropertiesHelp(kind)) {
+    if (property.name == name)
+      return "**" + property.name + "** — " + property.detail + "\n\n" + property.documentation;
+  }
+  return {};
+}
+
+std::string FunctionSignature(std::string_view name) {
+  const std::string_view text = Find(std::begin(kFunctions), std::end(kFunctions), name);
+  return std::string(text.substr(0, text.find(" — ")));
+}
+
+std::string FunctionHover(std::string_view name) {
+  const std::string_view text = Find(std::begin(kFunctions), std::end(kFunctions), name);
+  if (text.empty()) return {};
+  const std::size_t dash = text.find(" — ");
+  std::string hover =
+      "```lancer\n" + std::string(text.substr(0, dash)) + "\n```\nbuilt-in function";
+  if (dash != std::string_view::npos) hover += ": " + std::string(text.substr(dash + 5));
+  return hover;
+}
+
+std::string KeywordHover(std::string_view keyword) {
+  return std::string(Find(std::begin(kKeywords), std::end(kKeywords), keyword));
+}
+
+const std::vector<std::string_view>& Keywords() {
+  static const std::vector<std::string_view> keywords = [] {
+    std::vector<std::string_view> names;
+    for (const Entry& entry : kKeywords) names.push_back(entry.name);
+    return names;
+  }();
+  return keywords;
+}
+
+const std::vector<std::string_view>& FunctionNames() {
+  static const std::vector<std::string_view> functions = [] {
+    std::vector<std::string_view> names;
+    for (const Entry& entry : kFunctions) names.push_back(entry.name);
+    return names;
+  }();
+  return functions;
+}
+
+}  // namespace lancer::serve

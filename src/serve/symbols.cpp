@@ -1,0 +1,477 @@
+#include "serve/symbols.h"
+
+#include <algorithm>
+
+#include "lang/diagnostic.h"
+#include "lang/interner.h"
+#include "lang/lexer.h"
+
+namespace lancer::serve {
+
+using lang::ObjectKind;
+using lang::Span;
+using lang::TokenKind;
+
+namespace {
+
+bool EndsValue(TokenKind kind) {
+  switch (kind) {
+    case TokenKind::kIdentifier:
+    case TokenKind::kInteger:
+    case TokenKind::kFloat:
+    case TokenKind::kRightParen:
+    case TokenKind::kEnd:
+    case TokenKind::kTrue:
+    case TokenKind::kFalse:
+    case TokenKind::kPi:
+      return true;
+    default:
+      return false;
+  }
+}
+
+bool StartsStatement(TokenKind kind) {
+  switch (kind) {
+    case TokenKind::kLet:
+    case TokenKind::kPut:
+    case TokenKind::kIf:
+    case TokenKind::kProc:
+    case TokenKind::kAmbient:
+    case TokenKind::kCamera:
+    case TokenKind::kEnd:
+    case TokenKind::kElse:
+    case TokenKind::kEof:
+      return true;
+    default:
+      return false;
+  }
+}
+
+std::optional<ObjectKind> BlockKeyword(TokenKind kind) {
+  switch (kind) {
+    case TokenKind::kSphere:
+      return ObjectKind::kSphere;
+    case TokenKind::kPlane:
+      return ObjectKind::kPlane;
+    case TokenKind::kBox:
+      return ObjectKind::kBox;
+    case TokenKind::kLight:
+      return ObjectKind::kLight;
+    case TokenKind::kCamera:
+      return ObjectKind::kCamera;
+    default:
+      return std::nullopt;
+  }
+}
+
+// The built-in functions whose result is an entier whatever their argument.
+bool IsIntegerFunction(std::string_view name) {
+  return name == "floor" || name == "ceil" || name == "round";
+}
+
+}  // namespace
+
+// Walks the tokens once, keeping a stack of the open constructs, and records definitions,
+// references and blocks.
+class IndexBuilder {
+ public:
+  IndexBuilder(SymbolIndex& index, std::string_view text) : index_(index), text_(text) {}
+  void Run();
+
+ private:
+  struct Open {
+    enum class Kind { kProcedure, kIf, kObject, kTransform } kind;
+    ObjectKind object{};
+    std::uint32_t begin = 0;
+    int procedure = -1;
+    int paren = 0;
+    bool expect_property = true;
+    std::vector<int> owned;  // definitions whose scope ends with this construct
+  };
+  struct PendingLet {
+    int definition;
+    std::size_t depth;
+    int paren;
+    std::size_t value_begin;  // token index
+  };
+
+  void Lex();
+  const IndexedToken& At(std::size_t i) const;
+  void Step();
+  void FinishLets();
+  void Procedure();
+  void Let();
+  void Identifier();
+  void Close(std::uint32_t end);
+  void Own(int definition);
+  void CloseOwned(Open& open, std::uint32_t end);
+  std::string InferType(std::size_t begin, std::size_t end, std::uint32_t offset) const;
+  void ResolveReferences();
+
+  SymbolIndex& index_;
+  std::string_view text_;
+  std::vector<Open> stack_;
+  std::vector<int> top_owned_;
+  std::vector<PendingLet> pending_;
+  std::size_t i_ = 0;
+  int paren_ = 0;
+};
+
+void IndexBuilder::Lex() {
+  lang::Interner interner;
+  lang::DiagnosticSink sink;  // the checker reports the errors; the index only needs tokens
+  // The copy also gives the lexer the NUL byte it reads up to.
+  index_.text_ = std::make_unique<const std::string>(text_);
+  text_ = *index_.text_;
+  lang::Lexer lexer(text_, interner, sink, 1u << 20);
+  for (;;) {
+    const lang::Token token = lexer.Next();
+    index_.tokens_.push_back({token.kind, token.span,
+                              text_.substr(token.span.begin, token.span.end - token.span.begin)});
+    if (token.kind == TokenKind::kEof) break;
+  }
+}
+
+const IndexedToken& IndexBuilder::At(std::size_t i) const {
+  return index_.tokens_[std::min(i, index_.tokens_.size() - 1)];
+}
+
+void IndexBuilder::Run() {
+  Lex();
+  for (i_ = 0; i_ < index_.tokens_.size(); ++i_) {
+    FinishLets();
+    Step();
+  }
+  const auto end = static_cast<std::uint32_t>(text_.size());
+  // A block still open at the end of the text holds a cursor placed at its very end.
+  while (!stack_.empty()) Close(end + 1);
+  for (int definition : top_owned_) index_.definitions_[definition].scope.end = end + 1;
+  ResolveReferences();
+}
+
+void IndexBuilder::Step() {
+  const IndexedToken& token = At(i_);
+  if (auto object = BlockKeyword(token.kind)) {
+    stack_.push_back({Open::Kind::kObject, *object, token.span.begin, -1, paren_, true, {}});
+    return;
+  }
+  switch (token.kind) {
+    case TokenKind::kProc:
+      return Procedure();
+    case TokenKind::kLet:
+      return Let();
+    case TokenKind::kIdentifier:
+      return Identifier();
+    case TokenKind::kIf:
+      stack_.push_back({Open::Kind::kIf, {}, token.span.begin, -1, paren_, false, {}});
+      return;
+    case TokenKind::kTranslate:
+    case TokenKind::kRotate:
+    case TokenKind::kScale:
+      stack_.push_back({Open::Kind::kTransform, {}, token.span.begin, -1, paren_, false, {}});
+      return;
+    case TokenKind::kElse:
+      // The lets of the 'then' branch end here.
+      if (!stack_.empty() && stack_.back().kind == Open::Kind::kIf)
+        CloseOwned(stack_.back(), token.span.begin);
+      return;
+    case TokenKind::kEnd:
+      if (!stack_.empty()) Close(token.span.end);
+      return;
+    case TokenKind::kLeftParen:
+      ++paren_;
+      return;
+    case TokenKind::kRightParen:
+      paren_ = std::max(0, paren_ - 1);
+      return;
+    default:
+      return;
+  }
+}
+
+// A let's value ends where the next statement of its block starts.
+void IndexBuilder::FinishLets() {
+  const IndexedToken& token = At(i_);
+  while (!pending_.empty()) {
+    const PendingLet& let = pending_.back();
+    const bool same_level = stack_.size() == let.depth && paren_ == let.paren;
+    const bool starts =
+        StartsStatement(token.kind) || (token.kind == TokenKind::kIdentifier &&
+                                        i_ > let.value_begin && EndsValue(At(i_ - 1).kind));
+    if (!(same_level && starts) && token.kind != TokenKind::kEof) return;
+    Definition& definition = index_.definitions_[let.definition];
+    const std::uint32_t value_end = i_ > 0 ? At(i_ - 1).span.end : 0;
+    definition.whole.end = value_end;
+    definition.scope.begin = value_end;
+    definition.type = InferType(let.value_begin, i_, definition.whole.begin);
+    pending_.pop_back();
+  }
+}
+
+void IndexBuilder::Procedure() {
+  const std::uint32_t begin = At(i_).span.begin;
+  Definition procedure{DefinitionKind::kProcedure, "", {}, {begin, begin}, {0, 0}, "", "", true};
+  if (At(i_ + 1).kind == TokenKind::kIdentifier) {
+    ++i_;
+    procedure.name = std::string(At(i_).text);
+    procedure.name_span = At(i_).span;
+  }
+  procedure.scope = {0, static_cast<std::uint32_t>(text_.size())};
+  procedure.signature = "proc " + procedure.name + "(";
+  const int procedure_index = static_cast<int>(index_.definitions_.size());
+  index_.definitions_.push_back(procedure);
+  stack_.push_back({Open::Kind::kProcedure, {}, begin, procedure_index, paren_, false, {}});
+  if (At(i_ + 1).kind != TokenKind::kLeftParen) return;
+  ++i_;
+  std::vector<std::size_t> parameters;
+  // parameter = type IDENT, separated by commas, up to ')'.
+  while (At(i_ + 1).kind == TokenKind::kIdentifier && At(i_ + 2).kind == TokenKind::kIdentifier) {
+    parameters.push_back(i_ + 2);
+    i_ += 2;
+    if (At(i_ + 1).kind != TokenKind::kComma) break;
+    ++i_;
+  }
+  if (At(i_ + 1).kind == TokenKind::kRightParen) ++i_;
+  const std::uint32_t body = At(i_).span.end;
+  std::string signature = index_.definitions_[procedure_index].signature;
+  for (std::size_t k = 0; k < parameters.size(); ++k) {
+    const IndexedToken& type = At(parameters[k] - 1);
+    const IndexedToken& name = At(parameters[k]);
+    signature += (k ? ", " : "") + std::string(type.text) + " " + std::string(name.text);
+    Own(static_cast<int>(index_.definitions_.size()));
+    index_.definitions_.push_back({DefinitionKind::kParameter,
+                                   std::string(name.text),
+                                   name.span,
+                                   Join(type.span, name.span),
+                                   {body, body},
+                                   std::string(type.text),
+                                   "",
+                                   false});
+  }
+  index_.definitions_[procedure_index].signature = signature + ")";
+}
+
+void IndexBuilder::Let() {
+  const std::uint32_t begin = At(i_).span.begin;
+  if (At(i_ + 1).kind != TokenKind::kIdentifier) return;
+  ++i_;
+  const int definition = static_cast<int>(index_.definitions_.size());
+  index_.definitions_.push_back({DefinitionKind::kVariable,
+                                 std::string(At(i_).text),
+                                 At(i_).span,
+                                 {begin, At(i_).span.end},
+                                 {At(i_).span.end, At(i_).span.end},
+                                 "",
+                                 "",
+                                 stack_.empty()});
+  Own(definition);
+  if (At(i_ + 1).kind == TokenKind::kAssign) ++i_;
+  pending_.push_back({definition, stack_.size(), paren_, i_ + 1});
+}
+
+void IndexBuilder::Identifier() {
+  Open* block = stack_.empty() ? nullptr : &stack_.back();
+  const bool in_block = block && block->kind == Open::Kind::kObject && block->paren == paren_;
+  Reference reference{Reference::Role::kName, i_, -1, {}};
+  if (in_block && (block->expect_property || EndsValue(At(i_ - 1).kind))) {
+    const bool after_property = !index_.references_.empty() &&
+                                index_.references_.back().token == i_ - 1 &&
+                                index_.references_.back().role == Reference::Role::kProperty;
+    if (!after_property) {
+      reference.role = Reference::Role::kProperty;
+      reference.block = block->object;
+      block->expect_property = false;
+      index_.references_.push_back(reference);
+      return;
+    }
+  }
+  if (At(i_ + 1).kind == TokenKind::kLeftParen) reference.role = Reference::Role::kCall;
+  index_.references_.push_back(reference);
+}
+
+void IndexBuilder::Own(int definition) {
+  if (stack_.empty()) {
+    top_owned_.push_back(definition);
+  } else {
+    stack_.back().owned.push_back(definition);
+  }
+}
+
+void IndexBuilder::CloseOwned(Open& open, std::uint32_t end) {
+  const auto text_end = static_cast<std::uint32_t>(text_.size());
+  for (int definition : open.owned)
+    index_.definitions_[definition].scope.end = std::min(end, text_end + 1);
+  open.owned.clear();
+}
+
+void IndexBuilder::Close(std::uint32_t end) {
+  Open& open = stack_.back();
+  CloseOwned(open, end);
+  if (open.kind == Open::Kind::kProcedure)
+    index_.definitions_[open.procedure].whole.end =
+        std::min(end, static_cast<std::uint32_t>(text_.size()));
+  if (open.kind == Open::Kind::kObject) index_.blocks_.push_back({open.object, {open.begin, end}});
+  stack_.pop_back();
+}
+
+// The type of a let's value from its tokens: an object if it builds or names one, a booleen
+// if it compares or uses logic, a flottant if any part is, else an entier.
+std::string IndexBuilder::InferType(std::size_t begin, std::size_t end,
+                                    std::uint32_t offset) const {
+  bool object = false, boolean = false, floating = false, integer = false;
+  for (std::size_t k = begin; k < end; ++k) {
+    const IndexedToken& token = At(k);
+    switch (token.kind) {
+      case TokenKind::kSphere:
+      case TokenKind::kPlane:
+      case TokenKind::kBox:
+      case TokenKind::kLight:
+      case TokenKind::kTranslate:
+      case TokenKind::kRotate:
+      case TokenKind::kScale:
+        return "objet";
+      case TokenKind::kEqual:
+      case TokenKind::kNotEqual:
+      case TokenKind::kLess:
+      case TokenKind::kLessEqual:
+      case TokenKind::kGreater:
+      case TokenKind::kGreaterEqual:
+      case TokenKind::kAnd:
+      case TokenKind::kOr:
+      case TokenKind::kNot:
+      case TokenKind::kBang:
+      case TokenKind::kAmpAmp:
+      case TokenKind::kPipePipe:
+      case TokenKind::kTrue:
+      case TokenKind::kFalse:
+        boolean = true;
+        break;
+      case TokenKind::kFloat:
+      case TokenKind::kSlash:
+      case TokenKind::kPi:
+        floating = true;
+        break;
+      case TokenKind::kInteger:
+        integer = true;
+        break;
+      case TokenKind::kIdentifier:
+        if (At(k + 1).kind == TokenKind::kLeftParen && IsIntegerFunction(token.text)) {
+          integer = true;
+          for (int depth = 0; k + 1 < end;) {  // skip its arguments
+            const TokenKind next = At(++k).kind;
+            depth += next == TokenKind::kLeftParen ? 1 : next == TokenKind::kRightParen ? -1 : 0;
+            if (depth == 0) break;
+          }
+        } else if (At(k + 1).kind == TokenKind::kLeftParen) {
+          const bool keeps_type = token.text == "abs" || token.text == "min" || token.text == "max";
+          if (!keeps_type) floating = true;
+        } else {
+          for (const Definition& d : index_.definitions_) {
+            if (d.name != token.text || d.kind == DefinitionKind::kProcedure) continue;
+            if (d.scope.begin > offset || d.scope.end < offset) continue;
+            std::string_view type = d.type;
+            object |= type == "objet" || type == "object";
+            boolean |= type == "booleen" || type == "bool";
+            floating |= type == "flottant" || type == "float";
+            integer |= type == "entier" || type == "int";
+          }
+        }
+        break;
+      default:
+        break;
+    }
+  }
+  if (object) return "objet";
+  if (boolean) return "booleen";
+  if (floating) return "flottant";
+  return integer ? "entier" : "";
+}
+
+void IndexBuilder::ResolveReferences() {
+  for (Reference& reference : index_.references_) {
+    if (reference.role == Reference::Role::kProperty) continue;
+    const IndexedToken& token = index_.tokens_[reference.token];
+    if (reference.role == Reference::Role::kCall) {
+      for (std::size_t d = 0; d < index_.definitions_.size(); ++d) {
+        const Definition& definition = index_.definitions_[d];
+        if (definition.kind == DefinitionKind::kProcedure && definition.name == token.text) {
+          reference.definition = static_cast<int>(d);
+          break;
+        }
+      }
+      continue;
+    }
+    const Definition* definition = index_.Resolve(token.text, token.span.begin);
+    if (definition) reference.definition = static_cast<int>(definition - &index_.definitions_[0]);
+  }
+}
+
+SymbolIndex SymbolIndex::Build(std::string_view text) {
+  SymbolIndex index;
+  IndexBuilder(index, text).Run();
+  return index;
+}
+
+const IndexedToken* SymbolIndex::TokenAt(std::uint32_t offset) const {
+  // The first token ending at or after the offset.
+  auto it = std::lower_bound(tokens_.begin(), tokens_.end(), offset,
+                             [](const IndexedToken& t, std::uint32_t o) { return t.span.end < o; });
+  if (it == tokens_.end() || it->kind == TokenKind::kEof || it->span.begin > offset) return nullptr;
+  return &*it;
+}
+
+const Reference* SymbolIndex::ReferenceAt(std::uint32_t offset) const {
+  const IndexedToken* token = TokenAt(offset);
+  if (!token) return nullptr;
+  const std::size_t index = static_cast<std::size_t>(token - tokens_.data());
+  for (const Reference& reference : references_) {
+    if (reference.token == index) return &reference;
+  }
+  return nullptr;
+}
+
+const Definition* SymbolIndex::DefinitionNamedAt(std::uint32_t offset) const {
+  for (const Definition& definition : definitions_) {
+    if (definition.name_span.begin <= offset && offset <= definition.name_span.end &&
+        definition.name_span.end > definition.name_span.begin)
+      return &definition;
+  }
+  return nullptr;
+}
+
+const Definition* SymbolIndex::Resolve(std::string_view name, std::uint32_t offset) const {
+  const Definition* best = nullptr;
+  for (const Definition& definition : definitions_) {
+    if (definition.name != name || definition.kind == DefinitionKind::kProcedure) continue;
+    if (offset < definition.scope.begin || offset >= definition.scope.end) continue;
+    if (!best || definition.name_span.begin > best->name_span.begin) best = &definition;
+  }
+  return best;
+}
+
+std::vector<const Definition*> SymbolIndex::VisibleAt(std::uint32_t offset) const {
+  std::vector<const Definition*> visible;
+  for (const Definition& definition : definitions_) {
+    if (definition.name.empty()) continue;
+    if (definition.kind == DefinitionKind::kProcedure) {
+      visible.push_back(&definition);
+    } else if (Resolve(definition.name, offset) == &definition) {
+      visible.push_back(&definition);
+    }
+  }
+  std::reverse(visible.begin(), visible.end());
+  return visible;
+}
+
+std::optional<ObjectKind> SymbolIndex::BlockAt(std::uint32_t offset) const {
+  const BlockRange* best = nullptr;
+  for (const BlockRange& block : blocks_) {
+    if (block.span.begin < offset && offset < block.span.end &&
+        (!best || block.span.begin > best->span.begin))
+      best = &block;
+  }
+  if (!best) return std::nullopt;
+  return best->kind;
+}
+
+}  // namespace lancer::serve
