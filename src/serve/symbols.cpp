@@ -413,11 +413,12 @@ SymbolIndex SymbolIndex::Build(std::string_view text) {
 }
 
 const IndexedToken* SymbolIndex::TokenAt(std::uint32_t offset) const {
-  // The first token ending at or after the offset.
-  auto it = std::lower_bound(tokens_.begin(), tokens_.end(), offset,
-                             [](const IndexedToken& t, std::uint32_t o) { return t.span.end < o; });
-  if (it == tokens_.end() || it->kind == TokenKind::kEof || it->span.begin > offset) return nullptr;
-  return &*it;
+  // The token under the offset; else the one that ends right at it (a cursor after a word).
+  auto it = std::upper_bound(tokens_.begin(), tokens_.end(), offset,
+                             [](std::uint32_t o, const IndexedToken& t) { return o < t.span.end; });
+  if (it != tokens_.end() && it->kind != TokenKind::kEof && it->span.begin <= offset) return &*it;
+  if (it != tokens_.begin() && std::prev(it)->span.end == offset) return &*std::prev(it);
+  return nullptr;
 }
 
 const Reference* SymbolIndex::ReferenceAt(std::uint32_t offset) const {
