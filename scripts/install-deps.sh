@@ -6,9 +6,11 @@
 # LANCER_WITH_FUZZ=1 adds CI's extra tools: clang, its fuzzer runtime, clang-format.
 set -eu
 # Building and rendering.
-packages="g++ cmake ninja-build make pkg-config libpng-dev"
+packages="g++ cmake ninja-build make pkg-config libpng-dev libcpp-httplib-dev nlohmann-json3-dev"
 # The test suite, the micro-benchmarks, and the real clients the tests drive.
-test_packages="libgtest-dev libgmock-dev libbenchmark-dev"
+test_packages="libgtest-dev libgmock-dev libbenchmark-dev chromium neovim nodejs"
+# npm comes with some builds of nodejs; Debian's is a package of its own.
+command -v npm >/dev/null 2>&1 || test_packages="$test_packages npm"
 with_tests=0
 for argument in "$@"; do
   case "$argument" in
@@ -30,4 +32,8 @@ if [ -n "$missing" ]; then
   $sudo env DEBIAN_FRONTEND=noninteractive DEBCONF_NOWARNINGS=yes apt-get update -qq
   $sudo env DEBIAN_FRONTEND=noninteractive DEBCONF_NOWARNINGS=yes \
     apt-get install -y -qq -o Dpkg::Use-Pty=0 --no-install-recommends $missing >/dev/null
+fi
+# The browser and grammar tests' tooling from npm, pinned by tests/node/package-lock.json.
+if [ "$with_tests" = 1 ] && [ ! -d "$(dirname "$0")/../tests/node/node_modules" ]; then
+  (cd "$(dirname "$0")/../tests/node" && npm ci --no-audit --no-fund --loglevel=error)
 fi

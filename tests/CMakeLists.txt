@@ -10,3 +10,17 @@ if(file_tests)
   add_dependencies(file_tests lancer)
   gtest_discover_tests(file_tests DISCOVERY_TIMEOUT 60)
 endif()
+
+# The editors and the browser preview, driven by real clients; scripts/install-deps.sh --test
+# installs them (and runs `npm ci` in tests/node), so a missing one fails here, never skips.
+find_program(LANCER_NODE node REQUIRED)
+find_program(LANCER_NVIM nvim REQUIRED)
+find_program(LANCER_CHROMIUM chromium REQUIRED)
+add_test(NAME editors.neovim_lsp
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/editors/neovim_test.sh $<TARGET_FILE:lancer>)
+add_test(NAME editors.vscode_grammar
+         COMMAND ${LANCER_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/node/grammar_test.js ${CMAKE_SOURCE_DIR})
+add_test(NAME watch.browser
+         COMMAND ${LANCER_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/node/browser_test.js $<TARGET_FILE:lancer>)
+set_tests_properties(watch.browser PROPERTIES TIMEOUT 240 ENVIRONMENT LANCER_CHROMIUM=${LANCER_CHROMIUM})
+set_tests_properties(editors.neovim_lsp editors.vscode_grammar PROPERTIES TIMEOUT 120)

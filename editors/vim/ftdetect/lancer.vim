@@ -1,0 +1,2 @@
+" Lancer scene files.
+autocmd BufRead,BufNewFile *.scn setfiletype lancer
