@@ -121,6 +121,12 @@ void WatchServer::Publish(Change change) {
 }
 
 bool WatchServer::Bind(std::string& error) {
+  // Not httplib's default SO_REUSEPORT: a second server on a port in use must fail rather
+  // than share the port's requests with the first.
+  http_->set_socket_options([](int socket) {
+    int yes = 1;
+    setsockopt(socket, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  });
   if (options_.port == 0) {
     port_ = http_->bind_to_any_port(options_.host.c_str());
   } else {

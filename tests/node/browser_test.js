@@ -3,6 +3,7 @@
 // the right size and colours; a mistake written into the scene shows its message and line
 // within 2 s, the last image dimmed; fixing it brings a new image. usage: browser_test.js LANCER
 const assert = require('assert');
+const { spawnSync } = require('child_process');
 const fs = require('fs');
 const os = require('os');
 const path = require('path');
@@ -57,6 +58,19 @@ async function checkOnlyItsOwnFiles(page) {
                                      '/index.html': 404, '/app.js': 200, '/image.png': 200 });
 }
 
+// Bad usage is refused with exit status 2 and a message, before anything is served.
+function checkUsageErrors(lancer, scene, url) {
+  const run = (args) => spawnSync(lancer, ['watch', ...args], { encoding: 'utf8', timeout: 30000 });
+  const missing = run(['--port', '0', scene + '.missing']);
+  assert.strictEqual(missing.status, 2);
+  assert.match(missing.stderr, /lancer watch: cannot read '.*\.missing': not a file/);
+  const taken = run(['--port', new URL(url).port, scene]);  // the port of the running server
+  assert.strictEqual(taken.status, 2);
+  assert.match(taken.stderr, /cannot listen on 127\.0\.0\.1:\d+/);
+  const port = run(['--port', '70000', scene]);
+  assert.strictEqual(port.status, 2);
+}
+
 async function main() {
   const lancer = process.argv[2];
   const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'lancer-watch-'));
@@ -64,6 +78,7 @@ async function main() {
   fs.writeFileSync(scene, GOOD);
   const watch = await startWatch(lancer, ['--width', String(WIDTH), '--height', String(HEIGHT), scene]);
   assert.match(watch.url, /^http:\/\/127\.0\.0\.1:\d+\/$/);  // loopback by default
+  checkUsageErrors(lancer, scene, watch.url);
   const browser = await launchBrowser();
   try {
     const page = await browser.newPage();
