@@ -13,7 +13,7 @@ async function main() {
   const scene = path.join(dir, 'annex-a.scn');
   const text = fs.readFileSync(path.join(__dirname, '../../examples/annex-a.scn'), 'utf8');
   fs.writeFileSync(scene, text);
-  const watch = await startWatch(lancer, ['--width', '480', '--height', '360', scene]);
+  const watch = await startWatch(path.resolve(lancer), ['--width', '480', '--height', '360', 'annex-a.scn'], dir);
   const browser = await launchBrowser();
   try {
     const page = await browser.newPage();

@@ -5,10 +5,10 @@ const puppeteer = require('puppeteer-core');
 
 const CHROMIUM = process.env.LANCER_CHROMIUM || '/usr/bin/chromium';
 
-// Starts `lancer watch ARGS...`; resolves with { process, url } once it prints its address.
-function startWatch(lancer, args) {
+// Starts `lancer watch ARGS...` (in the folder cwd, when given); resolves with { process, url } once it prints its address.
+function startWatch(lancer, args, cwd) {
   return new Promise((resolve, reject) => {
-    const child = spawn(lancer, ['watch', '--port', '0', ...args], { stdio: ['ignore', 'pipe', 'pipe'] });
+    const child = spawn(lancer, ['watch', '--port', '0', ...args], { stdio: ['ignore', 'pipe', 'pipe'], cwd });
     let out = '';
     const timer = setTimeout(() => reject(new Error('lancer watch printed no address: ' + out)), 60000);
     child.stderr.on('data', (data) => process.stderr.write('[watch] ' + data));
