@@ -24,3 +24,6 @@ add_test(NAME watch.browser
          COMMAND ${LANCER_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/node/browser_test.js $<TARGET_FILE:lancer>)
 set_tests_properties(watch.browser PROPERTIES TIMEOUT 240 ENVIRONMENT LANCER_CHROMIUM=${LANCER_CHROMIUM})
 set_tests_properties(editors.neovim_lsp editors.vscode_grammar PROPERTIES TIMEOUT 120)
+add_test(NAME watch.cancel
+         COMMAND ${LANCER_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/node/watch_cancel_test.js $<TARGET_FILE:lancer> ${CMAKE_SOURCE_DIR})
+set_tests_properties(watch.cancel PROPERTIES TIMEOUT 240)
