@@ -27,3 +27,6 @@ set_tests_properties(editors.neovim_lsp editors.vscode_grammar PROPERTIES TIMEOU
 add_test(NAME watch.cancel
          COMMAND ${LANCER_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/node/watch_cancel_test.js $<TARGET_FILE:lancer> ${CMAKE_SOURCE_DIR})
 set_tests_properties(watch.cancel PROPERTIES TIMEOUT 240)
+add_test(NAME watch.include
+         COMMAND ${LANCER_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/node/watch_include_test.js $<TARGET_FILE:lancer>)
+set_tests_properties(watch.include PROPERTIES TIMEOUT 180)

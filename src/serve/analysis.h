@@ -25,11 +25,15 @@ struct Analysis {
 struct AnalyseOptions {
   lang::Limits limits;
   bool keep_scene = true;  // false: the scene is dropped (an editor only shows diagnostics)
-  bool index = true;       // false: no symbol index (the preview does not need one)
+  bool index = true;       // false: no symbol index (the preview only needs the included files)
 };
 
 // The one entry point shared by `lancer watch` and `lancer lsp`.
 Analysis Analyse(const lang::SourceFile& source, const AnalyseOptions& options);
+
+// The file an `include "path"` of the scene file `scene` names: a relative path is relative to
+// the scene's folder.
+std::string IncludedPath(const std::string& scene, const std::string& path);
 
 // Counts the errors (not the warnings) of a list of diagnostics.
 std::size_t ErrorCount(const std::vector<lang::Diagnostic>& diagnostics);

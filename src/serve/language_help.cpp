@@ -48,6 +48,12 @@ constexpr Entry kFunctions[] = {
     {"floor", "floor(x: flottant) -> entier"},
     {"ceil", "ceil(x: flottant) -> entier"},
     {"round", "round(x: flottant) -> entier — halves away from zero"},
+    {"dot", "dot(a: vecteur, b: vecteur) -> flottant"},
+    {"cross", "cross(a: vecteur, b: vecteur) -> vecteur — the cross product"},
+    {"length", "length(v: vecteur) -> flottant — Euclidean length"},
+    {"normalize", "normalize(v: vecteur) -> vecteur — v / length(v); not the zero vector"},
+    {"random", "random(seed) -> flottant — in [0, 1), a function of the seed's value only"},
+    {"noise", "noise(x, y, z) -> flottant — Perlin's gradient noise, in -1..1"},
 };
 
 constexpr Entry kKeywords[] = {
@@ -74,6 +80,10 @@ constexpr Entry kKeywords[] = {
     {"true", "the booleen true"},
     {"false", "the booleen false"},
     {"pi", "the constant π (flottant)"},
+    {"for", "`for i = A to B [step S] [do] … end`: runs the body for i = A, A + S, … up to B"},
+    {"func", "`func name(type name, …) : type statements end`: defines a function with a value"},
+    {"return", "`return expression`: ends a function with its value"},
+    {"include", "`include \"file.scn\"`: reads another scene file here (top level only)"},
 };
 
 std::string_view Find(const Entry* begin, const Entry* end, std::string_view name) {

@@ -20,8 +20,12 @@ std::string DefinitionHover(const Definition& definition) {
   switch (definition.kind) {
     case DefinitionKind::kProcedure:
       return "```lancer\n" + definition.signature + "\n```\nprocedure";
+    case DefinitionKind::kFunction:
+      return "```lancer\n" + definition.signature + "\n```\nfunction";
     case DefinitionKind::kParameter:
       return "```lancer\n" + definition.type + " " + definition.name + "\n```\nparameter";
+    case DefinitionKind::kLoopVariable:
+      return "```lancer\nfor " + definition.name + ": " + definition.type + "\n```\nloop variable";
     case DefinitionKind::kVariable:
       break;
   }
@@ -39,7 +43,9 @@ json LspServer::Hover(const Document& document, std::uint32_t offset) const {
   const IndexedToken* token = symbols.TokenAt(offset);
   if (!token) return nullptr;
   std::string text;
-  if (const Definition* definition = symbols.DefinitionNamedAt(offset)) {
+  if (const Include* include = symbols.IncludeAt(offset)) {
+    text = "included file `" + IncludedPath(document.path, include->path) + "`";
+  } else if (const Definition* definition = symbols.DefinitionNamedAt(offset)) {
     text = DefinitionHover(*definition);
   } else if (const Reference* reference = symbols.ReferenceAt(offset)) {
     const std::string name(token->text);
@@ -59,6 +65,11 @@ json LspServer::Hover(const Document& document, std::uint32_t offset) const {
 
 json LspServer::GoToDefinition(const Document& document, std::uint32_t offset) const {
   const SymbolIndex& symbols = document.analysis.symbols;
+  if (const Include* include = symbols.IncludeAt(offset)) {
+    const json start = {{"line", 0}, {"character", 0}};
+    return {{"uri", UriOfPath(IncludedPath(document.path, include->path))},
+            {"range", {{"start", start}, {"end", start}}}};
+  }
   const serve::Definition* definition = symbols.DefinitionNamedAt(offset);
   if (!definition) {
     const Reference* reference = symbols.ReferenceAt(offset);
@@ -82,7 +93,7 @@ json LspServer::Completion(const Document& document, std::uint32_t offset) const
     }
   }
   for (const serve::Definition* definition : symbols.VisibleAt(offset)) {
-    const bool procedure = definition->kind == DefinitionKind::kProcedure;
+    const bool procedure = IsCallable(definition->kind);
     items.push_back({{"label", definition->name},
                      {"kind", procedure ? kCompletionFunction : kCompletionVariable},
                      {"detail", procedure ? definition->signature : definition->type},
@@ -107,7 +118,7 @@ json LspServer::Symbols(const Document& document) const {
   json symbols = json::array();
   for (const serve::Definition& definition : document.analysis.symbols.definitions()) {
     if (definition.name.empty()) continue;
-    const bool procedure = definition.kind == DefinitionKind::kProcedure;
+    const bool procedure = IsCallable(definition.kind);
     if (!procedure && !(definition.kind == DefinitionKind::kVariable && definition.top_level))
       continue;
     symbols.push_back({{"name", definition.name},

@@ -298,3 +298,77 @@ TEST(Uri, DecodesAndEncodesPaths) {
 
 }  // namespace
 }  // namespace lancer::serve
+
+namespace lancer::serve {
+namespace {
+
+// The extensions: functions with a result type, for loops, vectors and their components,
+// includes.
+const char* const kExtended =
+    "include \"parts/colours.scn\"\n"                   // 0
+    "func aire(flottant r) : flottant\n"                // 1
+    "  return pi * r * r\n"                             // 2
+    "end\n"                                             // 3
+    "let v = [1, 2, 3]\n"                               // 4
+    "let n = normalize(v)\n"                            // 5
+    "let c = v.x + 1\n"                                 // 6
+    "let a = aire(2)\n"                                 // 7
+    "for i = 1 to 3 do\n"                               // 8
+    "  put sphere center i, 0, 0 radius aire(1) end\n"  // 9
+    "end\n"                                             // 10
+    "for x = 0 to 1 step 0.5\n"                         // 11
+    "  let k = x\n"                                     // 12
+    "end\n";                                            // 13
+
+TEST(SymbolIndex, KnowsFunctionsLoopsVectorsAndIncludes) {
+  const SymbolIndex index = SymbolIndex::Build(kExtended);
+  std::map<std::string, const Definition*> by_name;
+  for (const Definition& d : index.definitions()) by_name[d.name] = &d;
+  ASSERT_TRUE(by_name.count("aire"));
+  EXPECT_EQ(by_name["aire"]->kind, DefinitionKind::kFunction);
+  EXPECT_EQ(by_name["aire"]->signature, "func aire(flottant r) : flottant");
+  EXPECT_EQ(by_name["v"]->type, "vecteur");
+  EXPECT_EQ(by_name["n"]->type, "vecteur");
+  EXPECT_EQ(by_name["c"]->type, "flottant");
+  EXPECT_EQ(by_name["a"]->type, "flottant");
+  EXPECT_EQ(by_name["i"]->kind, DefinitionKind::kLoopVariable);
+  EXPECT_EQ(by_name["i"]->type, "entier");
+  EXPECT_EQ(by_name["x"]->type, "flottant");
+  EXPECT_EQ(by_name["k"]->type, "flottant");
+  ASSERT_EQ(index.includes().size(), 1u);
+  EXPECT_EQ(index.includes()[0].path, "parts/colours.scn");
+  const std::string text = kExtended;
+  // The loop variable is visible in its body only; 'x' of 'v.x' is a component, no reference.
+  EXPECT_NE(index.Resolve("i", static_cast<std::uint32_t>(text.find("i, 0, 0"))), nullptr);
+  EXPECT_EQ(index.Resolve("i", static_cast<std::uint32_t>(text.find("for x"))), nullptr);
+  EXPECT_EQ(index.ReferenceAt(static_cast<std::uint32_t>(text.find("x + 1"))), nullptr);
+  // The sphere block inside the loop is found, and the 'end's close the right constructs.
+  EXPECT_EQ(index.BlockAt(static_cast<std::uint32_t>(text.find("radius"))),
+            lang::ObjectKind::kSphere);
+  EXPECT_EQ(index.BlockAt(static_cast<std::uint32_t>(text.find("let k"))), std::nullopt);
+}
+
+TEST_F(LspSession, FunctionsAndIncludes) {
+  Open(kExtended);
+  client_.Request(2, "textDocument/hover", At(7, 9));        // aire(2)
+  client_.Request(3, "textDocument/definition", At(9, 38));  // aire(1) → its header
+  client_.Request(4, "textDocument/definition", At(0, 12));  // the included file
+  client_.Request(5, "textDocument/hover", At(9, 20));       // i
+  client_.Request(6, "textDocument/documentSymbol", {{"textDocument", {{"uri", kUri}}}});
+  Finish();
+  const auto result = [&](int id) { return (*client_.Response(id))["result"]; };
+  EXPECT_NE(
+      result(2)["contents"]["value"].get<std::string>().find("func aire(flottant r) : flottant"),
+      std::string::npos);
+  EXPECT_EQ(result(3)["range"], Range(1, 5, 9));
+  // Relative to the scene's folder (the URI's path is /tmp/lsp test/rép.scn).
+  EXPECT_EQ(result(4)["uri"], "file:///tmp/lsp%20test/parts/colours.scn");
+  EXPECT_NE(result(5)["contents"]["value"].get<std::string>().find("for i: entier"),
+            std::string::npos);
+  std::set<std::string> names;
+  for (const json& symbol : result(6)) names.insert(symbol["name"].get<std::string>());
+  EXPECT_EQ(names, (std::set<std::string>{"aire", "v", "n", "c", "a"}));
+}
+
+}  // namespace
+}  // namespace lancer::serve

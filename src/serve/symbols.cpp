@@ -14,6 +14,9 @@ using lang::TokenKind;
 
 namespace {
 
+// The end of a scope whose construct is still open while the tokens are walked.
+constexpr std::uint32_t kOpenScope = ~std::uint32_t{0};
+
 bool EndsValue(TokenKind kind) {
   switch (kind) {
     case TokenKind::kIdentifier:
@@ -24,6 +27,8 @@ bool EndsValue(TokenKind kind) {
     case TokenKind::kTrue:
     case TokenKind::kFalse:
     case TokenKind::kPi:
+    case TokenKind::kString:
+    case TokenKind::kRightBracket:
       return true;
     default:
       return false;
@@ -41,6 +46,10 @@ bool StartsStatement(TokenKind kind) {
     case TokenKind::kEnd:
     case TokenKind::kElse:
     case TokenKind::kEof:
+    case TokenKind::kFor:
+    case TokenKind::kFunc:
+    case TokenKind::kReturn:
+    case TokenKind::kInclude:
       return true;
     default:
       return false;
@@ -64,9 +73,30 @@ std::optional<ObjectKind> BlockKeyword(TokenKind kind) {
   }
 }
 
-// The built-in functions whose result is an entier whatever their argument.
-bool IsIntegerFunction(std::string_view name) {
-  return name == "floor" || name == "ceil" || name == "round";
+// The result type of a built-in function whatever its arguments; empty for those whose result
+// follows their arguments (abs, min, max) and for names that are no built-in function.
+std::string_view BuiltinResult(std::string_view name) {
+  if (name == "floor" || name == "ceil" || name == "round") return "entier";
+  if (name == "cross" || name == "normalize") return "vecteur";
+  for (std::string_view f : {"sin", "cos", "tan", "asin", "acos", "atan", "atan2", "sqrt", "exp",
+                             "log", "pow", "dot", "length", "random", "noise"}) {
+    if (f == name) return "flottant";
+  }
+  return {};
+}
+
+// Index of the token after the one that closes the bracket opened at `open`.
+template <typename At>
+std::size_t SkipGroup(const At& at, std::size_t open, std::size_t end) {
+  int depth = 0;
+  std::size_t k = open;
+  for (; k < end; ++k) {
+    const TokenKind kind = at(k).kind;
+    depth += kind == TokenKind::kLeftParen || kind == TokenKind::kLeftBracket;
+    depth -= kind == TokenKind::kRightParen || kind == TokenKind::kRightBracket;
+    if (depth <= 0) return k + 1;
+  }
+  return k;
 }
 
 }  // namespace
@@ -80,7 +110,7 @@ class IndexBuilder {
 
  private:
   struct Open {
-    enum class Kind { kProcedure, kIf, kObject, kTransform } kind;
+    enum class Kind { kProcedure, kIf, kFor, kObject, kTransform } kind;
     ObjectKind object{};
     std::uint32_t begin = 0;
     int procedure = -1;
@@ -99,13 +129,16 @@ class IndexBuilder {
   const IndexedToken& At(std::size_t i) const;
   void Step();
   void FinishLets();
-  void Procedure();
+  void Procedure(bool function);
+  void Parameters(int procedure_index);
+  void For();
   void Let();
   void Identifier();
   void Close(std::uint32_t end);
   void Own(int definition);
   void CloseOwned(Open& open, std::uint32_t end);
   std::string InferType(std::size_t begin, std::size_t end, std::uint32_t offset) const;
+  std::string_view TypeOfName(std::size_t k, std::uint32_t offset) const;
   void ResolveReferences();
 
   SymbolIndex& index_;
@@ -157,7 +190,20 @@ void IndexBuilder::Step() {
   }
   switch (token.kind) {
     case TokenKind::kProc:
-      return Procedure();
+      return Procedure(false);
+    case TokenKind::kFunc:
+      return Procedure(true);
+    case TokenKind::kFor:
+      return For();
+    case TokenKind::kInclude:
+      if (At(i_ + 1).kind == TokenKind::kString) {
+        ++i_;
+        const std::string_view quoted = At(i_).text;
+        const std::size_t length =
+            quoted.size() >= 2 && quoted.back() == '"' ? quoted.size() - 2 : quoted.size() - 1;
+        index_.includes_.push_back({std::string(quoted.substr(1, length)), At(i_).span});
+      }
+      return;
     case TokenKind::kLet:
       return Let();
     case TokenKind::kIdentifier:
@@ -179,9 +225,11 @@ void IndexBuilder::Step() {
       if (!stack_.empty()) Close(token.span.end);
       return;
     case TokenKind::kLeftParen:
+    case TokenKind::kLeftBracket:
       ++paren_;
       return;
     case TokenKind::kRightParen:
+    case TokenKind::kRightBracket:
       paren_ = std::max(0, paren_ - 1);
       return;
     default:
@@ -208,47 +256,88 @@ void IndexBuilder::FinishLets() {
   }
 }
 
-void IndexBuilder::Procedure() {
+// procedure = "proc" IDENT "(" parameters ")" ; function = "func" IDENT "(" parameters ")" ":" type
+void IndexBuilder::Procedure(bool function) {
   const std::uint32_t begin = At(i_).span.begin;
-  Definition procedure{DefinitionKind::kProcedure, "", {}, {begin, begin}, {0, 0}, "", "", true};
+  const DefinitionKind kind = function ? DefinitionKind::kFunction : DefinitionKind::kProcedure;
+  Definition procedure{kind, "", {}, {begin, begin}, {0, 0}, "", "", true};
   if (At(i_ + 1).kind == TokenKind::kIdentifier) {
     ++i_;
     procedure.name = std::string(At(i_).text);
     procedure.name_span = At(i_).span;
   }
-  procedure.scope = {0, static_cast<std::uint32_t>(text_.size())};
-  procedure.signature = "proc " + procedure.name + "(";
+  // A procedure is visible in the whole file; a function from its definition on.
+  procedure.scope = {function ? begin : 0, static_cast<std::uint32_t>(text_.size()) + 1};
+  procedure.signature = std::string(function ? "func " : "proc ") + procedure.name + "(";
   const int procedure_index = static_cast<int>(index_.definitions_.size());
   index_.definitions_.push_back(procedure);
   stack_.push_back({Open::Kind::kProcedure, {}, begin, procedure_index, paren_, false, {}});
-  if (At(i_ + 1).kind != TokenKind::kLeftParen) return;
-  ++i_;
-  std::vector<std::size_t> parameters;
-  // parameter = type IDENT, separated by commas, up to ')'.
-  while (At(i_ + 1).kind == TokenKind::kIdentifier && At(i_ + 2).kind == TokenKind::kIdentifier) {
-    parameters.push_back(i_ + 2);
-    i_ += 2;
-    if (At(i_ + 1).kind != TokenKind::kComma) break;
+  if (At(i_ + 1).kind == TokenKind::kLeftParen) {
     ++i_;
+    Parameters(procedure_index);
   }
-  if (At(i_ + 1).kind == TokenKind::kRightParen) ++i_;
-  const std::uint32_t body = At(i_).span.end;
-  std::string signature = index_.definitions_[procedure_index].signature;
-  for (std::size_t k = 0; k < parameters.size(); ++k) {
-    const IndexedToken& type = At(parameters[k] - 1);
-    const IndexedToken& name = At(parameters[k]);
-    signature += (k ? ", " : "") + std::string(type.text) + " " + std::string(name.text);
+  Definition& defined = index_.definitions_[procedure_index];
+  defined.signature += ")";
+  if (function && At(i_ + 1).kind == TokenKind::kColon &&
+      At(i_ + 2).kind == TokenKind::kIdentifier) {
+    defined.type = std::string(CanonicalType(At(i_ + 2).text));
+    defined.signature += " : " + std::string(At(i_ + 2).text);
+    i_ += 2;
+  }
+  // The parameters are visible from the end of the header.
+  for (int owned : stack_.back().owned) {
+    index_.definitions_[owned].scope.begin = At(i_).span.end;
+  }
+}
+
+// parameter = type IDENT, separated by commas, up to ')'.
+void IndexBuilder::Parameters(int procedure_index) {
+  std::string signature;
+  while (At(i_ + 1).kind == TokenKind::kIdentifier && At(i_ + 2).kind == TokenKind::kIdentifier) {
+    const IndexedToken& type = At(i_ + 1);
+    const IndexedToken& name = At(i_ + 2);
+    signature +=
+        (signature.empty() ? "" : ", ") + std::string(type.text) + " " + std::string(name.text);
     Own(static_cast<int>(index_.definitions_.size()));
     index_.definitions_.push_back({DefinitionKind::kParameter,
                                    std::string(name.text),
                                    name.span,
                                    Join(type.span, name.span),
-                                   {body, body},
-                                   std::string(type.text),
+                                   {name.span.end, kOpenScope},
+                                   std::string(CanonicalType(type.text)),
                                    "",
                                    false});
+    i_ += 2;
+    if (At(i_ + 1).kind != TokenKind::kComma) break;
+    ++i_;
   }
-  index_.definitions_[procedure_index].signature = signature + ")";
+  if (At(i_ + 1).kind == TokenKind::kRightParen) ++i_;
+  index_.definitions_[procedure_index].signature += signature;
+}
+
+// for IDENT = A to B [step S] [do]: the variable is an entier when the header has no flottant.
+void IndexBuilder::For() {
+  const std::uint32_t begin = At(i_).span.begin;
+  stack_.push_back({Open::Kind::kFor, {}, begin, -1, paren_, false, {}});
+  if (At(i_ + 1).kind != TokenKind::kIdentifier) return;
+  ++i_;
+  const IndexedToken& name = At(i_);
+  // The header ends with its line or at 'do'.
+  const std::size_t line_end = std::min(text_.find('\n', name.span.end), text_.size());
+  std::size_t header_end = i_ + 1;
+  while (At(header_end).kind != TokenKind::kEof && At(header_end).span.begin < line_end &&
+         At(header_end).text != "do")
+    ++header_end;
+  const std::string type = InferType(i_ + 1, header_end, begin);
+  Own(static_cast<int>(index_.definitions_.size()));
+  index_.definitions_.push_back({DefinitionKind::kLoopVariable,
+                                 std::string(name.text),
+                                 name.span,
+                                 {begin, name.span.end},
+                                 {name.span.end, kOpenScope},
+                                 type == "flottant" ? "flottant" : "entier",
+                                 "",
+                                 false});
 }
 
 void IndexBuilder::Let() {
@@ -260,7 +349,7 @@ void IndexBuilder::Let() {
                                  std::string(At(i_).text),
                                  At(i_).span,
                                  {begin, At(i_).span.end},
-                                 {At(i_).span.end, At(i_).span.end},
+                                 {At(i_).span.end, kOpenScope},
                                  "",
                                  "",
                                  stack_.empty()});
@@ -270,6 +359,7 @@ void IndexBuilder::Let() {
 }
 
 void IndexBuilder::Identifier() {
+  if (i_ > 0 && At(i_ - 1).kind == TokenKind::kDot) return;  // '.x' names a component
   Open* block = stack_.empty() ? nullptr : &stack_.back();
   const bool in_block = block && block->kind == Open::Kind::kObject && block->paren == paren_;
   Reference reference{Reference::Role::kName, i_, -1, {}};
@@ -315,10 +405,20 @@ void IndexBuilder::Close(std::uint32_t end) {
 }
 
 // The type of a let's value from its tokens: an object if it builds or names one, a booleen
-// if it compares or uses logic, a flottant if any part is, else an entier.
+// if it compares or uses logic, a vecteur if any part is, a flottant if any part is, else an
+// entier.
 std::string IndexBuilder::InferType(std::size_t begin, std::size_t end,
                                     std::uint32_t offset) const {
-  bool object = false, boolean = false, floating = false, integer = false;
+  bool boolean = false, vector = false, floating = false, integer = false, text = false;
+  const auto note = [&](std::string_view type) {
+    if (type == "objet") return false;
+    boolean |= type == "booleen";
+    vector |= type == "vecteur";
+    floating |= type == "flottant";
+    integer |= type == "entier";
+    text |= type == "chaine";
+    return true;
+  };
   for (std::size_t k = begin; k < end; ++k) {
     const IndexedToken& token = At(k);
     switch (token.kind) {
@@ -354,37 +454,54 @@ std::string IndexBuilder::InferType(std::size_t begin, std::size_t end,
       case TokenKind::kInteger:
         integer = true;
         break;
+      case TokenKind::kString:
+        text = true;
+        break;
+      case TokenKind::kLeftBracket:
+        vector = true;
+        k = SkipGroup([this](std::size_t i) -> const IndexedToken& { return At(i); }, k, end) - 1;
+        break;
+      case TokenKind::kDot:
+        floating = true;  // a component: .x .y .z
+        break;
       case TokenKind::kIdentifier:
-        if (At(k + 1).kind == TokenKind::kLeftParen && IsIntegerFunction(token.text)) {
-          integer = true;
-          for (int depth = 0; k + 1 < end;) {  // skip its arguments
-            const TokenKind next = At(++k).kind;
-            depth += next == TokenKind::kLeftParen ? 1 : next == TokenKind::kRightParen ? -1 : 0;
-            if (depth == 0) break;
-          }
-        } else if (At(k + 1).kind == TokenKind::kLeftParen) {
-          const bool keeps_type = token.text == "abs" || token.text == "min" || token.text == "max";
-          if (!keeps_type) floating = true;
-        } else {
-          for (const Definition& d : index_.definitions_) {
-            if (d.name != token.text || d.kind == DefinitionKind::kProcedure) continue;
-            if (d.scope.begin > offset || d.scope.end < offset) continue;
-            std::string_view type = d.type;
-            object |= type == "objet" || type == "object";
-            boolean |= type == "booleen" || type == "bool";
-            floating |= type == "flottant" || type == "float";
-            integer |= type == "entier" || type == "int";
-          }
-        }
+        if (!note(TypeOfName(k, offset))) return "objet";
+        if (At(k + 1).kind == TokenKind::kLeftParen && !BuiltinResult(token.text).empty())
+          k = SkipGroup([this](std::size_t i) -> const IndexedToken& { return At(i); }, k + 1,
+                        end) -
+              1;
         break;
       default:
         break;
     }
   }
-  if (object) return "objet";
   if (boolean) return "booleen";
+  if (text) return "chaine";
+  if (vector) return "vecteur";
   if (floating) return "flottant";
   return integer ? "entier" : "";
+}
+
+// The type a name at token k contributes to an expression: a call's result, a variable's type
+// (not a vector's when a component of it is taken).
+std::string_view IndexBuilder::TypeOfName(std::size_t k, std::uint32_t offset) const {
+  const IndexedToken& token = At(k);
+  if (At(k + 1).kind == TokenKind::kLeftParen) {
+    const std::string_view builtin = BuiltinResult(token.text);
+    if (!builtin.empty()) return builtin;
+    for (const Definition& d : index_.definitions_) {
+      if (d.kind == DefinitionKind::kFunction && d.name == token.text) return d.type;
+    }
+    return {};
+  }
+  if (At(k + 1).kind == TokenKind::kDot) return "flottant";
+  const Definition* best = nullptr;
+  for (const Definition& d : index_.definitions_) {
+    if (d.name != token.text || IsCallable(d.kind)) continue;
+    if (d.scope.begin > offset || d.scope.end < offset) continue;
+    if (!best || d.name_span.begin > best->name_span.begin) best = &d;
+  }
+  return best ? std::string_view(best->type) : std::string_view();
 }
 
 void IndexBuilder::ResolveReferences() {
@@ -394,7 +511,7 @@ void IndexBuilder::ResolveReferences() {
     if (reference.role == Reference::Role::kCall) {
       for (std::size_t d = 0; d < index_.definitions_.size(); ++d) {
         const Definition& definition = index_.definitions_[d];
-        if (definition.kind == DefinitionKind::kProcedure && definition.name == token.text) {
+        if (IsCallable(definition.kind) && definition.name == token.text) {
           reference.definition = static_cast<int>(d);
           break;
         }
@@ -443,7 +560,7 @@ const Definition* SymbolIndex::DefinitionNamedAt(std::uint32_t offset) const {
 const Definition* SymbolIndex::Resolve(std::string_view name, std::uint32_t offset) const {
   const Definition* best = nullptr;
   for (const Definition& definition : definitions_) {
-    if (definition.name != name || definition.kind == DefinitionKind::kProcedure) continue;
+    if (definition.name != name || IsCallable(definition.kind)) continue;
     if (offset < definition.scope.begin || offset >= definition.scope.end) continue;
     if (!best || definition.name_span.begin > best->name_span.begin) best = &definition;
   }
@@ -456,6 +573,8 @@ std::vector<const Definition*> SymbolIndex::VisibleAt(std::uint32_t offset) cons
     if (definition.name.empty()) continue;
     if (definition.kind == DefinitionKind::kProcedure) {
       visible.push_back(&definition);
+    } else if (definition.kind == DefinitionKind::kFunction) {
+      if (definition.scope.begin <= offset) visible.push_back(&definition);
     } else if (Resolve(definition.name, offset) == &definition) {
       visible.push_back(&definition);
     }
@@ -473,6 +592,27 @@ std::optional<ObjectKind> SymbolIndex::BlockAt(std::uint32_t offset) const {
   }
   if (!best) return std::nullopt;
   return best->kind;
+}
+
+const Include* SymbolIndex::IncludeAt(std::uint32_t offset) const {
+  for (const Include& include : includes_) {
+    if (include.span.begin <= offset && offset <= include.span.end) return &include;
+  }
+  return nullptr;
+}
+
+bool IsCallable(DefinitionKind kind) {
+  return kind == DefinitionKind::kProcedure || kind == DefinitionKind::kFunction;
+}
+
+std::string_view CanonicalType(std::string_view type) {
+  constexpr std::string_view kSpellings[][2] = {{"object", "objet"},  {"float", "flottant"},
+                                                {"int", "entier"},    {"bool", "booleen"},
+                                                {"string", "chaine"}, {"vector", "vecteur"}};
+  for (const auto& spelling : kSpellings) {
+    if (spelling[0] == type) return spelling[1];
+  }
+  return type;
 }
 
 }  // namespace lancer::serve

@@ -12,18 +12,20 @@
 
 namespace lancer::serve {
 
-enum class DefinitionKind { kProcedure, kParameter, kVariable };
+enum class DefinitionKind { kProcedure, kFunction, kParameter, kVariable, kLoopVariable };
 
-// A name the scene defines: a procedure, a parameter or a `let`.
+// A name the scene defines: a procedure, a function, a parameter, a `let` or a loop variable.
 struct Definition {
   DefinitionKind kind;
   std::string name;
   lang::Span name_span;
   lang::Span
       whole;  // the procedure from 'proc' to its 'end', the let from 'let' to its value's end
-  lang::Span scope;       // where the name is visible
-  std::string type;       // a parameter's declared type or a let's inferred one; empty if unknown
-  std::string signature;  // "proc repeat(objet o, flottant dx, entier n)" for a procedure
+  lang::Span scope;  // where the name is visible
+  // A parameter's declared type, a function's result, a let's or a loop variable's inferred
+  // type (canonical: "flottant", not "float"); empty when unknown.
+  std::string type;
+  std::string signature;  // "proc repeat(objet o, flottant dx)", "func f(entier n) : entier"
   bool top_level = false;
 };
 
@@ -32,6 +34,12 @@ struct IndexedToken {
   lang::TokenKind kind;
   lang::Span span;
   std::string_view text;  // into the index's own copy of the text
+};
+
+// An `include "file"` statement.
+struct Include {
+  std::string path;  // as written (escapes are not decoded)
+  lang::Span span;   // of the string, quotes included
 };
 
 // An identifier in use: a variable, a call, or a property name of a block.
@@ -51,6 +59,9 @@ class SymbolIndex {
   const std::vector<Definition>& definitions() const { return definitions_; }
   const std::vector<IndexedToken>& tokens() const { return tokens_; }
   const std::vector<Reference>& references() const { return references_; }
+  const std::vector<Include>& includes() const { return includes_; }
+  // The include whose string holds `offset`, if any.
+  const Include* IncludeAt(std::uint32_t offset) const;
 
   // The token whose span contains `offset` (or ends at it), if any.
   const IndexedToken* TokenAt(std::uint32_t offset) const;
@@ -77,6 +88,12 @@ class SymbolIndex {
   std::vector<Definition> definitions_;
   std::vector<Reference> references_;
   std::vector<BlockRange> blocks_;
+  std::vector<Include> includes_;
 };
+
+// True for procedures and functions: the definitions a call names.
+bool IsCallable(DefinitionKind kind);
+// The canonical (French) spelling of a type name: "float" -> "flottant"; other text as is.
+std::string_view CanonicalType(std::string_view type);
 
 }  // namespace lancer::serve

@@ -6,40 +6,9 @@
 // usage: watch_cancel_test.js LANCER SOURCE_DIR
 const assert = require('assert');
 const fs = require('fs');
-const http = require('http');
 const os = require('os');
 const path = require('path');
-const { startWatch, stopWatch } = require('./watch_helpers');
-
-function follow(url, onState) {
-  const request = http.get(url + 'events', (response) => {
-    let buffer = '';
-    response.setEncoding('utf8');
-    response.on('data', (chunk) => {
-      buffer += chunk;
-      let end;
-      while ((end = buffer.indexOf('\n\n')) >= 0) {
-        const event = buffer.slice(0, end);
-        buffer = buffer.slice(end + 2);
-        if (event.startsWith('data: ')) onState(JSON.parse(event.slice(6)));
-      }
-    });
-  });
-  request.on('error', () => {});
-  return request;
-}
-
-function waitFor(states, predicate, ms, what) {
-  return new Promise((resolve, reject) => {
-    const timer = setTimeout(() => reject(new Error('timed out waiting for ' + what)), ms);
-    states.listeners.push((state) => {
-      if (!predicate(state)) return false;
-      clearTimeout(timer);
-      resolve(state);
-      return true;
-    });
-  });
-}
+const { startWatch, stopWatch, followEvents, waitFor } = require('./watch_helpers');
 
 async function main() {
   const [lancer, root] = process.argv.slice(2);
@@ -47,10 +16,7 @@ async function main() {
   const scene = path.join(dir, 'scene.scn');
   fs.copyFileSync(path.join(root, 'examples/sphereflake.scn'), scene);
   const watch = await startWatch(lancer, ['--width', '1600', '--height', '1200', '--spp', '64', scene]);
-  const states = { listeners: [] };
-  const request = follow(watch.url, (state) => {
-    states.listeners = states.listeners.filter((listener) => !listener(state));
-  });
+  const { states, request } = followEvents(watch.url);
   try {
     const first = await waitFor(states, (s) => s.image && s.image.preview && s.phase === 'rendering',
                                 120000, 'the preview of the sphereflake');

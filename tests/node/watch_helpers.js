@@ -44,4 +44,41 @@ function launchBrowser() {
   });
 }
 
-module.exports = { startWatch, stopWatch, launchBrowser };
+// Follows the server's event stream; returns { states, request } where waitFor(states, ...)
+// resolves with the first state after now that satisfies a predicate.
+function followEvents(url) {
+  const http = require('http');
+  const states = { listeners: [], all: [] };
+  const request = http.get(url + 'events', (response) => {
+    let buffer = '';
+    response.setEncoding('utf8');
+    response.on('data', (chunk) => {
+      buffer += chunk;
+      let end;
+      while ((end = buffer.indexOf('\n\n')) >= 0) {
+        const event = buffer.slice(0, end);
+        buffer = buffer.slice(end + 2);
+        if (!event.startsWith('data: ')) continue;
+        const state = JSON.parse(event.slice(6));
+        states.all.push(state);
+        states.listeners = states.listeners.filter((listener) => !listener(state));
+      }
+    });
+  });
+  request.on('error', () => {});
+  return { states, request };
+}
+
+function waitFor(states, predicate, ms, what) {
+  return new Promise((resolve, reject) => {
+    const timer = setTimeout(() => reject(new Error('timed out waiting for ' + what)), ms);
+    states.listeners.push((state) => {
+      if (!predicate(state)) return false;
+      clearTimeout(timer);
+      resolve(state);
+      return true;
+    });
+  });
+}
+
+module.exports = { startWatch, stopWatch, launchBrowser, followEvents, waitFor };
