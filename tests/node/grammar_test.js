@@ -11,7 +11,7 @@ const oniguruma = require('vscode-oniguruma');
 
 const CONTROL = ['if', 'then', 'else', 'end', 'proc', 'let', 'put', 'include', 'sphere', 'plane',
                  'box', 'light', 'camera', 'ambient', 'translate', 'rotate', 'scale', 'by', 'and',
-                 'or', 'not'];
+                 'or', 'not', 'for', 'func', 'return'];
 const CONSTANTS = ['true', 'false', 'pi'];
 const EXTRA = [
   'include "dir/a#b.scn" # a comment after a string',
@@ -19,6 +19,9 @@ const EXTRA = [
   'let spherex = notice + piano + trueish',
   'proc décalé(flottant r) put sphere center 0, 0, 0 radius r end end',
   '  # an indented comment with "quotes" and 42',
+  'func aire(flottant r) : flottant return pi * r * r end',
+  'for i = 1 to 10 step 2 do let v = [i, 0.5, 1e2] put sphere center v.x, 0, 0 radius 1 end end',
+  'let s = "a \\"quoted\\" name" let t = returned + format',
 ];
 
 // What each piece of a line is, by this test's own reading of the language.

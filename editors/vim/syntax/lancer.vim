@@ -4,15 +4,15 @@ if exists('b:current_syntax')
   finish
 endif
 
-syntax keyword lancerConditional if then else end
+syntax keyword lancerConditional if then else end for return
 syntax keyword lancerStatement let put include
-syntax keyword lancerStatement proc nextgroup=lancerProcName skipwhite
+syntax keyword lancerStatement proc func nextgroup=lancerProcName skipwhite
 syntax keyword lancerObject sphere plane box light camera ambient
 syntax keyword lancerTransform translate rotate scale by
 syntax keyword lancerOperatorWord and or not
 syntax keyword lancerConstant true false pi
-syntax keyword lancerType objet object flottant float entier int booleen bool
-syntax keyword lancerFunction sin cos tan asin acos atan atan2 sqrt abs min max floor ceil round pow exp log
+syntax keyword lancerType objet object flottant float entier int booleen bool chaine string vecteur vector
+syntax keyword lancerFunction sin cos tan asin acos atan atan2 sqrt abs min max floor ceil round pow exp log dot cross normalize random noise
 syntax keyword lancerProperty center radius rotation shift length kd ks phong color colour reflect intensity distance angle aperture
 syntax match lancerProcName '\h\w*' contained
 syntax match lancerNumber '\<\d\+\>'
