@@ -28,6 +28,25 @@ constexpr Entry kPropertyMeanings[] = {
     {"distance", "distance from the eye to the screen; > 0; default 1"},
     {"angle", "field of view in radians, strictly between 0 and pi; default 0.8"},
     {"aperture", "lens aperture (depth of field); >= 0; default 0"},
+    {"transparency",
+     "share of the light that passes through, tinted by the colour; 0..1; default 0"},
+    {"ior", "index of refraction of the inside; > 0; default 1 (does not bend)"},
+    {"fresnel", "a flag: the mirror weight follows the Fresnel reflectance; default off"},
+    {"pattern",
+     "the colour varies: `checker`, `stripes`, `rings`, `gradient`, `noise`, `marble`, `wood`"},
+    {"color2", "the pattern's second colour `r, g, b`, in 0..255; default `0, 0, 0`"},
+    {"pattern_scale", "size of one cell, stripe, ring or noise feature; > 0; default 1"},
+    {"turbulence", "how far noise displaces `noise`, `marble` and `wood`; >= 0; default 0"},
+    {"position", "where the eye or the light is: `x, y, z`; default the origin"},
+    {"look_at", "the point at the centre of the image: `x, y, z`; default position + (0, 0, 1)"},
+    {"up", "which way is up: `x, y, z`; default `0, 1, 0`"},
+    {"fade_distance", "distance scale of the light's fading; > 0"},
+    {"fade_power", "exponent of the light's fading with distance; > 0"},
+    {"falloff", "a spot light's outer cone, in (0, π), at least `angle`; default π/4"},
+    {"samples", "an area light's samples, a whole number in 1..1024; default 16"},
+    {"light.angle", "a spot light's inner cone, in [0, π); default π/6"},
+    {"light.radius", "an area light's radius (soft shadows); >= 0"},
+    {"light.look_at", "the point a spot light points at: `x, y, z`"},
 };
 
 constexpr Entry kFunctions[] = {
@@ -108,11 +127,17 @@ std::vector<PropertyHelp> PropertiesHelp(lang::ObjectKind kind) {
     entry.name = std::string(WellKnownNames().Name(spec.name));
     std::string count = std::to_string(spec.min_values);
     if (spec.max_values != spec.min_values) count += " or " + std::to_string(spec.max_values);
-    entry.detail = std::string(block) + " property: " + count +
-                   (spec.max_values == 1 ? " value" : " values") +
-                   (spec.required ? ", required" : ", optional");
-    entry.documentation =
-        std::string(Find(std::begin(kPropertyMeanings), std::end(kPropertyMeanings), entry.name));
+    count += spec.max_values == 1 ? " value" : " values";
+    if (spec.max_values == 0) count = "a flag, no value";
+    if (spec.kind == lang::ValueKind::kWord) count = "a word";
+    entry.detail =
+        std::string(block) + " property: " + count + (spec.required ? ", required" : ", optional");
+    // A meaning particular to the block ("light.angle") before the general one.
+    std::string_view meaning = Find(std::begin(kPropertyMeanings), std::end(kPropertyMeanings),
+                                    std::string(block) + "." + entry.name);
+    if (meaning.empty())
+      meaning = Find(std::begin(kPropertyMeanings), std::end(kPropertyMeanings), entry.name);
+    entry.documentation = std::string(meaning);
     help.push_back(std::move(entry));
   }
   return help;

@@ -37,7 +37,8 @@ const char* const kScene =
     "  end\n"                                        // 5
     "end\n"                                          // 6
     "let 球 = sphere center 0, 0, 0 radius 1 end\n"  // 7
-    "rangée(球, 2.5)\n";                             // 8
+    "rangée(球, 2.5)\n"                              // 8
+    "put light rotation 0, 0, 0 intensity 1 end\n";  // 9
 
 TEST(SymbolIndex, ScopesFollowTheLanguage) {
   const SymbolIndex index = SymbolIndex::Build(kScene);
@@ -368,6 +369,28 @@ TEST_F(LspSession, FunctionsAndIncludes) {
   std::set<std::string> names;
   for (const json& symbol : result(6)) names.insert(symbol["name"].get<std::string>());
   EXPECT_EQ(names, (std::set<std::string>{"aire", "v", "n", "c", "a"}));
+}
+
+}  // namespace
+}  // namespace lancer::serve
+
+namespace lancer::serve {
+namespace {
+
+TEST_F(LspSession, FlagsAndWordsAreProperties) {
+  // A flag takes no value: the name after it is the next property.
+  Open("put sphere center 0, 0, 5 radius 1 fresnel ior 1.5 pattern checker end\n");
+  client_.Request(2, "textDocument/hover", At(0, 37));  // fresnel
+  client_.Request(3, "textDocument/hover", At(0, 45));  // ior
+  client_.Request(4, "textDocument/hover", At(0, 53));  // pattern
+  Finish();
+  const auto hover = [&](int id) {
+    const json& result = (*client_.Response(id))["result"];
+    return result.is_null() ? std::string() : result["contents"]["value"].get<std::string>();
+  };
+  EXPECT_NE(hover(2).find("a flag, no value"), std::string::npos) << hover(2);
+  EXPECT_NE(hover(3).find("index of refraction"), std::string::npos) << hover(3);
+  EXPECT_NE(hover(4).find("a word"), std::string::npos) << hover(4);
 }
 
 }  // namespace

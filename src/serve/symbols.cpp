@@ -5,6 +5,7 @@
 #include "lang/diagnostic.h"
 #include "lang/interner.h"
 #include "lang/lexer.h"
+#include "lang/properties.h"
 
 namespace lancer::serve {
 
@@ -71,6 +72,15 @@ std::optional<ObjectKind> BlockKeyword(TokenKind kind) {
     default:
       return std::nullopt;
   }
+}
+
+// True for a property that takes no value (`fresnel`).
+bool IsFlag(ObjectKind kind, std::string_view name) {
+  static const lang::Interner names;
+  for (const lang::PropertySpec& spec : lang::PropertiesOf(kind)) {
+    if (names.Name(spec.name) == name) return spec.max_values == 0;
+  }
+  return false;
 }
 
 // The result type of a built-in function whatever its arguments; empty for those whose result
@@ -364,9 +374,11 @@ void IndexBuilder::Identifier() {
   const bool in_block = block && block->kind == Open::Kind::kObject && block->paren == paren_;
   Reference reference{Reference::Role::kName, i_, -1, {}};
   if (in_block && (block->expect_property || EndsValue(At(i_ - 1).kind))) {
+    // The first value follows its property's name, unless that property is a flag.
     const bool after_property = !index_.references_.empty() &&
                                 index_.references_.back().token == i_ - 1 &&
-                                index_.references_.back().role == Reference::Role::kProperty;
+                                index_.references_.back().role == Reference::Role::kProperty &&
+                                !IsFlag(block->object, At(i_ - 1).text);
     if (!after_property) {
       reference.role = Reference::Role::kProperty;
       reference.block = block->object;

@@ -18,6 +18,7 @@ proc rangée(objet o, entier n)
 end
 let 球 = sphere center 0, 0, 0 radius 1 end
 rangée(球, 2.5)
+put light rotation 0, 0, 0 intensity 1 end
 SCENE
 cat > "$dir/test.lua" <<'LUA'
 local client = vim.lsp.start_client({
