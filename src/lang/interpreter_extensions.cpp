@@ -20,6 +20,8 @@ void Interpreter::FailZeroStep(const ForStmt& loop) {
 
 void Interpreter::ExecuteFor(const ForStmt& loop) {
   // At the top level, the loop's variables live in a frame of their own at the stack's base.
+  // A loop whose header the parser could not read (reported there) ends its statement quietly.
+  if (!loop.from || !loop.to) return Abandon();
   if (calls_.empty() && stack_.size() < loop.frame_size) stack_.resize(loop.frame_size);
   const Value from = Evaluate(*loop.from);
   if (failure_) return;
