@@ -62,7 +62,7 @@ endfunction()
 
 lancer_library(base Threads::Threads)
 lancer_library(geometry)
-lancer_library(scene lancer_geometry)
+lancer_library(scene lancer_shapes lancer_geometry)
 lancer_library(lang lancer_base lancer_scene PNG::PNG)
 # The standard library of scenes (include "colors.scn"): found next to an installed binary,
 # else in the source tree (a binary of the build tree).

@@ -16,10 +16,10 @@ namespace {
 
 using namespace lancer;
 
-std::vector<shapes::Ray> RandomRays(int count, double spread, unsigned seed) {
+std::vector<Ray> RandomRays(int count, double spread, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-spread, spread);
-  std::vector<shapes::Ray> rays;
+  std::vector<Ray> rays;
   for (int i = 0; i < count; ++i) rays.push_back({{0, 0, 0}, Normalize({u(rng), u(rng), 1})});
   return rays;
 }
@@ -36,33 +36,33 @@ std::vector<shapes::Sphere> RandomSpheres(int count, unsigned seed) {
 }
 
 void BM_RaySphere(benchmark::State& state) {
-  const std::vector<shapes::Ray> rays = RandomRays(1024, 0.3, 1);
+  const std::vector<Ray> rays = RandomRays(1024, 0.3, 1);
   const shapes::Sphere sphere{{0, 0, 10}, 2};
   std::size_t i = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(shapes::IntersectSphere(sphere, rays[i++ & 1023], 0, shapes::kNoHit));
+    benchmark::DoNotOptimize(shapes::Intersect(sphere, rays[i++ & 1023], 0, kNoHit));
   }
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_RaySphere);
 
 void BM_RayBox(benchmark::State& state) {
-  const std::vector<shapes::Ray> rays = RandomRays(1024, 0.3, 2);
+  const std::vector<Ray> rays = RandomRays(1024, 0.3, 2);
   const shapes::Box box{{0, 0, 10}, {1, 2, 1.5}, RotationXYZ({0.3, 0.4, 0.5})};
   std::size_t i = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(shapes::IntersectBox(box, rays[i++ & 1023], 0, shapes::kNoHit));
+    benchmark::DoNotOptimize(shapes::Intersect(box, rays[i++ & 1023], 0, kNoHit));
   }
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_RayBox);
 
 void BM_RayPlane(benchmark::State& state) {
-  const std::vector<shapes::Ray> rays = RandomRays(1024, 1, 3);
+  const std::vector<Ray> rays = RandomRays(1024, 1, 3);
   const shapes::Plane plane{Normalize({0.1, 1, 0.2}), -1};
   std::size_t i = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(shapes::IntersectPlane(plane, rays[i++ & 1023], 0, shapes::kNoHit));
+    benchmark::DoNotOptimize(shapes::Intersect(plane, rays[i++ & 1023], 0, kNoHit));
   }
   state.SetItemsProcessed(state.iterations());
 }
@@ -70,10 +70,11 @@ BENCHMARK(BM_RayPlane);
 
 // Args: sphere count, build threads.
 void BM_BuildSpheres(benchmark::State& state) {
-  const std::vector<shapes::Sphere> spheres = RandomSpheres(static_cast<int>(state.range(0)), 4);
+  shapes::ShapeSet shape_set;
+  shape_set.spheres = RandomSpheres(static_cast<int>(state.range(0)), 4);
   for (auto _ : state) {
     const accel::Accelerator accelerator(
-        spheres, {}, {}, {.max_leaf_size = 4, .threads = static_cast<int>(state.range(1))});
+        shape_set, {.max_leaf_size = 4, .threads = static_cast<int>(state.range(1))});
     benchmark::DoNotOptimize(accelerator.MemoryBytes());
     state.counters["bytes"] = static_cast<double>(accelerator.MemoryBytes());
   }
@@ -87,12 +88,14 @@ BENCHMARK(BM_BuildSpheres)
 // Args: sphere count. One thread, rays from the origin through the cloud of spheres.
 void BM_ClosestHit(benchmark::State& state) {
   const std::vector<shapes::Sphere> spheres = RandomSpheres(static_cast<int>(state.range(0)), 5);
-  const accel::Accelerator accelerator(spheres, {}, {}, {});
-  const std::vector<shapes::Ray> rays = RandomRays(1 << 16, 0.45, 6);
+  shapes::ShapeSet shape_set;
+  shape_set.spheres = spheres;
+  const accel::Accelerator accelerator(shape_set, {});
+  const std::vector<Ray> rays = RandomRays(1 << 16, 0.45, 6);
   std::size_t i = 0;
   for (auto _ : state) {
     accel::Hit hit;
-    benchmark::DoNotOptimize(accelerator.Intersect(rays[i++ & 0xFFFF], 0, shapes::kNoHit, &hit));
+    benchmark::DoNotOptimize(accelerator.Intersect(rays[i++ & 0xFFFF], 0, kNoHit, &hit));
   }
   state.SetItemsProcessed(state.iterations());
 }
@@ -100,11 +103,13 @@ BENCHMARK(BM_ClosestHit)->Arg(1000)->Arg(100000)->Arg(1000000);
 
 void BM_AnyHit(benchmark::State& state) {
   const std::vector<shapes::Sphere> spheres = RandomSpheres(static_cast<int>(state.range(0)), 5);
-  const accel::Accelerator accelerator(spheres, {}, {}, {});
-  const std::vector<shapes::Ray> rays = RandomRays(1 << 16, 0.45, 6);
+  shapes::ShapeSet shape_set;
+  shape_set.spheres = spheres;
+  const accel::Accelerator accelerator(shape_set, {});
+  const std::vector<Ray> rays = RandomRays(1 << 16, 0.45, 6);
   std::size_t i = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(accelerator.Occluded(rays[i++ & 0xFFFF], 0, shapes::kNoHit));
+    benchmark::DoNotOptimize(accelerator.Occluded(rays[i++ & 0xFFFF], 0, kNoHit));
   }
   state.SetItemsProcessed(state.iterations());
 }

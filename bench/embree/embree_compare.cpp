@@ -25,10 +25,10 @@
 
 namespace {
 
+using lancer::Ray;
 using lancer::Stopwatch;
 using lancer::Vec3;
 using lancer::accel::Accelerator;
-using lancer::shapes::Ray;
 using lancer::shapes::Sphere;
 
 constexpr int kWidth = 800, kHeight = 600;
@@ -95,7 +95,9 @@ int main(int argc, char** argv) {
     const std::vector<Sphere> spheres = SphereGrid(count);
     for (int threads : {1, 2}) {
       Stopwatch lancer_build;
-      const Accelerator accelerator(spheres, {}, {}, {.max_leaf_size = 4, .threads = threads});
+      lancer::shapes::ShapeSet shape_set;
+      shape_set.spheres = spheres;
+      const Accelerator accelerator(shape_set, {.max_leaf_size = 4, .threads = threads});
       const double lancer_build_seconds = lancer_build.Seconds();
 
       const std::string config = "threads=" + std::to_string(threads);
@@ -125,7 +127,7 @@ int main(int argc, char** argv) {
             for (std::size_t r = first; r < last; ++r) {
               lancer::accel::Hit hit;
               lancer_hits[r] =
-                  accelerator.Intersect(rays[r], 0, lancer::shapes::kNoHit, &hit) ? hit.index : ~0u;
+                  accelerator.Intersect(rays[r], 0, lancer::kNoHit, &hit) ? hit.index : ~0u;
             }
           });
       const double embree_mrays =

@@ -11,13 +11,9 @@
 namespace lancer::accel {
 namespace {
 
-using shapes::kNoHit;
+using lancer::kNoHit;
 
-struct RandomScene {
-  std::vector<shapes::Sphere> spheres;
-  std::vector<shapes::Box> boxes;
-  std::vector<shapes::Plane> planes;
-};
+using RandomScene = shapes::ShapeSet;
 
 // Values exactly representable in float, so that the accelerator's stored spheres equal these.
 double FloatValue(std::mt19937& rng, double lo, double hi) {
@@ -46,7 +42,7 @@ RandomScene MakeScene(std::mt19937& rng, int spheres, int boxes, int planes, dou
   return scene;
 }
 
-shapes::Ray RandomRay(std::mt19937& rng, double extent) {
+Ray RandomRay(std::mt19937& rng, double extent) {
   std::normal_distribution<double> gaussian;
   const Vec3 origin{FloatValue(rng, -1.5 * extent, 1.5 * extent),
                     FloatValue(rng, -1.5 * extent, 1.5 * extent),
@@ -63,19 +59,19 @@ struct BruteHit {
   std::uint32_t index = 0;
 };
 
-BruteHit BruteForce(const RandomScene& scene, const shapes::Ray& ray, double t_max) {
+BruteHit BruteForce(const RandomScene& scene, const Ray& ray, double t_max) {
   BruteHit best;
   best.t = t_max;
   for (std::uint32_t i = 0; i < scene.spheres.size(); ++i) {
-    const double t = shapes::IntersectSphere(scene.spheres[i], ray, 0, best.t);
+    const double t = shapes::Intersect(scene.spheres[i], ray, 0, best.t);
     if (t < best.t) best = {t, ShapeKind::kSphere, i};
   }
   for (std::uint32_t i = 0; i < scene.boxes.size(); ++i) {
-    const double t = shapes::IntersectBox(scene.boxes[i], ray, 0, best.t);
+    const double t = shapes::Intersect(scene.boxes[i], ray, 0, best.t);
     if (t < best.t) best = {t, ShapeKind::kBox, i};
   }
   for (std::uint32_t i = 0; i < scene.planes.size(); ++i) {
-    const double t = shapes::IntersectPlane(scene.planes[i], ray, 0, best.t);
+    const double t = shapes::Intersect(scene.planes[i], ray, 0, best.t);
     if (t < best.t) best = {t, ShapeKind::kPlane, i};
   }
   if (best.t == t_max) best.t = kNoHit;
@@ -87,11 +83,10 @@ void ExpectAgreesWithBruteForce(int leaf_size, int threads, int spheres, int box
   std::mt19937 rng(seed);
   const double extent = 100;
   const RandomScene scene = MakeScene(rng, spheres, boxes, planes, extent);
-  const Accelerator accelerator(scene.spheres, scene.boxes, scene.planes,
-                                {.max_leaf_size = leaf_size, .threads = threads});
+  const Accelerator accelerator(scene, {.max_leaf_size = leaf_size, .threads = threads});
   int hits = 0;
   for (int r = 0; r < 3000; ++r) {
-    const shapes::Ray ray = RandomRay(rng, extent);
+    const Ray ray = RandomRay(rng, extent);
     const double t_max = r % 3 == 0 ? 1.0 * extent : kNoHit;
     const BruteHit expected = BruteForce(scene, ray, t_max);
     Hit hit;
@@ -125,7 +120,8 @@ TEST(Accelerator, PlanesAreTestedBesideTheBvh) { ExpectAgreesWithBruteForce(4, 1
 TEST(Accelerator, FewShapesAndEmptyScenes) {
   ExpectAgreesWithBruteForce(4, 1, 1, 0, 0, 14, 0);
   ExpectAgreesWithBruteForce(4, 1, 0, 1, 0, 15, 0);
-  const Accelerator empty({}, {}, {}, {});
+  const shapes::ShapeSet nothing;
+  const Accelerator empty(nothing, {});
   Hit hit;
   EXPECT_FALSE(empty.Intersect({{0, 0, 0}, {0, 0, 1}}, 0, kNoHit, &hit));
   EXPECT_FALSE(empty.Occluded({{0, 0, 0}, {0, 0, 1}}, 0, kNoHit));
@@ -134,7 +130,9 @@ TEST(Accelerator, FewShapesAndEmptyScenes) {
 TEST(Accelerator, IdenticalSpheresStillBuildAndHit) {
   std::vector<shapes::Sphere> spheres(1000, shapes::Sphere{{0, 0, 5}, 1});
   spheres[500].center = {0, 0, 4.5};
-  const Accelerator accelerator(spheres, {}, {}, {});
+  shapes::ShapeSet shape_set;
+  shape_set.spheres = spheres;
+  const Accelerator accelerator(shape_set, {});
   Hit hit;
   ASSERT_TRUE(accelerator.Intersect({{0, 0, 0}, {0, 0, 1}}, 0, kNoHit, &hit));
   EXPECT_EQ(hit.index, 500u);
@@ -143,7 +141,9 @@ TEST(Accelerator, IdenticalSpheresStillBuildAndHit) {
 
 TEST(Accelerator, ReturnsOutwardNormal) {
   const std::vector<shapes::Sphere> spheres = {{{0, 0, 5}, 1}};
-  const Accelerator accelerator(spheres, {}, {}, {});
+  shapes::ShapeSet shape_set;
+  shape_set.spheres = spheres;
+  const Accelerator accelerator(shape_set, {});
   Hit hit;
   ASSERT_TRUE(accelerator.Intersect({{0, 0, 0}, {0, 0, 1}}, 0, kNoHit, &hit));
   EXPECT_DOUBLE_EQ(hit.normal.z, -1);
@@ -203,7 +203,9 @@ TEST(Accelerator, AgreesWithBruteForceAtHundredThousandSpheres) {
 // Walks the 4-wide sphere BVH: every sphere is in exactly one leaf, every child box lies
 // inside the slot box its parent gives it, leaves' spheres inside their box, unused slots empty.
 void ExpectWellFormedBvh4(const std::vector<shapes::Sphere>& spheres, int leaf_size, int threads) {
-  const Accelerator accelerator(spheres, {}, {}, {.max_leaf_size = leaf_size, .threads = threads});
+  shapes::ShapeSet shape_set;
+  shape_set.spheres = spheres;
+  const Accelerator accelerator(shape_set, {.max_leaf_size = leaf_size, .threads = threads});
   const LargeVector<Bvh4Node>& nodes = accelerator.sphere_nodes();
   const LargeVector<SphereBlock>& blocks = accelerator.sphere_blocks();
   const LargeVector<std::uint32_t>& ids = accelerator.sphere_block_ids();

@@ -5,53 +5,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <type_traits>
+
+#include "accel/rounding.h"
 
 namespace lancer::accel {
 namespace {
-
-// std::nextafter(f, -infinity) and (f, +infinity), inline (the library call was 5 % of the
-// branches of a render), for f neither NaN nor the infinity it moves towards: RoundDown and
-// RoundUp only step away from a float beyond v, which is never that infinity. Checked against
-// std::nextafter on every other float.
-float NextDown(float f) {
-  if (f == 0) return -std::numeric_limits<float>::denorm_min();
-  std::uint32_t bits;
-  std::memcpy(&bits, &f, sizeof bits);
-  bits = f > 0 ? bits - 1 : bits + 1;
-  std::memcpy(&f, &bits, sizeof f);
-  return f;
-}
-
-float NextUp(float f) {
-  if (f == 0) return std::numeric_limits<float>::denorm_min();
-  std::uint32_t bits;
-  std::memcpy(&bits, &f, sizeof bits);
-  bits = f > 0 ? bits + 1 : bits - 1;
-  std::memcpy(&f, &bits, sizeof f);
-  return f;
-}
-
-float RoundDown(double v) {
-  const float f = static_cast<float>(v);
-  return f > v ? NextDown(f) : f;
-}
-
-float RoundUp(double v) {
-  const float f = static_cast<float>(v);
-  return f < v ? NextUp(f) : f;
-}
-
-Aabb ToAabb(const shapes::Bounds& b) {
-  Aabb a;
-  for (int k = 0; k < 3; ++k) {
-    a.lo[k] = RoundDown(b.lo[k]);
-    a.hi[k] = RoundUp(b.hi[k]);
-  }
-  return a;
-}
-
-// The float bound to keep culling with after a hit at t: never below t.
-float Bound(double t) { return RoundUp(t); }
 
 constexpr int kBlock = 4;
 
@@ -66,7 +25,7 @@ struct BlockRay {
   __m128 inverse_length;    // 1 / |d|
   __m128 origin_magnitude;  // max |o_k|
 
-  explicit BlockRay(const shapes::Ray& ray) {
+  explicit BlockRay(const Ray& ray) {
     ox = _mm_set1_ps(static_cast<float>(ray.origin.x));
     oy = _mm_set1_ps(static_cast<float>(ray.origin.y));
     oz = _mm_set1_ps(static_cast<float>(ray.origin.z));
@@ -120,86 +79,233 @@ __m128 Abs(__m128 v) { return _mm_andnot_ps(_mm_set1_ps(-0.0f), v); }
   return meets & _mm_movemask_ps(mask);
 }
 
+const shapes::CsgParts kNoParts;
+
 }  // namespace
+
+// What the walks remember of the closest hit until its normal and material are looked up.
+struct Accelerator::Candidate {
+  double t = kNoHit;
+  ShapeKind kind = ShapeKind::kSphere;
+  std::uint32_t index = 0;  // the top-level shape (spheres: the block slot)
+  std::uint32_t triangle = 0;
+  double u = 0, v = 0;
+  shapes::CsgHit csg;
+};
 
 PackedSphere Pack(const shapes::Sphere& sphere) {
   return {static_cast<float>(sphere.center.x), static_cast<float>(sphere.center.y),
           static_cast<float>(sphere.center.z), static_cast<float>(std::abs(sphere.radius))};
 }
 
-Accelerator::Accelerator(SphereArray spheres, std::span<const shapes::Box> boxes,
-                         std::span<const shapes::Plane> planes, const BuildOptions& options)
-    : planes_(planes.begin(), planes.end()) {
-  if (!spheres.empty()) {
-    Bvh bvh;
-    {
-      BuildOptions sphere_options = options;
-      sphere_options.max_leaf_size = std::clamp(options.max_leaf_size, 1, kBlock);
-      sphere_options.leaf_block = kBlock;
-      bvh = Bvh::Build(
-          spheres.size(),
-          [spheres](std::size_t i) {
-            return ToAabb(shapes::SphereBounds(Unpack(Pack(spheres[i]))));
-          },
-          sphere_options);
-    }
-    // One SIMD block per leaf; leaves are renumbered to point at their block.
-    std::size_t leaves = 0;
-    for (const BvhNode& node : bvh.nodes) leaves += node.count > 0;
-    blocks_.resize(leaves);
-    block_ids_.assign(leaves * kBlock, 0);
-    const float nan = std::numeric_limits<float>::quiet_NaN();
-    std::uint32_t next = 0;
-    for (BvhNode& node : bvh.nodes) {
-      if (node.count == 0) continue;
-      SphereBlock& block = blocks_[next];
-      for (int lane = 0; lane < kBlock; ++lane) {
-        if (lane < node.count) {
-          const std::uint32_t id = bvh.order[node.index + lane];
-          const PackedSphere s = Pack(spheres[id]);
-          block.x[lane] = s.x;
-          block.y[lane] = s.y;
-          block.z[lane] = s.z;
-          block.radius[lane] = s.radius;
-          block_ids_[next * kBlock + lane] = id;
-        } else {
-          block.x[lane] = block.y[lane] = block.z[lane] = block.radius[lane] = nan;
+Accelerator::Accelerator(const shapes::ShapeSet& shapes, const BuildOptions& options)
+    : Accelerator(shapes, kNoParts, {}, options) {}
+
+Accelerator::Accelerator(const shapes::ShapeSet& shapes, const shapes::CsgParts& parts,
+                         std::span<const std::shared_ptr<const shapes::Mesh>> meshes,
+                         const BuildOptions& options)
+    : shapes_(&shapes), parts_(&parts) {
+  BuildSpheres(options);
+  const auto& triangles = shapes.triangles;
+  triangles_ = TriangleBvh(
+      triangles.size(),
+      [&triangles](std::size_t i, float* xyz) {
+        const shapes::Triangle& t = triangles[i];
+        for (int k = 0; k < 3; ++k) {
+          xyz[k] = static_cast<float>(t.a[k]);
+          xyz[3 + k] = static_cast<float>(t.b[k]);
+          xyz[6 + k] = static_cast<float>(t.c[k]);
         }
-      }
-      node.index = next++;
-    }
-    sphere_nodes_ = CollapseToBvh4(bvh.nodes);
+      },
+      options);
+  // One bottom-level tree per mesh, however many instances it has.
+  for (const auto& mesh : meshes) {
+    meshes_.push_back(mesh.get());
+    const shapes::Mesh& m = *mesh;
+    mesh_trees_.emplace_back(
+        m.TriangleCount(),
+        [&m](std::size_t i, float* xyz) {
+          for (int k = 0; k < 3; ++k) {
+            const std::uint32_t v = m.indices[3 * i + k];
+            xyz[3 * k] = m.positions[3 * v];
+            xyz[3 * k + 1] = m.positions[3 * v + 1];
+            xyz[3 * k + 2] = m.positions[3 * v + 2];
+          }
+        },
+        options);
   }
+  BuildGeneric(options);
+}
+
+void Accelerator::BuildSpheres(const BuildOptions& options) {
+  const std::vector<shapes::Sphere>& spheres = shapes_->spheres;
+  if (spheres.empty()) return;
+  Bvh bvh;
   {
-    LargeVector<Aabb> bounds(boxes.size());
-    for (std::size_t i = 0; i < boxes.size(); ++i) bounds[i] = ToAabb(shapes::BoxBounds(boxes[i]));
-    box_bvh_ = Bvh::Build(bounds, options);
+    BuildOptions sphere_options = options;
+    sphere_options.max_leaf_size = std::clamp(options.max_leaf_size, 1, kBlock);
+    sphere_options.leaf_block = kBlock;
+    bvh = Bvh::Build(
+        spheres.size(),
+        [&spheres](std::size_t i) { return ToAabb(shapes::BoundsOf(Unpack(Pack(spheres[i])))); },
+        sphere_options);
   }
-  boxes_.resize(boxes.size());
-  for (std::size_t i = 0; i < boxes.size(); ++i) boxes_[i] = boxes[box_bvh_.order[i]];
+  // One SIMD block per leaf; leaves are renumbered to point at their block.
+  std::size_t leaves = 0;
+  for (const BvhNode& node : bvh.nodes) leaves += node.count > 0;
+  blocks_.resize(leaves);
+  block_ids_.assign(leaves * kBlock, 0);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::uint32_t next = 0;
+  for (BvhNode& node : bvh.nodes) {
+    if (node.count == 0) continue;
+    SphereBlock& block = blocks_[next];
+    for (int lane = 0; lane < kBlock; ++lane) {
+      if (lane < node.count) {
+        const std::uint32_t id = bvh.order[node.index + lane];
+        const PackedSphere s = Pack(spheres[id]);
+        block.x[lane] = s.x;
+        block.y[lane] = s.y;
+        block.z[lane] = s.z;
+        block.radius[lane] = s.radius;
+        block_ids_[next * kBlock + lane] = id;
+      } else {
+        block.x[lane] = block.y[lane] = block.z[lane] = block.radius[lane] = nan;
+      }
+    }
+    node.index = next++;
+  }
+  sphere_nodes_ = CollapseToBvh4(bvh.nodes);
+}
+
+void Accelerator::BuildGeneric(const BuildOptions& options) {
+  std::vector<shapes::ShapeRef> refs;
+  LargeVector<Aabb> bounds;
+  const auto add = [&](ShapeKind kind, std::size_t count) {
+    for (std::size_t i = 0; i < count; ++i) {
+      const shapes::ShapeRef ref{kind, static_cast<std::uint32_t>(i)};
+      const Bounds b = shapes::Visit(*shapes_, ref, [&](const auto& shape) {
+        using T = std::decay_t<decltype(shape)>;
+        if constexpr (std::is_same_v<T, shapes::Instance>) {
+          return shapes::BoundsOf(shape, *meshes_[shape.mesh]);
+        } else {
+          return shapes::BoundsOf(shape);
+        }
+      });
+      if (b.Empty()) continue;  // an intersection of disjoint solids: nothing to see
+      const bool bounded = std::isfinite(b.lo.x) && std::isfinite(b.lo.y) &&
+                           std::isfinite(b.lo.z) && std::isfinite(b.hi.x) &&
+                           std::isfinite(b.hi.y) && std::isfinite(b.hi.z);
+      if (!bounded) {
+        unbounded_.push_back(ref);
+        continue;
+      }
+      refs.push_back(ref);
+      bounds.push_back(ToAabb(b));
+    }
+  };
+  add(ShapeKind::kPlane, shapes_->planes.size());
+  add(ShapeKind::kBox, shapes_->boxes.size());
+  add(ShapeKind::kCylinder, shapes_->cylinders.size());
+  add(ShapeKind::kCone, shapes_->cones.size());
+  add(ShapeKind::kDisc, shapes_->discs.size());
+  add(ShapeKind::kTorus, shapes_->tori.size());
+  add(ShapeKind::kCsg, shapes_->csgs.size());
+  add(ShapeKind::kInstance, shapes_->instances.size());
+  generic_bvh_ = Bvh::Build(bounds, options);
+  generic_.resize(refs.size());
+  for (std::size_t i = 0; i < refs.size(); ++i) generic_[i] = refs[generic_bvh_.order[i]];
 }
 
 std::size_t Accelerator::MemoryBytes() const {
-  return sphere_nodes_.size() * sizeof(Bvh4Node) + blocks_.size() * sizeof(SphereBlock) +
-         block_ids_.size() * sizeof(std::uint32_t) + box_bvh_.MemoryBytes() +
-         boxes_.size() * sizeof(shapes::Box) + planes_.size() * sizeof(shapes::Plane);
+  std::size_t bytes =
+      sphere_nodes_.size() * sizeof(Bvh4Node) + blocks_.size() * sizeof(SphereBlock) +
+      block_ids_.size() * sizeof(std::uint32_t) + triangles_.MemoryBytes() +
+      generic_bvh_.MemoryBytes() + (generic_.size() + unbounded_.size()) * sizeof(shapes::ShapeRef);
+  for (const TriangleBvh& tree : mesh_trees_) bytes += tree.MemoryBytes();
+  return bytes;
 }
 
-bool Accelerator::Intersect(const shapes::Ray& ray, double t_min, double t_max, Hit* hit) const {
+bool Accelerator::IntersectLeaf(shapes::ShapeRef ref, const Ray& ray, double t_min, double t_max,
+                                Candidate* candidate) const {
+  return shapes::Visit(*shapes_, ref, [&](const auto& shape) {
+    using T = std::decay_t<decltype(shape)>;
+    if constexpr (std::is_same_v<T, shapes::Csg>) {
+      shapes::CsgHit hit;
+      if (!shapes::IntersectCsg(*parts_, shape, ray, t_min, t_max, &hit)) return false;
+      candidate->t = hit.t;
+      candidate->csg = hit;
+    } else if constexpr (std::is_same_v<T, shapes::Instance>) {
+      // The ray in the mesh's frame, its direction scaled too, so that t is the same.
+      const Ray local{shape.to_world.InversePoint(ray.origin),
+                      shape.to_world.InverseVector(ray.direction)};
+      TriangleHit hit;
+      if (!mesh_trees_[shape.mesh].Intersect(local, t_min, t_max, &hit)) return false;
+      candidate->t = hit.t;
+      candidate->triangle = hit.id;
+      candidate->u = hit.u;
+      candidate->v = hit.v;
+    } else {
+      const double t = shapes::Intersect(shape, ray, t_min, t_max);
+      if (t == kNoHit) return false;
+      candidate->t = t;
+    }
+    candidate->kind = ref.kind;
+    candidate->index = ref.index;
+    return true;
+  });
+}
+
+void Accelerator::Complete(const Candidate& c, const Ray& ray, Hit* hit) const {
+  hit->t = c.t;
+  hit->kind = c.kind;
+  hit->index = c.index;
+  const Vec3 point = ray.At(c.t);
+  if (c.kind == ShapeKind::kSphere) {
+    hit->index = block_ids_[c.index];
+    hit->normal = shapes::NormalAt(BlockSphere(blocks_[c.index / kBlock], c.index % kBlock), point);
+    hit->material = shapes_->spheres[hit->index].material;
+    return;
+  }
+  shapes::Visit(*shapes_, {c.kind, c.index}, [&](const auto& shape) {
+    using T = std::decay_t<decltype(shape)>;
+    if constexpr (std::is_same_v<T, shapes::Csg>) {
+      hit->normal = shapes::CsgNormal(*parts_, c.csg, point);
+      hit->material = shapes::CsgMaterial(*parts_, c.csg);
+    } else if constexpr (std::is_same_v<T, shapes::Instance>) {
+      const shapes::Mesh& mesh = *meshes_[shape.mesh];
+      Vec3 normal;
+      if (shape.smooth) {
+        normal = mesh.ShadingNormal(c.triangle, c.u, c.v);
+      } else {
+        Vec3 a, b, corner_c;
+        mesh.Corners(c.triangle, &a, &b, &corner_c);
+        normal = Normalize(Cross(b - a, corner_c - a));
+      }
+      hit->normal = shape.to_world.Direction(normal);
+      hit->material = shape.material;
+    } else {
+      hit->normal = shapes::NormalAt(shape, point);
+      hit->material = shape.material;
+    }
+  });
+}
+
+bool Accelerator::Intersect(const Ray& ray, double t_min, double t_max, Hit* hit) const {
+  if (shapes_ == nullptr) return false;
   const double origin[3] = {ray.origin.x, ray.origin.y, ray.origin.z};
   const double direction[3] = {ray.direction.x, ray.direction.y, ray.direction.z};
   const TraversalRay traversal(origin, direction);
   double closest = t_max;
-  std::uint32_t closest_slot = 0;
-  ShapeKind kind = ShapeKind::kSphere;
+  Candidate best;
   bool found = false;
-  // Planes first: a floor hit bounds the walks below, which then skip what lies beyond it.
-  for (std::size_t i = 0; i < planes_.size(); ++i) {
-    const double t = shapes::IntersectPlane(planes_[i], ray, t_min, closest);
-    if (t < closest) {
-      closest = t;
-      closest_slot = static_cast<std::uint32_t>(i);
-      kind = ShapeKind::kPlane;
+  // Unbounded shapes first: a floor hit bounds the walks below, which then skip what lies
+  // beyond it.
+  for (const shapes::ShapeRef ref : unbounded_) {
+    Candidate candidate;
+    if (IntersectLeaf(ref, ray, t_min, closest, &candidate) && candidate.t < closest) {
+      best = candidate;
+      closest = candidate.t;
       found = true;
     }
   }
@@ -215,11 +321,12 @@ bool Accelerator::Intersect(const shapes::Ray& ray, double t_min, double t_max, 
                          const int lane = __builtin_ctz(lanes);
                          lanes &= lanes - 1;
                          const double t =
-                             shapes::IntersectSphere(BlockSphere(block, lane), ray, t_min, closest);
+                             shapes::Intersect(BlockSphere(block, lane), ray, t_min, closest);
                          if (t < closest) {
                            closest = t;
-                           closest_slot = block_index * kBlock + lane;
-                           kind = ShapeKind::kSphere;
+                           best.t = t;
+                           best.kind = ShapeKind::kSphere;
+                           best.index = block_index * kBlock + lane;
                            found = true;
                            bound = Bound(t);
                          }
@@ -227,47 +334,41 @@ bool Accelerator::Intersect(const shapes::Ray& ray, double t_min, double t_max, 
                        return bound;
                      });
   }
-  if (!boxes_.empty()) {
-    TraverseClosest(box_bvh_.nodes.data(), traversal, t_min_float, Bound(closest),
+  TriangleHit triangle;
+  if (triangles_.Intersect(ray, t_min, closest, &triangle)) {
+    closest = triangle.t;
+    best.t = triangle.t;
+    best.kind = ShapeKind::kTriangle;
+    best.index = triangle.id;
+    found = true;
+  }
+  if (!generic_.empty()) {
+    TraverseClosest(generic_bvh_.nodes.data(), traversal, t_min_float, Bound(closest),
                     [&](std::uint32_t first, std::uint32_t count, float bound) {
                       for (std::uint32_t i = first; i < first + count; ++i) {
-                        const double t = shapes::IntersectBox(boxes_[i], ray, t_min, closest);
-                        if (t < closest) {
-                          closest = t;
-                          closest_slot = i;
-                          kind = ShapeKind::kBox;
+                        Candidate candidate;
+                        if (IntersectLeaf(generic_[i], ray, t_min, closest, &candidate) &&
+                            candidate.t < closest) {
+                          best = candidate;
+                          closest = candidate.t;
                           found = true;
-                          bound = Bound(t);
+                          bound = Bound(candidate.t);
                         }
                       }
                       return bound;
                     });
   }
   if (!found) return false;
-  hit->t = closest;
-  hit->kind = kind;
-  const Vec3 point = ray.At(closest);
-  switch (kind) {
-    case ShapeKind::kSphere:
-      hit->index = block_ids_[closest_slot];
-      hit->normal = shapes::SphereNormal(
-          BlockSphere(blocks_[closest_slot / kBlock], closest_slot % kBlock), point);
-      break;
-    case ShapeKind::kBox:
-      hit->index = box_bvh_.order[closest_slot];
-      hit->normal = shapes::BoxNormal(boxes_[closest_slot], point);
-      break;
-    case ShapeKind::kPlane:
-      hit->index = closest_slot;
-      hit->normal = planes_[closest_slot].normal;
-      break;
-  }
+  Complete(best, ray, hit);
   return true;
 }
 
-bool Accelerator::Occluded(const shapes::Ray& ray, double t_min, double t_max) const {
-  for (const shapes::Plane& plane : planes_)
-    if (shapes::IntersectPlane(plane, ray, t_min, t_max) != shapes::kNoHit) return true;
+bool Accelerator::Occluded(const Ray& ray, double t_min, double t_max) const {
+  if (shapes_ == nullptr) return false;
+  for (const shapes::ShapeRef ref : unbounded_) {
+    Candidate candidate;
+    if (IntersectLeaf(ref, ray, t_min, t_max, &candidate)) return true;
+  }
   const double origin[3] = {ray.origin.x, ray.origin.y, ray.origin.z};
   const double direction[3] = {ray.direction.x, ray.direction.y, ray.direction.z};
   const TraversalRay traversal(origin, direction);
@@ -281,20 +382,22 @@ bool Accelerator::Occluded(const shapes::Ray& ray, double t_min, double t_max) c
                        while (lanes != 0) {
                          const int lane = __builtin_ctz(lanes);
                          lanes &= lanes - 1;
-                         if (shapes::IntersectSphere(BlockSphere(block, lane), ray, t_min, t_max) !=
-                             shapes::kNoHit)
+                         if (shapes::Intersect(BlockSphere(block, lane), ray, t_min, t_max) !=
+                             kNoHit)
                            return true;
                        }
                        return false;
                      }))
       return true;
   }
-  return !boxes_.empty() &&
-         TraverseAny(box_bvh_.nodes.data(), traversal, t_min_float, t_max_float,
+  if (triangles_.Occluded(ray, t_min, t_max)) return true;
+  return !generic_.empty() &&
+         TraverseAny(generic_bvh_.nodes.data(), traversal, t_min_float, t_max_float,
                      [&](std::uint32_t first, std::uint32_t count) {
-                       for (std::uint32_t i = first; i < first + count; ++i)
-                         if (shapes::IntersectBox(boxes_[i], ray, t_min, t_max) != shapes::kNoHit)
-                           return true;
+                       for (std::uint32_t i = first; i < first + count; ++i) {
+                         Candidate candidate;
+                         if (IntersectLeaf(generic_[i], ray, t_min, t_max, &candidate)) return true;
+                       }
                        return false;
                      });
 }

@@ -2,27 +2,28 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <cstring>
+#include <memory>
 #include <span>
 #include <vector>
 
 #include "accel/bvh.h"
+#include "accel/triangles.h"
+#include "geometry/ray.h"
 #include "geometry/vec3.h"
-#include "shapes/box.h"
-#include "shapes/plane.h"
-#include "shapes/ray.h"
-#include "shapes/sphere.h"
+#include "shapes/csg.h"
+#include "shapes/shape_set.h"
 
 namespace lancer::accel {
 
-enum class ShapeKind : std::uint8_t { kSphere, kBox, kPlane };
+using shapes::ShapeKind;
 
 // The closest surface a ray meets.
 struct Hit {
-  double t = shapes::kNoHit;
-  Vec3 normal;  // outward unit geometric normal (for planes: the plane's own normal)
-  ShapeKind kind = ShapeKind::kSphere;
-  std::uint32_t index = 0;  // into the span of that kind given to the constructor
+  double t = kNoHit;
+  Vec3 normal;  // outward unit normal (planes: their own; smooth meshes: interpolated)
+  std::uint32_t material = 0;           // the material id of the surface hit
+  ShapeKind kind = ShapeKind::kSphere;  // the top-level shape hit, in the ShapeSet given
+  std::uint32_t index = 0;              // to the constructor: its position in that kind's vector
 };
 
 // A sphere rounded to float: what the accelerator stores and intersects.
@@ -36,51 +37,32 @@ struct alignas(64) SphereBlock {
   float x[4], y[4], z[4], radius[4];
 };
 
-// Spheres read in place from an array of records that each begin like shapes::Sphere (the
-// centre, then the radius) and are `stride` bytes apart: shapes::Sphere itself, or a scene's
-// spheres with their material after them, without copying a million of them first.
-class SphereArray {
- public:
-  SphereArray() = default;
-  SphereArray(std::span<const shapes::Sphere> spheres)  // NOLINT: implicit, as a span is
-      : first_(reinterpret_cast<const std::byte*>(spheres.data())),
-        stride_(sizeof(shapes::Sphere)),
-        size_(spheres.size()) {}
-  SphereArray(const std::vector<shapes::Sphere>& spheres)  // NOLINT: implicit, as a span is
-      : SphereArray(std::span<const shapes::Sphere>(spheres)) {}
-  SphereArray(const void* first, std::size_t stride, std::size_t size)
-      : first_(static_cast<const std::byte*>(first)), stride_(stride), size_(size) {}
-
-  shapes::Sphere operator[](std::size_t i) const {
-    shapes::Sphere sphere;
-    std::memcpy(&sphere, first_ + i * stride_, sizeof sphere);
-    return sphere;
-  }
-  std::size_t size() const { return size_; }
-  bool empty() const { return size_ == 0; }
-
- private:
-  const std::byte* first_ = nullptr;
-  std::size_t stride_ = sizeof(shapes::Sphere);
-  std::size_t size_ = 0;
-};
-
-// All the shapes of a scene, ready for ray queries: one BVH over the spheres, one over the
-// boxes, and the planes (unbounded) tested one by one.
+// All the shapes of a scene, ready for ray queries. The kinds with a fast path have their own
+// tree: spheres in 4-wide SSE blocks, triangles in 4-wide blocks too (TriangleBvh); every
+// other bounded shape (boxes, cylinders, cones, discs, tori, CSG nodes, mesh instances) is a
+// leaf of one BVH with tagged dispatch; planes and unbounded CSG nodes are tested one by one.
+// Each mesh has one bottom-level TriangleBvh, shared by all its instances. The accelerator
+// reads the shape set, CSG parts and meshes it was built from: they must outlive it.
 class Accelerator {
  public:
   Accelerator() = default;
   // Spheres are stored in float: the accelerator's spheres are the given ones rounded to float
-  // (centre and radius), and every query answers for those.
-  Accelerator(SphereArray spheres, std::span<const shapes::Box> boxes,
-              std::span<const shapes::Plane> planes, const BuildOptions& options);
+  // (centre and radius), and every query answers for those. So are triangles' corners.
+  Accelerator(const shapes::ShapeSet& shapes, const BuildOptions& options);
+  Accelerator(const shapes::ShapeSet& shapes, const shapes::CsgParts& parts,
+              std::span<const std::shared_ptr<const shapes::Mesh>> meshes,
+              const BuildOptions& options);
+  Accelerator(const Accelerator&) = delete;
+  Accelerator& operator=(const Accelerator&) = delete;
+  Accelerator(Accelerator&&) = default;
+  Accelerator& operator=(Accelerator&&) = default;
 
   // The closest hit with t in (t_min, t_max), or false.
-  bool Intersect(const shapes::Ray& ray, double t_min, double t_max, Hit* hit) const;
+  bool Intersect(const Ray& ray, double t_min, double t_max, Hit* hit) const;
   // Whether any shape is hit with t in (t_min, t_max).
-  bool Occluded(const shapes::Ray& ray, double t_min, double t_max) const;
+  bool Occluded(const Ray& ray, double t_min, double t_max) const;
 
-  // Bytes held by the BVHs and shape arrays.
+  // Bytes held by the BVHs and shape arrays (meshes' own arrays excluded).
   std::size_t MemoryBytes() const;
   // The sphere BVH, 4 wide; its leaf children are positions in the block array.
   const LargeVector<Bvh4Node>& sphere_nodes() const { return sphere_nodes_; }
@@ -90,12 +72,24 @@ class Accelerator {
   const LargeVector<std::uint32_t>& sphere_block_ids() const { return block_ids_; }
 
  private:
+  struct Candidate;
+  void BuildSpheres(const BuildOptions& options);
+  void BuildGeneric(const BuildOptions& options);
+  bool IntersectLeaf(shapes::ShapeRef ref, const Ray& ray, double t_min, double t_max,
+                     Candidate* candidate) const;
+  void Complete(const Candidate& candidate, const Ray& ray, Hit* hit) const;
+
+  const shapes::ShapeSet* shapes_ = nullptr;
+  const shapes::CsgParts* parts_ = nullptr;
   LargeVector<Bvh4Node> sphere_nodes_;
   LargeVector<SphereBlock> blocks_;
   LargeVector<std::uint32_t> block_ids_;  // 4 per block: indices of the input spheres
-  Bvh box_bvh_;
-  std::vector<shapes::Box> boxes_;  // leaf order
-  std::vector<shapes::Plane> planes_;
+  TriangleBvh triangles_;                 // the loose triangles
+  std::vector<const shapes::Mesh*> meshes_;
+  std::vector<TriangleBvh> mesh_trees_;  // one per mesh
+  Bvh generic_bvh_;
+  std::vector<shapes::ShapeRef> generic_;    // leaf order
+  std::vector<shapes::ShapeRef> unbounded_;  // planes, unbounded CSG nodes
 };
 
 // The sphere rounded to float, as the accelerator stores it (radius made non-negative).

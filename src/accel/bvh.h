@@ -11,17 +11,9 @@
 #include <vector>
 
 #include "base/huge_pages.h"
+#include "geometry/aabb.h"
 
 namespace lancer::accel {
-
-// An axis-aligned box in float. Built from double bounds rounded outward, so it always
-// contains the shape it bounds.
-struct Aabb {
-  float lo[3] = {std::numeric_limits<float>::infinity(), std::numeric_limits<float>::infinity(),
-                 std::numeric_limits<float>::infinity()};
-  float hi[3] = {-std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity(),
-                 -std::numeric_limits<float>::infinity()};
-};
 
 // One node of the flattened BVH, 32 bytes. Interior nodes (count == 0) have their first child
 // right after them and the second at `index`; leaves hold `count` primitives starting at

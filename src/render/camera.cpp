@@ -22,7 +22,7 @@ CameraFrame MakeCameraFrame(const scene::Camera& camera, int width, int height) 
 }
 
 bool CameraRay(const CameraFrame& frame, int width, int height, double x, double y, double lens_u,
-               double lens_v, shapes::Ray* ray) {
+               double lens_v, Ray* ray) {
   Vec3 through;
   if (!frame.fisheye) {
     through = frame.right * ((2 * x / width - 1) * frame.half_width) +
@@ -49,9 +49,9 @@ bool CameraRay(const CameraFrame& frame, int width, int height, double x, double
   return true;
 }
 
-shapes::Ray CameraRay(const scene::Camera& camera, int width, int height, double x, double y,
-                      double lens_u, double lens_v) {
-  shapes::Ray ray{camera.position, Normalize(camera.look_at - camera.position)};
+Ray CameraRay(const scene::Camera& camera, int width, int height, double x, double y, double lens_u,
+              double lens_v) {
+  Ray ray{camera.position, Normalize(camera.look_at - camera.position)};
   CameraRay(MakeCameraFrame(camera, width, height), width, height, x, y, lens_u, lens_v, &ray);
   return ray;
 }

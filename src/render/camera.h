@@ -2,8 +2,8 @@
 
 #include <cstdint>
 
+#include "geometry/ray.h"
 #include "scene/scene.h"
-#include "shapes/ray.h"
 
 namespace lancer::render {
 
@@ -31,11 +31,11 @@ CameraFrame MakeCameraFrame(const scene::Camera& camera, int width, int height);
 // diameter); the ray then still meets the pinhole ray at `distance` along it (rectilinear:
 // at depth `distance`). The direction is unit length.
 bool CameraRay(const CameraFrame& frame, int width, int height, double x, double y, double lens_u,
-               double lens_v, shapes::Ray* ray);
+               double lens_v, Ray* ray);
 
 // The same for a camera given whole (computes its frame; for tests and tools).
-shapes::Ray CameraRay(const scene::Camera& camera, int width, int height, double x, double y,
-                      double lens_u, double lens_v);
+Ray CameraRay(const scene::Camera& camera, int width, int height, double x, double y, double lens_u,
+              double lens_v);
 
 // Position in [0,1)^2 of sample `index` of `count` inside a pixel: the centres of a
 // sqrt(count) x sqrt(count) grid when count is a square, else an R2 low-discrepancy sequence.

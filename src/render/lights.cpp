@@ -56,7 +56,7 @@ double PointSpin(const Vec3& point) {
 
 LightSample SampleLight(const scene::Light& light, const Vec3& point, int index, double spin) {
   if (light.kind == scene::LightKind::kDirectional)
-    return {-light.direction, shapes::kNoHit, light.intensity};
+    return {-light.direction, kNoHit, light.intensity};
   Vec3 target = light.position;
   const int count = SampleCount(light);
   if (count > 1) {

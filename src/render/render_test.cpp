@@ -23,7 +23,7 @@ scene::Material Matte(const Vec3& colour, double kd = 1.0) {
 
 TEST(Camera, CentreOfTheImageLooksAlongZ) {
   const scene::Camera camera;
-  const shapes::Ray ray = CameraRay(camera, 800, 600, 400, 300, 0.5, 0.5);
+  const Ray ray = CameraRay(camera, 800, 600, 400, 300, 0.5, 0.5);
   ExpectVecNear(ray.origin, {0, 0, 0});
   ExpectVecNear(ray.direction, {0, 0, 1});
 }
@@ -31,19 +31,19 @@ TEST(Camera, CentreOfTheImageLooksAlongZ) {
 TEST(Camera, LeftAndRightEdgesAreAtHalfTheHorizontalAngle) {
   scene::Camera camera;
   camera.angle = 1.2;
-  const shapes::Ray left = CameraRay(camera, 800, 600, 0, 300, 0.5, 0.5);
+  const Ray left = CameraRay(camera, 800, 600, 0, 300, 0.5, 0.5);
   EXPECT_NEAR(std::atan2(left.direction.x, left.direction.z), -0.6, 1e-12);
   EXPECT_NEAR(left.direction.y, 0, 1e-12);
-  const shapes::Ray right = CameraRay(camera, 800, 600, 800, 300, 0.5, 0.5);
+  const Ray right = CameraRay(camera, 800, 600, 800, 300, 0.5, 0.5);
   EXPECT_NEAR(std::atan2(right.direction.x, right.direction.z), 0.6, 1e-12);
 }
 
 TEST(Camera, VerticalFieldFollowsTheAspectRatioAndTopRowIsUp) {
   scene::Camera camera;
   camera.angle = std::numbers::pi / 2;  // tan(angle / 2) = 1
-  const shapes::Ray top = CameraRay(camera, 800, 400, 400, 0, 0.5, 0.5);
+  const Ray top = CameraRay(camera, 800, 400, 400, 0, 0.5, 0.5);
   EXPECT_NEAR(top.direction.y / top.direction.z, 0.5, 1e-12);
-  const shapes::Ray corner = CameraRay(camera, 800, 400, 800, 400, 0.5, 0.5);
+  const Ray corner = CameraRay(camera, 800, 400, 800, 400, 0.5, 0.5);
   EXPECT_NEAR(corner.direction.x / corner.direction.z, 1, 1e-12);
   EXPECT_NEAR(corner.direction.y / corner.direction.z, -0.5, 1e-12);
 }
@@ -52,12 +52,12 @@ TEST(Camera, ThinLensRaysOfOnePixelMeetAtTheFocusDistance) {
   scene::Camera camera;
   camera.aperture = 0.5;
   camera.distance = 7;
-  const shapes::Ray pinhole =
+  const Ray pinhole =
       CameraRay({.distance = 7, .angle = 0.8, .aperture = 0}, 100, 80, 30.5, 20.5, 0, 0);
   const Vec3 focus = pinhole.At(7 / pinhole.direction.z);
   for (double u : {0.1, 0.5, 0.9}) {
     for (double v : {0.2, 0.7}) {
-      const shapes::Ray ray = CameraRay(camera, 100, 80, 30.5, 20.5, u, v);
+      const Ray ray = CameraRay(camera, 100, 80, 30.5, 20.5, u, v);
       EXPECT_NEAR(ray.origin.z, 0, 1e-12);
       EXPECT_LE(Length(ray.origin), 0.25 + 1e-12);
       ExpectVecNear(ray.At((7 - ray.origin.z) / ray.direction.z), focus, 1e-9);
@@ -66,10 +66,8 @@ TEST(Camera, ThinLensRaysOfOnePixelMeetAtTheFocusDistance) {
 }
 
 TEST(Camera, PinholeIgnoresTheFocusDistance) {
-  const shapes::Ray a =
-      CameraRay({.distance = 1, .angle = 0.8, .aperture = 0}, 64, 48, 3, 5, 0.1, 0.9);
-  const shapes::Ray b =
-      CameraRay({.distance = 9, .angle = 0.8, .aperture = 0}, 64, 48, 3, 5, 0.7, 0.2);
+  const Ray a = CameraRay({.distance = 1, .angle = 0.8, .aperture = 0}, 64, 48, 3, 5, 0.1, 0.9);
+  const Ray b = CameraRay({.distance = 9, .angle = 0.8, .aperture = 0}, 64, 48, 3, 5, 0.7, 0.2);
   ExpectVecNear(a.direction, b.direction, 0);
 }
 
@@ -219,7 +217,7 @@ TEST(Tracer, ReflectionDepthZeroShowsNoMirrorImage) {
   scene.spheres = {{{0, 0, -5}, 1, 1}};
   const Tracer tracer(scene, 1);
   std::uint64_t rays = 0;
-  const shapes::Ray ray{{0, 0, 0}, {0, 0, 1}};
+  const Ray ray{{0, 0, 0}, {0, 0, 1}};
   ExpectVecNear(tracer.Trace(ray, 0, &rays), {0, 0, 0.2});
   EXPECT_EQ(rays, 1u);
   rays = 0;
@@ -240,9 +238,9 @@ TEST(Tracer, LargeCoordinatesDoNotSelfShadow) {
   int lit = 0;
   for (int j = 0; j < 60; ++j) {
     for (int i = 0; i < 80; ++i) {
-      const shapes::Ray ray = CameraRay(scene.camera, 80, 60, i + 0.5, j + 0.5, 0.5, 0.5);
+      const Ray ray = CameraRay(scene.camera, 80, 60, i + 0.5, j + 0.5, 0.5, 0.5);
       accel::Hit hit;
-      if (!accelerator.Intersect(ray, 0, shapes::kNoHit, &hit)) continue;
+      if (!accelerator.Intersect(ray, 0, kNoHit, &hit)) continue;
       std::uint64_t rays = 0;
       const Vec3 c = tracer.Trace(ray, 3, &rays);
       EXPECT_NEAR(c.x, -hit.normal.z, 1e-9) << i << "," << j;
@@ -365,7 +363,7 @@ TEST(Tracer, EyeInsideABoxSeesTheFarWall) {
   ExpectVecNear(tracer.Trace({{0, 0, 0}, {0, 0, 1}}, 0, &rays), {0, 0, 0});
   const accel::Accelerator& accelerator = tracer.accelerator();
   accel::Hit hit;
-  ASSERT_TRUE(accelerator.Intersect({{0, 0, 0}, {0, 0, 1}}, 0, shapes::kNoHit, &hit));
+  ASSERT_TRUE(accelerator.Intersect({{0, 0, 0}, {0, 0, 1}}, 0, kNoHit, &hit));
   EXPECT_DOUBLE_EQ(hit.t, 2);
 }
 

@@ -98,7 +98,7 @@ Image Render(const scene::Scene& scene, const RenderOptions& options, RenderStat
               lens_u = HashToUnit(i, j, s, 0);
               lens_v = HashToUnit(i, j, s, 1);
             }
-            shapes::Ray ray;
+            Ray ray;
             if (CameraRay(frame, width, height, i + u, j + v, lens_u, lens_v, &ray)) {
               sum += tracer.Trace(ray, depth, &rays);
             } else {

@@ -61,11 +61,11 @@ TEST(Camera, LookAtTurnsTheViewAndRightIsUpCrossForward) {
   camera.position = {0, 2, -10};
   camera.look_at = {10, 2, -10};  // looking along +x
   camera.angle = kPi / 2;
-  const shapes::Ray centre = CameraRay(camera, 100, 100, 50, 50, 0.5, 0.5);
+  const Ray centre = CameraRay(camera, 100, 100, 50, 50, 0.5, 0.5);
   ExpectVecNear(centre.origin, {0, 2, -10});
   ExpectVecNear(centre.direction, {1, 0, 0});
   // up x forward = (0,1,0) x (1,0,0) = (0,0,-1); the right edge is 45 degrees toward it.
-  const shapes::Ray right = CameraRay(camera, 100, 100, 100, 50, 0.5, 0.5);
+  const Ray right = CameraRay(camera, 100, 100, 100, 50, 0.5, 0.5);
   ExpectVecNear(right.direction, Normalize({1, 0, -1}));
 }
 
@@ -74,18 +74,18 @@ TEST(Camera, UpTiltsTheImage) {
   camera.up = {1, 1, 0};
   camera.angle = kPi / 2;
   // Top centre of a square image: forward + tan(pi/4) * image up, image up = (1, 1, 0)/sqrt 2.
-  const shapes::Ray top = CameraRay(camera, 100, 100, 50, 0, 0.5, 0.5);
+  const Ray top = CameraRay(camera, 100, 100, 50, 0, 0.5, 0.5);
   ExpectVecNear(top.direction, Normalize(Vec3{0, 0, 1} + Vec3{1, 1, 0} / std::sqrt(2.0)));
 }
 
 TEST(Camera, FisheyeAngleGrowsLinearlyFromTheCentre) {
   scene::Camera camera;
   camera.angle = kPi;  // 90 degrees from the axis at the left and right edges
-  const shapes::Ray edge = CameraRay(camera, 100, 100, 100, 50, 0.5, 0.5);
+  const Ray edge = CameraRay(camera, 100, 100, 100, 50, 0.5, 0.5);
   ExpectVecNear(edge.direction, {1, 0, 0});
-  const shapes::Ray half = CameraRay(camera, 100, 100, 75, 50, 0.5, 0.5);
+  const Ray half = CameraRay(camera, 100, 100, 75, 50, 0.5, 0.5);
   ExpectVecNear(half.direction, {std::sin(kPi / 4), 0, std::cos(kPi / 4)});
-  const shapes::Ray top = CameraRay(camera, 100, 100, 50, 0, 0.5, 0.5);
+  const Ray top = CameraRay(camera, 100, 100, 50, 0, 0.5, 0.5);
   ExpectVecNear(top.direction, {0, 1, 0});
 }
 
@@ -93,7 +93,7 @@ TEST(Camera, FullFisheyeSeesBehindAndNothingPastItsCircle) {
   scene::Camera camera;
   camera.angle = 2 * kPi;
   const CameraFrame frame = MakeCameraFrame(camera, 100, 100);
-  shapes::Ray ray;
+  Ray ray;
   ASSERT_TRUE(CameraRay(frame, 100, 100, 100, 50, 0.5, 0.5, &ray));
   ExpectVecNear(ray.direction, {0, 0, -1});
   // The corner is at r = sqrt 2: theta = sqrt(2) pi > pi.
@@ -142,7 +142,7 @@ TEST(Lights, ShadowOfAPointLightStopsAtTheLight) {
   scene::Scene s = FloorScene();
   s.lights = {PointLight({0, 2, 0})};
   // The floor's origin seen from the side, low, so that the ray passes under the spheres.
-  const shapes::Ray look{{0, 0.5, -5}, Normalize({0, -0.5, 5})};
+  const Ray look{{0, 0.5, -5}, Normalize({0, -0.5, 5})};
   std::uint64_t rays = 0;
   s.spheres = {{{0, 4, 0}, 0.5, 0}};  // beyond the light: no shadow
   ExpectVecNear(Tracer(s, 1).Trace(look, 0, &rays), {1, 1, 1}, 1e-8);

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstddef>
 
 #include "render/patterns.h"
 
@@ -11,22 +10,9 @@ namespace {
 
 double MaxAbs(const Vec3& v) { return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)}); }
 
-// The accelerator reads the scene's spheres in place: they begin like shapes::Sphere.
-static_assert(offsetof(scene::Sphere, center) == offsetof(shapes::Sphere, center) &&
-              offsetof(scene::Sphere, radius) == offsetof(shapes::Sphere, radius) &&
-              sizeof(shapes::Sphere) <= sizeof(scene::Sphere));
-
 accel::Accelerator BuildAccelerator(const scene::Scene& scene, int threads) {
-  const accel::SphereArray spheres(scene.spheres.data(), sizeof(scene::Sphere),
-                                   scene.spheres.size());
-  std::vector<shapes::Box> boxes;
-  boxes.reserve(scene.boxes.size());
-  for (const scene::Box& b : scene.boxes)
-    boxes.push_back({b.center, b.lengths * 0.5, b.orientation});
-  std::vector<shapes::Plane> planes;
-  planes.reserve(scene.planes.size());
-  for (const scene::Plane& p : scene.planes) planes.push_back({p.normal, p.shift});
-  return accel::Accelerator(spheres, boxes, planes, {.max_leaf_size = 4, .threads = threads});
+  return accel::Accelerator(scene, scene.csg_parts, scene.meshes,
+                            {.max_leaf_size = 4, .threads = threads});
 }
 
 }  // namespace
@@ -50,25 +36,14 @@ Tracer::Tracer(const scene::Scene& scene, int build_threads)
 }
 
 const scene::Material& Tracer::MaterialOf(const accel::Hit& hit) const {
-  scene::MaterialId id = 0;
-  switch (hit.kind) {
-    case accel::ShapeKind::kSphere:
-      id = scene_.spheres[hit.index].material;
-      break;
-    case accel::ShapeKind::kBox:
-      id = scene_.boxes[hit.index].material;
-      break;
-    case accel::ShapeKind::kPlane:
-      id = scene_.planes[hit.index].material;
-      break;
-  }
+  const scene::MaterialId id = hit.material;
   return id < scene_.materials.size() ? scene_.materials[id] : default_material_;
 }
 
-Vec3 Tracer::Trace(const shapes::Ray& ray, int depth, std::uint64_t* rays, double weight) const {
+Vec3 Tracer::Trace(const Ray& ray, int depth, std::uint64_t* rays, double weight) const {
   ++*rays;
   accel::Hit hit;
-  if (!accelerator_.Intersect(ray, 0, shapes::kNoHit, &hit)) return scene_.background;
+  if (!accelerator_.Intersect(ray, 0, kNoHit, &hit)) return scene_.background;
   const scene::Material& material = MaterialOf(hit);
   // The seed's surfaces keep the seed's path, unchanged: opaque, one colour, lights at infinity.
   if (!directional_only_ || has_transparent_ ||
@@ -89,7 +64,7 @@ Vec3 Tracer::Trace(const shapes::Ray& ray, int depth, std::uint64_t* rays, doubl
     // A light behind the surface is blocked by the surface itself.
     if (Dot(normal, to_light) <= 0) continue;
     ++*rays;
-    if (accelerator_.Occluded({origin, to_light}, 0, shapes::kNoHit)) continue;
+    if (accelerator_.Occluded({origin, to_light}, 0, kNoHit)) continue;
     colour += LightContribution(material, normal, to_light, to_eye, light.intensity);
   }
   const double reflected_weight = weight * material.reflect;
@@ -100,9 +75,8 @@ Vec3 Tracer::Trace(const shapes::Ray& ray, int depth, std::uint64_t* rays, doubl
   return Saturate(colour);
 }
 
-Vec3 Tracer::ShadeGeneral(const shapes::Ray& ray, const accel::Hit& hit,
-                          const scene::Material& material, int depth, std::uint64_t* rays,
-                          double weight) const {
+Vec3 Tracer::ShadeGeneral(const Ray& ray, const accel::Hit& hit, const scene::Material& material,
+                          int depth, std::uint64_t* rays, double weight) const {
   const Vec3 direction = Normalize(ray.direction);
   const Vec3 point = ray.At(hit.t);
   const bool entering = Dot(hit.normal, direction) <= 0;

@@ -6,7 +6,6 @@
 #include "accel/accelerator.h"
 #include "render/materials.h"
 #include "scene/scene.h"
-#include "shapes/ray.h"
 
 namespace lancer::render {
 
@@ -30,7 +29,7 @@ class Tracer {
   // kBailout, which could not change the pixel by a whole level, is not traced (POV-Ray's
   // adc_bailout, 1/255). A ray that hits nothing sees the scene's background.
   // Adds the rays it traces to *rays.
-  Vec3 Trace(const shapes::Ray& ray, int depth, std::uint64_t* rays, double weight = 1.0) const;
+  Vec3 Trace(const Ray& ray, int depth, std::uint64_t* rays, double weight = 1.0) const;
 
   static constexpr double kBailout = 1.0 / 255;
 
@@ -40,7 +39,7 @@ class Tracer {
   const scene::Material& MaterialOf(const accel::Hit& hit) const;
   // Everything but the seed's opaque, plain, directionally lit surface: patterns, point, spot
   // and area lights, transparency, refraction, Fresnel.
-  Vec3 ShadeGeneral(const shapes::Ray& ray, const accel::Hit& hit, const scene::Material& material,
+  Vec3 ShadeGeneral(const Ray& ray, const accel::Hit& hit, const scene::Material& material,
                     int depth, std::uint64_t* rays, double weight) const;
   // Ambient plus every light's Phong terms at a point (lights.cpp); origin is the point moved
   // off the surface, normal faces the viewer. The diffuse and ambient terms are times opacity.

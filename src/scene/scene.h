@@ -1,12 +1,16 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "geometry/rotation.h"
 #include "geometry/vec3.h"
 #include "scene/image.h"
 #include "scene/pattern.h"
+#include "shapes/csg.h"
+#include "shapes/mesh.h"
+#include "shapes/shape_set.h"
 
 namespace lancer::scene {
 
@@ -27,27 +31,15 @@ struct Material {
 // Index into Scene::materials; shapes share interned materials.
 using MaterialId = std::uint32_t;
 
-struct Sphere {
-  Vec3 center;
-  double radius = 1;
-  MaterialId material = 0;
-};
-
-// The points p with Dot(normal, p) == shift; normal is unit length. Both sides are lit.
-struct Plane {
-  Vec3 normal{0, 1, 0};
-  double shift = 0;
-  MaterialId material = 0;
-};
-
-// A box centred on `center` with side lengths `lengths` along its own axes, which are the
-// columns of `orientation` in world space.
-struct Box {
-  Vec3 center;
-  Vec3 lengths{1, 1, 1};
-  Mat3 orientation;
-  MaterialId material = 0;
-};
+// The shapes, defined once in shapes/ (each with its material id).
+using Sphere = shapes::Sphere;
+using Plane = shapes::Plane;
+using Box = shapes::Box;
+using Cylinder = shapes::Cylinder;
+using Cone = shapes::Cone;
+using Disc = shapes::Disc;
+using Torus = shapes::Torus;
+using Triangle = shapes::Triangle;
 
 enum class LightKind : std::uint8_t { kDirectional, kPoint, kSpot };
 
@@ -87,19 +79,21 @@ struct Camera {
 };
 
 // Everything the renderer draws, in world space (left-handed: +x right, +y up, +z forward).
-struct Scene {
+// The shapes put at the top level are the ShapeSet's vectors (spheres, planes, boxes, …).
+struct Scene : shapes::ShapeSet {
   Vec3 ambient{0.1, 0.1, 0.1};
   Vec3 background{0, 0, 0};  // the colour of rays that hit nothing
   Camera camera;
   std::vector<Material> materials;
-  std::vector<Sphere> spheres;
-  std::vector<Plane> planes;
-  std::vector<Box> boxes;
   std::vector<Light> lights;
   std::vector<TextureImage> images;  // Pattern::image indexes them
+  // The operands of the CSG nodes (csgs), which are not drawn on their own.
+  shapes::CsgParts csg_parts;
+  // The meshes the instances place, each stored once.
+  std::vector<std::shared_ptr<const shapes::Mesh>> meshes;
 
-  // Shapes put into the scene (lights excluded).
-  std::size_t ObjectCount() const { return spheres.size() + planes.size() + boxes.size(); }
+  // Shapes put into the scene (lights excluded; a CSG node or a mesh counts once).
+  std::size_t ObjectCount() const { return ShapeCount(); }
 };
 
 }  // namespace lancer::scene

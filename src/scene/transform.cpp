@@ -4,14 +4,6 @@
 
 namespace lancer::scene {
 
-Sphere Translated(const Sphere& s, const Vec3& by) { return {s.center + by, s.radius, s.material}; }
-Sphere Rotated(const Sphere& s, const Mat3& r) { return {r * s.center, s.radius, s.material}; }
-// A negative f is a point reflection composed with a homothety of ratio |f|: the sphere's
-// centre moves to f * center, and its size is times |f|.
-Sphere Scaled(const Sphere& s, double f) {
-  return {s.center * f, s.radius * std::fabs(f), s.material};
-}
-
 // n.(p - by) = shift  <=>  n.p = shift + n.by
 Plane Translated(const Plane& p, const Vec3& by) {
   return {p.normal, p.shift + Dot(p.normal, by), p.material};

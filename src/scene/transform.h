@@ -1,25 +1,31 @@
 #pragma once
 
 #include "geometry/rotation.h"
+#include "geometry/similarity.h"
 #include "geometry/vec3.h"
 #include "scene/scene.h"
 
 // The language's similarities, baked into world-space shapes: translate by a vector, rotate
 // about the world origin, scale (homothety of ratio f != 0) about the world origin; a negative
-// f is a point reflection through the origin followed by the homothety of ratio |f|.
+// f is a point reflection through the origin followed by the homothety of ratio |f|. Each
+// shape's own shapes::Transformed does the work; these name the three steps.
 namespace lancer::scene {
 
-Sphere Translated(const Sphere& s, const Vec3& by);
-Sphere Rotated(const Sphere& s, const Mat3& r);
-Sphere Scaled(const Sphere& s, double f);
-
-Plane Translated(const Plane& p, const Vec3& by);
-Plane Rotated(const Plane& p, const Mat3& r);
-Plane Scaled(const Plane& p, double f);
-
-Box Translated(const Box& b, const Vec3& by);
-Box Rotated(const Box& b, const Mat3& r);
-Box Scaled(const Box& b, double f);
+template <class Shape>
+Shape Translated(const Shape& shape, const Vec3& by) {
+  using shapes::Transformed;
+  return Transformed(shape, Similarity::Translation(by));
+}
+template <class Shape>
+Shape Rotated(const Shape& shape, const Mat3& r) {
+  using shapes::Transformed;
+  return Transformed(shape, Similarity::Rotation(r));
+}
+template <class Shape>
+Shape Scaled(const Shape& shape, double f) {
+  using shapes::Transformed;
+  return Transformed(shape, Similarity::Scaling(f));
+}
 
 // A directional light is at infinity: rotation turns its direction, a negative scale (a point
 // reflection) reverses it, translation and a positive scale leave it as it is. A point or spot

@@ -87,10 +87,11 @@ TEST(Transform, NegativeScaleIsAPointReflection) {
   const Sphere s = Scaled(Sphere{{1, 2, 3}, 0.5, 0}, -2);
   EXPECT_EQ(s.center, (Vec3{-2, -4, -6}));
   EXPECT_EQ(s.radius, 1);  // sizes stay positive
-  // The plane y = 2 reflected through the origin is y = -2: normal +y, shift -2.
+  // The plane y = 2 reflected through the origin is y = -2. As a half-space (in CSG: the side
+  // opposite the normal, y < 2) its image is y > -2: normal -y, shift 2.
   const Plane p = Scaled(Plane{{0, 1, 0}, 2, 0}, -1);
-  EXPECT_EQ(p.normal, (Vec3{0, 1, 0}));
-  EXPECT_EQ(p.shift, -2);
+  EXPECT_EQ(p.normal, (Vec3{0, -1, 0}));
+  EXPECT_EQ(p.shift, 2);
   const Box b = Scaled(Box{{0, 0, 5}, {1, 2, 3}, RotationXYZ({0.1, 0.2, 0.3}), 0}, -3);
   EXPECT_EQ(b.center, (Vec3{0, 0, -15}));
   EXPECT_EQ(b.lengths, (Vec3{3, 6, 9}));

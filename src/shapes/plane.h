@@ -1,14 +1,19 @@
 #pragma once
 
+#include <cstdint>
+
+#include "geometry/ray.h"
+#include "geometry/similarity.h"
 #include "geometry/vec3.h"
-#include "shapes/ray.h"
 
 namespace lancer::shapes {
 
-// The points p with Dot(normal, p) == shift; normal is unit length.
+// The points p with Dot(normal, p) == shift; normal is unit length. As a solid (in CSG) it is
+// the half-space Dot(normal, p) < shift, the side opposite the normal, as in POV-Ray.
 struct Plane {
   Vec3 normal{0, 1, 0};
   double shift = 0;
+  std::uint32_t material = 0;  // the scene's material id; the geometry ignores it
 };
 
 // Below this |cos| between a unit direction and the normal, a ray counts as parallel to the
@@ -19,7 +24,7 @@ inline constexpr double kParallelCosine = 1e-12;
 
 // The t in (t_min, t_max) where the ray crosses the plane, else kNoHit (also for a ray parallel
 // to the plane, which never crosses it or lies in it and sees it edge-on).
-inline double IntersectPlane(const Plane& plane, const Ray& ray, double t_min, double t_max) {
+inline double Intersect(const Plane& plane, const Ray& ray, double t_min, double t_max) {
   const double denominator = Dot(plane.normal, ray.direction);
   if (denominator > -kParallelCosine * Length(ray.direction) &&
       denominator < kParallelCosine * Length(ray.direction)) {
@@ -27,6 +32,20 @@ inline double IntersectPlane(const Plane& plane, const Ray& ray, double t_min, d
   }
   const double t = (plane.shift - Dot(plane.normal, ray.origin)) / denominator;
   return t > t_min && t < t_max ? t : kNoHit;
+}
+
+inline Vec3 NormalAt(const Plane& plane, const Vec3&) { return plane.normal; }
+inline bool Inside(const Plane& plane, const Vec3& p) { return Dot(plane.normal, p) < plane.shift; }
+inline bool IsSolid(const Plane&) { return true; }
+
+// n.(p - t) = shift  <=>  n.p = shift + n.t; a homothety of ratio f multiplies the shift by
+// |f|, and a point reflection turns the normal round (so that the half-space Dot(n, p) < shift
+// is carried onto its image, which matters in CSG).
+inline Plane Transformed(const Plane& p, const Similarity& by) {
+  const Vec3 normal = by.Direction(p.normal);
+  double shift = p.shift * by.Magnitude();
+  if (by.translates) shift += Dot(normal, by.translation);
+  return {normal, shift, p.material};
 }
 
 }  // namespace lancer::shapes

@@ -1,22 +1,26 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
 #include <utility>
 
+#include "geometry/bounds.h"
+#include "geometry/ray.h"
+#include "geometry/similarity.h"
 #include "geometry/vec3.h"
-#include "shapes/ray.h"
 
 namespace lancer::shapes {
 
 struct Sphere {
   Vec3 center;
   double radius = 1;
+  std::uint32_t material = 0;  // the scene's material id; the geometry ignores it
 };
 
 // Smallest t in (t_min, t_max) where the ray meets the sphere's surface, else kNoHit. From
 // inside the sphere this is the far side. Uses the discriminant form of Ray Tracing Gems
 // ch. 7, which stays accurate for small spheres far from the ray origin.
-inline double IntersectSphere(const Sphere& sphere, const Ray& ray, double t_min, double t_max) {
+inline double Intersect(const Sphere& sphere, const Ray& ray, double t_min, double t_max) {
   const Vec3 f = ray.origin - sphere.center;
   const double a = Dot(ray.direction, ray.direction);
   const double b = Dot(f, ray.direction);
@@ -36,10 +40,17 @@ inline double IntersectSphere(const Sphere& sphere, const Ray& ray, double t_min
 }
 
 // Outward unit normal at a point on the surface.
-inline Vec3 SphereNormal(const Sphere& sphere, const Vec3& point) {
+inline Vec3 NormalAt(const Sphere& sphere, const Vec3& point) {
   return (point - sphere.center) / sphere.radius;
 }
 
-Bounds SphereBounds(const Sphere& sphere);
+Bounds BoundsOf(const Sphere& sphere);
+// Strictly inside (points on the surface are not).
+inline bool Inside(const Sphere& s, const Vec3& p) {
+  const Vec3 d = p - s.center;
+  return Dot(d, d) < s.radius * s.radius;
+}
+inline bool IsSolid(const Sphere&) { return true; }
+Sphere Transformed(const Sphere& sphere, const Similarity& by);
 
 }  // namespace lancer::shapes

@@ -4,7 +4,7 @@
 
 #include "geometry/vec3.h"
 
-namespace lancer::shapes {
+namespace lancer {
 
 // The t returned by the intersection functions when the ray misses.
 inline constexpr double kNoHit = std::numeric_limits<double>::infinity();
@@ -17,9 +17,4 @@ struct Ray {
   constexpr Vec3 At(double t) const { return origin + direction * t; }
 };
 
-// An axis-aligned box [lo, hi] in world space.
-struct Bounds {
-  Vec3 lo, hi;
-};
-
-}  // namespace lancer::shapes
+}  // namespace lancer

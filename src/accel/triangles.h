@@ -1,0 +1,51 @@
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+
+#include "accel/bvh.h"
+#include "geometry/ray.h"
+#include "geometry/vec3.h"
+
+namespace lancer::accel {
+
+// The triangles of one BVH leaf (up to 4) in SoA layout: corner k's coordinate c of lane i
+// is corner[k][c][i]. Unused lanes hold NaN, which no test accepts.
+struct alignas(64) TriangleBlock {
+  float corner[3][3][4];
+};
+
+// Where a ray meets a triangle set: the triangle's id and the barycentric weights (u of the
+// second corner, v of the third).
+struct TriangleHit {
+  double t = kNoHit;
+  std::uint32_t id = 0;
+  double u = 0, v = 0;
+};
+
+// A 4-wide BVH over triangles stored in float (a bottom-level tree: a mesh's, or the scene's
+// loose triangles). Each 4-triangle leaf is tested with SSE in float on triangles widened by
+// 1e-4 of their size; the candidates are decided in double on the same float corners, so hit
+// points are as exact as for the other shapes and neighbours sharing corners leave no cracks.
+class TriangleBvh {
+ public:
+  TriangleBvh() = default;
+  // corners(i, xyz) writes triangle i's corners (a, b, c: nine coordinates).
+  TriangleBvh(std::size_t count, const std::function<void(std::size_t, float*)>& corners,
+              const BuildOptions& options);
+
+  // The closest hit with t in (t_min, t_max), or false.
+  bool Intersect(const Ray& ray, double t_min, double t_max, TriangleHit* hit) const;
+  // Whether any triangle is hit with t in (t_min, t_max).
+  bool Occluded(const Ray& ray, double t_min, double t_max) const;
+  bool empty() const { return nodes_.empty(); }
+  std::size_t MemoryBytes() const;
+
+ private:
+  LargeVector<Bvh4Node> nodes_;
+  LargeVector<TriangleBlock> blocks_;
+  LargeVector<std::uint32_t> ids_;  // 4 per block: the input index of each lane
+};
+
+}  // namespace lancer::accel
