@@ -5,10 +5,10 @@
 #   scripts/install-deps.sh --test   also what the test suite and the benchmarks need (make test)
 # LANCER_WITH_FUZZ=1 adds CI's extra tools: clang, its fuzzer runtime, clang-format.
 set -eu
-# Building and rendering.
-packages="g++ cmake ninja-build make pkg-config libpng-dev libcpp-httplib-dev nlohmann-json3-dev"
-# The test suite, the micro-benchmarks, and the real clients the tests drive.
-test_packages="libgtest-dev libgmock-dev libbenchmark-dev chromium neovim nodejs"
+# Building and rendering (Open MPI: renders spread over ranks by mpirun).
+packages="g++ cmake ninja-build make pkg-config libpng-dev libcpp-httplib-dev nlohmann-json3-dev libopenmpi-dev openmpi-bin"
+# The test suite, the micro-benchmarks, and the real clients the tests drive (ffmpeg: --video).
+test_packages="libgtest-dev libgmock-dev libbenchmark-dev chromium neovim nodejs ffmpeg"
 # npm comes with some builds of nodejs; Debian's is a package of its own.
 command -v npm >/dev/null 2>&1 || test_packages="$test_packages npm"
 with_tests=0

@@ -8,6 +8,12 @@ if(file_tests)
                                                 LANCER_BINARY="$<TARGET_FILE:lancer>"
                                                 LANCER_BUILD_DIR="${CMAKE_BINARY_DIR}")
   add_dependencies(file_tests lancer)
+  # Animations and MPI (tests/animation_test.cpp): mpirun, and lancer built without MPI.
+  if(TARGET lancer_without_mpi)
+    target_compile_definitions(file_tests PRIVATE LANCER_MPIRUN="${MPIEXEC_EXECUTABLE}"
+                               LANCER_WITHOUT_MPI="$<TARGET_FILE:lancer_without_mpi>")
+    add_dependencies(file_tests lancer_without_mpi)
+  endif()
   gtest_discover_tests(file_tests DISCOVERY_TIMEOUT 60)
 endif()
 

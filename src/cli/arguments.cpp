@@ -1,6 +1,7 @@
 #include "cli/arguments.h"
 
 #include <charconv>
+#include <cmath>
 
 namespace lancer::cli {
 
@@ -46,6 +47,38 @@ std::int64_t Arguments::Integer(const std::string& name, const std::string& text
     return min;
   }
   return value;
+}
+
+double Arguments::Number(const std::string& name, const std::string& text) {
+  double value = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc() || end != text.data() + text.size() || text.empty() ||
+      !std::isfinite(value)) {
+    Fail(name + " needs a number, found '" + text + "'");
+    return 0;
+  }
+  return value;
+}
+
+bool Arguments::AnimationOption(AnimationOptions& options) {
+  std::string value;
+  if (Option("--clock", &value)) {
+    options.clock = Number("--clock", value);
+  } else if (Option("--frames", &value)) {
+    options.frames = Integer("--frames", value, 1, 10'000'000);
+  } else if (Option("--frame", &value)) {
+    options.frame = Integer("--frame", value, 0, 10'000'000);
+  } else if (Flag("--resume")) {
+    options.resume = true;
+  } else if (Option("--video", &value)) {
+    options.video = value;
+    if (value.empty()) Fail("--video needs a file name");
+  } else if (Option("--fps", &value)) {
+    options.fps = Integer("--fps", value, 1, 1000);
+  } else {
+    return false;
+  }
+  return true;
 }
 
 bool Arguments::FrontEndOption(FrontEndOptions& options) {

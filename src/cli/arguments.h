@@ -9,6 +9,18 @@
 
 namespace lancer::cli {
 
+// The options of animations and of resumed renders (see RenderCommand).
+struct AnimationOptions {
+  std::optional<double> clock;        // --clock X
+  std::int64_t frames = 0;            // --frames N; 0: a still
+  std::optional<std::int64_t> frame;  // --frame K: only that frame of the N
+  bool resume = false;                // --resume
+  std::string video;                  // --video FILE
+  std::int64_t fps = 24;              // --fps N
+  // True when an option was given that only the frame loop (dist/) handles.
+  bool NeedsFrameLoop() const { return frames > 0 || resume || !video.empty(); }
+};
+
 // A small command-line scanner: `--name=value`, `--name value` and `-o value` forms.
 class Arguments {
  public:
@@ -29,6 +41,11 @@ class Arguments {
   // Parses an integer option value within [min, max]; records an error otherwise.
   std::int64_t Integer(const std::string& name, const std::string& text, std::int64_t min,
                        std::int64_t max);
+  // Parses a finite decimal number option value; records an error otherwise.
+  double Number(const std::string& name, const std::string& text);
+  // Consumes an animation option (--clock, --frames, --frame, --resume, --video, --fps);
+  // true if it was one.
+  bool AnimationOption(AnimationOptions& options);
   // Consumes a limit option common to the front end (--max-steps …); true if it was one.
   bool FrontEndOption(FrontEndOptions& options);
 

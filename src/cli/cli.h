@@ -12,7 +12,8 @@ namespace lancer::cli {
 // Exit codes, documented in README.md.
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitSceneError = 1;
-inline constexpr int kExitUsage = 2;  // bad options, unreadable input, unwritable output
+inline constexpr int kExitUsage = 2;     // bad options, unreadable input, unwritable output
+inline constexpr int kExitLostRank = 3;  // a rank of a distributed render was lost
 
 // Entry point of the `lancer` binary.
 int Main(int argc, char** argv);

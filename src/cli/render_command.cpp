@@ -5,11 +5,15 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <string>
 
 #include "cli/arguments.h"
 #include "cli/cli.h"
+#include "dist/frames.h"
+#include "dist/job.h"
+#include "dist/launch.h"
 #include "render/image_io.h"
 #include "render/renderer.h"
 
@@ -36,6 +40,17 @@ constexpr const char* kRenderUsage =
     "  --quiet                no progress bar and no summary line\n"
     "  --stats[=json]         time of each phase, shapes, rays and peak memory; json: one\n"
     "                         JSON object on the last line of stdout\n"
+    "  --clock X              the value of 'clock' in the scene (default 0)\n"
+    "  --frames N             an animation: frames 0..N-1, frame i at clock i / (N - 1); -o is\n"
+    "                         then a pattern with the frame number, such as out/frame-%04d.png\n"
+    "                         (default: the scene's name with -%04d.png); folders are created\n"
+    "  --frame K              with --frames N: only frame K (clock K / (N - 1))\n"
+    "  --resume               skip the frames (or the still) already written whole\n"
+    "  --video FILE           with --frames: assemble the frames into FILE (.mp4, .gif, ...)\n"
+    "                         with the ffmpeg command\n"
+    "  --fps N                frames per second of the video (default 24)\n"
+    "  under mpirun -np N (or srun), the ranks share the frames and the tiles of each frame;\n"
+    "  rank 0 writes every file (see docs/distributed.md)\n"
     "  --max-pixels N         largest image accepted, width x height (default 100000000)\n"
     "  --max-spp N            most samples per pixel accepted (default 4096)\n"
     "  -I, --set, --color, --format, --max-nesting, --max-recursion, --max-steps, --max-objects,\n"
@@ -48,9 +63,16 @@ double Seconds(Clock::time_point since) {
   return std::chrono::duration<double>(Clock::now() - since).count();
 }
 
+// Said when a signal stops the frame loop (under mpirun: what ends the job when a rank dies).
+const char* g_signal_note = nullptr;
+
 extern "C" void OnSignal(int signal_number) {
   // Only async-signal-safe work: drop a half-written temporary, then die of the signal.
   render::RemoveTemporaryOnSignal();
+  if (g_signal_note != nullptr) {
+    ssize_t ignored = ::write(STDERR_FILENO, g_signal_note, std::strlen(g_signal_note));
+    (void)ignored;
+  }
   std::signal(signal_number, SIG_DFL);
   std::raise(signal_number);
 }
@@ -126,6 +148,99 @@ class ProgressBar {
   Clock::time_point start_;
 };
 
+// Shows the diagnostics of a load on stderr, or as a JSON array on stdout.
+void ShowDiagnostics(const lang::LoadResult& result, const FrontEndOptions& front_end) {
+  if (front_end.json) {
+    std::string json = "[";
+    bool first = true;
+    lang::AppendJson(result.files, result.diagnostics, json, first);
+    std::printf("%s]\n", json.c_str());
+  } else {
+    PrintDiagnostics(result, front_end);
+  }
+}
+
+// Checks the animation options against each other; sets the output pattern's default.
+void CheckAnimation(const AnimationOptions& animation, const std::string& scene_path,
+                    std::string& output, Arguments& arguments) {
+  if (animation.frame && animation.frames == 0)
+    arguments.Fail("--frame K needs --frames N (the length of the animation)");
+  if (animation.frame && *animation.frame >= animation.frames && animation.frames > 0) {
+    arguments.Fail("--frame must be between 0 and " + std::to_string(animation.frames - 1) +
+                   " for --frames " + std::to_string(animation.frames) + ", found " +
+                   std::to_string(*animation.frame));
+  }
+  if (animation.clock && animation.frames > 0)
+    arguments.Fail("--clock sets the time of a still; each of --frames has its own");
+  if (!animation.video.empty() && (animation.frames == 0 || animation.frame))
+    arguments.Fail("--video needs the whole animation: --frames N, without --frame");
+  if (animation.frames == 0 || !arguments.error().empty()) return;
+  if (output.empty()) {
+    output = DefaultOutput(scene_path);
+    output.insert(output.size() - 4, "-%04d");
+  }
+  if (animation.frame && !dist::HasFrameNumber(output)) return;  // one file, named as given
+  if (auto error = dist::CheckFramePattern(output)) arguments.Fail(*error);
+}
+
+// The frames to render: the still, all of the animation, or its frame K.
+std::vector<dist::Frame> FramesOf(const AnimationOptions& animation, const std::string& output) {
+  if (animation.frames == 0) return {{0, animation.clock.value_or(0), output}};
+  const int count = static_cast<int>(animation.frames);
+  std::vector<dist::Frame> frames;
+  for (int i = 0; i < count; ++i) {
+    if (animation.frame && *animation.frame != i) continue;
+    const std::string path = dist::HasFrameNumber(output) ? dist::FramePath(output, i) : output;
+    frames.push_back({i, dist::FrameClock(i, count), path});
+  }
+  return frames;
+}
+
+// Animations, resumed renders and renders over MPI ranks: the frame loop of dist/.
+int RenderFrames(const std::string& scene_path, const FrontEndOptions& front_end,
+                 const render::RenderOptions& options, const AnimationOptions& animation,
+                 const std::string& output, bool quiet, const dist::Launch& launch) {
+  dist::Job job;
+  job.scene_path = scene_path;
+  job.limits = front_end.limits;
+  job.load = front_end.load;
+  job.warnings_as_errors = front_end.warnings_as_errors;
+  job.render = options;
+  job.frames = FramesOf(animation, output);
+  job.animation = animation.frames > 0;
+  job.frame_count = job.animation ? static_cast<int>(animation.frames) : 1;
+  job.pattern = output;
+  job.resume = animation.resume;
+  job.video = animation.video;
+  job.fps = static_cast<int>(animation.fps);
+  job.quiet = quiet;
+  job.show_diagnostics = [&front_end](const lang::LoadResult& result) {
+    ShowDiagnostics(result, front_end);
+  };
+  ProgressBar progress(!quiet && launch.rank == 0 && ::isatty(STDERR_FILENO));
+  job.progress = [&progress](double fraction) { progress.Update(fraction); };
+  if (launch.rank == 0) {
+    g_signal_note =
+        "lancer render: stopped by a signal (under mpirun: a rank died, or the job was "
+        "cancelled); the files written are complete, rerun with --resume for the rest\n";
+  }
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  const dist::Outcome outcome = dist::RunJob(job);
+  progress.Finish();
+  switch (outcome) {
+    case dist::Outcome::kOk:
+      return kExitOk;
+    case dist::Outcome::kSceneError:
+      return kExitSceneError;
+    case dist::Outcome::kFailed:
+      return kExitUsage;
+    case dist::Outcome::kLostRank:
+      break;
+  }
+  return kExitLostRank;
+}
+
 }  // namespace
 
 int RenderCommand(const std::vector<std::string>& argument_list) {
@@ -136,12 +251,15 @@ int RenderCommand(const std::vector<std::string>& argument_list) {
   bool quiet = false, stats = false, stats_json = false;
   std::int64_t max_pixels = 100'000'000, max_spp = 4096;
   std::int64_t width = options.width, height = options.height, spp = options.samples_per_pixel;
+  AnimationOptions animation;
+  const dist::Launch launch = dist::DetectLaunch();
   while (!arguments.Done() && arguments.error().empty()) {
     if (arguments.Flag("--help") || arguments.Flag("-h")) {
       std::fputs(kRenderUsage, stdout);
       return kExitOk;
     }
     if (arguments.FrontEndOption(front_end)) continue;
+    if (arguments.AnimationOption(animation)) continue;
     if (arguments.Option("-o", &output) || arguments.Option("--output", &output)) continue;
     // The ranges of --width, --height and --spp depend on limits that may come later.
     if (arguments.Option("--width", &value)) {
@@ -194,20 +312,33 @@ int RenderCommand(const std::vector<std::string>& argument_list) {
                    " has more than " + std::to_string(max_pixels) +
                    " pixels (raise the limit with --max-pixels)");
   }
+  if (arguments.error().empty()) CheckAnimation(animation, scene_path, output, arguments);
   if (output.empty() && !scene_path.empty()) output = DefaultOutput(scene_path);
   if (arguments.error().empty() && !HasImageExtension(output)) {
     arguments.Fail("cannot write '" + output +
                    "': the image format is chosen by the extension, .png or .ppm");
   }
   std::string error;
-  if (arguments.error().empty() && !OutputFolderWritable(output, error)) arguments.Fail(error);
+  // Only rank 0 writes files, and only rank 0 speaks: bad usage is said once.
+  std::string first_file = output;
+  if (arguments.error().empty()) first_file = FramesOf(animation, output).front().path;
+  if (arguments.error().empty() && launch.rank == 0 && animation.frames > 0) {
+    if (auto folder_error = dist::CreateFolders(first_file)) arguments.Fail(*folder_error);
+  }
+  if (arguments.error().empty() && launch.rank == 0 && !OutputFolderWritable(first_file, error))
+    arguments.Fail(error);
   if (!arguments.error().empty()) {
+    // The other ranks end quietly: the job's status is rank 0's (mpirun would cut it short
+    // at the first rank that fails).
+    if (launch.rank != 0) return kExitOk;
     std::fprintf(stderr, "lancer render: %s\n", arguments.error().c_str());
     return kExitUsage;
   }
   options.width = static_cast<int>(width);
   options.height = static_cast<int>(height);
   options.samples_per_pixel = static_cast<int>(spp);
+  if (animation.NeedsFrameLoop() || launch.size > 1)
+    return RenderFrames(scene_path, front_end, options, animation, output, quiet, launch);
 
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
@@ -223,17 +354,11 @@ int RenderCommand(const std::vector<std::string>& argument_list) {
     // The source text is dropped at the end of this block, before rendering: only
     // diagnostics need it.
     const lang::SourceFile& source = *file;
+    front_end.load.clock = animation.clock.value_or(0);
     lang::LoadResult result = Load(source, front_end);
     // Errors, or the warnings of a correct scene; in JSON always the array (`[]` when clean),
     // as the first line of stdout.
-    if (front_end.json) {
-      std::string json = "[";
-      bool first = true;
-      lang::AppendJson(result.files, result.diagnostics, json, first);
-      std::printf("%s]\n", json.c_str());
-    } else {
-      PrintDiagnostics(result, front_end);
-    }
+    ShowDiagnostics(result, front_end);
     if (!result.scene) return kExitSceneError;
     scene = std::move(result.scene);
   }

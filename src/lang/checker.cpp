@@ -120,6 +120,12 @@ std::string Checker::Suggest(Symbol name, bool variables, bool procedures) {
   return close.empty() ? "" : "; did you mean '" + std::string(close) + "'?";
 }
 
+void Checker::Predefine(Symbol name, Value value) {
+  Slot slot;
+  const Type type = value.type;
+  Bind(name, {0, 0}, type, &value, slot);
+}
+
 void Checker::CheckProcedure(ProcDecl* procedure, ConstantPool& constants) {
   pool_ = &constants;
   tainted_ = false;

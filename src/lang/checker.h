@@ -23,6 +23,9 @@ class Checker {
  public:
   Checker(const Interner& interner, DiagnosticSink& sink);
 
+  // Binds a name visible everywhere before the first line, as a constant (the `clock`); a
+  // 'let' of the same name shadows it.
+  void Predefine(Symbol name, Value value);
   void CheckProcedure(ProcDecl* procedure, ConstantPool& constants);
   void CheckTopLevel(Stmt* statement, ConstantPool& constants);
   // Resolves calls to procedures defined after them; reports those still unknown.

@@ -56,6 +56,7 @@ class Loader {
       return interpreter_.EvaluateConstantCall(call, result);
     });
     checker_.SetOverrides(options.overrides);
+    checker_.Predefine(interner_.Intern("clock"), Value::Float(options.clock));
     standard_library_ = options.standard_library;
     if (standard_library_.empty() && options.find_standard_library)
       standard_library_ = StandardLibraryFolder();

@@ -22,6 +22,8 @@ struct LoadOptions {
   bool find_standard_library = true;
   // --set name=value: replaces the value of the top-level 'let name' (checked against its type).
   std::vector<std::pair<std::string, std::string>> overrides;
+  // The value of the predefined 'flottant' `clock` (the animation's time, docs/language.md).
+  double clock = 0;
 };
 
 struct LoadResult {

@@ -285,6 +285,34 @@ TEST(Renderer, ImageIsByteIdenticalForOneTwoAndThreeThreads) {
   }
 }
 
+// What a distributed render relies on: any cut of the image into rectangles, each rendered
+// on its own with any thread count, gives back the whole image's bytes.
+TEST(Renderer, RectanglesRenderedApartAssembleIntoTheSameImage) {
+  scene::Scene scene = BusyScene();
+  scene.camera.aperture = 0.1;
+  scene.camera.distance = 8;
+  RenderOptions options{
+      .width = 97, .height = 61, .samples_per_pixel = 3, .threads = 2, .depth = 3};
+  const Image whole = Render(scene, options, nullptr, {}, nullptr);
+  for (int side : {13, 40, 97}) {
+    SCOPED_TRACE(side);
+    options.threads = side == 40 ? 1 : 3;
+    const FrameRenderer renderer(scene, options);
+    std::vector<std::uint8_t> assembled(whole.rgb.size(), 7);
+    for (int y0 = 0; y0 < 61; y0 += side) {
+      for (int x0 = 0; x0 < 97; x0 += side) {
+        const PixelRect rect{x0, y0, std::min(x0 + side, 97), std::min(y0 + side, 61)};
+        std::vector<std::uint8_t> pixels(rect.bytes());
+        EXPECT_GT(renderer.RenderRect(rect, pixels.data(), {}, nullptr), 0u);
+        for (int j = 0; j < rect.height(); ++j)
+          std::copy_n(&pixels[static_cast<std::size_t>(j) * rect.width() * 3], rect.width() * 3,
+                      &assembled[(static_cast<std::size_t>(y0 + j) * 97 + x0) * 3]);
+      }
+    }
+    EXPECT_EQ(assembled, whole.rgb);
+  }
+}
+
 TEST(Renderer, CountsPrimaryShadowAndReflectionRays) {
   scene::Scene scene = OneSphere();
   RenderStats stats;

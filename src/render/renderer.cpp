@@ -53,40 +53,46 @@ std::uint8_t ToByte(double c) {
 
 }  // namespace
 
-Image Render(const scene::Scene& scene, const RenderOptions& options, RenderStats* stats,
-             const std::function<void(double)>& progress, const std::atomic<bool>* cancel) {
-  const int threads = options.threads > 0 ? options.threads : HardwareThreads();
-  const int width = std::max(options.width, 1), height = std::max(options.height, 1);
-  const int samples = std::max(options.samples_per_pixel, 1);
-  const int depth = std::max(options.depth, 0);
-
+FrameRenderer::FrameRenderer(const scene::Scene& scene, const RenderOptions& options)
+    : scene_(scene), options_(options) {
+  options_.threads = options.threads > 0 ? options.threads : HardwareThreads();
+  options_.width = std::max(options.width, 1);
+  options_.height = std::max(options.height, 1);
+  options_.samples_per_pixel = std::max(options.samples_per_pixel, 1);
+  options_.depth = std::max(options.depth, 0);
   Stopwatch build_watch;
-  const Tracer tracer(scene, threads);
-  const double build_seconds = build_watch.Seconds();
+  tracer_ = std::make_unique<const Tracer>(scene, options_.threads);
+  build_seconds_ = build_watch.Seconds();
+}
 
-  Stopwatch render_watch;
-  Image image;
-  image.width = width;
-  image.height = height;
-  image.rgb.assign(static_cast<std::size_t>(width) * height * 3, 0);
-  const int tiles_x = (width + kTileSize - 1) / kTileSize;
-  const int tiles_y = (height + kTileSize - 1) / kTileSize;
+FrameRenderer::~FrameRenderer() = default;
+
+std::uint64_t FrameRenderer::RenderRect(const PixelRect& rect, std::uint8_t* rgb,
+                                        const std::function<void(double)>& progress,
+                                        const std::atomic<bool>* cancel) const {
+  const int width = options_.width, height = options_.height;
+  const int samples = options_.samples_per_pixel, depth = options_.depth;
+  const int tiles_x = (rect.width() + kTileSize - 1) / kTileSize;
+  const int tiles_y = (rect.height() + kTileSize - 1) / kTileSize;
   const int tile_count = tiles_x * tiles_y;
+  if (tile_count <= 0) return 0;
   std::atomic<int> next_tile{0};
   std::atomic<std::uint64_t> total_rays{0};
   ProgressReporter reporter(progress, tile_count);
-  const bool lens = scene.camera.aperture > 0;
-  const bool srgb = options.encoding == RenderOptions::Encoding::kSrgb;
-  const CameraFrame frame = MakeCameraFrame(scene.camera, width, height);
+  const bool lens = scene_.camera.aperture > 0;
+  const bool srgb = options_.encoding == RenderOptions::Encoding::kSrgb;
+  const CameraFrame frame = MakeCameraFrame(scene_.camera, width, height);
+  const Tracer& tracer = *tracer_;
 
-  RunOnThreads(std::min(threads, tile_count), [&](int) {
+  RunOnThreads(std::min(options_.threads, tile_count), [&](int) {
     std::uint64_t rays = 0;
     for (;;) {
       if (cancel != nullptr && cancel->load(std::memory_order_relaxed)) break;
       const int tile = next_tile.fetch_add(1);
       if (tile >= tile_count) break;
-      const int x0 = tile % tiles_x * kTileSize, y0 = tile / tiles_x * kTileSize;
-      const int x1 = std::min(x0 + kTileSize, width), y1 = std::min(y0 + kTileSize, height);
+      const int x0 = rect.x0 + tile % tiles_x * kTileSize;
+      const int y0 = rect.y0 + tile / tiles_x * kTileSize;
+      const int x1 = std::min(x0 + kTileSize, rect.x1), y1 = std::min(y0 + kTileSize, rect.y1);
       for (int j = y0; j < y1; ++j) {
         for (int i = x0; i < x1; ++i) {
           Vec3 sum;
@@ -102,12 +108,13 @@ Image Render(const scene::Scene& scene, const RenderOptions& options, RenderStat
             if (CameraRay(frame, width, height, i + u, j + v, lens_u, lens_v, &ray)) {
               sum += tracer.Trace(ray, depth, &rays);
             } else {
-              sum += scene.background;
+              sum += scene_.background;
             }
           }
           sum *= 1.0 / samples;
           if (srgb) sum = {EncodeSrgb(sum.x), EncodeSrgb(sum.y), EncodeSrgb(sum.z)};
-          std::uint8_t* pixel = &image.rgb[(static_cast<std::size_t>(j) * width + i) * 3];
+          std::uint8_t* pixel =
+              &rgb[(static_cast<std::size_t>(j - rect.y0) * rect.width() + (i - rect.x0)) * 3];
           pixel[0] = ToByte(sum.x);
           pixel[1] = ToByte(sum.y);
           pixel[2] = ToByte(sum.z);
@@ -117,11 +124,23 @@ Image Render(const scene::Scene& scene, const RenderOptions& options, RenderStat
     }
     total_rays.fetch_add(rays);
   });
+  return total_rays.load();
+}
 
+Image Render(const scene::Scene& scene, const RenderOptions& options, RenderStats* stats,
+             const std::function<void(double)>& progress, const std::atomic<bool>* cancel) {
+  const FrameRenderer renderer(scene, options);
+  Stopwatch render_watch;
+  Image image;
+  image.width = std::max(options.width, 1);
+  image.height = std::max(options.height, 1);
+  image.rgb.assign(static_cast<std::size_t>(image.width) * image.height * 3, 0);
+  const std::uint64_t rays =
+      renderer.RenderRect({0, 0, image.width, image.height}, image.rgb.data(), progress, cancel);
   if (stats != nullptr) {
-    stats->build_seconds = build_seconds;
+    stats->build_seconds = renderer.build_seconds();
     stats->render_seconds = render_watch.Seconds();
-    stats->rays = total_rays.load();
+    stats->rays = rays;
   }
   if (cancel != nullptr && cancel->load()) return Image{};
   return image;

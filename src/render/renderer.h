@@ -3,6 +3,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <vector>
 
 #include "scene/scene.h"
@@ -44,5 +45,38 @@ struct RenderStats {
 // byte whatever options.threads is.
 Image Render(const scene::Scene& scene, const RenderOptions& options, RenderStats* stats,
              const std::function<void(double)>& progress, const std::atomic<bool>* cancel);
+
+// A rectangle of pixels [x0, x1) x [y0, y1) of an image.
+struct PixelRect {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  int width() const { return x1 - x0; }
+  int height() const { return y1 - y0; }
+  std::size_t bytes() const { return static_cast<std::size_t>(width()) * height() * 3; }
+};
+
+class Tracer;
+
+// One frame made ready to render (its BVHs built), so that parts of it can be rendered one
+// after the other, here or on other machines: each pixel is the same byte for byte whatever
+// the rectangles it is rendered in and the number of threads. The scene must outlive it.
+class FrameRenderer {
+ public:
+  FrameRenderer(const scene::Scene& scene, const RenderOptions& options);
+  ~FrameRenderer();
+
+  // Renders `rect` of the options.width x options.height image into rgb (rect.bytes(), rows
+  // of the rectangle, top first) on options.threads threads; returns the rays traced. progress
+  // and cancel as for Render; when cancelled, the pixels are incomplete.
+  std::uint64_t RenderRect(const PixelRect& rect, std::uint8_t* rgb,
+                           const std::function<void(double)>& progress,
+                           const std::atomic<bool>* cancel) const;
+  double build_seconds() const { return build_seconds_; }
+
+ private:
+  const scene::Scene& scene_;
+  RenderOptions options_;
+  std::unique_ptr<const Tracer> tracer_;
+  double build_seconds_ = 0;
+};
 
 }  // namespace lancer::render
