@@ -53,6 +53,7 @@ format-check:
 
 bench: build
 	./scripts/bench.sh
+	./scripts/bench-distributed.sh
 
 clean:
 	rm -rf build

@@ -1,0 +1,70 @@
+#!/usr/bin/env bash
+# Distributed rendering benchmark: 2 MPI ranks x 1 thread against 1 rank x 1 thread, on this
+# machine, for a still cut into tiles and for an animation. `make bench` runs it after
+# scripts/bench.sh; docs/performance.md and docs/distributed.md hold its figures.
+#
+#   scripts/bench-distributed.sh     # BUILD=build/release RUNS=5
+#
+# Each case is run RUNS times, the configurations alternating (so that a burst of load from
+# elsewhere hits both); the wall clock of each whole command is taken, mpirun's start-up
+# included, and the median of the runs is reported. The baseline is the same mpirun with one
+# rank; the plain single-process `lancer` is shown too. Every output is compared byte for byte
+# with the single-process render. Writes only under $BUILD/bench-distributed.
+set -euo pipefail
+
+ROOT=$(cd "$(dirname "$0")/.." && pwd)
+cd "$ROOT"
+BUILD=${BUILD:-build/release}
+RUNS=${RUNS:-5}
+LANCER=$ROOT/$BUILD/lancer
+WORK=$ROOT/$BUILD/bench-distributed
+SCENE=$ROOT/examples/orrery-animation.scn
+MPIRUN=(mpirun --allow-run-as-root --oversubscribe --bind-to none)
+command -v mpirun >/dev/null || { echo "error: mpirun is missing (scripts/install-deps.sh)" >&2; exit 1; }
+[ -x "$LANCER" ] || { echo "error: build $LANCER first (make build)" >&2; exit 1; }
+rm -rf "$WORK"
+mkdir -p "$WORK"
+
+STILL=(render "$SCENE" --clock 0.3 --width 800 --height 600 --spp 64 --threads 1 --quiet)
+ANIMATION=(render "$SCENE" --frames 24 --width 320 --height 240 --spp 16 --threads 1 --quiet)
+
+# Runs a command, prints its wall-clock seconds.
+seconds() {
+  local start end
+  start=$(date +%s.%N)
+  "$@" >/dev/null
+  end=$(date +%s.%N)
+  awk -v a="$start" -v b="$end" 'BEGIN { printf "%.3f\n", b - a }' 
+}
+median() { sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
+
+# case NAME OUTPUT-SUFFIX ARGS...: fills $WORK/NAME.{alone,one,two}
+run_case() {
+  local name=$1 output=$2
+  shift 2
+  local args=("$@")
+  for run in $(seq 1 "$RUNS"); do
+    rm -rf "$WORK/$name"-*
+    seconds "$LANCER" "${args[@]}" -o "$WORK/$name-alone$output" >>"$WORK/$name.alone"
+    seconds "${MPIRUN[@]}" -np 1 "$LANCER" "${args[@]}" -o "$WORK/$name-one$output" >>"$WORK/$name.one"
+    seconds "${MPIRUN[@]}" -np 2 "$LANCER" "${args[@]}" -o "$WORK/$name-two$output" >>"$WORK/$name.two"
+    diff -r "$WORK/$name-alone${output%%/*}" "$WORK/$name-two${output%%/*}" >/dev/null ||
+      { echo "error: $name: 2 ranks differ from one process" >&2; exit 1; }
+    echo "  $name run $run: alone $(tail -1 "$WORK/$name.alone") s, 1 rank $(tail -1 "$WORK/$name.one") s, 2 ranks $(tail -1 "$WORK/$name.two") s"
+  done
+}
+
+echo "load before: $(cut -d' ' -f1-3 /proc/loadavg) on $(nproc) cores"
+run_case still .png "${STILL[@]}"
+run_case animation /f-%02d.png "${ANIMATION[@]}"
+echo "load after: $(cut -d' ' -f1-3 /proc/loadavg)"
+echo
+printf '%-10s %12s %12s %12s %14s\n' case "lancer alone" "1 rank" "2 ranks" "1 rank/2 ranks"
+for name in still animation; do
+  alone=$(median <"$WORK/$name.alone")
+  one=$(median <"$WORK/$name.one")
+  two=$(median <"$WORK/$name.two")
+  printf '%-10s %11.2fs %11.2fs %11.2fs %13.2fx\n' "$name" "$alone" "$one" "$two" "$(awk -v a="$one" -v b="$two" 'BEGIN { print a / b }')"
+done
+echo "(medians of $RUNS runs, wall clock of the whole command including mpirun's start-up;"
+echo " still: 800x600, 64 spp, in tiles; animation: 24 frames of 320x240, 16 spp; 1 thread per rank)"
