@@ -305,7 +305,16 @@ class Distributed : public Animation {
                  const std::string& binary = LANCER_BINARY) {
     arguments.insert(arguments.begin(), {LANCER_MPIRUN, "--allow-run-as-root", "--oversubscribe",
                                          "-np", std::to_string(ranks), binary});
-    return Execute(arguments, dir_, kMpiEnvironment, while_running);
+    // A session folder of its own: mpiruns started at once race to create the shared one.
+    const fs::path session = dir_.string() + ".ompi";
+    fs::create_directories(session);
+    std::vector<std::string> environment = kMpiEnvironment;
+    environment.push_back("OMPI_MCA_orte_tmpdir_base=" + session.string());
+    return Execute(arguments, dir_, environment, while_running);
+  }
+  void TearDown() override {
+    Animation::TearDown();
+    fs::remove_all(dir_.string() + ".ompi");
   }
 };
 
