@@ -292,6 +292,21 @@ TEST_F(Animation, VideoWithoutFfmpegIsAClearErrorBeforeRendering) {
   EXPECT_EQ(Files(), std::vector<std::string>{"crossing.scn"});
 }
 
+TEST_F(Animation, SetCannotChangeThePredefinedClock) {
+  const Outcome run = Lancer({"render", scene_, "--set", "clock=0.5", "-o", "x.png"});
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.err.find("'--set clock=0.5': 'clock' is predefined, not a top-level 'let'; set it "
+                         "with --clock 0.5 (or --frames N)"),
+            std::string::npos)
+      << run.err;
+  EXPECT_EQ(Files(), std::vector<std::string>{"crossing.scn"});
+  // A scene's own 'let clock' shadows the predefined one, and --set replaces it.
+  Write("own.scn", std::string("let clock = 0.0\n") + kCrossing);
+  ASSERT_EQ(Lancer({"render", "own.scn", "--set", "clock=1", "-o", "own.png"}).exit_code, 0);
+  ASSERT_EQ(Lancer({"render", scene_, "--clock", "1", "-o", "at1.png"}).exit_code, 0);
+  EXPECT_EQ(Bytes("own.png"), Bytes("at1.png"));
+}
+
 #ifdef LANCER_MPIRUN
 
 // Under AddressSanitizer, what Open MPI allocates for good at start is not ours to report.
@@ -385,6 +400,34 @@ TEST_F(Distributed, BadInputIsReportedOnceByRankZero) {
   ASSERT_NE(run.err.find(usage), std::string::npos) << run.err;
   EXPECT_EQ(run.err.find(usage, run.err.find(usage) + 1), std::string::npos) << run.err;
   EXPECT_EQ(Files(), (std::vector<std::string>{"bad.scn", "crossing.scn"}));
+}
+
+// A ball from an included file (found with -I) whose speed is a 'let' that --set replaces.
+TEST_F(Distributed, SetAndIncludeHoldOnEveryRankAndEveryFrame) {
+  fs::create_directories(dir_ / "lib");
+  Write("lib/ball.scn",
+        "put sphere center 2.4 * speed * clock - 1.2, 0, 5 radius 0.5 color 255, 0, 0 end\n");
+  Write("moving.scn", "let speed = 1.0\nput light intensity 1 end\ninclude \"ball.scn\"\n");
+  const std::vector<std::string> animation = {
+      "render", "moving.scn", "-I", "lib",      "--set", "speed=0.5", "--frames",
+      "3",      "--width",    "40", "--height", "30",    "--quiet"};
+  std::vector<std::string> alone = animation, ranks = animation;
+  alone.insert(alone.end(), {"-o", "alone/f-%d.png"});
+  ranks.insert(ranks.end(), {"-o", "ranks/f-%d.png"});
+  ASSERT_EQ(Lancer(alone).exit_code, 0);
+  const Outcome run = MpiRun(2, ranks);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  for (int frame = 0; frame < 3; ++frame) {
+    const std::string name = "/f-" + std::to_string(frame) + ".png";
+    EXPECT_EQ(Bytes("ranks" + name), Bytes("alone" + name)) << frame;
+  }
+  // At half speed the last frame (clock 1) is the crossing at clock 0.5.
+  ASSERT_EQ(Lancer({"render", scene_, "--clock", "0.5", "--width", "40", "--height", "30", "-o",
+                    "half.png"})
+                .exit_code,
+            0);
+  EXPECT_EQ(Bytes("ranks/f-2.png"), Bytes("half.png"));
+  EXPECT_NE(Bytes("ranks/f-2.png"), Bytes("ranks/f-0.png"));
 }
 
 // The pid of the process of `rank` among the children of mpirun (`parent`), or 0.

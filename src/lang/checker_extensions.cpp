@@ -300,6 +300,14 @@ void Checker::ApplyOverride(LetStmt* let) {
 void Checker::ReportUnusedOverrides() {
   for (const Override& override : overrides_) {
     if (override.used) continue;
+    if (override.name == "clock") {
+      // The predefined one (animations) is no 'let': a scene's own 'let clock' would be.
+      Report(DiagnosticKind::SetUnknown, {0, 0},
+             "'--set clock=" + override.value +
+                 "': 'clock' is predefined, not a top-level 'let'; set it with --clock " +
+                 override.value + " (or --frames N)");
+      continue;
+    }
     const std::string_view close = ClosestName(override.name, top_level_names_);
     Report(DiagnosticKind::SetUnknown, {0, 0},
            "'--set " + override.name + "=" + override.value +
