@@ -1,11 +1,32 @@
 // Fuzzes the whole front end — lex, parse, check, evaluate — with small limits, so that every
-// input ends quickly; any crash, sanitizer report, hang or blow-up is a bug.
+// input ends quickly; any crash, sanitizer report, hang or blow-up is a bug. The formatter
+// too: an accepted input, formatted, is accepted and evaluates to the same scene, and the
+// formatted text formats to itself.
 #include <cstddef>
 #include <cstdint>
 #include <string>
 
 #include "fuzz_limits.h"
+#include "lang/formatter.h"
 #include "lang/load_scene.h"
+#include "scene/dump.h"
+
+namespace {
+
+// Traps unless formatting `source` (accepted, evaluating to `dump`) keeps its meaning.
+void CheckFormatting(const std::string& text, const std::string& dump,
+                     const lancer::lang::Limits& limits) {
+  const lancer::lang::FormatResult formatted = lancer::lang::FormatScene(text, limits);
+  if (!formatted.ok) __builtin_trap();  // an accepted file has no syntax error
+  const lancer::lang::SourceFile source("fuzz.scn", formatted.text);
+  const lancer::lang::LoadResult result = lancer::lang::LoadScene(source, limits);
+  if (!result.scene) __builtin_trap();
+  if (lancer::scene::DumpScene(*result.scene) != dump) __builtin_trap();
+  const lancer::lang::FormatResult again = lancer::lang::FormatScene(formatted.text, limits);
+  if (!again.ok || again.text != formatted.text) __builtin_trap();
+}
+
+}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const lancer::lang::Limits limits = lancer::fuzz::SmallLimits();
@@ -17,5 +38,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::string json;
   bool first = true;
   lancer::lang::AppendJson(source, result.diagnostics, json, first);
+  if (result.scene) {
+    CheckFormatting(std::string(source.text()), lancer::scene::DumpScene(*result.scene), limits);
+  } else {
+    // Whatever formats, formats to itself.
+    const lancer::lang::FormatResult formatted = lancer::lang::FormatScene(source.text(), limits);
+    if (formatted.ok && lancer::lang::FormatScene(formatted.text, limits).text != formatted.text)
+      __builtin_trap();
+  }
   return 0;
 }

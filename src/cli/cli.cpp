@@ -20,10 +20,11 @@ constexpr const char* kUsage =
     "commands:\n"
     "  check FILE...     check scene files and report every error\n"
     "  render FILE       render a scene to an image (PNG or PPM)\n"
+    "  fmt FILE...       print scene files in the canonical layout (--check, -i)\n"
     "  watch FILE        live preview in the browser, re-rendered on every save\n"
     "  lsp               language server for editors (stdin/stdout)\n"
     "\n"
-    "  lancer check --help and lancer render --help list their options.\n"
+    "  lancer check --help, lancer render --help and lancer fmt --help list their options.\n"
     "  --help            show this help\n"
     "  --version         show the version\n";
 
@@ -78,6 +79,7 @@ int Main(int argc, char** argv) {
   }
   if (command == "check") return CheckCommand(arguments);
   if (command == "render") return RenderCommand(arguments);
+  if (command == "fmt") return FmtCommand(arguments);
   if (command == "watch") return WatchCommand(arguments);
   if (command == "lsp") return LspCommand(arguments);
   std::fprintf(stderr, "lancer: unknown command '%s' (try 'lancer --help')\n", command.c_str());

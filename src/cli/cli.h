@@ -36,6 +36,7 @@ void PrintDiagnostics(const lang::LoadResult& result, const FrontEndOptions& opt
 // The commands: each takes the arguments after its name.
 int CheckCommand(const std::vector<std::string>& arguments);
 int RenderCommand(const std::vector<std::string>& arguments);
+int FmtCommand(const std::vector<std::string>& arguments);
 int LspCommand(const std::vector<std::string>& arguments);
 int WatchCommand(const std::vector<std::string>& arguments);
 

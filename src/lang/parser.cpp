@@ -100,6 +100,8 @@ bool OpensBlock(TokenKind kind) {
 
 }  // namespace
 
+bool IsBlockOpener(TokenKind kind) { return OpensBlock(kind); }
+
 Parser::Parser(std::string_view text, Interner& interner, DiagnosticSink& sink,
                const Limits& limits, std::uint32_t base)
     : lexer_(text, interner, sink, limits.max_identifier_length, base),

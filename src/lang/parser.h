@@ -15,6 +15,9 @@ namespace lancer::lang {
 
 // The type a type name ('flottant', 'float', 'vecteur', …) names; false for any other name.
 bool TypeFromName(Symbol name, Type& type);
+// Whether `kind` opens a block that 'end' closes ('sphere', 'if', 'proc', …): the parser's own
+// list, which the formatter indents by.
+bool IsBlockOpener(TokenKind kind);
 
 // Recursive-descent parser with panic-mode recovery: after a syntax error it reports nothing
 // more until it has resynchronised at a statement boundary, so one mistake gives one message.

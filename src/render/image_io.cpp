@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <functional>
 #include <mutex>
 
 namespace lancer::render {
@@ -148,8 +149,11 @@ namespace {
 // WriteUnnamed's answer when the folder's file system has no unnamed files.
 const std::string kNoUnnamedFiles = "\x01no O_TMPFILE";
 
-// Encodes into `fd` (which it closes), flushed and synced; an empty string on success.
-std::string EncodeToDescriptor(int fd, Format format, const Image& image, bool keep_open) {
+// What goes into the file: writes to it, returns an error reason or "".
+using Writer = std::function<std::string(std::FILE*)>;
+
+// Writes into `fd` (which it closes), flushed and synced; an empty string on success.
+std::string EncodeToDescriptor(int fd, const Writer& write, bool keep_open) {
   std::FILE* file = fdopen(keep_open ? dup(fd) : fd, "wb");
   if (file == nullptr) {
     const std::string reason = std::strerror(errno);
@@ -157,7 +161,7 @@ std::string EncodeToDescriptor(int fd, Format format, const Image& image, bool k
     return reason;
   }
   errno = 0;
-  std::string reason = Encode(file, format, image);
+  std::string reason = write(file);
   if (reason.empty() && std::fflush(file) != 0) reason = std::strerror(errno);
   if (reason.empty() && fsync(fileno(file)) != 0) reason = std::strerror(errno);
   if (std::fclose(file) != 0 && reason.empty()) reason = std::strerror(errno);
@@ -174,13 +178,13 @@ void SyncFolder(const std::string& folder) {
 }
 
 std::optional<std::string> WriteUnnamed(const std::string& path, const std::string& folder,
-                                        Format format, const Image& image) {
+                                        const Writer& write) {
   const int fd = open(folder.c_str(), O_TMPFILE | O_WRONLY | O_CLOEXEC, 0644);
   if (fd < 0) {
     if (errno == EOPNOTSUPP || errno == EISDIR || errno == EINVAL) return kNoUnnamedFiles;
     return CannotWrite(path, std::strerror(errno));
   }
-  const std::string reason = EncodeToDescriptor(fd, format, image, /*keep_open=*/true);
+  const std::string reason = EncodeToDescriptor(fd, write, /*keep_open=*/true);
   if (!reason.empty()) {
     close(fd);
     return CannotWrite(path, reason);
@@ -225,7 +229,7 @@ std::optional<std::string> WriteUnnamed(const std::string& path, const std::stri
   return CannotWrite(path, failure);
 }
 
-std::optional<std::string> WriteNamed(const std::string& path, Format format, const Image& image) {
+std::optional<std::string> WriteNamed(const std::string& path, const Writer& write) {
   const std::string temporary = path + ".tmp.XXXXXX";
   if (temporary.size() >= sizeof g_temporary_path)
     return CannotWrite(path, std::strerror(ENAMETOOLONG));
@@ -240,13 +244,33 @@ std::optional<std::string> WriteNamed(const std::string& path, Format format, co
     g_temporary_exists.store(false);
     return CannotWrite(path, reason);
   };
-  // mkstemp creates the file readable by its owner only; an image is for everyone to read.
+  // mkstemp creates the file readable by its owner only; an image or a scene is for everyone
+  // to read.
   fchmod(fd, 0644);
-  const std::string reason = EncodeToDescriptor(fd, format, image, /*keep_open=*/false);
+  const std::string reason = EncodeToDescriptor(fd, write, /*keep_open=*/false);
   if (!reason.empty()) return fail(reason);
   if (std::rename(g_temporary_path, path.c_str()) != 0) return fail(std::strerror(errno));
   g_temporary_exists.store(false);
   return std::nullopt;
+}
+
+// Writes `path` atomically (see WriteImage) with what `write` puts into the file.
+std::optional<std::string> WriteAtomically(const std::string& path, const Writer& write) {
+  std::lock_guard<std::mutex> lock(g_write_mutex);
+  const std::size_t slash = path.find_last_of('/');
+  const std::string folder = slash == std::string::npos ? "." : path.substr(0, slash + 1);
+  // First choice: an unnamed file in the target's folder (O_TMPFILE), given its name only once
+  // it is complete. Even SIGKILL then leaves nothing behind: an unnamed file vanishes with
+  // the process. Where the file system cannot do that, a named temporary (mkstemp) is used.
+  std::optional<std::string> result =
+      g_testing.unnamed_files ? WriteUnnamed(path, folder, write) : kNoUnnamedFiles;
+  if (!result.has_value() || *result != kNoUnnamedFiles) {
+    if (!result.has_value()) SyncFolder(folder);
+    return result;
+  }
+  result = WriteNamed(path, write);
+  if (!result.has_value()) SyncFolder(folder);
+  return result;
 }
 
 }  // namespace
@@ -262,22 +286,15 @@ std::optional<std::string> WriteImage(const std::string& path, const Image& imag
   if (image.width <= 0 || image.height <= 0 ||
       image.rgb.size() != static_cast<std::size_t>(image.width) * image.height * 3)
     return CannotWrite(path, "the image is empty or its pixel buffer has the wrong size");
+  return WriteAtomically(path, [&](std::FILE* file) { return Encode(file, format, image); });
+}
 
-  std::lock_guard<std::mutex> lock(g_write_mutex);
-  const std::size_t slash = path.find_last_of('/');
-  const std::string folder = slash == std::string::npos ? "." : path.substr(0, slash + 1);
-  // First choice: an unnamed file in the target's folder (O_TMPFILE), given its name only once
-  // it is complete. Even SIGKILL then leaves nothing behind: an unnamed file vanishes with
-  // the process. Where the file system cannot do that, a named temporary (mkstemp) is used.
-  std::optional<std::string> result =
-      g_testing.unnamed_files ? WriteUnnamed(path, folder, format, image) : kNoUnnamedFiles;
-  if (!result.has_value() || *result != kNoUnnamedFiles) {
-    if (!result.has_value()) SyncFolder(folder);
-    return result;
-  }
-  result = WriteNamed(path, format, image);
-  if (!result.has_value()) SyncFolder(folder);
-  return result;
+std::optional<std::string> WriteFileAtomically(const std::string& path, std::string_view contents) {
+  return WriteAtomically(path, [&](std::FILE* file) -> std::string {
+    if (std::fwrite(contents.data(), 1, contents.size(), file) != contents.size())
+      return std::strerror(errno);
+    return "";
+  });
 }
 
 WriteTesting SetWriteTesting(const WriteTesting& testing) {

@@ -2,6 +2,7 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "render/renderer.h"
 
@@ -13,6 +14,10 @@ namespace lancer::render {
 // temporary and leaves an existing file at path untouched. Returns an error message ("cannot write
 // 'out.png': Permission denied") or std::nullopt. Calls from several threads are serialised.
 std::optional<std::string> WriteImage(const std::string& path, const Image& image);
+
+// Writes `contents` to `path` as atomically as WriteImage (`lancer fmt -i`): the old file
+// stays whole until the new one replaces it. Returns an error message or std::nullopt.
+std::optional<std::string> WriteFileAtomically(const std::string& path, std::string_view contents);
 
 // Async-signal-safe: removes the temporary file of a write in progress, if any (the CLI's
 // SIGINT/SIGTERM handler calls it before re-raising).
