@@ -14,7 +14,7 @@ mkdir -p build/fuzz/findings
 for target in front_end_fuzz render_fuzz; do
   corpus="build/fuzz/corpus/$target"
   mkdir -p "$corpus"
-  cp tests/scenes/valid/*.scn tests/scenes/invalid/*.scn examples/*.scn "$corpus"/
+  cp tests/scenes/valid/*.scn tests/scenes/invalid/*.scn examples/*.scn stdlib/*.scn "$corpus"/
   echo "fuzzing $target for ${seconds}s"
   ./build/fuzz/fuzz/"$target" -max_total_time="$seconds" -max_len=4096 -timeout=10 -rss_limit_mb=4096 \
     -artifact_prefix=build/fuzz/findings/"$target"- -print_final_stats=1 "$corpus" 2>&1 |

@@ -42,6 +42,13 @@ bool ExpectsOperand(TokenKind kind) {
 
 bool IsBlank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
 
+// Columns taken by `text`: its characters (UTF-8 code points), as the diagnostics count them.
+std::size_t Width(std::string_view text) {
+  std::size_t width = 0;
+  for (const char c : text) width += (static_cast<unsigned char>(c) & 0xC0) != 0x80;
+  return width;
+}
+
 struct Line {
   std::vector<Token> tokens;
   std::string comment;  // with its '#', or empty
@@ -226,7 +233,7 @@ std::string Formatter::Print() {
     std::size_t stop = i, column = 0;
     while (stop < codes.size() && !kept[stop].comment.empty() &&
            codes[stop].find_first_not_of(' ') != std::string::npos) {
-      column = std::max(column, codes[stop].size() + 2);
+      column = std::max(column, Width(codes[stop]) + 2);
       ++stop;
     }
     if (stop == i) {
@@ -238,7 +245,7 @@ std::string Formatter::Print() {
     }
     for (; i < stop; ++i) {
       out += codes[i];
-      out.append(column - codes[i].size(), ' ');
+      out.append(column - Width(codes[i]), ' ');
       out += kept[i].comment;
       out += '\n';
     }

@@ -138,6 +138,12 @@ TEST(Formatter, KeepsCommentsWhereTheyAre) {
             "put sphere center 0, 0, 5 radius 1 end  # after a block\n");
 }
 
+TEST(Formatter, AlignsCommentsByCharactersNotBytes) {
+  EXPECT_EQ(Format("let décalage = 1 # é\nlet d = 2 # d\n"),
+            "let décalage = 1  # é\n"
+            "let d = 2         # d\n");
+}
+
 TEST(Formatter, BlankLinesAndLineEnds) {
   EXPECT_EQ(Format("\n\n\r\nlet a = 1   \r\n\n\n\nlet b = 2 # x  \r\n\n\n"),
             "let a = 1\n"
