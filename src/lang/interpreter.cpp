@@ -54,6 +54,15 @@ std::uint64_t HashMaterial(const scene::Material& m) {
   return hash;
 }
 
+// Material equality for interning, cheap on the common case: without a pattern, the pattern's
+// fields are all at their defaults (the transforms leave them alone), so they need no compare.
+bool SameMaterial(const scene::Material& a, const scene::Material& b) {
+  return a.kd == b.kd && a.ks == b.ks && a.phong == b.phong && a.reflect == b.reflect &&
+         a.color == b.color && a.transparency == b.transparency && a.ior == b.ior &&
+         a.fresnel == b.fresnel && a.pattern.kind == b.pattern.kind &&
+         (a.pattern.kind == scene::PatternKind::kNone || a.pattern == b.pattern);
+}
+
 }  // namespace
 
 Interpreter::Interpreter(const Interner& interner, const Limits& limits, scene::Scene& scene)
@@ -139,6 +148,9 @@ void Interpreter::Execute(const Stmt& statement) {
     }
     case StmtKind::kPut: {
       const auto& put = static_cast<const PutStmt&>(statement);
+      if (put.value->kind == ExprKind::kObject && !put.value->constant) {
+        return PutBlock(static_cast<const ObjectExpr&>(*put.value), put.value->span);
+      }
       const Value value = Evaluate(*put.value);
       if (failure_) return;
       Put(*value.object, put.value->span);
@@ -240,7 +252,7 @@ void Interpreter::Call(const CallExpr& call) {
 scene::MaterialId Interpreter::Intern(const scene::Material& material) {
   std::vector<scene::Material>& materials = scene_.materials;
   // Neighbouring objects often share a texture.
-  if (!materials.empty() && materials.back() == material) {
+  if (!materials.empty() && SameMaterial(materials.back(), material)) {
     return static_cast<scene::MaterialId>(materials.size() - 1);
   }
   if ((materials.size() + 1) * 2 > material_table_.size()) {
@@ -256,7 +268,7 @@ scene::MaterialId Interpreter::Intern(const scene::Material& material) {
   const std::size_t mask = material_table_.size() - 1;
   std::size_t slot = HashMaterial(material) & mask;
   while (material_table_[slot] != kNoMaterial) {
-    if (materials[material_table_[slot]] == material) return material_table_[slot];
+    if (SameMaterial(materials[material_table_[slot]], material)) return material_table_[slot];
     slot = (slot + 1) & mask;
   }
   const auto id = static_cast<scene::MaterialId>(materials.size());
@@ -434,7 +446,12 @@ std::uint32_t Interpreter::EvaluateProperties(const ObjectExpr& object, Property
       continue;
     }
     for (std::uint32_t k = 0; k < property.values.size; ++k) {
-      out.values[k] = EvaluateNumber(*property.values[k]);
+      const Expr& value = *property.values[k];
+      if (value.constant) {  // the checker has range-checked it
+        out.values[k] = value.constant->AsNumber();
+        continue;
+      }
+      out.values[k] = EvaluateNumber(value);
       if (failure_) return 0;
       if (auto error = CheckPropertyValue(object.object, property.name, interner_, out.values[k])) {
         Fail(error->kind, property.values[k]->span, error->message);
@@ -445,15 +462,25 @@ std::uint32_t Interpreter::EvaluateProperties(const ObjectExpr& object, Property
   return count;
 }
 
-Value Interpreter::EvaluateObject(const ObjectExpr& object) {
+std::optional<Object> Interpreter::BuildBlock(const ObjectExpr& object) {
   PropertyValues values[kMaxProperties];
   const std::uint32_t count = EvaluateProperties(object, values);
-  if (failure_) return {};
+  if (failure_) return std::nullopt;
   if (auto error = CheckCombination(object.object, {values, count})) {
     Fail(error->error.kind, PropertySpan(object, error->property), error->error.message);
-    return {};
+    return std::nullopt;
   }
-  return Value::Obj(std::make_shared<const Object>(BuildObject(object.object, {values, count})));
+  return BuildObject(object.object, {values, count});
+}
+
+Value Interpreter::EvaluateObject(const ObjectExpr& object) {
+  std::optional<Object> built = BuildBlock(object);
+  if (!built) return {};
+  return Value::Obj(std::make_shared<const Object>(std::move(*built)));
+}
+
+void Interpreter::PutBlock(const ObjectExpr& object, Span span) {
+  if (const std::optional<Object> built = BuildBlock(object)) Put(*built, span);
 }
 
 void Interpreter::EvaluateCamera(const ObjectExpr& object) {

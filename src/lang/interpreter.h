@@ -51,13 +51,19 @@ class Interpreter {
   [[gnu::noinline]] void ExecuteAmbient(const AmbientStmt& ambient);
   [[gnu::noinline]] void FailTooDeep(const CallExpr& call, bool out_of_stack);
   Value Evaluate(const Expr& expr);
-  double EvaluateNumber(const Expr& expr) { return Evaluate(expr).AsNumber(); }
+  double EvaluateNumber(const Expr& expr) {
+    return expr.constant ? expr.constant->AsNumber() : Evaluate(expr).AsNumber();
+  }
   // Evaluates and range-checks a block's property values into `values`; returns their count.
   std::uint32_t EvaluateProperties(const ObjectExpr& object, PropertyValues* values);
   // Reads the image a texture's 'image' names (once per file; relative to the scene file)
   // into the scene; its index, or fails at the string.
   double LoadImage(const Expr& file);
+  // The object a block describes, or nothing (failed).
+  std::optional<Object> BuildBlock(const ObjectExpr& object);
   [[gnu::noinline]] Value EvaluateObject(const ObjectExpr& object);
+  // `put` of a block: its object built in place, without the shared copy a value needs.
+  [[gnu::noinline]] void PutBlock(const ObjectExpr& object, Span span);
   [[gnu::noinline]] void EvaluateCamera(const ObjectExpr& object);
   [[gnu::noinline]] Value EvaluateTransform(const TransformExpr& transform);
   scene::MaterialId Intern(const scene::Material& material);

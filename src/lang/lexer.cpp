@@ -34,26 +34,6 @@ constexpr double kPowersOfTen[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7
                                    1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
                                    1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
 
-// Clinger's fast path: a decimal whose digits fit in 53 bits, scaled by at most 10^22, is
-// the correctly rounded quotient or product of two exact doubles. False when it does not
-// apply (the caller falls back to std::from_chars).
-bool FastDecimal(std::string_view text, double& out) {
-  std::uint64_t mantissa = 0;
-  int digits = 0, exponent = 0;
-  std::size_t i = 0;
-  for (; i < text.size() && IsDigit(text[i]); ++i, ++digits)
-    mantissa = mantissa * 10 + (text[i] - '0');
-  if (i < text.size() && text[i] == '.') {
-    for (++i; i < text.size() && IsDigit(text[i]); ++i, ++digits, --exponent) {
-      mantissa = mantissa * 10 + (text[i] - '0');
-    }
-  }
-  if (i != text.size() || digits > 15) return false;  // an exponent part, or too many digits
-  if (exponent < -22) return false;
-  out = static_cast<double>(mantissa) / kPowersOfTen[-exponent];
-  return true;
-}
-
 struct Spelling {
   TokenKind kind;
   std::string_view text;
@@ -320,70 +300,62 @@ bool Lexer::SkipForeignSyntax() {
   return false;
 }
 
-Token Lexer::Next() {
-  // Skip white space and comments.
-  // The text is followed by a NUL byte (see the header), which belongs to no class: the scans
-  // below stop at the end without a bounds check.
-  while (pos_ < text_.size()) {
-    const char c = text_[pos_];
-    if (ClassOf(c) & kSpace) {
-      ++pos_;
-      while (ClassOf(text_.data()[pos_]) & kSpace) ++pos_;
-    } else if ((ClassOf(c) & kForeign) && SkipForeignSyntax()) {
-      continue;
-    } else if (c == '#') {
-      while (pos_ < text_.size() && text_[pos_] != '\n') {
-        // Comments are text too: their bytes must be UTF-8.
-        if (static_cast<unsigned char>(text_[pos_]) >= 0x80) {
-          const std::size_t length = Utf8Length(nullptr);
-          if (length == 0) {
-            // Only a warning: a comment does not change the scene, and files saved as
-            // Latin-1 with accented comments are common. Once per file is enough.
-            if (!warned_comment_encoding_) {
-              warned_comment_encoding_ = true;
-              char code[8];
-              std::snprintf(code, sizeof code, "0x%02x", static_cast<unsigned char>(text_[pos_]));
-              sink_.Warning(
-                  DiagnosticKind::InvalidUtf8, At(pos_, pos_ + 1),
-                  std::string("invalid UTF-8 byte ") + code +
-                      " in a comment; scene files are UTF-8 text (was this one saved as Latin-1?)");
-            }
-            ++pos_;
-          } else {
-            pos_ += static_cast<std::uint32_t>(length);
-          }
-          continue;
+void Lexer::SkipComment() {
+  while (pos_ < text_.size() && text_[pos_] != '\n') {
+    // Comments are text too: their bytes must be UTF-8.
+    if (static_cast<unsigned char>(text_[pos_]) >= 0x80) {
+      const std::size_t length = Utf8Length(nullptr);
+      if (length == 0) {
+        // Only a warning: a comment does not change the scene, and files saved as
+        // Latin-1 with accented comments are common. Once per file is enough.
+        if (!warned_comment_encoding_) {
+          warned_comment_encoding_ = true;
+          char code[8];
+          std::snprintf(code, sizeof code, "0x%02x", static_cast<unsigned char>(text_[pos_]));
+          sink_.Warning(
+              DiagnosticKind::InvalidUtf8, At(pos_, pos_ + 1),
+              std::string("invalid UTF-8 byte ") + code +
+                  " in a comment; scene files are UTF-8 text (was this one saved as Latin-1?)");
         }
         ++pos_;
+      } else {
+        pos_ += static_cast<std::uint32_t>(length);
       }
-    } else {
+      continue;
+    }
+    ++pos_;
+  }
+}
+
+Token Lexer::Next() {
+  // Skip white space and comments. The text is followed by a NUL byte (see the header), which
+  // belongs to no class: the scans stop at the end without a bounds check. The scans move a
+  // local cursor: stores through a `char` pointer might alias pos_, which would keep it in
+  // memory on every byte.
+  const char* const data = text_.data();
+  std::uint32_t pos = pos_;
+  for (;;) {
+    while (ClassOf(data[pos]) & kSpace) ++pos;
+    pos_ = pos;
+    if (data[pos] == '#') {
+      SkipComment();
+    } else if (!(ClassOf(data[pos]) & kForeign) || !SkipForeignSyntax()) {
       break;
     }
+    pos = pos_;
   }
-  const std::uint32_t begin = pos_;
-  if (pos_ >= text_.size()) return Make(TokenKind::kEof, begin);
-  const char c = text_[pos_];
-  if (IsDigit(c) || (c == '.' && pos_ + 1 < text_.size() && IsDigit(text_[pos_ + 1]))) {
-    return LexNumber(begin);
-  }
+  const std::uint32_t begin = pos;
+  if (pos >= text_.size()) return Make(TokenKind::kEof, begin);
+  const char c = data[pos];
+  if (IsDigit(c) || (c == '.' && IsDigit(data[pos + 1]))) return LexNumber(begin);
   if (IsIdentifierStart(c) || static_cast<unsigned char>(c) >= 0x80) return LexIdentifier(begin);
-  ++pos_;
-  const auto follows = [&](char next) {
-    if (pos_ < text_.size() && text_[pos_] == next) {
-      ++pos_;
-      return true;
-    }
-    return false;
+  pos_ = pos + 1;
+  const auto either = [&](char next, TokenKind two, TokenKind one) {
+    if (data[pos_] != next) return Make(one, begin);
+    ++pos_;
+    return Make(two, begin);
   };
   switch (c) {
-    case '}':
-      // Read as the 'end' it stands for; the brace that opened it was reported.
-      if (!foreign_reported_[2]) {
-        foreign_reported_[2] = true;
-        sink_.Error(DiagnosticKind::ForeignSyntax, {begin, begin + 1},
-                    "blocks are not written with braces: a block is closed by 'end'");
-      }
-      return Make(TokenKind::kEnd, begin);
     case '(':
       return Make(TokenKind::kLeftParen, begin);
     case ')':
@@ -409,13 +381,35 @@ Token Lexer::Next() {
     case '"':
       return LexString(begin);
     case '=':
-      return Make(follows('=') ? TokenKind::kEqual : TokenKind::kAssign, begin);
+      return either('=', TokenKind::kEqual, TokenKind::kAssign);
     case '!':
-      return Make(follows('=') ? TokenKind::kNotEqual : TokenKind::kBang, begin);
+      return either('=', TokenKind::kNotEqual, TokenKind::kBang);
     case '<':
-      return Make(follows('=') ? TokenKind::kLessEqual : TokenKind::kLess, begin);
+      return either('=', TokenKind::kLessEqual, TokenKind::kLess);
     case '>':
-      return Make(follows('=') ? TokenKind::kGreaterEqual : TokenKind::kGreater, begin);
+      return either('=', TokenKind::kGreaterEqual, TokenKind::kGreater);
+    default:
+      return LexUnusual(begin, c);
+  }
+}
+
+Token Lexer::LexUnusual(std::uint32_t begin, char c) {
+  const auto follows = [&](char next) {
+    if (pos_ < text_.size() && text_[pos_] == next) {
+      ++pos_;
+      return true;
+    }
+    return false;
+  };
+  switch (c) {
+    case '}':
+      // Read as the 'end' it stands for; the brace that opened it was reported.
+      if (!foreign_reported_[2]) {
+        foreign_reported_[2] = true;
+        sink_.Error(DiagnosticKind::ForeignSyntax, {begin, begin + 1},
+                    "blocks are not written with braces: a block is closed by 'end'");
+      }
+      return Make(TokenKind::kEnd, begin);
     case '&':
       if (follows('&')) return Make(TokenKind::kAmpAmp, begin);
       return Error(DiagnosticKind::InvalidCharacter, begin,
@@ -441,15 +435,43 @@ Token Lexer::Next() {
 }
 
 // number -> digits [ "." digits ] [ ("e" | "E") [ "+" | "-" ] digits ]  |  "." digits ...
+// One pass over the digits gathers the value as it finds the token's end; only numbers with
+// an exponent, more than 15 digits or a malformed tail take the slow path.
 Token Lexer::LexNumber(std::uint32_t begin) {
-  bool is_float = false;
-  const char* data = text_.data();
-  while (IsDigit(data[pos_])) ++pos_;
-  if (data[pos_] == '.') {
-    is_float = true;
-    ++pos_;
-    while (IsDigit(data[pos_])) ++pos_;
+  const char* const data = text_.data();
+  const char* p = data + pos_;  // a local cursor, as in Next
+  std::uint64_t mantissa = 0;
+  const char* const first = p;
+  for (; IsDigit(*p); ++p) mantissa = mantissa * 10 + static_cast<unsigned>(*p - '0');
+  const bool is_float = *p == '.';
+  const char* fraction = p;
+  if (is_float) {
+    for (fraction = ++p; IsDigit(*p); ++p)
+      mantissa = mantissa * 10 + static_cast<unsigned>(*p - '0');
   }
+  const auto digits = (p - first) - (is_float ? 1 : 0);
+  const auto decimals = p - fraction;
+  pos_ = static_cast<std::uint32_t>(p - data);
+  const char after = *p;
+  if (after != 'e' && after != 'E' && !IsIdentifierPart(after) && after != '.') {
+    Token token = Make(is_float ? TokenKind::kFloat : TokenKind::kInteger, begin);
+    if (!is_float && digits <= 18) {  // up to 18 digits cannot overflow 64 bits
+      token.integer = static_cast<std::int64_t>(mantissa);
+      return token;
+    }
+    // Clinger's fast path: a decimal whose digits fit in 53 bits, scaled by at most 10^22,
+    // is the correctly rounded quotient of two exact doubles.
+    if (is_float && digits <= 15) {
+      token.number = static_cast<double>(mantissa) / kPowersOfTen[decimals];
+      return token;
+    }
+  }
+  return LexNumberSlowly(begin, is_float);
+}
+
+// The rest of a number LexNumber could not finish: its exponent, its malformed tail, and the
+// values that need std::from_chars. pos_ is past the digits read so far.
+Token Lexer::LexNumberSlowly(std::uint32_t begin, bool is_float) {
   bool malformed = false;
   if (pos_ < text_.size() && (text_[pos_] == 'e' || text_[pos_] == 'E')) {
     is_float = true;
@@ -459,6 +481,7 @@ Token Lexer::LexNumber(std::uint32_t begin) {
     while (pos_ < text_.size() && IsDigit(text_[pos_])) ++pos_;
   }
   // A number glued to letters or a second '.' ("12abc", "1.2.3") is one bad token.
+  const char* data = text_.data();
   while (IsIdentifierPart(data[pos_]) || data[pos_] == '.') {
     malformed = true;
     ++pos_;
@@ -471,9 +494,6 @@ Token Lexer::LexNumber(std::uint32_t begin) {
   Token token = Make(is_float ? TokenKind::kFloat : TokenKind::kInteger, begin);
   const char* first = spelled.data();
   const char* last = first + spelled.size();
-  if (is_float && FastDecimal(spelled, token.number)) {
-    return token;
-  }
   if (is_float) {
     const auto [end, error] = std::from_chars(first, last, token.number);
     if (error == std::errc::result_out_of_range &&
@@ -483,11 +503,6 @@ Token Lexer::LexNumber(std::uint32_t begin) {
       return Error(DiagnosticKind::NumberOutOfRange, begin,
                    "number '" + shown() + "' is too large to be represented");
     }
-  } else if (spelled.size() <= 18) {
-    // Up to 18 digits cannot overflow 64 bits.
-    std::int64_t value = 0;
-    for (char c : spelled) value = value * 10 + (c - '0');
-    token.integer = value;
   } else {
     const auto [end, error] = std::from_chars(first, last, token.integer);
     if (error != std::errc() || end != last) {
@@ -503,8 +518,9 @@ Token Lexer::LexIdentifier(std::uint32_t begin) {
   while (pos_ < text_.size()) {
     const char c = text_[pos_];
     if (IsIdentifierPart(c)) {
-      ++pos_;
-      while (IsIdentifierPart(text_.data()[pos_])) ++pos_;
+      const char* p = text_.data() + pos_ + 1;  // a local cursor, as in Next
+      while (IsIdentifierPart(*p)) ++p;
+      pos_ = static_cast<std::uint32_t>(p - text_.data());
     } else if (static_cast<unsigned char>(c) >= 0x80) {
       std::uint32_t code = 0;
       const std::size_t length = Utf8Length(&code);

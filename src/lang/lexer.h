@@ -24,7 +24,12 @@ class Lexer {
   Token Make(TokenKind kind, std::uint32_t begin);
   Span At(std::uint32_t begin, std::uint32_t end) const { return {base_ + begin, base_ + end}; }
   Token Error(DiagnosticKind kind, std::uint32_t begin, std::string message);
+  // The characters Next does not expect (errors, and '}' '&&' '||'), out of its way.
+  [[gnu::cold]] Token LexUnusual(std::uint32_t begin, char c);
+  // A '#' comment, up to the end of its line; pos_ is at the '#'.
+  void SkipComment();
   Token LexNumber(std::uint32_t begin);
+  [[gnu::cold]] Token LexNumberSlowly(std::uint32_t begin, bool is_float);
   // Habits from other languages ('//' and '/* */' comments, ';', '{'): reported once per
   // file each, then skipped as if they were not there. True when something was skipped.
   [[gnu::cold]] bool SkipForeignSyntax();

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <random>
+#include <string>
 #include <vector>
 
 namespace lancer::lang {
@@ -33,6 +36,49 @@ TEST(Lexer, NumbersKeepTheirType) {
   EXPECT_DOUBLE_EQ(lexed.tokens[3].number, 1000);
   EXPECT_DOUBLE_EQ(lexed.tokens[4].number, 0.025);
   EXPECT_EQ(lexed.sink.error_count(), 0u);
+}
+
+// Every decimal is the double nearest to it, whichever path the lexer takes (the one-pass fast
+// path up to 15 digits, std::from_chars beyond): compared with strtod, bit for bit.
+TEST(Lexer, DecimalsAreCorrectlyRounded) {
+  std::mt19937_64 random(7);
+  std::vector<std::string> texts = {"0.1",
+                                    "1.",
+                                    ".5",
+                                    "123456789012345.",
+                                    "1234567890123456.7",
+                                    "0.0000000000000000000001",
+                                    "0.00000000000000000000001",
+                                    "9007199254740993.0",
+                                    "999999999999999.",
+                                    "3.14159265358979"};
+  for (int i = 0; i < 2000; ++i) {
+    std::string text = std::to_string(random() % 1000000000000000000ull);
+    text = text.substr(0, 1 + random() % text.size());
+    const std::size_t point = random() % (text.size() + 1);
+    text.insert(point, ".");
+    texts.push_back(text);
+  }
+  std::string joined;
+  for (const std::string& text : texts) joined += text + " ";
+  Lexed lexed;
+  Lex(joined, lexed);
+  ASSERT_EQ(lexed.sink.error_count(), 0u);
+  ASSERT_EQ(lexed.tokens.size(), texts.size() + 1);
+  for (std::size_t i = 0; i < texts.size(); ++i) {
+    ASSERT_EQ(lexed.tokens[i].kind, TokenKind::kFloat) << texts[i];
+    EXPECT_EQ(lexed.tokens[i].number, std::strtod(texts[i].c_str(), nullptr)) << texts[i];
+  }
+}
+
+TEST(Lexer, IntegersUpToTheirLimit) {
+  Lexed lexed;
+  Lex("999999999999999999 9223372036854775807 9223372036854775808", lexed);
+  ASSERT_EQ(lexed.tokens.size(), 4u);
+  EXPECT_EQ(lexed.tokens[0].integer, 999999999999999999);
+  EXPECT_EQ(lexed.tokens[1].integer, 9223372036854775807);
+  EXPECT_EQ(lexed.tokens[2].kind, TokenKind::kError);  // outside 64 bits: reported
+  EXPECT_EQ(lexed.sink.error_count(), 1u);
 }
 
 TEST(Lexer, CommentsAndWhiteSpaceAreSkipped) {

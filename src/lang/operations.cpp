@@ -352,13 +352,18 @@ bool FitsStorage(double value, bool size) {
               : value >= -kLargestStored && value <= kLargestStored;
 }
 
-std::optional<EvalError> CheckStoredNumber(Symbol property, const Interner& interner, double value,
-                                           bool size) {
-  if (FitsStorage(value, size)) return std::nullopt;
+[[gnu::cold]] EvalError StoredNumberError(Symbol property, const Interner& interner, double value,
+                                          bool size) {
   return EvalError{DiagnosticKind::GeometryOutOfRange,
                    "'" + std::string(interner.Name(property)) + "' must be in " +
                        StoredRange(size) + " (the range of stored geometry), found " +
                        FormatNumber(Value::Float(value))};
+}
+
+inline std::optional<EvalError> CheckStoredNumber(Symbol property, const Interner& interner,
+                                                  double value, bool size) {
+  if (FitsStorage(value, size)) return std::nullopt;
+  return StoredNumberError(property, interner, value, size);
 }
 
 }  // namespace

@@ -910,14 +910,24 @@ List<Expr*> Parser::ParseValueList() {
     ++angle_vector_;
   }
   do {
-    Expr* value = ParseExpression();
-    expression_stack_.push_back(value);
+    expression_stack_.push_back(ParseValue());
   } while (!panic_ && Match(TokenKind::kComma));
   if (angled) {
     --angle_vector_;
     Match(TokenKind::kGreater);
   }
   return PopList(expression_stack_, mark);
+}
+
+Expr* Parser::ParseValue() {
+  const bool number = Check(TokenKind::kInteger) || Check(TokenKind::kFloat);
+  // No operator can follow: a ',', the block's 'end' or the next property's name.
+  const TokenKind after = next_.kind;
+  if (number &&
+      (after == TokenKind::kComma || after == TokenKind::kEnd || after == TokenKind::kIdentifier)) {
+    return ParsePrimary();
+  }
+  return ParseExpression();
 }
 
 // object   -> ( "sphere" | "plane" | "box" | "light" | "camera" ) { property } "end"

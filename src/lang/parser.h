@@ -105,6 +105,9 @@ class Parser {
   // The token after current_ can start a value, on the same line.
   bool StartsValueOnSameLine() const;
   List<Expr*> ParseValueList();
+  // One value of a list: a lone number is its literal, without the descent through the
+  // precedence levels (most values of a scene are lone numbers).
+  Expr* ParseValue();
   List<Expr*> ParseArguments();
   Expr* ErrorExpr(Span span);
 
