@@ -99,6 +99,8 @@ std::vector<Diagnostic> SyntaxErrors(std::string_view text, const Limits& limits
   return errors;
 }
 
+// Lays the text out line by line as it is lexed: only the open blocks and the current run of
+// commented lines are kept, so a large flat scene costs little more than its output.
 class Formatter {
  public:
   explicit Formatter(std::string_view text) : text_(text) {}
@@ -108,15 +110,16 @@ class Formatter {
     Interner interner;
     Lexer lexer(text_, interner, sink, ~std::size_t{0});
     std::uint32_t previous_end = 0;
-    lines_.emplace_back();
     for (;;) {
       const Token token = lexer.Next();
       ReadGap(previous_end, token.span.begin);
       if (token.kind == TokenKind::kEof) break;
-      lines_.back().tokens.push_back(token);
+      line_.tokens.push_back(token);
       previous_end = token.span.end;
     }
-    return Print();
+    EndLine();
+    FlushRun();
+    return std::move(out_);
   }
 
  private:
@@ -124,13 +127,13 @@ class Formatter {
   void ReadGap(std::uint32_t begin, std::uint32_t end) {
     for (std::uint32_t i = begin; i < end; ++i) {
       if (text_[i] == '\n') {
-        lines_.emplace_back();
+        EndLine();
       } else if (text_[i] == '#') {
         std::uint32_t stop = i;
         while (stop < end && text_[stop] != '\n') ++stop;
         std::uint32_t last = stop;
         while (last > i && IsBlank(text_[last - 1])) --last;
-        lines_.back().comment = std::string(text_.substr(i, last - i));
+        line_.comment.assign(text_.substr(i, last - i));
         i = stop - 1;
       }
     }
@@ -142,13 +145,21 @@ class Formatter {
 
   bool Space(const Token& before, const Token& token, const Token* previous_before) const;
   // The code of one line, indented, without its comment; updates the open blocks.
-  std::string PrintCode(const Line& line, std::vector<Open>& open);
-  std::string Print();
+  std::string PrintCode(const Line& line);
+  // Prints line_ (or holds it in the run of commented lines) and empties it.
+  void EndLine();
+  // Prints the run of lines with code and a comment, the comments in one column.
+  void FlushRun();
 
   std::string_view text_;
-  std::vector<Line> lines_;
-  const Token* previous_ = nullptr;  // the last token printed
-  const Token* previous_before_ = nullptr;
+  std::string out_;
+  Line line_;               // the line being read
+  std::vector<Open> open_;  // the blocks and brackets open after the lines printed
+  std::vector<Line> run_;   // lines with code and a comment: code in `tokens`' place
+  std::vector<std::string> run_code_;
+  bool pending_blank_ = false;        // blank lines were read since the last line printed
+  Token previous_, previous_before_;  // the last two tokens printed
+  int printed_ = 0;                   // tokens printed, up to 2
 };
 
 // Whether one space separates `before` and `token` on a line; `previous_before` is the token
@@ -175,82 +186,71 @@ bool Formatter::Space(const Token& before, const Token& token, const Token* prev
   return true;
 }
 
-std::string Formatter::PrintCode(const Line& line, std::vector<Open>& open) {
+std::string Formatter::PrintCode(const Line& line) {
   std::string code;
-  if (line.tokens.empty()) return code;
   // A line that starts with closers ('end', 'else', ')', ']') lines up with the line that
   // opened what they close; any other, with the body of what is open.
-  std::size_t indent = BodyIndent(open);
-  std::vector<Open> shown = open;
+  std::size_t indent = BodyIndent(open_);
+  if (line.tokens.empty()) return code.append(indent, ' ');
+  std::vector<Open> shown = open_;
   for (const Token& token : line.tokens) {
     if (!Closes(token.kind)) break;
     indent = Close(token.kind, shown);
   }
   // A 'then' on its own line belongs to the header of its 'if'.
-  if (line.tokens.front().kind == TokenKind::kThen && !open.empty())
-    indent = open.back().line_indent;
+  if (line.tokens.front().kind == TokenKind::kThen && !open_.empty())
+    indent = open_.back().line_indent;
   code.append(indent, ' ');
   for (std::size_t t = 0; t < line.tokens.size(); ++t) {
     const Token& token = line.tokens[t];
-    if (t > 0 && Space(*previous_, token, previous_before_)) code += ' ';
+    if (t > 0 && Space(previous_, token, printed_ >= 2 ? &previous_before_ : nullptr)) code += ' ';
     code += Spelling(token);
-    if (Closes(token.kind)) Close(token.kind, open);
+    if (Closes(token.kind)) Close(token.kind, open_);
     if (Opens(token.kind) || token.kind == TokenKind::kElse) {
-      open.push_back({token.kind == TokenKind::kElse ? TokenKind::kIf : token.kind, indent});
+      open_.push_back({token.kind == TokenKind::kElse ? TokenKind::kIf : token.kind, indent});
     }
     previous_before_ = previous_;
-    previous_ = &token;
+    previous_ = token;
+    printed_ = std::min(printed_ + 1, 2);
   }
   return code;
 }
 
-std::string Formatter::Print() {
-  // The lines as printed, without blank runs: code and comment apart, so that the comments
-  // after code on consecutive lines can be aligned.
-  std::vector<Line> kept;
-  std::vector<std::string> codes;
-  std::vector<Open> open;
-  bool pending_blank = false;
-  for (std::size_t l = 0; l < lines_.size(); ++l) {
-    const Line& line = lines_[l];
-    if (line.tokens.empty() && line.comment.empty()) {
-      pending_blank = !codes.empty();
-      continue;
-    }
-    if (pending_blank) {
-      codes.emplace_back();
-      kept.emplace_back();
-    }
-    pending_blank = false;
-    std::string code = PrintCode(line, open);
-    if (line.tokens.empty()) code.append(BodyIndent(open), ' ');
-    codes.push_back(std::move(code));
-    kept.push_back({{}, line.comment});
+void Formatter::EndLine() {
+  if (line_.tokens.empty() && line_.comment.empty()) {
+    pending_blank_ = !out_.empty() || !run_code_.empty();
+    return;
   }
-  std::string out;
-  for (std::size_t i = 0; i < codes.size();) {
-    // A run of lines with code and a comment: the comments start in one column.
-    std::size_t stop = i, column = 0;
-    while (stop < codes.size() && !kept[stop].comment.empty() &&
-           codes[stop].find_first_not_of(' ') != std::string::npos) {
-      column = std::max(column, Width(codes[stop]) + 2);
-      ++stop;
-    }
-    if (stop == i) {
-      out += codes[i];
-      out += kept[i].comment;
-      out += '\n';
-      ++i;
-      continue;
-    }
-    for (; i < stop; ++i) {
-      out += codes[i];
-      out.append(column - Width(codes[i]), ' ');
-      out += kept[i].comment;
-      out += '\n';
-    }
+  if (pending_blank_) {
+    FlushRun();
+    out_ += '\n';
+    pending_blank_ = false;
   }
-  return out;
+  std::string code = PrintCode(line_);
+  if (!line_.tokens.empty() && !line_.comment.empty()) {
+    run_code_.push_back(std::move(code));
+    run_.push_back({{}, std::move(line_.comment)});
+  } else {
+    FlushRun();
+    out_ += code;
+    out_ += line_.comment;
+    out_ += '\n';
+  }
+  line_.tokens.clear();
+  line_.comment.clear();
+}
+
+void Formatter::FlushRun() {
+  std::size_t column = 0;
+  for (const std::string& code : run_code_) column = std::max(column, Width(code) + 2);
+  for (std::size_t i = 0; i < run_code_.size(); ++i) {
+    out_ += run_code_[i];
+    out_.append(column - Width(run_code_[i]), ' ');
+    out_ += run_[i].comment;
+    out_ += '\n';
+  }
+  run_code_.clear();
+  run_.clear();
 }
 
 }  // namespace
