@@ -362,6 +362,11 @@ Value Interpreter::Evaluate(const Expr& expr) {
     }
     case ExprKind::kBinary: {
       const auto& binary = static_cast<const BinaryExpr&>(expr);
+      // Arithmetic on numbers: without Values for the operands (interpreter_numbers.cpp).
+      if (binary.op >= Operator::kAdd && binary.op <= Operator::kDivide) {
+        if (expr.type == Type::kInt) return Value::Int(EvaluateInteger(expr));
+        if (expr.type == Type::kFloat) return Value::Float(EvaluateNumber(expr));
+      }
       const Value left = Evaluate(*binary.left);
       if (failure_) return {};
       // 'and' and 'or' evaluate their right operand only when it decides.

@@ -51,9 +51,13 @@ class Interpreter {
   [[gnu::noinline]] void ExecuteAmbient(const AmbientStmt& ambient);
   [[gnu::noinline]] void FailTooDeep(const CallExpr& call, bool out_of_stack);
   Value Evaluate(const Expr& expr);
-  double EvaluateNumber(const Expr& expr) {
-    return expr.constant ? expr.constant->AsNumber() : Evaluate(expr).AsNumber();
-  }
+  // A numeric expression as a double, and an 'entier' one, without a Value on the way
+  // (interpreter_numbers.cpp).
+  double EvaluateNumber(const Expr& expr);
+  std::int64_t EvaluateInteger(const Expr& expr);
+  [[gnu::cold]] void FailArithmetic(Operator op, double a, double b, Span span);
+  [[gnu::cold]] void FailArithmetic(Operator op, std::int64_t a, std::int64_t b, Span span);
+  [[gnu::cold]] void FailRounding(const CallExpr& call, double x);
   // Evaluates and range-checks a block's property values into `values`; returns their count.
   std::uint32_t EvaluateProperties(const ObjectExpr& object, PropertyValues* values);
   // Reads the image a texture's 'image' names (once per file; relative to the scene file)

@@ -207,37 +207,57 @@ std::optional<EvalError> ApplyBinary(Operator op, const Value& left, const Value
     result = Value::Bool(answer);
     return std::nullopt;
   }
-  if (op == Operator::kDivide) {
-    // '/' is always the true quotient, a 'flottant' (7 / 2 is 3.5); floor() gives an 'entier'.
-    if (right.AsNumber() == 0) return EvalError{DiagnosticKind::DivisionByZero, "division by zero"};
-    const double quotient = left.AsNumber() / right.AsNumber();
-    if (!std::isfinite(quotient)) return NotFinite("'/'");
-    result = Value::Float(quotient);
-    return std::nullopt;
-  }
-  if (integers) {
+  // '/' is always the true quotient, a 'flottant' (7 / 2 is 3.5); floor() gives an 'entier'.
+  if (integers && op != Operator::kDivide) {
     std::int64_t answer;
-    bool overflow;
-    switch (op) {
-      case Operator::kAdd:
-        overflow = __builtin_add_overflow(left.integer, right.integer, &answer);
-        break;
-      case Operator::kSubtract:
-        overflow = __builtin_sub_overflow(left.integer, right.integer, &answer);
-        break;
-      default:
-        overflow = __builtin_mul_overflow(left.integer, right.integer, &answer);
-        break;
-    }
-    if (overflow) return Overflow(OperatorSpelling(op));
+    if (auto error = ApplyIntegerArithmetic(op, left.integer, right.integer, answer)) return error;
     result = Value::Int(answer);
     return std::nullopt;
   }
-  const double a = left.AsNumber(), b = right.AsNumber();
-  const double answer = op == Operator::kAdd ? a + b : op == Operator::kSubtract ? a - b : a * b;
-  if (!std::isfinite(answer)) return NotFinite(OperatorSpelling(op));
+  double answer;
+  if (auto error = ApplyFloatArithmetic(op, left.AsNumber(), right.AsNumber(), answer)) {
+    return error;
+  }
   result = Value::Float(answer);
   return std::nullopt;
+}
+
+std::optional<EvalError> ApplyFloatArithmetic(Operator op, double a, double b, double& answer) {
+  if (op == Operator::kDivide) {
+    if (b == 0) return EvalError{DiagnosticKind::DivisionByZero, "division by zero"};
+    answer = a / b;
+  } else {
+    answer = op == Operator::kAdd ? a + b : op == Operator::kSubtract ? a - b : a * b;
+  }
+  if (!std::isfinite(answer)) return NotFinite(OperatorSpelling(op));
+  return std::nullopt;
+}
+
+std::optional<EvalError> ApplyIntegerArithmetic(Operator op, std::int64_t a, std::int64_t b,
+                                                std::int64_t& answer) {
+  bool overflow;
+  switch (op) {
+    case Operator::kAdd:
+      overflow = __builtin_add_overflow(a, b, &answer);
+      break;
+    case Operator::kSubtract:
+      overflow = __builtin_sub_overflow(a, b, &answer);
+      break;
+    default:
+      overflow = __builtin_mul_overflow(a, b, &answer);
+      break;
+  }
+  if (overflow) return Overflow(OperatorSpelling(op));
+  return std::nullopt;
+}
+
+std::optional<EvalError> RoundToInteger(Symbol name, const Interner& interner, double x,
+                                        std::int64_t& answer) {
+  const double rounded = name == kSymFloor  ? std::floor(x)
+                         : name == kSymCeil ? std::ceil(x)
+                                            : std::round(x);
+  if (ToInteger(rounded, answer)) return std::nullopt;
+  return Overflow("'" + std::string(interner.Name(name)) + "'");
 }
 
 std::optional<EvalError> CallBuiltin(Symbol name, const Interner& interner,
@@ -317,11 +337,8 @@ std::optional<EvalError> CallBuiltin(Symbol name, const Interner& interner,
         result = arguments[0];
         return std::nullopt;
       }
-      const double rounded = name == kSymFloor  ? std::floor(x)
-                             : name == kSymCeil ? std::ceil(x)
-                                                : std::round(x);
       std::int64_t integer;
-      if (!ToInteger(rounded, integer)) return Overflow(what());
+      if (auto error = RoundToInteger(name, interner, x, integer)) return error;
       result = Value::Int(integer);
       return std::nullopt;
     }

@@ -28,6 +28,14 @@ Type BuiltinResultType(Symbol name, std::span<const Type> arguments);
 std::optional<EvalError> ApplyUnary(Operator op, const Value& operand, Value& result);
 std::optional<EvalError> ApplyBinary(Operator op, const Value& left, const Value& right,
                                      Value& result);
+// The arithmetic of ApplyBinary on plain numbers ('+', '-', '*', '/'; '/' on doubles only),
+// with its errors: for the interpreter's paths that keep numbers out of Values.
+std::optional<EvalError> ApplyFloatArithmetic(Operator op, double a, double b, double& answer);
+std::optional<EvalError> ApplyIntegerArithmetic(Operator op, std::int64_t a, std::int64_t b,
+                                                std::int64_t& answer);
+// floor, ceil or round (`name`) of a 'flottant', as an 'entier'; an error past 64 bits.
+std::optional<EvalError> RoundToInteger(Symbol name, const Interner& interner, double x,
+                                        std::int64_t& answer);
 std::optional<EvalError> CallBuiltin(Symbol name, const Interner& interner,
                                      std::span<const Value> arguments, Value& result);
 // Vectors and the built-ins added after the seed's (operations_vector.cpp).
