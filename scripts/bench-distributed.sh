@@ -68,3 +68,34 @@ for name in still animation; do
 done
 echo "(medians of $RUNS runs, wall clock of the whole command including mpirun's start-up;"
 echo " still: 800x600, 64 spp, in tiles; animation: 24 frames of 320x240, 16 spp; 1 thread per rank)"
+
+# The inputs of the scaling model of docs/distributed.md, one run each (MODEL=0 skips them).
+[ "${MODEL:-1}" = 1 ] || exit 0
+echo
+echo "Scaling model inputs (1 thread; load now: $(cut -d' ' -f1-3 /proc/loadavg)):"
+json() { sed -n 's/.*"'"$1"'":\([0-9.e+-]*\).*/\1/p' "$2"; }
+# The cost of a pixel-sample and of writing a 4K PNG: the orrery at 3840x2160, 1 spp.
+"$LANCER" render "$SCENE" --clock 0.3 --width 3840 --height 2160 --spp 1 --threads 1 --quiet \
+  --stats=json -o "$WORK/model-4k.png" >"$WORK/model-4k.json"
+# The cost of a frame besides its pixels: evaluating the scene at its clock and building the BVH.
+"$LANCER" render "$SCENE" --clock 0.3 --width 16 --height 16 --spp 1 --threads 1 --quiet \
+  --stats=json -o "$WORK/model-tiny.png" >"$WORK/model-tiny.json"
+render=$(json render_seconds "$WORK/model-4k.json")
+write=$(json write_seconds "$WORK/model-4k.json")
+load=$(json load_seconds "$WORK/model-tiny.json")
+build=$(json build_seconds "$WORK/model-tiny.json")
+awk -v r="$render" -v w="$write" -v l="$load" -v b="$build" 'BEGIN {
+  printf "  pixel-sample  %.3f us  (3840x2160 x 1 spp rendered in %.2f s)\n", r / (3840 * 2160) * 1e6, r
+  printf "  4K PNG write  %.3f s   (24.9 MB of pixels)\n", w
+  printf "  frame set-up  %.4f s   (evaluate %.4f s + BVH %.4f s)\n", l + b, l, b }'
+# What gathering costs: a 4K frame with nothing to draw (a background) on 1 process, then on
+# 2 and 3 ranks, where it arrives as tiles; the difference is rank 0 receiving 24.9 MB.
+printf 'put light intensity 1 end\n' >"$WORK/empty.scn"
+EMPTY=(render "$WORK/empty.scn" --width 3840 --height 2160 --spp 1 --threads 1 --quiet)
+for run in 1 2 3; do
+  seconds "$LANCER" "${EMPTY[@]}" -o "$WORK/empty-alone.png" >>"$WORK/empty.alone"
+  seconds "${MPIRUN[@]}" -np 1 "$LANCER" "${EMPTY[@]}" -o "$WORK/empty-one.png" >>"$WORK/empty.one"
+  seconds "${MPIRUN[@]}" -np 3 "$LANCER" "${EMPTY[@]}" -o "$WORK/empty-three.png" >>"$WORK/empty.three"
+done
+echo "  empty 4K frame: alone $(median <"$WORK/empty.alone") s, 1 rank $(median <"$WORK/empty.one") s," \
+  "3 ranks (2 workers send every tile) $(median <"$WORK/empty.three") s (medians of 3)"

@@ -310,8 +310,11 @@ TEST_F(Animation, SetCannotChangeThePredefinedClock) {
 #ifdef LANCER_MPIRUN
 
 // Under AddressSanitizer, what Open MPI allocates for good at start is not ours to report.
-const std::vector<std::string> kMpiEnvironment = {"LSAN_OPTIONS=suppressions=" LANCER_SOURCE_DIR
-                                                  "/tests/open-mpi.supp:print_suppressions=0"};
+// Open MPI has no frame pointers: the stacks of its allocations reach its libraries (which the
+// suppressions name) only when unwound slowly.
+const std::vector<std::string> kMpiEnvironment = {
+    "LSAN_OPTIONS=suppressions=" LANCER_SOURCE_DIR
+    "/tests/open-mpi.supp:print_suppressions=0:fast_unwind_on_malloc=0"};
 
 class Distributed : public Animation {
  protected:
