@@ -83,6 +83,14 @@ std::size_t Close(TokenKind kind, std::vector<Open>& open) {
   return body;
 }
 
+// Errors the parser reports about well-formed text (a property a block does not have, a
+// wrong number of values, an unknown type name, a 'camera' inside a procedure): every token
+// is read as written and the blocks are as they look, so the file can be formatted.
+bool KeepsTheTokens(DiagnosticKind kind) {
+  return kind == DiagnosticKind::UnknownProperty || kind == DiagnosticKind::WrongValueCount ||
+         kind == DiagnosticKind::UnknownType || kind == DiagnosticKind::MisplacedDefinition;
+}
+
 // The syntax errors of `text` (lexical ones included), as the parser reports them.
 std::vector<Diagnostic> SyntaxErrors(std::string_view text, const Limits& limits) {
   DiagnosticSink sink;
@@ -95,7 +103,8 @@ std::vector<Diagnostic> SyntaxErrors(std::string_view text, const Limits& limits
   if (sink.error_count() == 0) return {};
   std::vector<Diagnostic> errors;
   for (Diagnostic& diagnostic : sink.TakeSorted())
-    if (diagnostic.severity == Severity::Error) errors.push_back(std::move(diagnostic));
+    if (diagnostic.severity == Severity::Error && !KeepsTheTokens(diagnostic.kind))
+      errors.push_back(std::move(diagnostic));
   return errors;
 }
 

@@ -23,7 +23,8 @@ namespace lancer::lang {
 //   comments of consecutive such lines start in one column; runs of blank lines become one;
 //   no blank line at either end; lines end with '\n'.
 // The result formats to itself. A file with syntax errors (or lexical ones) is not formatted:
-// its errors are returned, as the parser reports them.
+// its errors are returned, as the parser reports them; an unknown property, a wrong number
+// of values, an unknown type or a misplaced 'camera' do not prevent formatting.
 struct FormatResult {
   bool ok = false;
   std::string text;

@@ -4,6 +4,8 @@
 
 #include <string>
 
+#include "lang/parser.h"
+
 namespace lancer::lang {
 namespace {
 
@@ -54,6 +56,25 @@ TEST(Formatter, AThenOnItsOwnLineLinesUpWithItsIf) {
             "    r(n - 1)\n"
             "  end\n"
             "end\n");
+}
+
+TEST(Formatter, EveryObjectKeywordOfTheParserIndentsItsBlock) {
+  // The formatter asks the parser which words open a block: a shape added to the language
+  // is indented with no change to the formatter. The words of today's shapes and of those on
+  // their way; a word that is not reserved (yet) is skipped.
+  int objects = 0;
+  for (const char* word : {"sphere", "plane", "box", "light", "cylinder", "cone", "disc", "torus",
+                           "triangle", "mesh", "union", "intersection", "difference"}) {
+    const TokenKind kind = KeywordKind(word);
+    if (kind == TokenKind::kIdentifier) continue;
+    EXPECT_TRUE(IsBlockOpener(kind)) << word;
+    const std::string text = std::string("put ") + word + "\ncolor 1, 2, 3\nend\n";
+    const FormatResult result = FormatScene(text);
+    ASSERT_TRUE(result.ok) << word;
+    EXPECT_EQ(result.text, std::string("put ") + word + "\n  color 1, 2, 3\nend\n");
+    ++objects;
+  }
+  EXPECT_GE(objects, 4);
 }
 
 TEST(Formatter, KeepsABlockOnOneLineAndOnePropertyPerLine) {
@@ -166,6 +187,14 @@ TEST(Formatter, ASyntaxErrorIsReturnedAndNothingFormatted) {
   EXPECT_TRUE(result.text.empty());
   ASSERT_FALSE(result.diagnostics.empty());
   EXPECT_EQ(result.diagnostics.front().severity, Severity::Error);
+}
+
+TEST(Formatter, AnUnknownPropertyDoesNotPreventFormatting) {
+  EXPECT_EQ(Format("put sphere radus 1 center 1,2,3 end\nproc p()\ncamera angle 1 end\nend\n"),
+            "put sphere radus 1 center 1, 2, 3 end\n"
+            "proc p()\n"
+            "  camera angle 1 end\n"
+            "end\n");
 }
 
 TEST(Formatter, ALexicalErrorIsReturned) {
