@@ -28,13 +28,13 @@ mkdir -p "$WORK"
 STILL=(render "$SCENE" --clock 0.3 --width 800 --height 600 --spp 64 --threads 1 --quiet)
 ANIMATION=(render "$SCENE" --frames 24 --width 320 --height 240 --spp 16 --threads 1 --quiet)
 
-# Runs a command, prints its wall-clock seconds.
+# Runs a command, prints its wall-clock seconds; appends the CPU seconds (user + system, of it
+# and every process it waited for: mpirun's ranks) to $CPU_LOG when set.
 seconds() {
-  local start end
-  start=$(date +%s.%N)
-  "$@" >/dev/null
-  end=$(date +%s.%N)
-  awk -v a="$start" -v b="$end" 'BEGIN { printf "%.3f\n", b - a }' 
+  /usr/bin/time -f '%e %U %S' -o "$WORK/.time" "$@" >/dev/null 2>"$WORK/.stderr" ||
+    { cat "$WORK/.stderr" >&2; exit 1; }
+  [ -z "${CPU_LOG:-}" ] || awk '{ printf "%.3f\n", $2 + $3 }' "$WORK/.time" >>"$CPU_LOG"
+  awk '{ printf "%.3f\n", $1 }' "$WORK/.time"
 }
 median() { sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
 
@@ -46,8 +46,8 @@ run_case() {
   for run in $(seq 1 "$RUNS"); do
     rm -rf "$WORK/$name"-*
     seconds "$LANCER" "${args[@]}" -o "$WORK/$name-alone$output" >>"$WORK/$name.alone"
-    seconds "${MPIRUN[@]}" -np 1 "$LANCER" "${args[@]}" -o "$WORK/$name-one$output" >>"$WORK/$name.one"
-    seconds "${MPIRUN[@]}" -np 2 "$LANCER" "${args[@]}" -o "$WORK/$name-two$output" >>"$WORK/$name.two"
+    CPU_LOG=$WORK/$name.one-cpu seconds "${MPIRUN[@]}" -np 1 "$LANCER" "${args[@]}" -o "$WORK/$name-one$output" >>"$WORK/$name.one"
+    CPU_LOG=$WORK/$name.two-cpu seconds "${MPIRUN[@]}" -np 2 "$LANCER" "${args[@]}" -o "$WORK/$name-two$output" >>"$WORK/$name.two"
     diff -r "$WORK/$name-alone${output%%/*}" "$WORK/$name-two${output%%/*}" >/dev/null ||
       { echo "error: $name: 2 ranks differ from one process" >&2; exit 1; }
     echo "  $name run $run: alone $(tail -1 "$WORK/$name.alone") s, 1 rank $(tail -1 "$WORK/$name.one") s, 2 ranks $(tail -1 "$WORK/$name.two") s"
@@ -59,15 +59,18 @@ run_case still .png "${STILL[@]}"
 run_case animation /f-%02d.png "${ANIMATION[@]}"
 echo "load after: $(cut -d' ' -f1-3 /proc/loadavg)"
 echo
-printf '%-10s %12s %12s %12s %14s\n' case "lancer alone" "1 rank" "2 ranks" "1 rank/2 ranks"
+printf '%-10s %12s %12s %12s %14s %16s\n' case "lancer alone" "1 rank" "2 ranks" "1 rank/2 ranks" "CPU 1 / 2 ranks"
 for name in still animation; do
   alone=$(median <"$WORK/$name.alone")
   one=$(median <"$WORK/$name.one")
   two=$(median <"$WORK/$name.two")
-  printf '%-10s %11.2fs %11.2fs %11.2fs %13.2fx\n' "$name" "$alone" "$one" "$two" "$(awk -v a="$one" -v b="$two" 'BEGIN { print a / b }')"
+  cpu="$(median <"$WORK/$name.one-cpu")/$(median <"$WORK/$name.two-cpu") s"
+  printf '%-10s %11.2fs %11.2fs %11.2fs %13.2fx %16s\n' "$name" "$alone" "$one" "$two" "$(awk -v a="$one" -v b="$two" 'BEGIN { print a / b }')" "$cpu"
 done
+echo "min-max of the runs: $(for f in still.one still.two animation.one animation.two; do printf '%s %s-%s  ' "$f" "$(sort -g "$WORK/$f" | head -1)" "$(sort -g "$WORK/$f" | tail -1)"; done)"
 echo "(medians of $RUNS runs, wall clock of the whole command including mpirun's start-up;"
-echo " still: 800x600, 64 spp, in tiles; animation: 24 frames of 320x240, 16 spp; 1 thread per rank)"
+echo " still: 800x600, 64 spp, in tiles; animation: 24 frames of 320x240, 16 spp; 1 thread per rank;"
+echo " CPU: user + system seconds of all the ranks, the work done whatever the machine's load)"
 
 # The inputs of the scaling model of docs/distributed.md, one run each (MODEL=0 skips them).
 [ "${MODEL:-1}" = 1 ] || exit 0
@@ -98,4 +101,9 @@ for run in 1 2 3; do
   seconds "${MPIRUN[@]}" -np 3 "$LANCER" "${EMPTY[@]}" -o "$WORK/empty-three.png" >>"$WORK/empty.three"
 done
 echo "  empty 4K frame: alone $(median <"$WORK/empty.alone") s, 1 rank $(median <"$WORK/empty.one") s," \
-  "3 ranks (2 workers send every tile) $(median <"$WORK/empty.three") s (medians of 3)"
+  "3 ranks $(median <"$WORK/empty.three") s (medians of 3)"
+# What rank 0 spends on a frame besides its pixels: 2000 frames of 8x8 (each written, renamed
+# and synced), alone and on 3 ranks.
+FRAMES=(render "$WORK/empty.scn" --frames 2000 --width 8 --height 8 --spp 1 --threads 1 --quiet)
+echo "  2000 frames of 8x8: alone $(seconds "$LANCER" "${FRAMES[@]}" -o "$WORK/tiny1/f-%04d.png") s," \
+  "3 ranks $(seconds "${MPIRUN[@]}" -np 3 "$LANCER" "${FRAMES[@]}" -o "$WORK/tiny3/f-%04d.png") s"
