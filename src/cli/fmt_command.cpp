@@ -37,19 +37,18 @@ constexpr const char* kFmtUsage =
 
 enum class Mode { kPrint, kCheck, kInPlace };
 
-// Rewrites `path` with `text`, keeping its permissions; following a link, the file it names
-// is rewritten. Returns false after printing why it could not.
+// Rewrites `path` with `text`, keeping its permission bits (from the start); following a link, the
+// file it names is rewritten. Returns false after printing why it could not.
 bool Rewrite(const std::string& path, const std::string& text) {
   std::error_code error;
   const std::filesystem::path target = std::filesystem::canonical(path, error);
   const std::string file = error ? path : target.string();
   struct stat before {};
-  const bool known = ::stat(file.c_str(), &before) == 0;
-  if (const std::optional<std::string> failure = render::WriteFileAtomically(file, text)) {
+  const unsigned mode = ::stat(file.c_str(), &before) == 0 ? before.st_mode & 07777 : 0644;
+  if (const std::optional<std::string> failure = render::WriteFileAtomically(file, text, mode)) {
     std::fprintf(stderr, "lancer fmt: %s\n", failure->c_str());
     return false;
   }
-  if (known) ::chmod(file.c_str(), before.st_mode & 07777);
   return true;
 }
 

@@ -289,8 +289,11 @@ std::optional<std::string> WriteImage(const std::string& path, const Image& imag
   return WriteAtomically(path, [&](std::FILE* file) { return Encode(file, format, image); });
 }
 
-std::optional<std::string> WriteFileAtomically(const std::string& path, std::string_view contents) {
+std::optional<std::string> WriteFileAtomically(const std::string& path, std::string_view contents,
+                                               unsigned mode) {
   return WriteAtomically(path, [&](std::FILE* file) -> std::string {
+    // Before the file has its name: a private file is never readable by others on the way.
+    if (fchmod(fileno(file), static_cast<mode_t>(mode)) != 0) return std::strerror(errno);
     if (std::fwrite(contents.data(), 1, contents.size(), file) != contents.size())
       return std::strerror(errno);
     return "";

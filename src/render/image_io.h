@@ -16,8 +16,10 @@ namespace lancer::render {
 std::optional<std::string> WriteImage(const std::string& path, const Image& image);
 
 // Writes `contents` to `path` as atomically as WriteImage (`lancer fmt -i`): the old file
-// stays whole until the new one replaces it. Returns an error message or std::nullopt.
-std::optional<std::string> WriteFileAtomically(const std::string& path, std::string_view contents);
+// stays whole until the new one replaces it, and the new one has the permission bits `mode`
+// from the start. Returns an error message or std::nullopt.
+std::optional<std::string> WriteFileAtomically(const std::string& path, std::string_view contents,
+                                               unsigned mode = 0644);
 
 // Async-signal-safe: removes the temporary file of a write in progress, if any (the CLI's
 // SIGINT/SIGTERM handler calls it before re-raising).

@@ -158,6 +158,28 @@ TEST(ImageIo, SuccessfulWriteReplacesTheOldFile) {
   EXPECT_EQ(info.st_mode & 0777, 0644u);
 }
 
+TEST(ImageIo, WriteFileAtomicallyWritesTheBytesWithTheirModeOnBothPaths) {
+  const TemporaryDirectory temporary("bytes");
+  const std::string path = temporary.path() + "/scene.scn";
+  for (const bool unnamed : {true, false}) {
+    WriteTesting testing;
+    testing.unnamed_files = unnamed;
+    const WriteTesting previous = SetWriteTesting(testing);
+    ASSERT_EQ(WriteFileAtomically(path, "let a = 1\n", 0600), std::nullopt);
+    EXPECT_EQ(Contents(path), "let a = 1\n");
+    struct stat info;
+    ASSERT_EQ(stat(path.c_str(), &info), 0);
+    EXPECT_EQ(info.st_mode & 0777, 0600u) << unnamed;
+    ASSERT_EQ(WriteFileAtomically(path, std::string("x\0y", 3)), std::nullopt);  // replaced
+    EXPECT_EQ(Contents(path), std::string("x\0y", 3));
+    ASSERT_EQ(stat(path.c_str(), &info), 0);
+    EXPECT_EQ(info.st_mode & 0777, 0644u) << unnamed;
+    EXPECT_EQ(ListDirectory(temporary.path()), std::vector<std::string>{"scene.scn"});
+    SetWriteTesting(previous);
+    std::filesystem::remove(path);
+  }
+}
+
 TEST(ImageIo, WritesLeaveOnlyTheTargetBehind) {
   const TemporaryDirectory temporary("only_target");
   const std::string path = temporary.path() + "/g.png";
