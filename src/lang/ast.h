@@ -40,6 +40,7 @@ enum class ExprKind : std::uint8_t {
   kTransform,
   kVector,     // [x, y, z]
   kComponent,  // v.x, v.y, v.z
+  kCsg,        // union / intersection / difference a, b, … end
   kError,      // what the parser leaves where an expression could not be parsed
 };
 
@@ -61,7 +62,18 @@ enum class Operator : std::uint8_t {
   kOr,
 };
 
-enum class ObjectKind : std::uint8_t { kSphere, kPlane, kBox, kLight, kCamera };
+enum class ObjectKind : std::uint8_t {
+  kSphere,
+  kPlane,
+  kBox,
+  kLight,
+  kCamera,
+  kCylinder,
+  kCone,
+  kDisc,
+  kTorus,
+  kTriangle,
+};
 enum class TransformKind : std::uint8_t { kTranslate, kRotate, kScale };
 
 struct Expr {
@@ -128,6 +140,13 @@ struct TransformExpr : Expr {
   Span keyword_span;
   Expr* target;
   List<Expr*> by;
+};
+
+// 'union a, b end', 'intersection a, b end', 'difference a, b end': object operands.
+struct CsgExpr : Expr {
+  shapes::CsgOperation operation;
+  Span keyword_span;
+  List<Expr*> operands;
 };
 
 struct VectorExpr : Expr {

@@ -1,5 +1,7 @@
 #include "lang/checker.h"
 
+#include "lang/csg_values.h"
+#include "lang/limits.h"
 #include "lang/operations.h"
 #include "lang/properties.h"
 
@@ -454,6 +456,8 @@ Type Checker::CheckExpr(Expr* expr) {
       return CheckVector(static_cast<VectorExpr*>(expr));
     case ExprKind::kComponent:
       return CheckComponent(static_cast<ComponentExpr*>(expr));
+    case ExprKind::kCsg:
+      return CheckCsg(static_cast<CsgExpr*>(expr));
   }
   return expr->type;
 }
@@ -891,6 +895,46 @@ Type Checker::CheckTransform(TransformExpr* transform) {
     transform->constant = Constant(Value::Obj(std::make_shared<const Object>(std::move(result))));
   }
   return transform->type;
+}
+
+// Each operand an object, a solid for 'intersection' and 'difference'; folded when all are
+// constant (unless it holds more shapes than the default limit: then the run decides).
+Type Checker::CheckCsg(CsgExpr* csg) {
+  const std::string name = CsgOperationName(csg->operation);
+  bool valid = true, all_constant = true;
+  std::vector<std::shared_ptr<const Object>> operands;
+  for (Expr* operand : csg->operands) {
+    const Type type = CheckExpr(operand);
+    if (type != Type::kObject) {
+      if (type != Type::kError) {
+        Report(DiagnosticKind::ObjectExpected, operand->span,
+               "'" + name + "' needs objects, found '" + TypeName(type) + "'");
+      }
+      valid = false;
+      continue;
+    }
+    if (!operand->constant) {
+      all_constant = false;
+      continue;
+    }
+    if (auto error = CheckCsgOperand(csg->operation, *operand->constant->object)) {
+      Report(error->kind, operand->span, error->message);
+      valid = false;
+    }
+    operands.push_back(operand->constant->object);
+  }
+  csg->type = valid ? Type::kObject : Type::kError;
+  if (!valid || !all_constant) return csg->type;
+  Object result;
+  if (auto error = MakeCsg(csg->operation, std::move(operands), Limits{}.max_objects, result)) {
+    if (error->kind != DiagnosticKind::TooManyObjects) {
+      Report(error->kind, csg->keyword_span, error->message);
+      csg->type = Type::kError;
+    }
+    return csg->type;
+  }
+  csg->constant = Constant(Value::Obj(std::make_shared<const Object>(std::move(result))));
+  return csg->type;
 }
 
 }  // namespace lancer::lang

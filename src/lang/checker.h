@@ -96,6 +96,7 @@ class Checker {
   // word's index). Reports and returns false otherwise.
   bool CheckWord(Property& property);
   Type CheckTransform(TransformExpr* transform);
+  Type CheckCsg(CsgExpr* csg);
   // Checks that the values of a property (or, when `property` is ~0, of `what`) are numbers.
   bool CheckNumbers(List<Expr*> values, Symbol property, const char* what = "");
   // Warns about a texture colour written on POV-Ray's 0..1 scale.

@@ -43,6 +43,18 @@ enum WellKnown : Symbol {
   kSymTurbulence,
   kSymImage,
   kSymMapping,
+  kSymBase,
+  kSymApex,
+  kSymOpen,
+  kSymBaseRadius,
+  kSymApexRadius,
+  kSymNormal,
+  kSymHole,
+  kSymMajor,
+  kSymMinor,
+  kSymA,
+  kSymB,
+  kSymC,
   kSymBackground,  // the global statement (not a reserved word)
   // Type names (French and English).
   kSymObjet,

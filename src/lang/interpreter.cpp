@@ -3,6 +3,7 @@
 #include <cstring>
 
 #include "base/big_stack.h"
+#include "lang/csg_values.h"
 #include "lang/image_file.h"
 #include "lang/operations.h"
 #include "lang/paths.h"
@@ -310,7 +311,8 @@ void Interpreter::WarnBehind(Span span) {
 }
 
 void Interpreter::Put(const Object& object, Span span) {
-  if (++objects_ > limits_.max_objects) {
+  objects_ += LeafCount(object);
+  if (objects_ > limits_.max_objects) {
     return Fail(DiagnosticKind::TooManyObjects, span,
                 "the scene puts more than " + std::to_string(limits_.max_objects) +
                     " shapes and lights (raise the limit with --max-objects)");
@@ -328,20 +330,7 @@ void Interpreter::Put(const Object& object, Span span) {
       last_site_ = &site->second;
     }
   }
-  std::visit(
-      [&](const auto& shape) {
-        using T = std::decay_t<decltype(shape)>;
-        if constexpr (std::is_same_v<T, scene::Light>) {
-          scene_.lights.push_back(shape);
-        } else {
-          T placed = shape;
-          placed.material = Intern(object.material);
-          if constexpr (std::is_same_v<T, scene::Sphere>) scene_.spheres.push_back(placed);
-          if constexpr (std::is_same_v<T, scene::Plane>) scene_.planes.push_back(placed);
-          if constexpr (std::is_same_v<T, scene::Box>) scene_.boxes.push_back(placed);
-        }
-      },
-      object.shape);
+  PlaceObject(object, scene_, [this](const scene::Material& material) { return Intern(material); });
 }
 
 Value Interpreter::Evaluate(const Expr& expr) {
@@ -393,6 +382,8 @@ Value Interpreter::Evaluate(const Expr& expr) {
       return EvaluateObject(static_cast<const ObjectExpr&>(expr));
     case ExprKind::kTransform:
       return EvaluateTransform(static_cast<const TransformExpr&>(expr));
+    case ExprKind::kCsg:
+      return EvaluateCsg(static_cast<const CsgExpr&>(expr));
     case ExprKind::kVector:
       return EvaluateVector(static_cast<const VectorExpr&>(expr));
     case ExprKind::kComponent: {
@@ -522,6 +513,26 @@ Value Interpreter::EvaluateTransform(const TransformExpr& transform) {
   Object result;
   if (auto error = ApplyTransform(transform.transform, *target.object, {by, count}, result)) {
     Fail(error->kind, transform.keyword_span, error->message);
+    return {};
+  }
+  return Value::Obj(std::make_shared<const Object>(std::move(result)));
+}
+
+Value Interpreter::EvaluateCsg(const CsgExpr& csg) {
+  std::vector<std::shared_ptr<const Object>> operands;
+  operands.reserve(csg.operands.size);
+  for (const Expr* operand : csg.operands) {
+    Value value = Evaluate(*operand);
+    if (failure_) return {};
+    if (auto error = CheckCsgOperand(csg.operation, *value.object)) {
+      Fail(error->kind, operand->span, error->message);
+      return {};
+    }
+    operands.push_back(std::move(value.object));
+  }
+  Object result;
+  if (auto error = MakeCsg(csg.operation, std::move(operands), limits_.max_objects, result)) {
+    Fail(error->kind, csg.keyword_span, error->message);
     return {};
   }
   return Value::Obj(std::make_shared<const Object>(std::move(result)));

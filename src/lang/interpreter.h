@@ -70,6 +70,7 @@ class Interpreter {
   [[gnu::noinline]] void PutBlock(const ObjectExpr& object, Span span);
   [[gnu::noinline]] void EvaluateCamera(const ObjectExpr& object);
   [[gnu::noinline]] Value EvaluateTransform(const TransformExpr& transform);
+  [[gnu::noinline]] Value EvaluateCsg(const CsgExpr& csg);
   scene::MaterialId Intern(const scene::Material& material);
 
   // The extensions (interpreter_extensions.cpp).

@@ -94,13 +94,21 @@ constexpr Spelling kSpellings[] = {
     {TokenKind::kFunc, "'func'"},
     {TokenKind::kReturn, "'return'"},
     {TokenKind::kInclude, "'include'"},
+    {TokenKind::kCylinder, "'cylinder'"},
+    {TokenKind::kCone, "'cone'"},
+    {TokenKind::kDisc, "'disc'"},
+    {TokenKind::kTorus, "'torus'"},
+    {TokenKind::kTriangle, "'triangle'"},
+    {TokenKind::kUnion, "'union'"},
+    {TokenKind::kIntersection, "'intersection'"},
+    {TokenKind::kDifference, "'difference'"},
 };
 
 constexpr bool SpellingsFollowTheEnum() {
   for (std::size_t i = 0; i < std::size(kSpellings); ++i) {
     if (static_cast<std::size_t>(kSpellings[i].kind) != i) return false;
   }
-  return std::size(kSpellings) == static_cast<std::size_t>(TokenKind::kInclude) + 1;
+  return std::size(kSpellings) == static_cast<std::size_t>(TokenKind::kDifference) + 1;
 }
 static_assert(SpellingsFollowTheEnum(), "kSpellings must list every TokenKind in order");
 
@@ -110,6 +118,19 @@ TokenKind LateKeywordKind(std::string_view text) {
   if (text == "func") return TokenKind::kFunc;
   if (text == "return") return TokenKind::kReturn;
   if (text == "include") return TokenKind::kInclude;
+  return TokenKind::kIdentifier;
+}
+
+// The shapes' reserved words added after the seed's.
+TokenKind ShapeKeywordKind(std::string_view text) {
+  if (text == "cylinder") return TokenKind::kCylinder;
+  if (text == "cone") return TokenKind::kCone;
+  if (text == "disc") return TokenKind::kDisc;
+  if (text == "torus") return TokenKind::kTorus;
+  if (text == "triangle") return TokenKind::kTriangle;
+  if (text == "union") return TokenKind::kUnion;
+  if (text == "intersection") return TokenKind::kIntersection;
+  if (text == "difference") return TokenKind::kDifference;
   return TokenKind::kIdentifier;
 }
 
@@ -127,7 +148,11 @@ TokenKind KeywordKind(std::string_view text) {
   const auto is = [&](std::string_view word, TokenKind kind) {
     return text == word ? kind : TokenKind::kIdentifier;
   };
-  if (text.size() < 2 || text.size() > 9) return TokenKind::kIdentifier;
+  if (text.size() < 2 || text.size() > 12) return TokenKind::kIdentifier;
+  if (text.size() >= 4 &&
+      (text[0] == 'c' || text[0] == 'd' || text[0] == 't' || text[0] == 'u' || text[0] == 'i')) {
+    if (const TokenKind kind = ShapeKeywordKind(text); kind != TokenKind::kIdentifier) return kind;
+  }
   if (text.size() >= 3 && text.size() <= 7 &&
       (text[0] == 'f' || text[0] == 'r' || text[0] == 'i')) {
     if (const TokenKind kind = LateKeywordKind(text); kind != TokenKind::kIdentifier) return kind;

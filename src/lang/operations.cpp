@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "geometry/rotation.h"
+#include "lang/csg_values.h"
 #include "scene/transform.h"
 
 namespace lancer::lang {
@@ -419,8 +420,23 @@ std::optional<EvalError> CheckPropertyValue(ObjectKind kind, Symbol property,
     case kSymLength:
       if (!(value > 0)) return outside("greater than 0");
       return CheckStoredNumber(property, interner, value, /*size=*/true);
+    case kSymMajor:
+    case kSymMinor:
+      if (!(value > 0)) return outside("greater than 0");
+      return CheckStoredNumber(property, interner, value, /*size=*/true);
+    case kSymBaseRadius:
+    case kSymApexRadius:
+    case kSymHole:
+      if (!(value >= 0)) return outside("at least 0");
+      if (value == 0) return std::nullopt;
+      return CheckStoredNumber(property, interner, value, /*size=*/true);
     case kSymCenter:
     case kSymShift:
+    case kSymBase:
+    case kSymApex:
+    case kSymA:
+    case kSymB:
+    case kSymC:
       return CheckStoredNumber(property, interner, value, /*size=*/false);
     case kSymPhong:
     case kSymIor:
@@ -672,6 +688,44 @@ scene::Light BuildLight(std::span<const PropertyValues> properties) {
 
 }  // namespace
 
+namespace {
+
+// A cylinder's or cone's axis, a disc's normal and hole, a triangle's corners, and a cone
+// with some width.
+std::optional<PropertyError> CheckShape(ObjectKind kind,
+                                        std::span<const PropertyValues> properties) {
+  const Object object = BuildObject(kind, properties);
+  if (const auto* c = std::get_if<scene::Cylinder>(&object.shape)) {
+    if (c->base == c->apex)
+      return Degenerate(kSymApex, "the cylinder's 'apex' is its 'base': it has no axis");
+  } else if (const auto* c = std::get_if<scene::Cone>(&object.shape)) {
+    if (c->base == c->apex)
+      return Degenerate(kSymApex, "the cone's 'apex' is its 'base': it has no axis");
+    if (c->base_radius == 0 && c->apex_radius == 0) {
+      return PropertyError{{DiagnosticKind::ValueOutOfRange,
+                            "a cone needs 'base_radius' or 'apex_radius' greater than 0"},
+                           kSymBaseRadius};
+    }
+  } else if (const auto* d = std::get_if<scene::Disc>(&object.shape)) {
+    if (!(Length(d->normal) > 0)) return Degenerate(kSymNormal, "'normal' is the zero vector");
+    if (!(d->hole < d->radius)) {
+      return PropertyError{
+          {DiagnosticKind::ValueOutOfRange, "the disc's 'hole' must be smaller than its 'radius'"},
+          kSymHole};
+    }
+  } else if (const auto* t = std::get_if<scene::Triangle>(&object.shape)) {
+    if (Parallel(t->b - t->a, t->c - t->a)) {
+      return PropertyError{{DiagnosticKind::DegenerateShape,
+                            "the triangle's corners are on one line (or two are the same): it "
+                            "has no area"},
+                           kSymC};
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
 std::optional<PropertyError> CheckCombination(ObjectKind kind,
                                               std::span<const PropertyValues> properties) {
   if (kind == ObjectKind::kLight) return CheckLight(properties);
@@ -682,7 +736,7 @@ std::optional<PropertyError> CheckCombination(ObjectKind kind,
   if (Find(properties, kSymMapping) && !Find(properties, kSymImage)) {
     return Conflict(kSymMapping, "'mapping' says how an 'image' wraps: give the 'image' too");
   }
-  return std::nullopt;
+  return CheckShape(kind, properties);
 }
 
 Span PropertySpan(const ObjectExpr& object, Symbol name) {
@@ -701,14 +755,49 @@ Object BuildObject(ObjectKind kind, std::span<const PropertyValues> properties) 
     return object;
   }
   object.material = BuildMaterial(properties);
-  Vec3 center, rotation, lengths{1, 1, 1};
-  double radius = 1, shift = 0;
+  Vec3 center, rotation, lengths{1, 1, 1}, base, apex{0, 1, 0}, normal{0, 1, 0};
+  Vec3 corners[3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  double radius = 1, shift = 0, base_radius = 1, apex_radius = 0, hole = 0, major = 1, minor = 0.25;
+  bool open = false;
   for (const PropertyValues& p : properties) {
     if (p.name == kSymCenter) center = ToVec3(p);
     if (p.name == kSymRotation) rotation = ToVec3(p);
     if (p.name == kSymLength) lengths = ToVec3(p);
     if (p.name == kSymRadius) radius = p.values[0];
     if (p.name == kSymShift) shift = p.values[0];
+    if (p.name == kSymBase) base = ToVec3(p);
+    if (p.name == kSymApex) apex = ToVec3(p);
+    if (p.name == kSymNormal) normal = ToVec3(p);
+    if (p.name == kSymBaseRadius) base_radius = p.values[0];
+    if (p.name == kSymApexRadius) apex_radius = p.values[0];
+    if (p.name == kSymHole) hole = p.values[0];
+    if (p.name == kSymMajor) major = p.values[0];
+    if (p.name == kSymMinor) minor = p.values[0];
+    if (p.name == kSymOpen) open = true;
+    if (p.name == kSymA) corners[0] = ToVec3(p);
+    if (p.name == kSymB) corners[1] = ToVec3(p);
+    if (p.name == kSymC) corners[2] = ToVec3(p);
+  }
+  switch (kind) {
+    case ObjectKind::kCylinder:
+      object.shape = scene::Cylinder{base, apex, radius, open, 0};
+      return object;
+    case ObjectKind::kCone:
+      object.shape = scene::Cone{base, base_radius, apex, apex_radius, open, 0};
+      return object;
+    case ObjectKind::kDisc: {
+      const double length = Length(normal);
+      object.shape = scene::Disc{center, length > 0 ? normal / length : normal, radius, hole, 0};
+      return object;
+    }
+    case ObjectKind::kTorus:
+      object.shape = scene::Torus{center, RotationXYZ(rotation), major, minor, 0};
+      return object;
+    case ObjectKind::kTriangle:
+      object.shape = scene::Triangle{corners[0], corners[1], corners[2], 0};
+      return object;
+    default:
+      break;
   }
   switch (kind) {
     case ObjectKind::kSphere:
@@ -772,6 +861,21 @@ bool OutOfStorage(const Object& object, std::string& what, double& value, bool& 
   } else if (const auto* b = std::get_if<scene::Box>(&object.shape)) {
     for (int k = 0; k < 3; ++k) test(b->center[k], false, "the centre of the box");
     for (int k = 0; k < 3; ++k) test(b->lengths[k], true, "the length of the box");
+  } else if (!std::holds_alternative<scene::Light>(object.shape)) {
+    // The newer shapes: the corners of their bounds, and their sizes.
+    std::visit(
+        [&](const auto& shape) {
+          using T = std::decay_t<decltype(shape)>;
+          if constexpr (!std::is_same_v<T, scene::Light> && !std::is_same_v<T, CsgObject>) {
+            const Bounds bounds = shapes::BoundsOf(shape);
+            for (int k = 0; k < 3; ++k) test(bounds.lo[k], false, "a corner of its bounds");
+            for (int k = 0; k < 3; ++k) test(bounds.hi[k], false, "a corner of its bounds");
+          }
+          if constexpr (std::is_same_v<T, scene::Cylinder>) test(shape.radius, true, "its radius");
+          if constexpr (std::is_same_v<T, scene::Torus>)
+            test(shape.minor, true, "its minor radius");
+        },
+        object.shape);
   }
   return !what.empty();
 }
@@ -780,20 +884,29 @@ bool OutOfStorage(const Object& object, std::string& what, double& value, bool& 
 
 std::optional<EvalError> ApplyTransform(TransformKind kind, const Object& object,
                                         std::span<const double> by, Object& result) {
+  if (const auto* csg = std::get_if<CsgObject>(&object.shape)) {
+    CsgObject moved;
+    if (auto error = TransformCsg(kind, *csg, by, moved)) return error;
+    result.shape = std::move(moved);
+    return std::nullopt;
+  }
   result = object;
   std::visit(
       [&](auto& shape) {
-        switch (kind) {
-          case TransformKind::kTranslate:
-            shape = scene::Translated(shape, Vec3{by[0], by[1], by[2]});
-            break;
-          case TransformKind::kRotate:
-            shape = scene::Rotated(shape, RotationXYZ({by[0], by[1], by[2]}));
-            break;
-          case TransformKind::kScale:
-            shape = scene::Scaled(shape, by[0]);
-            break;
-        }
+        if constexpr (std::is_same_v<std::decay_t<decltype(shape)>, CsgObject>)
+          return;
+        else
+          switch (kind) {
+            case TransformKind::kTranslate:
+              shape = scene::Translated(shape, Vec3{by[0], by[1], by[2]});
+              break;
+            case TransformKind::kRotate:
+              shape = scene::Rotated(shape, RotationXYZ({by[0], by[1], by[2]}));
+              break;
+            case TransformKind::kScale:
+              shape = scene::Scaled(shape, by[0]);
+              break;
+          }
       },
       result.shape);
   switch (kind) {

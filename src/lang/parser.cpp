@@ -80,6 +80,14 @@ bool StartsStatement(TokenKind kind) {
 // Tokens that open a block closed by 'end'.
 bool OpensBlock(TokenKind kind) {
   switch (kind) {
+    case TokenKind::kCylinder:
+    case TokenKind::kCone:
+    case TokenKind::kDisc:
+    case TokenKind::kTorus:
+    case TokenKind::kTriangle:
+    case TokenKind::kUnion:
+    case TokenKind::kIntersection:
+    case TokenKind::kDifference:
     case TokenKind::kSphere:
     case TokenKind::kPlane:
     case TokenKind::kBox:
@@ -820,7 +828,10 @@ Expr* Parser::ParsePrimary() {
     case TokenKind::kIdentifier: {
       if (LooksLikeMisspeltBlock() &&
           Respell({TokenKind::kSphere, TokenKind::kPlane, TokenKind::kBox, TokenKind::kLight,
-                   TokenKind::kTranslate, TokenKind::kRotate, TokenKind::kScale})) {
+                   TokenKind::kTranslate, TokenKind::kRotate, TokenKind::kScale,
+                   TokenKind::kCylinder, TokenKind::kCone, TokenKind::kDisc, TokenKind::kTorus,
+                   TokenKind::kTriangle, TokenKind::kUnion, TokenKind::kIntersection,
+                   TokenKind::kDifference})) {
         return ParsePrimary();
       }
       Advance();
@@ -857,6 +868,22 @@ Expr* Parser::ParsePrimary() {
       return ParseObject(ObjectKind::kBox, token.span);
     case TokenKind::kLight:
       return ParseObject(ObjectKind::kLight, token.span);
+    case TokenKind::kCylinder:
+      return ParseObject(ObjectKind::kCylinder, token.span);
+    case TokenKind::kCone:
+      return ParseObject(ObjectKind::kCone, token.span);
+    case TokenKind::kDisc:
+      return ParseObject(ObjectKind::kDisc, token.span);
+    case TokenKind::kTorus:
+      return ParseObject(ObjectKind::kTorus, token.span);
+    case TokenKind::kTriangle:
+      return ParseObject(ObjectKind::kTriangle, token.span);
+    case TokenKind::kUnion:
+      return ParseCsg(shapes::CsgOperation::kUnion);
+    case TokenKind::kIntersection:
+      return ParseCsg(shapes::CsgOperation::kIntersection);
+    case TokenKind::kDifference:
+      return ParseCsg(shapes::CsgOperation::kDifference);
     case TokenKind::kTranslate:
       return ParseTransform(TransformKind::kTranslate);
     case TokenKind::kRotate:
@@ -1127,6 +1154,37 @@ Expr* Parser::ParseTransform(TransformKind kind) {
   Leave();
   transform->span = {opener.begin, previous_end_};
   return transform;
+}
+
+// csg -> ( "union" | "intersection" | "difference" ) expr { "," expr } "end"
+Expr* Parser::ParseCsg(shapes::CsgOperation operation) {
+  const Span opener = current_.span;
+  const char* name = operation == shapes::CsgOperation::kUnion          ? "union"
+                     : operation == shapes::CsgOperation::kIntersection ? "intersection"
+                                                                        : "difference";
+  Advance();
+  auto* csg = Node<CsgExpr>(ExprKind::kCsg, opener);
+  csg->operation = operation;
+  csg->keyword_span = opener;
+  if (!Enter()) {
+    Leave();
+    return ErrorExpr(opener);
+  }
+  OpenBlockAt(opener, name);
+  const std::size_t mark = expression_stack_.size();
+  do {
+    Expr* operand = ParseExpression();
+    expression_stack_.push_back(operand);
+  } while (!panic_ && Match(TokenKind::kComma));
+  csg->operands = PopList(expression_stack_, mark);
+  if (!panic_ && !BelongsToEnclosingBlock() && !Match(TokenKind::kEnd)) {
+    UnclosedBlock(opener, name);
+  }
+  CloseBlock();
+  Leave();
+  csg->span = {opener.begin, previous_end_};
+  if (panic_) return ErrorExpr(csg->span);
+  return csg;
 }
 
 }  // namespace lancer::lang

@@ -96,6 +96,7 @@ class Parser {
   // The block after its keyword (at `opener`, the current token).
   Expr* ParseObject(ObjectKind kind, Span opener);
   Expr* ParseTransform(TransformKind kind);
+  Expr* ParseCsg(shapes::CsgOperation operation);
   // `spec`: the block's property of that name, or nullptr.
   void ParseProperty(ObjectKind kind, const PropertySpec* spec, ObjectExpr& object);
   [[gnu::cold]] void ReportUnknownProperty(ObjectKind kind, Symbol name, Span span,

@@ -66,6 +66,13 @@ class Parsed {
         return "(." + std::string(1, static_cast<char>('x' + c->index)) + " " + Expr(c->target) +
                ")";
       }
+      case ExprKind::kCsg: {
+        const auto* c = static_cast<const CsgExpr*>(e);
+        static constexpr const char* kNames[] = {"union", "intersection", "difference"};
+        std::string out = std::string("(") + kNames[static_cast<int>(c->operation)];
+        for (const lang::Expr* operand : c->operands) out += " " + Expr(operand);
+        return out + ")";
+      }
       case ExprKind::kError:
         return "<error>";
     }
@@ -208,6 +215,17 @@ TEST(Parser, ObjectsAndTransformsNest) {
   const Parsed parsed(
       "let s = translate rotate sphere radius 1 center 0,0,0 end by 1,2,3 end by 4,5,6 end");
   EXPECT_EQ(parsed.LetValue(0), "(transform (transform (object radius center) by 3) by 3)");
+}
+
+TEST(Parser, CsgOperationsTakeObjectExpressionsAndNest) {
+  const Parsed parsed(
+      "let a = difference cylinder base 0,0,0 apex 0,1,0 radius 1 end, b, "
+      "union torus major 1 minor 0.2 end, f(1) end, translate c by 1,0,0 end end "
+      "let d = intersection disc radius 1 end end");
+  EXPECT_EQ(parsed.LetValue(0),
+            "(difference (object base apex radius) b (union (object major minor) (call f 1)) "
+            "(transform c by 3))");
+  EXPECT_EQ(parsed.LetValue(1), "(intersection (object radius))");
 }
 
 TEST(Parser, StatementsNeedNoSeparator) {

@@ -31,6 +31,27 @@ constexpr PropertySpec kCamera[] = {{kSymDistance, 1, 1, false}, {kSymAngle, 1, 
                                     {kSymAperture, 1, 1, false}, {kSymPosition, 3, 3, false},
                                     {kSymLookAt, 3, 3, false},   {kSymUp, 3, 3, false}};
 
+constexpr PropertySpec kCylinder[] = {{kSymBase, 3, 3, true},
+                                      {kSymApex, 3, 3, true},
+                                      {kSymRadius, 1, 1, true},
+                                      {kSymOpen, 0, 0, false},
+                                      LANCER_TEXTURE};
+constexpr PropertySpec kCone[] = {{kSymBase, 3, 3, true},  {kSymBaseRadius, 1, 1, true},
+                                  {kSymApex, 3, 3, true},  {kSymApexRadius, 1, 1, true},
+                                  {kSymOpen, 0, 0, false}, LANCER_TEXTURE};
+constexpr PropertySpec kDisc[] = {{kSymCenter, 3, 3, true},
+                                  {kSymNormal, 3, 3, false},
+                                  {kSymRadius, 1, 1, true},
+                                  {kSymHole, 1, 1, false},
+                                  LANCER_TEXTURE};
+constexpr PropertySpec kTorus[] = {{kSymCenter, 3, 3, true},
+                                   {kSymRotation, 3, 3, false},
+                                   {kSymMajor, 1, 1, true},
+                                   {kSymMinor, 1, 1, true},
+                                   LANCER_TEXTURE};
+constexpr PropertySpec kTriangle[] = {
+    {kSymA, 3, 3, true}, {kSymB, 3, 3, true}, {kSymC, 3, 3, true}, LANCER_TEXTURE};
+
 // In the order of scene::PatternKind after kNone.
 constexpr const char* kPatternWords[] = {"checker", "stripes", "rings", "gradient",
                                          "noise",   "marble",  "wood"};
@@ -52,6 +73,16 @@ std::span<const PropertySpec> PropertiesOf(ObjectKind kind) {
       return kLight;
     case ObjectKind::kCamera:
       return kCamera;
+    case ObjectKind::kCylinder:
+      return kCylinder;
+    case ObjectKind::kCone:
+      return kCone;
+    case ObjectKind::kDisc:
+      return kDisc;
+    case ObjectKind::kTorus:
+      return kTorus;
+    case ObjectKind::kTriangle:
+      return kTriangle;
   }
   return {};
 }
@@ -81,6 +112,16 @@ const char* ObjectKindName(ObjectKind kind) {
       return "light";
     case ObjectKind::kCamera:
       return "camera";
+    case ObjectKind::kCylinder:
+      return "cylinder";
+    case ObjectKind::kCone:
+      return "cone";
+    case ObjectKind::kDisc:
+      return "disc";
+    case ObjectKind::kTorus:
+      return "torus";
+    case ObjectKind::kTriangle:
+      return "triangle";
   }
   return "?";
 }

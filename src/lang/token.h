@@ -64,6 +64,14 @@ enum class TokenKind : std::uint8_t {
   kFunc,
   kReturn,
   kInclude,
+  kCylinder,
+  kCone,
+  kDisc,
+  kTorus,
+  kTriangle,
+  kUnion,
+  kIntersection,
+  kDifference,
 };
 
 // How a token reads in a message: "'end'", "end of file", "number '3.5'".

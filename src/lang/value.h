@@ -4,6 +4,7 @@
 #include <memory>
 #include <string>
 #include <variant>
+#include <vector>
 
 #include "scene/scene.h"
 
@@ -24,9 +25,23 @@ inline bool Accepts(Type expected, Type found) {
          (expected == Type::kFloat && found == Type::kInt);
 }
 
-// An object value: a shape with its texture, or a light. Immutable once built.
+struct Object;
+
+// A CSG object: its operation and its operands (each with its own texture); a union may hold
+// lights (put with it), the others only solids.
+struct CsgObject {
+  shapes::CsgOperation operation = shapes::CsgOperation::kUnion;
+  std::vector<std::shared_ptr<const Object>> operands;
+  std::uint64_t leaves = 0;  // the shapes and lights it holds, at any depth (saturating)
+  std::uint32_t depth = 1;   // operations nested, itself included
+};
+
+// An object value: a shape with its texture, a light, or a CSG object (whose material is
+// unused). Immutable once built.
 struct Object {
-  std::variant<scene::Sphere, scene::Plane, scene::Box, scene::Light> shape;
+  std::variant<scene::Sphere, scene::Plane, scene::Box, scene::Light, scene::Cylinder, scene::Cone,
+               scene::Disc, scene::Torus, scene::Triangle, CsgObject>
+      shape;
   scene::Material material;
 };
 

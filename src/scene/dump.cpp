@@ -1,6 +1,7 @@
 #include "scene/dump.h"
 
 #include <cstdio>
+#include <type_traits>
 
 namespace lancer::scene {
 namespace {
@@ -97,6 +98,105 @@ std::string Counted(std::size_t count, const char* singular, const char* plural)
   return std::to_string(count) + ' ' + (count == 1 ? singular : plural);
 }
 
+void AppendShape(std::string& out, const Scene& scene, const Sphere& s) {
+  out += "sphere";
+  Append(out, "center", s.center);
+  Append(out, "radius", s.radius);
+  AppendMaterial(out, scene, s.material);
+}
+
+void AppendShape(std::string& out, const Scene& scene, const Plane& p) {
+  out += "plane";
+  Append(out, "normal", p.normal);
+  Append(out, "shift", p.shift);
+  AppendMaterial(out, scene, p.material);
+}
+
+void AppendShape(std::string& out, const Scene& scene, const Box& b) {
+  out += "box";
+  Append(out, "center", b.center);
+  Append(out, "lengths", b.lengths);
+  Append(out, "axis_x", b.orientation.Column(0));
+  Append(out, "axis_y", b.orientation.Column(1));
+  Append(out, "axis_z", b.orientation.Column(2));
+  AppendMaterial(out, scene, b.material);
+}
+
+void AppendShape(std::string& out, const Scene& scene, const Cylinder& c) {
+  out += c.open ? "cylinder open" : "cylinder";
+  Append(out, "base", c.base);
+  Append(out, "apex", c.apex);
+  Append(out, "radius", c.radius);
+  AppendMaterial(out, scene, c.material);
+}
+
+void AppendShape(std::string& out, const Scene& scene, const Cone& c) {
+  out += c.open ? "cone open" : "cone";
+  Append(out, "base", c.base);
+  Append(out, "base_radius", c.base_radius);
+  Append(out, "apex", c.apex);
+  Append(out, "apex_radius", c.apex_radius);
+  AppendMaterial(out, scene, c.material);
+}
+
+void AppendShape(std::string& out, const Scene& scene, const Disc& d) {
+  out += "disc";
+  Append(out, "center", d.center);
+  Append(out, "normal", d.normal);
+  Append(out, "radius", d.radius);
+  Append(out, "hole", d.hole);
+  AppendMaterial(out, scene, d.material);
+}
+
+void AppendShape(std::string& out, const Scene& scene, const Torus& t) {
+  out += "torus";
+  Append(out, "center", t.center);
+  Append(out, "axis_x", t.orientation.Column(0));
+  Append(out, "axis_y", t.orientation.Column(1));
+  Append(out, "axis_z", t.orientation.Column(2));
+  Append(out, "major", t.major);
+  Append(out, "minor", t.minor);
+  AppendMaterial(out, scene, t.material);
+}
+
+void AppendShape(std::string& out, const Scene& scene, const Triangle& t) {
+  out += "triangle";
+  Append(out, "a", t.a);
+  Append(out, "b", t.b);
+  Append(out, "c", t.c);
+  AppendMaterial(out, scene, t.material);
+}
+
+const char* OperationName(shapes::CsgOperation operation) {
+  switch (operation) {
+    case shapes::CsgOperation::kUnion:
+      return "union";
+    case shapes::CsgOperation::kIntersection:
+      return "intersection";
+    case shapes::CsgOperation::kDifference:
+      break;
+  }
+  return "difference";
+}
+
+// A CSG node, then each operand on its own line, indented one more level.
+void AppendCsg(std::string& out, const Scene& scene, const shapes::Csg& node, int depth) {
+  out += std::string(2 * depth, ' ') + OperationName(node.operation) + " of " +
+         std::to_string(node.count) + '\n';
+  for (std::uint32_t i = 0; i < node.count; ++i) {
+    const shapes::ShapeRef ref = scene.csg_parts.operands[node.first + i];
+    shapes::Visit(scene.csg_parts.shapes, ref, [&](const auto& shape) {
+      using T = std::decay_t<decltype(shape)>;
+      if constexpr (std::is_same_v<T, shapes::Csg>) {
+        AppendCsg(out, scene, shape, depth + 1);
+      } else if constexpr (!std::is_same_v<T, shapes::Instance>) {
+        out += std::string(2 * depth + 2, ' ');
+        AppendShape(out, scene, shape);
+      }
+    });
+  }
+}
+
 }  // namespace
 
 std::string DumpScene(const Scene& scene) {
@@ -124,27 +224,15 @@ std::string DumpScene(const Scene& scene) {
     out += '\n';
   }
   for (const Light& l : scene.lights) AppendLight(out, l);
-  for (const Sphere& s : scene.spheres) {
-    out += "sphere";
-    Append(out, "center", s.center);
-    Append(out, "radius", s.radius);
-    AppendMaterial(out, scene, s.material);
-  }
-  for (const Plane& p : scene.planes) {
-    out += "plane";
-    Append(out, "normal", p.normal);
-    Append(out, "shift", p.shift);
-    AppendMaterial(out, scene, p.material);
-  }
-  for (const Box& b : scene.boxes) {
-    out += "box";
-    Append(out, "center", b.center);
-    Append(out, "lengths", b.lengths);
-    Append(out, "axis_x", b.orientation.Column(0));
-    Append(out, "axis_y", b.orientation.Column(1));
-    Append(out, "axis_z", b.orientation.Column(2));
-    AppendMaterial(out, scene, b.material);
-  }
+  for (const Sphere& s : scene.spheres) AppendShape(out, scene, s);
+  for (const Plane& p : scene.planes) AppendShape(out, scene, p);
+  for (const Box& b : scene.boxes) AppendShape(out, scene, b);
+  for (const Cylinder& c : scene.cylinders) AppendShape(out, scene, c);
+  for (const Cone& c : scene.cones) AppendShape(out, scene, c);
+  for (const Disc& d : scene.discs) AppendShape(out, scene, d);
+  for (const Torus& t : scene.tori) AppendShape(out, scene, t);
+  for (const Triangle& t : scene.triangles) AppendShape(out, scene, t);
+  for (const shapes::Csg& node : scene.csgs) AppendCsg(out, scene, node, 0);
   return out;
 }
 

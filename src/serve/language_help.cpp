@@ -47,6 +47,19 @@ constexpr Entry kPropertyMeanings[] = {
     {"light.angle", "a spot light's inner cone, in [0, π); default π/6"},
     {"light.radius", "an area light's radius (soft shadows); >= 0"},
     {"light.look_at", "the point a spot light points at: `x, y, z`"},
+    {"base", "the centre of the base `x, y, z`; differs from `apex`"},
+    {"apex", "the centre of the other end `x, y, z`; differs from `base`"},
+    {"open", "a flag: no caps (the shape is then not a solid); default capped"},
+    {"base_radius", "the radius at `base`; >= 0 (one of the radii > 0)"},
+    {"apex_radius", "the radius at `apex`; >= 0, 0 for a pointed cone"},
+    {"normal", "the direction the disc faces `x, y, z`; not the zero vector; default `0, 1, 0`"},
+    {"hole", "the radius of the hole in the middle; 0 <= hole < radius; default 0"},
+    {"major", "the radius of the ring's centre line, in its x–z plane; > 0"},
+    {"minor", "the radius of the tube; > 0"},
+    {"a", "the first corner `x, y, z`"},
+    {"b", "the second corner `x, y, z`"},
+    {"c", "the third corner `x, y, z` (not on the line through the other two)"},
+    {"torus.rotation", "turns the torus from the x–z plane: `rx, ry, rz` radians; default 0"},
 };
 
 constexpr Entry kFunctions[] = {
@@ -103,6 +116,17 @@ constexpr Entry kKeywords[] = {
     {"func", "`func name(type name, …) : type statements end`: defines a function with a value"},
     {"return", "`return expression`: ends a function with its value"},
     {"include", "`include \"file.scn\"`: reads another scene file here (top level only)"},
+    {"cylinder", "`cylinder base x, y, z apex x, y, z radius r [open] [texture] end`"},
+    {"cone", "`cone base x, y, z base_radius r1 apex x, y, z apex_radius r2 [open] [texture] end`"},
+    {"disc", "`disc center x, y, z [normal x, y, z] radius r [hole h] [texture] end`"},
+    {"torus",
+     "`torus center x, y, z [rotation rx, ry, rz] major R minor r [texture] end`: in its x–z "
+     "plane"},
+    {"triangle", "`triangle a x, y, z b x, y, z c x, y, z [texture] end`"},
+    {"union", "`union a, b, … end`: one object made of several, each keeping its texture"},
+    {"intersection", "`intersection a, b, … end`: the points inside all the solids"},
+    {"difference",
+     "`difference a, b, … end`: the points inside the solid a and outside the others"},
 };
 
 std::string_view Find(const Entry* begin, const Entry* end, std::string_view name) {

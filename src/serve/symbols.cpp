@@ -69,6 +69,16 @@ std::optional<ObjectKind> BlockKeyword(TokenKind kind) {
       return ObjectKind::kLight;
     case TokenKind::kCamera:
       return ObjectKind::kCamera;
+    case TokenKind::kCylinder:
+      return ObjectKind::kCylinder;
+    case TokenKind::kCone:
+      return ObjectKind::kCone;
+    case TokenKind::kDisc:
+      return ObjectKind::kDisc;
+    case TokenKind::kTorus:
+      return ObjectKind::kTorus;
+    case TokenKind::kTriangle:
+      return ObjectKind::kTriangle;
     default:
       return std::nullopt;
   }
@@ -224,6 +234,9 @@ void IndexBuilder::Step() {
     case TokenKind::kTranslate:
     case TokenKind::kRotate:
     case TokenKind::kScale:
+    case TokenKind::kUnion:
+    case TokenKind::kIntersection:
+    case TokenKind::kDifference:
       stack_.push_back({Open::Kind::kTransform, {}, token.span.begin, -1, paren_, false, {}});
       return;
     case TokenKind::kElse:
@@ -441,6 +454,14 @@ std::string IndexBuilder::InferType(std::size_t begin, std::size_t end,
       case TokenKind::kTranslate:
       case TokenKind::kRotate:
       case TokenKind::kScale:
+      case TokenKind::kCylinder:
+      case TokenKind::kCone:
+      case TokenKind::kDisc:
+      case TokenKind::kTorus:
+      case TokenKind::kTriangle:
+      case TokenKind::kUnion:
+      case TokenKind::kIntersection:
+      case TokenKind::kDifference:
         return "objet";
       case TokenKind::kEqual:
       case TokenKind::kNotEqual:

@@ -11,7 +11,8 @@ const oniguruma = require('vscode-oniguruma');
 
 const CONTROL = ['if', 'then', 'else', 'end', 'proc', 'let', 'put', 'include', 'sphere', 'plane',
                  'box', 'light', 'camera', 'ambient', 'translate', 'rotate', 'scale', 'by', 'and',
-                 'or', 'not', 'for', 'func', 'return'];
+                 'or', 'not', 'for', 'func', 'return', 'cylinder', 'cone', 'disc', 'torus',
+                 'triangle', 'union', 'intersection', 'difference'];
 const CONSTANTS = ['true', 'false', 'pi'];
 const EXTRA = [
   'include "dir/a#b.scn" # a comment after a string',
@@ -22,6 +23,8 @@ const EXTRA = [
   'func aire(flottant r) : flottant return pi * r * r end',
   'for i = 1 to 10 step 2 do let v = [i, 0.5, 1e2] put sphere center v.x, 0, 0 radius 1 end end',
   'let s = "a \\"quoted\\" name" let t = returned + format',
+  'put difference cylinder base 0, 0, 0 apex 0, 1, 0 radius 1 end, torus major 1 minor 0.2 end end',
+  'put union cone open end, disc hole 1 end, triangle a 0, 0, 0 end, intersection discs, cones end end',
 ];
 
 // What each piece of a line is, by this test's own reading of the language.

@@ -7,13 +7,13 @@ endif
 syntax keyword lancerConditional if then else end for return
 syntax keyword lancerStatement let put include
 syntax keyword lancerStatement proc func nextgroup=lancerProcName skipwhite
-syntax keyword lancerObject sphere plane box light camera ambient
-syntax keyword lancerTransform translate rotate scale by
+syntax keyword lancerObject sphere plane box light camera ambient cylinder cone disc torus triangle
+syntax keyword lancerTransform translate rotate scale by union intersection difference
 syntax keyword lancerOperatorWord and or not
 syntax keyword lancerConstant true false pi
 syntax keyword lancerType objet object flottant float entier int booleen bool chaine string vecteur vector
 syntax keyword lancerFunction sin cos tan asin acos atan atan2 sqrt abs min max floor ceil round pow exp log dot cross normalize random noise
-syntax keyword lancerProperty center radius rotation shift length kd ks phong color colour reflect intensity distance angle aperture
+syntax keyword lancerProperty center radius rotation shift length kd ks phong color colour reflect intensity distance angle aperture base apex open base_radius apex_radius normal hole major minor
 syntax match lancerProcName '\h\w*' contained
 syntax match lancerNumber '\<\d\+\>'
 syntax match lancerFloat '\<\d\+\.\d*\([eE][-+]\=\d\+\)\=\|\.\d\+\([eE][-+]\=\d\+\)\=\|\<\d\+[eE][-+]\=\d\+'
