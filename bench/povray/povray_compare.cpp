@@ -6,6 +6,10 @@
 //   refract-1.0  a transparent sphere (rgbf, ior 1.0) in front of a checker wall
 //   refract-1.5  the same with ior 1.5
 //   shadow       a transparent red sphere casting a tinted shadow on a floor
+//   cylinder, cone, disc, torus, triangle
+//                two of each (capped and open, with and without a hole), turned and scaled
+//   csg-difference, csg-intersection
+//                a box, a sphere and a cylinder, turned and scaled, as one CSG node
 //
 //   povray_compare [depth] [work_folder] [case]
 //
@@ -22,9 +26,11 @@
 #include <functional>
 #include <numbers>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "geometry/rotation.h"
+#include "geometry/similarity.h"
 #include "render/image_io.h"
 #include "render/renderer.h"
 
@@ -140,6 +146,92 @@ scene::Scene ShadowScene() {
   return s;
 }
 
+// Turned by `angles`, scaled by `factor` about the origin, then moved to `to` (the language's
+// rotate, scale and translate, in that order).
+template <class Shape>
+Shape Turned(const Shape& shape, const Vec3& angles, double factor, const Vec3& to) {
+  using shapes::Transformed;
+  const Similarity by = Similarity::Translation(to).After(
+      Similarity::Scaling(factor).After(Similarity::Rotation(RotationXYZ(angles))));
+  return Transformed(shape, by);
+}
+
+// A floor, a grey ambient, a light from the upper left and materials 0 (floor), 1, 2, 3.
+scene::Scene ShapesBase() {
+  scene::Scene s;
+  s.ambient = {0.2, 0.2, 0.2};
+  s.camera.position = {0, 2, -4};
+  s.camera.look_at = {0, 0, 5};
+  s.materials = {
+      MakeMaterial({0.8, 0.8, 0.8}, 0.8, 0, 1, 0), MakeMaterial({1, 0.4, 0.2}, 0.7, 0.5, 30, 0),
+      MakeMaterial({0.2, 0.6, 1}, 0.8, 0.3, 10, 0), MakeMaterial({0.4, 0.9, 0.3}, 0.7, 0.4, 20, 0)};
+  s.planes = {{{0, 1, 0}, -1.5, 0}};
+  s.lights = {{Normalize({-1, -2, 1}), {0.9, 0.9, 0.9}}};
+  return s;
+}
+
+scene::Scene CylinderScene() {
+  scene::Scene s = ShapesBase();
+  s.cylinders = {Turned(shapes::Cylinder{{0, -0.5, 0}, {0, 0.5, 0}, 0.6, false, 1}, {0.4, 0.3, 0.5},
+                        1.5, {-1.4, 0, 5}),
+                 Turned(shapes::Cylinder{{0, -0.5, 0}, {0, 0.5, 0}, 0.5, true, 2}, {-0.9, 0.2, 0},
+                        1.2, {1.4, 0, 5})};
+  return s;
+}
+
+scene::Scene ConeScene() {
+  scene::Scene s = ShapesBase();
+  s.cones = {Turned(shapes::Cone{{0, -0.5, 0}, 0.7, {0, 0.6, 0}, 0.3, false, 1}, {0.3, 0.2, -0.6},
+                    1.4, {-1.4, 0, 5}),
+             Turned(shapes::Cone{{0, -0.6, 0}, 0.6, {0, 0.7, 0}, 0, true, 2}, {-0.5, 0.4, 0.2}, 1.3,
+                    {1.4, 0, 5})};
+  return s;
+}
+
+scene::Scene DiscScene() {
+  scene::Scene s = ShapesBase();
+  s.discs = {
+      Turned(shapes::Disc{{0, 0, 0}, {0, 1, 0}, 1, 0.4, 1}, {-1.1, 0.3, 0.2}, 1.5, {-1.2, 0, 5}),
+      Turned(shapes::Disc{{0, 0, 0}, {0, 0, -1}, 0.8, 0, 2}, {0.2, -0.5, 0}, 1.2, {1.5, 0.2, 6})};
+  return s;
+}
+
+scene::Scene TorusScene() {
+  scene::Scene s = ShapesBase();
+  s.tori = {Turned(shapes::Torus{{0, 0, 0}, Mat3::Identity(), 1, 0.3, 1}, {-0.9, 0.3, 0.2}, 1.3,
+                   {-1.2, 0, 5}),
+            Turned(shapes::Torus{{0, 0, 0}, RotationXYZ({0.3, 0, 0}), 0.6, 0.25, 2},
+                   {0.2, 0.5, 1.2}, 1.5, {1.5, 0, 5.5})};
+  return s;
+}
+
+scene::Scene TriangleScene() {
+  scene::Scene s = ShapesBase();
+  s.triangles = {Turned(shapes::Triangle{{-1, -0.8, 0}, {1, -0.6, 0.2}, {0, 1, -0.1}, 1},
+                        {0.2, 0.6, 0.1}, 1.4, {-1.2, 0, 5}),
+                 Turned(shapes::Triangle{{-0.5, 0, 0}, {0.8, 0.1, 0.3}, {0.1, 0.1, 1}, 2},
+                        {-0.3, 0.2, 0.9}, 1.6, {1.3, -0.3, 5})};
+  return s;
+}
+
+// A box, a sphere and a cylinder (materials 1, 2, 3), turned and scaled, as the operands of
+// one CSG node.
+scene::Scene CsgScene(shapes::CsgOperation operation) {
+  scene::Scene s = ShapesBase();
+  const Vec3 turn{0.4, 0.6, 0.1}, at{0, 0, 5};
+  shapes::ShapeSet& parts = s.csg_parts.shapes;
+  parts.boxes = {
+      Turned(shapes::Box{{0, 0, 0}, {1.6, 1.6, 1.6}, Mat3::Identity(), 1}, turn, 1.2, at)};
+  parts.spheres = {Turned(shapes::Sphere{{0.3, 0.3, -0.3}, 1.05, 2}, turn, 1.2, at)};
+  parts.cylinders = {
+      Turned(shapes::Cylinder{{-1.2, 0, 0}, {1.2, 0, 0}, 0.45, false, 3}, turn, 1.2, at)};
+  s.csg_parts.operands = {{shapes::ShapeKind::kBox, 0},
+                          {shapes::ShapeKind::kSphere, 0},
+                          {shapes::ShapeKind::kCylinder, 0}};
+  s.csgs = {{operation, 0, 3, shapes::CsgBounds(s.csg_parts, operation, 0, 3)}};
+  return s;
+}
+
 std::string Format(const char* format, auto... values) {
   char buffer[1024];
   std::snprintf(buffer, sizeof buffer, format, values...);
@@ -185,6 +277,71 @@ void WriteLight(std::ofstream& pov, const scene::Light& l) {
   pov << " }\n";
 }
 
+std::string Vector(const Vec3& v) { return Format("<%.17g,%.17g,%.17g>", v.x, v.y, v.z); }
+
+// POV-Ray's matrix acts on row vectors: its rows are our columns, then the translation.
+std::string Matrix(const Mat3& m, const Vec3& at) {
+  return Format(
+      " matrix <%.17g,%.17g,%.17g, %.17g,%.17g,%.17g, %.17g,%.17g,%.17g, %.17g,%.17g,%.17g>",
+      m.m[0][0], m.m[1][0], m.m[2][0], m.m[0][1], m.m[1][1], m.m[2][1], m.m[0][2], m.m[1][2],
+      m.m[2][2], at.x, at.y, at.z);
+}
+
+std::string Sdl(const scene::Scene& s, const scene::Sphere& sp) {
+  return "sphere { " + Vector(sp.center) + Format(", %.17g ", sp.radius) +
+         Texture(s, s.materials[sp.material]) + " }";
+}
+
+std::string Sdl(const scene::Scene& s, const scene::Box& b) {
+  return "box { " + Vector(b.lengths * -0.5) + ", " + Vector(b.lengths * 0.5) + " " +
+         Texture(s, s.materials[b.material]) + Matrix(b.orientation, b.center) + " }";
+}
+
+std::string Sdl(const scene::Scene& s, const scene::Plane& p) {
+  return "plane { " + Vector(p.normal) + Format(", %.17g ", p.shift) +
+         Texture(s, s.materials[p.material]) + " }";
+}
+
+std::string Sdl(const scene::Scene& s, const scene::Cylinder& c) {
+  return "cylinder { " + Vector(c.base) + ", " + Vector(c.apex) + Format(", %.17g ", c.radius) +
+         (c.open ? "open " : "") + Texture(s, s.materials[c.material]) + " }";
+}
+
+std::string Sdl(const scene::Scene& s, const scene::Cone& c) {
+  return "cone { " + Vector(c.base) + Format(", %.17g, ", c.base_radius) + Vector(c.apex) +
+         Format(", %.17g ", c.apex_radius) + (c.open ? "open " : "") +
+         Texture(s, s.materials[c.material]) + " }";
+}
+
+std::string Sdl(const scene::Scene& s, const scene::Disc& d) {
+  return "disc { " + Vector(d.center) + ", " + Vector(d.normal) +
+         Format(", %.17g, %.17g ", d.radius, d.hole) + Texture(s, s.materials[d.material]) + " }";
+}
+
+std::string Sdl(const scene::Scene& s, const scene::Torus& t) {
+  return Format("torus { %.17g, %.17g ", t.major, t.minor) + Texture(s, s.materials[t.material]) +
+         Matrix(t.orientation, t.center) + " }";
+}
+
+std::string Sdl(const scene::Scene& s, const scene::Triangle& t) {
+  return "triangle { " + Vector(t.a) + ", " + Vector(t.b) + ", " + Vector(t.c) + " " +
+         Texture(s, s.materials[t.material]) + " }";
+}
+
+// A CSG node and its operands; a union inside a node is POV-Ray's merge (no inner surfaces),
+// as Lancer's.
+std::string Sdl(const scene::Scene& s, const shapes::Csg& node) {
+  static constexpr const char* kNames[] = {"merge", "intersection", "difference"};
+  std::string out = std::string(kNames[static_cast<int>(node.operation)]) + " {\n";
+  for (std::uint32_t i = 0; i < node.count; ++i) {
+    shapes::Visit(s.csg_parts.shapes, s.csg_parts.operands[node.first + i], [&](const auto& shape) {
+      if constexpr (!std::is_same_v<std::decay_t<decltype(shape)>, shapes::Instance>)
+        out += "  " + Sdl(s, shape) + "\n";
+    });
+  }
+  return out + "}";
+}
+
 void WritePov(const scene::Scene& s, int width, int height, int depth, const std::string& path) {
   std::ofstream pov(path);
   pov << Format(
@@ -200,27 +357,15 @@ void WritePov(const scene::Scene& s, int width, int height, int depth, const std
       c.position.x, c.position.y, c.position.z, width, height, c.angle * 180 / std::numbers::pi,
       c.up.x, c.up.y, c.up.z, c.look_at.x, c.look_at.y, c.look_at.z);
   for (const scene::Light& l : s.lights) WriteLight(pov, l);
-  for (const scene::Sphere& sp : s.spheres)
-    pov << Format("sphere { <%.17g,%.17g,%.17g>, %.17g ", sp.center.x, sp.center.y, sp.center.z,
-                  sp.radius)
-        << Texture(s, s.materials[sp.material]) << " }\n";
-  for (const scene::Box& b : s.boxes) {
-    // POV-Ray's matrix acts on row vectors: its rows are our columns.
-    const Mat3& m = b.orientation;
-    pov << Format("box { <%.17g,%.17g,%.17g>, <%.17g,%.17g,%.17g> ", -b.lengths.x / 2,
-                  -b.lengths.y / 2, -b.lengths.z / 2, b.lengths.x / 2, b.lengths.y / 2,
-                  b.lengths.z / 2)
-        << Texture(s, s.materials[b.material])
-        << Format(
-               " matrix <%.17g,%.17g,%.17g, %.17g,%.17g,%.17g, %.17g,%.17g,%.17g, "
-               "%.17g,%.17g,%.17g> }\n",
-               m.m[0][0], m.m[1][0], m.m[2][0], m.m[0][1], m.m[1][1], m.m[2][1], m.m[0][2],
-               m.m[1][2], m.m[2][2], b.center.x, b.center.y, b.center.z);
-  }
-  for (const scene::Plane& p : s.planes)
-    pov << Format("plane { <%.17g,%.17g,%.17g>, %.17g ", p.normal.x, p.normal.y, p.normal.z,
-                  p.shift)
-        << Texture(s, s.materials[p.material]) << " }\n";
+  for (const auto& sp : s.spheres) pov << Sdl(s, sp) << "\n";
+  for (const auto& b : s.boxes) pov << Sdl(s, b) << "\n";
+  for (const auto& p : s.planes) pov << Sdl(s, p) << "\n";
+  for (const auto& c : s.cylinders) pov << Sdl(s, c) << "\n";
+  for (const auto& c : s.cones) pov << Sdl(s, c) << "\n";
+  for (const auto& d : s.discs) pov << Sdl(s, d) << "\n";
+  for (const auto& t : s.tori) pov << Sdl(s, t) << "\n";
+  for (const auto& t : s.triangles) pov << Sdl(s, t) << "\n";
+  for (const auto& node : s.csgs) pov << Sdl(s, node) << "\n";
 }
 
 // Renders one case with both and prints its line; false when POV-Ray fails.
@@ -278,7 +423,14 @@ int main(int argc, char** argv) {
       {"checker", CheckerScene},
       {"refract-1.0", [] { return RefractScene(1.0); }},
       {"refract-1.5", [] { return RefractScene(1.5); }},
-      {"shadow", ShadowScene}};
+      {"shadow", ShadowScene},
+      {"cylinder", CylinderScene},
+      {"cone", ConeScene},
+      {"disc", DiscScene},
+      {"torus", TorusScene},
+      {"triangle", TriangleScene},
+      {"csg-difference", [] { return CsgScene(shapes::CsgOperation::kDifference); }},
+      {"csg-intersection", [] { return CsgScene(shapes::CsgOperation::kIntersection); }}};
   bool ok = true;
   for (const auto& [name, make] : cases) {
     if (only != nullptr && std::strcmp(only, name) != 0) continue;
