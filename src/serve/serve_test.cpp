@@ -4,6 +4,7 @@
 
 #include <sstream>
 
+#include "serve/language_help.h"
 #include "serve/lsp_server.h"
 #include "serve/symbols.h"
 #include "serve/text_position.h"
@@ -76,6 +77,32 @@ TEST(SymbolIndex, InfersTheTypeOfALet) {
   EXPECT_EQ(types["d"], "flottant");
   EXPECT_EQ(types["e"], "booleen");
   EXPECT_EQ(types["f"], "objet");
+}
+
+// The new shapes are blocks (their properties complete there) and, with the CSG operations,
+// objects; a CSG's 'end' closes it and not the enclosing block.
+TEST(SymbolIndex, KnowsTheShapesAndCsg) {
+  const std::string text =
+      "let t = torus center 0,0,5 major 1 minor 0.2 end\n"
+      "let d = difference cylinder base 0,0,0 apex 0,1,0 radius 1 end, t end\n"
+      "let n = 2\n";
+  const SymbolIndex index = SymbolIndex::Build(text);
+  std::map<std::string, std::string> types;
+  for (const Definition& d : index.definitions()) types[d.name] = d.type;
+  EXPECT_EQ(types["t"], "objet");
+  EXPECT_EQ(types["d"], "objet");
+  EXPECT_EQ(types["n"], "entier");
+  EXPECT_EQ(index.BlockAt(static_cast<std::uint32_t>(text.find("major"))),
+            lang::ObjectKind::kTorus);
+  EXPECT_EQ(index.BlockAt(static_cast<std::uint32_t>(text.find("apex"))),
+            lang::ObjectKind::kCylinder);
+  EXPECT_EQ(index.BlockAt(static_cast<std::uint32_t>(text.find("let n"))), std::nullopt);
+  EXPECT_NE(index.Resolve("t", static_cast<std::uint32_t>(text.find("t end"))), nullptr);
+  // Hovers: the keywords' syntax, the properties' meaning in their block.
+  EXPECT_NE(KeywordHover("difference").find("`difference a, b, … end`"), std::string::npos);
+  EXPECT_NE(KeywordHover("torus").find("major R minor r"), std::string::npos);
+  EXPECT_NE(PropertyHover(lang::ObjectKind::kDisc, "hole").find("disc property: 1 value, optional"),
+            std::string::npos);
 }
 
 // A scripted client: frames the requests, runs the server over them, reads back every message.
