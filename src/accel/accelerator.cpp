@@ -267,6 +267,12 @@ void Accelerator::Complete(const Candidate& c, const Ray& ray, Hit* hit) const {
     hit->material = shapes_->spheres[hit->index].material;
     return;
   }
+  if (c.kind == ShapeKind::kPlane) {
+    const shapes::Plane& plane = shapes_->planes[c.index];
+    hit->normal = plane.normal;
+    hit->material = plane.material;
+    return;
+  }
   shapes::Visit(*shapes_, {c.kind, c.index}, [&](const auto& shape) {
     using T = std::decay_t<decltype(shape)>;
     if constexpr (std::is_same_v<T, shapes::Csg>) {
@@ -302,6 +308,18 @@ bool Accelerator::Intersect(const Ray& ray, double t_min, double t_max, Hit* hit
   // Unbounded shapes first: a floor hit bounds the walks below, which then skip what lies
   // beyond it.
   for (const shapes::ShapeRef ref : unbounded_) {
+    if (ref.kind == ShapeKind::kPlane) {
+      // The seed's floors and walls: tested here, without the generic leaf's dispatch.
+      const double t = shapes::Intersect(shapes_->planes[ref.index], ray, t_min, closest);
+      if (t < closest) {
+        closest = t;
+        best.t = t;
+        best.kind = ShapeKind::kPlane;
+        best.index = ref.index;
+        found = true;
+      }
+      continue;
+    }
     Candidate candidate;
     if (IntersectLeaf(ref, ray, t_min, closest, &candidate) && candidate.t < closest) {
       best = candidate;
@@ -335,7 +353,7 @@ bool Accelerator::Intersect(const Ray& ray, double t_min, double t_max, Hit* hit
                      });
   }
   TriangleHit triangle;
-  if (triangles_.Intersect(ray, t_min, closest, &triangle)) {
+  if (!triangles_.empty() && triangles_.Intersect(ray, t_min, closest, &triangle)) {
     closest = triangle.t;
     best.t = triangle.t;
     best.kind = ShapeKind::kTriangle;
@@ -366,6 +384,10 @@ bool Accelerator::Intersect(const Ray& ray, double t_min, double t_max, Hit* hit
 bool Accelerator::Occluded(const Ray& ray, double t_min, double t_max) const {
   if (shapes_ == nullptr) return false;
   for (const shapes::ShapeRef ref : unbounded_) {
+    if (ref.kind == ShapeKind::kPlane) {
+      if (shapes::Intersect(shapes_->planes[ref.index], ray, t_min, t_max) != kNoHit) return true;
+      continue;
+    }
     Candidate candidate;
     if (IntersectLeaf(ref, ray, t_min, t_max, &candidate)) return true;
   }
@@ -390,7 +412,7 @@ bool Accelerator::Occluded(const Ray& ray, double t_min, double t_max) const {
                      }))
       return true;
   }
-  if (triangles_.Occluded(ray, t_min, t_max)) return true;
+  if (!triangles_.empty() && triangles_.Occluded(ray, t_min, t_max)) return true;
   return !generic_.empty() &&
          TraverseAny(generic_bvh_.nodes.data(), traversal, t_min_float, t_max_float,
                      [&](std::uint32_t first, std::uint32_t count) {
