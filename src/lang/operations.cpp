@@ -694,6 +694,11 @@ namespace {
 // with some width.
 std::optional<PropertyError> CheckShape(ObjectKind kind,
                                         std::span<const PropertyValues> properties) {
+  // The seed's shapes have nothing of this kind to check (and are built once, not twice).
+  if (kind != ObjectKind::kCylinder && kind != ObjectKind::kCone && kind != ObjectKind::kDisc &&
+      kind != ObjectKind::kTriangle) {
+    return std::nullopt;
+  }
   const Object object = BuildObject(kind, properties);
   if (const auto* c = std::get_if<scene::Cylinder>(&object.shape)) {
     if (c->base == c->apex)
@@ -748,23 +753,31 @@ Span PropertySpan(const ObjectExpr& object, Symbol name) {
   return object.keyword_span;
 }
 
-Object BuildObject(ObjectKind kind, std::span<const PropertyValues> properties) {
-  Object object;
-  if (kind == ObjectKind::kLight) {
-    object.shape = BuildLight(properties);
-    return object;
+namespace {
+
+bool IsNewShape(ObjectKind kind) {
+  switch (kind) {
+    case ObjectKind::kCylinder:
+    case ObjectKind::kCone:
+    case ObjectKind::kDisc:
+    case ObjectKind::kTorus:
+    case ObjectKind::kTriangle:
+      return true;
+    default:
+      return false;
   }
-  object.material = BuildMaterial(properties);
-  Vec3 center, rotation, lengths{1, 1, 1}, base, apex{0, 1, 0}, normal{0, 1, 0};
+}
+
+// The shapes added after the seed's, from their properties (checked), with their defaults.
+decltype(Object::shape) BuildNewShape(ObjectKind kind, std::span<const PropertyValues> properties) {
+  Vec3 center, rotation, base, apex{0, 1, 0}, normal{0, 1, 0};
   Vec3 corners[3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
-  double radius = 1, shift = 0, base_radius = 1, apex_radius = 0, hole = 0, major = 1, minor = 0.25;
+  double radius = 1, base_radius = 1, apex_radius = 0, hole = 0, major = 1, minor = 0.25;
   bool open = false;
   for (const PropertyValues& p : properties) {
     if (p.name == kSymCenter) center = ToVec3(p);
     if (p.name == kSymRotation) rotation = ToVec3(p);
-    if (p.name == kSymLength) lengths = ToVec3(p);
     if (p.name == kSymRadius) radius = p.values[0];
-    if (p.name == kSymShift) shift = p.values[0];
     if (p.name == kSymBase) base = ToVec3(p);
     if (p.name == kSymApex) apex = ToVec3(p);
     if (p.name == kSymNormal) normal = ToVec3(p);
@@ -780,24 +793,41 @@ Object BuildObject(ObjectKind kind, std::span<const PropertyValues> properties) 
   }
   switch (kind) {
     case ObjectKind::kCylinder:
-      object.shape = scene::Cylinder{base, apex, radius, open, 0};
-      return object;
+      return scene::Cylinder{base, apex, radius, open, 0};
     case ObjectKind::kCone:
-      object.shape = scene::Cone{base, base_radius, apex, apex_radius, open, 0};
-      return object;
+      return scene::Cone{base, base_radius, apex, apex_radius, open, 0};
     case ObjectKind::kDisc: {
       const double length = Length(normal);
-      object.shape = scene::Disc{center, length > 0 ? normal / length : normal, radius, hole, 0};
-      return object;
+      return scene::Disc{center, length > 0 ? normal / length : normal, radius, hole, 0};
     }
     case ObjectKind::kTorus:
-      object.shape = scene::Torus{center, RotationXYZ(rotation), major, minor, 0};
-      return object;
-    case ObjectKind::kTriangle:
-      object.shape = scene::Triangle{corners[0], corners[1], corners[2], 0};
-      return object;
+      return scene::Torus{center, RotationXYZ(rotation), major, minor, 0};
     default:
-      break;
+      return scene::Triangle{corners[0], corners[1], corners[2], 0};
+  }
+}
+
+}  // namespace
+
+Object BuildObject(ObjectKind kind, std::span<const PropertyValues> properties) {
+  Object object;
+  if (kind == ObjectKind::kLight) {
+    object.shape = BuildLight(properties);
+    return object;
+  }
+  object.material = BuildMaterial(properties);
+  if (IsNewShape(kind)) {
+    object.shape = BuildNewShape(kind, properties);
+    return object;
+  }
+  Vec3 center, rotation, lengths{1, 1, 1};
+  double radius = 1, shift = 0;
+  for (const PropertyValues& p : properties) {
+    if (p.name == kSymCenter) center = ToVec3(p);
+    if (p.name == kSymRotation) rotation = ToVec3(p);
+    if (p.name == kSymLength) lengths = ToVec3(p);
+    if (p.name == kSymRadius) radius = p.values[0];
+    if (p.name == kSymShift) shift = p.values[0];
   }
   switch (kind) {
     case ObjectKind::kSphere:
