@@ -68,10 +68,15 @@ TEST(Formatter, EveryObjectKeywordOfTheParserIndentsItsBlock) {
     const TokenKind kind = KeywordKind(word);
     if (kind == TokenKind::kIdentifier) continue;
     EXPECT_TRUE(IsBlockOpener(kind)) << word;
-    const std::string text = std::string("put ") + word + "\ncolor 1, 2, 3\nend\n";
+    // A CSG operation's block holds its operands, a shape's its properties.
+    const std::string_view w = word;
+    const std::string body = w == "union" || w == "intersection" || w == "difference"
+                                 ? "sphere center 0, 0, 5 radius 1 end"
+                                 : "color 1, 2, 3";
+    const std::string text = std::string("put ") + word + "\n" + body + "\nend\n";
     const FormatResult result = FormatScene(text);
     ASSERT_TRUE(result.ok) << word;
-    EXPECT_EQ(result.text, std::string("put ") + word + "\n  color 1, 2, 3\nend\n");
+    EXPECT_EQ(result.text, std::string("put ") + word + "\n  " + body + "\nend\n");
     ++objects;
   }
   EXPECT_GE(objects, 4);
