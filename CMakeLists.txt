@@ -36,6 +36,8 @@ endif()
 find_package(Threads REQUIRED)
 find_package(PNG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# Debian's libtinyobjloader-dev ships a CMake config (and a pkg-config file); float build.
+find_package(tinyobjloader CONFIG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 include(CTest)
@@ -64,7 +66,7 @@ endfunction()
 lancer_library(base Threads::Threads)
 lancer_library(geometry)
 lancer_library(scene lancer_shapes lancer_geometry)
-lancer_library(lang lancer_base lancer_scene PNG::PNG)
+lancer_library(lang lancer_base lancer_scene PNG::PNG tinyobjloader::tinyobjloader)
 # The standard library of scenes (include "colors.scn"): found next to an installed binary,
 # else in the source tree (a binary of the build tree).
 include(GNUInstallDirs)
