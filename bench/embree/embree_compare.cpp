@@ -1,12 +1,19 @@
-// Primary-ray throughput of Lancer's BVH against Embree 3 on the same spheres and rays.
+// Primary-ray throughput of Lancer's BVH against Embree 3 on the same spheres and rays, then
+// on the same triangle mesh.
 //
-//   embree_compare [--quick]
+//   embree_compare [--quick] [--mesh-only] [--obj FILE]
 //
 // For N = 10^3, 10^5, 10^6 spheres on a regular grid filling the view, traces the 800x600
 // pixel-centre primary rays (closest hit) through lancer::accel::Accelerator::Intersect and
 // through rtcIntersect1 on an RTC_GEOMETRY_TYPE_SPHERE_POINT geometry, with 1 and 2 threads,
 // and prints build times, Mrays/s and the ratio Lancer / Embree. Each figure is the best of
 // several passes. Hits are cross-checked (same sphere for every ray).
+//
+// Then the mesh (CompareMesh): a geodesic sphere of 1,003,520 triangles is written as an OBJ
+// file (FILE, default /tmp/lancer_icosphere_224.obj), read back by Lancer's OBJ reader
+// (tinyobjloader; timed against reading the file's bytes), put once as a mesh instance filling
+// the view, and traced with the same rays as an RTC_GEOMETRY_TYPE_TRIANGLE geometry of the same
+// float corners. Hits are cross-checked by distance.
 #include <embree3/rtcore.h>
 
 #include <algorithm>
@@ -14,6 +21,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -21,6 +32,8 @@
 #include "accel/accelerator.h"
 #include "base/parallel.h"
 #include "base/timer.h"
+#include "lang/obj_file.h"
+#include "mesh/icosphere.h"
 #include "render/camera.h"
 
 namespace {
@@ -81,12 +94,28 @@ double BestMrays(int threads, std::size_t ray_count, int passes, Trace&& trace) 
   return ray_count / best / 1e6;
 }
 
+void CompareSpheres(const std::vector<Ray>& rays, int passes);
+bool CompareMesh(const std::vector<Ray>& rays, int passes, const std::string& obj);
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
+  bool quick = false, mesh_only = false;
+  std::string obj = "/tmp/lancer_icosphere_224.obj";
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--quick") == 0) quick = true;
+    if (std::strcmp(argv[i], "--mesh-only") == 0) mesh_only = true;
+    if (std::strcmp(argv[i], "--obj") == 0 && i + 1 < argc) obj = argv[++i];
+  }
   const int passes = quick ? 2 : 7;
   const std::vector<Ray> rays = PrimaryRays();
+  if (!mesh_only) CompareSpheres(rays, passes);
+  return CompareMesh(rays, passes, obj) ? 0 : 1;
+}
+
+namespace {
+
+void CompareSpheres(const std::vector<Ray>& rays, int passes) {
   std::printf("%zu primary rays (%dx%d), best of %d passes\n\n", rays.size(), kWidth, kHeight,
               passes);
   std::printf("%9s %7s %12s %12s %12s %12s %7s %9s\n", "spheres", "threads", "lancer_build",
@@ -165,5 +194,146 @@ int main(int argc, char** argv) {
       rtcReleaseDevice(device);
     }
   }
-  return 0;
 }
+
+}  // namespace
+
+namespace {
+
+// Seconds to read the file's bytes (the baseline of the OBJ load time).
+double ReadBytesSeconds(const std::string& path) {
+  Stopwatch watch;
+  std::FILE* file = std::fopen(path.c_str(), "rb");
+  if (file == nullptr) return 0;
+  std::vector<char> buffer(1 << 20);
+  std::size_t total = 0;
+  for (std::size_t got; (got = std::fread(buffer.data(), 1, buffer.size(), file)) > 0;)
+    total += got;
+  std::fclose(file);
+  return total > 0 ? watch.Seconds() : 0;
+}
+
+// An Embree scene of the mesh's triangles (the same float corners), built on `threads`.
+RTCScene EmbreeMesh(RTCDevice device, const lancer::shapes::Mesh& mesh) {
+  RTCScene scene = rtcNewScene(device);
+  RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  const std::size_t vertex_count = mesh.positions.size() / 3;
+  auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
+      geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), vertex_count));
+  std::copy(mesh.positions.begin(), mesh.positions.end(), vertices);
+  auto* indices = static_cast<unsigned*>(
+      rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                              3 * sizeof(unsigned), mesh.TriangleCount()));
+  std::copy(mesh.indices.begin(), mesh.indices.end(), indices);
+  rtcCommitGeometry(geometry);
+  rtcAttachGeometry(scene, geometry);
+  rtcReleaseGeometry(geometry);
+  return scene;
+}
+
+// The distance along `ray` (in the mesh's frame: the instance moved by `offset`) to the first
+// triangle Embree finds, or infinity.
+float EmbreeDistance(RTCScene scene, const Ray& ray, const Vec3& offset) {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRayHit rayhit;
+  rayhit.ray.org_x = static_cast<float>(ray.origin.x - offset.x);
+  rayhit.ray.org_y = static_cast<float>(ray.origin.y - offset.y);
+  rayhit.ray.org_z = static_cast<float>(ray.origin.z - offset.z);
+  rayhit.ray.dir_x = static_cast<float>(ray.direction.x);
+  rayhit.ray.dir_y = static_cast<float>(ray.direction.y);
+  rayhit.ray.dir_z = static_cast<float>(ray.direction.z);
+  rayhit.ray.tnear = 0;
+  rayhit.ray.tfar = std::numeric_limits<float>::infinity();
+  rayhit.ray.time = 0;
+  rayhit.ray.mask = ~0u;
+  rayhit.ray.id = 0;
+  rayhit.ray.flags = 0;
+  rayhit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rayhit.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(scene, &context, &rayhit);
+  return rayhit.hit.geomID == RTC_INVALID_GEOMETRY_ID ? std::numeric_limits<float>::infinity()
+                                                      : rayhit.ray.tfar;
+}
+
+bool CompareMesh(const std::vector<Ray>& rays, int passes, const std::string& obj) {
+  constexpr int kFrequency = 224;  // 20 * 224^2 = 1,003,520 triangles
+  if (!lancer::bench::WriteObj(lancer::bench::MakeIcosphere(kFrequency), obj)) {
+    std::fprintf(stderr, "cannot write %s\n", obj.c_str());
+    return false;
+  }
+  double load_seconds = 1e30, bytes_seconds = 1e30;
+  std::shared_ptr<const lancer::shapes::Mesh> mesh;
+  for (int run = 0; run < std::max(1, passes / 2); ++run) {
+    bytes_seconds = std::min(bytes_seconds, ReadBytesSeconds(obj));
+    Stopwatch load;
+    lancer::lang::ObjResult result = lancer::lang::ReadObjMesh(obj, false);
+    load_seconds = std::min(load_seconds, load.Seconds());
+    if (!result.mesh) {
+      std::fprintf(stderr, "cannot read %s: %s\n", obj.c_str(), result.error.c_str());
+      return false;
+    }
+    mesh = std::make_shared<const lancer::shapes::Mesh>(std::move(*result.mesh));
+  }
+  std::printf(
+      "\nmesh: %zu triangles, %zu vertices, closed %s; OBJ %.1f MB read in %.3f s (its "
+      "bytes alone: %.3f s, %.1fx)\n\n",
+      mesh->TriangleCount(), mesh->positions.size() / 3, mesh->closed ? "yes" : "no",
+      static_cast<double>(std::filesystem::file_size(obj)) / 1e6, load_seconds, bytes_seconds,
+      load_seconds / bytes_seconds);
+  std::printf("%9s %7s %12s %12s %12s %12s %7s %9s\n", "triangles", "threads", "lancer_build",
+              "embree_build", "lancer_Mr/s", "embree_Mr/s", "ratio", "mismatch");
+  const Vec3 offset{0, 0, 2.2};  // the sphere fills the 0.8 rad view
+  lancer::shapes::ShapeSet shape_set;
+  shape_set.instances.push_back({0, lancer::Similarity::Translation(offset), false, 0});
+  const std::vector<std::shared_ptr<const lancer::shapes::Mesh>> meshes = {mesh};
+  for (int threads : {1, 2}) {
+    double lancer_build_seconds = 1e30, embree_build_seconds = 1e30;
+    std::optional<Accelerator> accelerator;
+    for (int run = 0; run < std::max(1, passes / 2); ++run) {
+      accelerator.reset();
+      Stopwatch build;
+      accelerator.emplace(shape_set, lancer::shapes::CsgParts{}, meshes,
+                          lancer::accel::BuildOptions{.max_leaf_size = 4, .threads = threads});
+      lancer_build_seconds = std::min(lancer_build_seconds, build.Seconds());
+    }
+    const std::string config = "threads=" + std::to_string(threads);
+    RTCDevice device = rtcNewDevice(config.c_str());
+    RTCScene scene = nullptr;
+    for (int run = 0; run < std::max(1, passes / 2); ++run) {
+      if (scene != nullptr) rtcReleaseScene(scene);
+      scene = EmbreeMesh(device, *mesh);
+      Stopwatch build;
+      rtcCommitScene(scene);
+      embree_build_seconds = std::min(embree_build_seconds, build.Seconds());
+    }
+    std::vector<float> lancer_t(rays.size()), embree_t(rays.size());
+    const double lancer_mrays =
+        BestMrays(threads, rays.size(), passes, [&](std::size_t first, std::size_t last) {
+          for (std::size_t r = first; r < last; ++r) {
+            lancer::accel::Hit hit;
+            lancer_t[r] = accelerator->Intersect(rays[r], 0, lancer::kNoHit, &hit)
+                              ? static_cast<float>(hit.t)
+                              : std::numeric_limits<float>::infinity();
+          }
+        });
+    const double embree_mrays =
+        BestMrays(threads, rays.size(), passes, [&](std::size_t first, std::size_t last) {
+          for (std::size_t r = first; r < last; ++r)
+            embree_t[r] = EmbreeDistance(scene, rays[r], offset);
+        });
+    std::size_t mismatches = 0;
+    for (std::size_t r = 0; r < rays.size(); ++r)
+      mismatches += !(lancer_t[r] == embree_t[r] ||
+                      std::abs(lancer_t[r] - embree_t[r]) <= 1e-4f * embree_t[r]);
+    std::printf("%9zu %7d %11.3fs %11.3fs %12.2f %12.2f %7.2f %9zu\n", mesh->TriangleCount(),
+                threads, lancer_build_seconds, embree_build_seconds, lancer_mrays, embree_mrays,
+                lancer_mrays / embree_mrays, mismatches);
+    std::fflush(stdout);
+    rtcReleaseScene(scene);
+    rtcReleaseDevice(device);
+  }
+  return true;
+}
+
+}  // namespace

@@ -10,6 +10,10 @@
 //                two of each (capped and open, with and without a hole), turned and scaled
 //   csg-difference, csg-intersection
 //                a box, a sphere and a cylinder, turned and scaled, as one CSG node
+//   mesh         a geodesic sphere of 2880 flat triangles (an OBJ file written here and read
+//                by Lancer's OBJ reader), turned, scaled and moved, on a floor; POV-Ray gets
+//                the same float corners, moved into place, as a mesh { triangle … }
+//   mesh-smooth  the same with vertex normals (computed by Lancer): smooth_triangle
 //
 //   povray_compare [depth] [work_folder] [case]
 //
@@ -24,6 +28,7 @@
 #include <cstring>
 #include <fstream>
 #include <functional>
+#include <memory>
 #include <numbers>
 #include <string>
 #include <type_traits>
@@ -31,6 +36,8 @@
 
 #include "geometry/rotation.h"
 #include "geometry/similarity.h"
+#include "lang/obj_file.h"
+#include "mesh/icosphere.h"
 #include "render/image_io.h"
 #include "render/renderer.h"
 
@@ -232,6 +239,28 @@ scene::Scene CsgScene(shapes::CsgOperation operation) {
   return s;
 }
 
+// The icosphere of 20 * 12^2 triangles, written as OBJ into `folder` and read back.
+scene::Scene MeshScene(const std::string& folder, bool smooth) {
+  scene::Scene s;
+  s.ambient = {0.2, 0.2, 0.2};
+  s.camera.position = {0, 1.2, -1};
+  s.camera.look_at = {0, 0, 5};
+  s.materials = {MakeMaterial({0.9, 0.9, 0.9}, 0.8, 0, 1, 0),
+                 MakeMaterial({0.3, 0.6, 1}, 0.7, 0.5, 30, 0)};
+  s.planes = {{{0, 1, 0}, -1.3, 0}};
+  s.lights = {Point({-4, 5, 1}, {0.9, 0.9, 0.9}), {Normalize({1, -1, 0.5}), {0.3, 0.3, 0.3}}};
+  const std::string obj = folder + "/lancer_compare_icosphere.obj";
+  if (!bench::WriteObj(bench::MakeIcosphere(12), obj)) return s;
+  lang::ObjResult result = lang::ReadObjMesh(obj, smooth);
+  if (!result.mesh) return s;
+  s.meshes = {std::make_shared<const shapes::Mesh>(std::move(*result.mesh))};
+  const Similarity to_world = Similarity::Translation({0.2, 0, 5})
+                                  .After(Similarity::Rotation(RotationXYZ({0.3, 0.5, 0.1})))
+                                  .After(Similarity::Scaling(1.2));
+  s.instances = {{0, to_world, smooth, 1}};
+  return s;
+}
+
 std::string Format(const char* format, auto... values) {
   char buffer[1024];
   std::snprintf(buffer, sizeof buffer, format, values...);
@@ -342,6 +371,29 @@ std::string Sdl(const scene::Scene& s, const shapes::Csg& node) {
   return out + "}";
 }
 
+// Each instance as a mesh of its triangles moved into place (in double, from the float corners
+// Lancer intersects), smooth_triangle with the moved normals when the instance is smooth.
+void WriteMeshes(const scene::Scene& s, std::ofstream& pov) {
+  for (const shapes::Instance& instance : s.instances) {
+    const shapes::Mesh& mesh = *s.meshes[instance.mesh];
+    pov << "mesh {\n";
+    for (std::size_t i = 0; i < mesh.TriangleCount(); ++i) {
+      Vec3 corner[3];
+      mesh.Corners(i, &corner[0], &corner[1], &corner[2]);
+      pov << (instance.smooth ? "smooth_triangle { " : "triangle { ");
+      for (int k = 0; k < 3; ++k) {
+        pov << Vector(instance.to_world.Point(corner[k]));
+        if (instance.smooth)
+          pov << ", "
+              << Vector(instance.to_world.Direction(
+                     mesh.ShadingNormal(i, k == 1 ? 1 : 0, k == 2 ? 1 : 0)));
+        pov << (k < 2 ? ", " : " }\n");
+      }
+    }
+    pov << Texture(s, s.materials[instance.material]) << " }\n";
+  }
+}
+
 void WritePov(const scene::Scene& s, int width, int height, int depth, const std::string& path) {
   std::ofstream pov(path);
   pov << Format(
@@ -366,6 +418,7 @@ void WritePov(const scene::Scene& s, int width, int height, int depth, const std
   for (const auto& t : s.tori) pov << Sdl(s, t) << "\n";
   for (const auto& t : s.triangles) pov << Sdl(s, t) << "\n";
   for (const auto& node : s.csgs) pov << Sdl(s, node) << "\n";
+  WriteMeshes(s, pov);
 }
 
 // Renders one case with both and prints its line; false when POV-Ray fails.
@@ -430,7 +483,9 @@ int main(int argc, char** argv) {
       {"torus", TorusScene},
       {"triangle", TriangleScene},
       {"csg-difference", [] { return CsgScene(shapes::CsgOperation::kDifference); }},
-      {"csg-intersection", [] { return CsgScene(shapes::CsgOperation::kIntersection); }}};
+      {"csg-intersection", [] { return CsgScene(shapes::CsgOperation::kIntersection); }},
+      {"mesh", [&folder] { return MeshScene(folder, false); }},
+      {"mesh-smooth", [&folder] { return MeshScene(folder, true); }}};
   bool ok = true;
   for (const auto& [name, make] : cases) {
     if (only != nullptr && std::strcmp(only, name) != 0) continue;

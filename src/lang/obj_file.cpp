@@ -10,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <string_view>
 #include <system_error>
 #include <vector>
@@ -24,56 +25,184 @@ ObjResult Failure(ObjFailure failure, std::string error) {
   return result;
 }
 
-// tinyobjloader's error, reworded in Lancer's style with its line number first:
-// "Failed parse `f' line(e.g. zero value for face index. line 7.)" -> "line 7: …".
-std::string Reworded(std::string_view error) {
-  while (!error.empty() && (error.back() == '\n' || error.back() == ' ')) error.remove_suffix(1);
-  const std::size_t at = error.rfind("line ");
-  std::string line;
-  if (at != std::string_view::npos) {
-    for (std::size_t i = at + 5; i < error.size() && std::isdigit(error[i]) != 0; ++i)
-      line += error[i];
+// What tinyobjloader's callbacks gather (it calls them line by line, in the file's order).
+struct Reader {
+  std::istream* stream = nullptr;
+  std::vector<float> positions, normals;
+  std::vector<std::uint32_t> indices, normal_refs;
+  bool all_normals = true;      // every corner has a normal
+  std::size_t short_faces = 0;  // faces of fewer than three vertices
+  std::string error;            // the first problem, and where its line ends in the file
+  std::streamoff error_at = -1;
+  // The largest index past the vertices (normals) read so far, and where its line ends: an
+  // error unless the file defines that many by its end.
+  long long forward_vertex = 0, forward_normal = 0;
+  std::streamoff forward_vertex_at = -1, forward_normal_at = -1;
+  std::vector<std::uint32_t> corners, corner_normals, triangles;  // scratch of one face
+
+  void Fail(std::string message) {
+    error = std::move(message);
+    error_at = stream->tellg();
   }
-  std::string what;
-  for (const char statement : {'f', 'l', 'p'}) {
-    if (error.find(std::string("`") + statement + "' line") != std::string_view::npos)
-      what = std::string("an index of this '") + statement +
-             "' statement is 0 or not a number (OBJ indices count from 1, or back from -1)";
+};
+
+// The 1-based line that ends at byte `end` of the file (the last line when end is unknown).
+std::size_t LineAt(const std::string& path, std::streamoff end) {
+  std::ifstream file(path, std::ios::binary);
+  std::size_t newlines = 0;
+  char last = '\n';
+  std::vector<char> buffer(1 << 16);
+  std::streamoff left = end < 0 ? std::numeric_limits<std::streamoff>::max() : end;
+  while (left > 0 && file) {
+    file.read(buffer.data(), std::min<std::streamoff>(left, buffer.size()));
+    const std::streamsize got = file.gcount();
+    if (got <= 0) break;
+    newlines += std::count(buffer.data(), buffer.data() + got, '\n');
+    last = buffer[got - 1];
+    left -= got;
   }
-  if (what.empty()) what = std::string(error);
-  return line.empty() ? what : "line " + line + ": " + what;
+  // A line's end includes its newline: past the last one is the last line without one.
+  return last == '\n' && newlines > 0 ? newlines : newlines + 1;
 }
 
-// Copies the corners of every triangle (all shapes of the file) into the mesh, checking each
-// index; on a bad one returns false with *error set.
-bool CopyIndices(const tinyobj::attrib_t& attrib, const std::vector<tinyobj::shape_t>& shapes,
-                 shapes::Mesh* mesh, bool* all_normals, std::string* error) {
-  const auto vertices = static_cast<long long>(attrib.vertices.size() / 3);
-  const auto normals = static_cast<long long>(attrib.normals.size() / 3);
-  std::size_t corners = 0;
-  for (const tinyobj::shape_t& shape : shapes) corners += shape.mesh.indices.size();
-  mesh->indices.reserve(corners);
-  mesh->normal_refs.reserve(corners);
-  *all_normals = true;
-  for (const tinyobj::shape_t& shape : shapes) {
-    for (const tinyobj::index_t& index : shape.mesh.indices) {
-      if (index.vertex_index < 0 || index.vertex_index >= vertices) {
-        *error = index.vertex_index < 0
-                     ? "a face counts back past the first vertex (a negative index too large)"
-                     : "a face refers to vertex " + std::to_string(index.vertex_index + 1LL) +
-                           ", but the file defines " + std::to_string(vertices) + " vertices";
-        return false;
-      }
-      if (index.normal_index >= normals) {
-        *error = "a face refers to normal " + std::to_string(index.normal_index + 1LL) +
-                 ", but the file defines " + std::to_string(normals) + " normals";
-        return false;
-      }
-      *all_normals = *all_normals && index.normal_index >= 0;
-      mesh->indices.push_back(static_cast<std::uint32_t>(index.vertex_index));
-      mesh->normal_refs.push_back(static_cast<std::uint32_t>(std::max(index.normal_index, 0)));
+// An OBJ index (1-based, or negative counting back from the last one read) as 0-based;
+// `count` read so far. A forward reference is remembered for the check at the end.
+bool Resolve(Reader* r, int raw, long long count, long long* forward, std::streamoff* forward_at,
+             const char* what, long long* index) {
+  if (raw == 0) {
+    r->Fail(std::string("a ") + what +
+            " index of this face is 0 or not a number (OBJ indices count from 1, or back "
+            "from -1)");
+    return false;
+  }
+  *index = raw > 0 ? raw - 1LL : count + raw;
+  if (*index < 0) {
+    r->Fail(std::string("this face counts back past the first ") + what + " (index " +
+            std::to_string(raw) + " with " + std::to_string(count) + " read so far)");
+    return false;
+  }
+  if (*index >= count && *index + 1 > *forward) {
+    *forward = *index + 1;
+    *forward_at = r->stream->tellg();
+  }
+  return true;
+}
+
+void OnVertex(void* data, float x, float y, float z, float) {
+  auto* r = static_cast<Reader*>(data);
+  if (r->error.empty() && !(std::isfinite(x) && std::isfinite(y) && std::isfinite(z)))
+    r->Fail("vertex " + std::to_string(r->positions.size() / 3 + 1) +
+            " has a coordinate that is not a finite float");
+  r->positions.insert(r->positions.end(), {x, y, z});
+}
+
+void OnNormal(void* data, float x, float y, float z) {
+  static_cast<Reader*>(data)->normals.insert(static_cast<Reader*>(data)->normals.end(), {x, y, z});
+}
+
+// Cuts a face of n corners into n - 2 triangles of its corners (positions in 0..n-1, the
+// face's winding kept) by ear clipping in the plane the face is most parallel to, so that a
+// concave face is covered exactly. A face naming vertices not read yet is cut as a fan.
+void Triangulate(const std::vector<float>& positions, const std::vector<std::uint32_t>& corners,
+                 bool forward, std::vector<std::uint32_t>* triangles) {
+  const std::size_t n = corners.size();
+  triangles->clear();
+  if (n == 3 || forward) {
+    for (std::uint32_t k = 1; k + 1 < n; ++k) triangles->insert(triangles->end(), {0, k, k + 1});
+    return;
+  }
+  const auto at = [&](std::size_t k, int axis) { return double{positions[3 * corners[k] + axis]}; };
+  double normal[3] = {0, 0, 0};  // Newell's normal of the face
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t next = (k + 1) % n;
+    for (int axis = 0; axis < 3; ++axis) {
+      const int u = (axis + 1) % 3, w = (axis + 2) % 3;
+      normal[axis] += (at(k, u) - at(next, u)) * (at(k, w) + at(next, w));
     }
   }
+  const int drop = std::abs(normal[0]) > std::abs(normal[1])
+                       ? (std::abs(normal[0]) > std::abs(normal[2]) ? 0 : 2)
+                       : (std::abs(normal[1]) > std::abs(normal[2]) ? 1 : 2);
+  const int u = (drop + 1) % 3, w = (drop + 2) % 3;
+  const double sense = normal[drop] < 0 ? -1 : 1;
+  // Twice the signed area of (a, b, c) in the plane, positive when turning as the face does.
+  const auto turn = [&](std::size_t a, std::size_t b, std::size_t c) {
+    return sense * ((at(b, u) - at(a, u)) * (at(c, w) - at(a, w)) -
+                    (at(b, w) - at(a, w)) * (at(c, u) - at(a, u)));
+  };
+  std::vector<std::uint32_t> left(n);
+  for (std::uint32_t k = 0; k < n; ++k) left[k] = k;
+  std::size_t guard = 0;
+  for (std::size_t i = 0; left.size() > 3 && guard < 2 * n * n; ++guard) {
+    const std::size_t m = left.size();
+    const std::uint32_t a = left[(i + m - 1) % m], b = left[i % m], c = left[(i + 1) % m];
+    bool ear = turn(a, b, c) > 0;
+    for (std::size_t k = 0; ear && k < m; ++k) {
+      const std::uint32_t p = left[k];
+      if (p != a && p != b && p != c)
+        ear = !(turn(a, b, p) >= 0 && turn(b, c, p) >= 0 && turn(c, a, p) >= 0);
+    }
+    if (ear) {
+      triangles->insert(triangles->end(), {a, b, c});
+      left.erase(left.begin() + static_cast<std::ptrdiff_t>(i % m));
+    } else {
+      ++i;
+    }
+  }
+  // What is left (a triangle, or a face no ear could be cut from): a fan.
+  for (std::size_t k = 1; k + 1 < left.size(); ++k)
+    triangles->insert(triangles->end(), {left[0], left[k], left[k + 1]});
+}
+
+void OnFace(void* data, tinyobj::index_t* face, int count) {
+  auto* r = static_cast<Reader*>(data);
+  if (!r->error.empty()) return;
+  if (count < 3) {
+    ++r->short_faces;
+    return;
+  }
+  r->corners.clear();
+  r->corner_normals.clear();
+  bool forward = false;
+  for (int k = 0; k < count; ++k) {
+    long long vertex = 0, normal = 0;
+    if (!Resolve(r, face[k].vertex_index, static_cast<long long>(r->positions.size() / 3),
+                 &r->forward_vertex, &r->forward_vertex_at, "vertex", &vertex))
+      return;
+    forward = forward || vertex >= static_cast<long long>(r->positions.size() / 3);
+    if (face[k].normal_index == 0) {
+      r->all_normals = false;
+    } else if (!Resolve(r, face[k].normal_index, static_cast<long long>(r->normals.size() / 3),
+                        &r->forward_normal, &r->forward_normal_at, "normal", &normal)) {
+      return;
+    }
+    r->corners.push_back(static_cast<std::uint32_t>(vertex));
+    r->corner_normals.push_back(static_cast<std::uint32_t>(normal));
+  }
+  Triangulate(r->positions, r->corners, forward, &r->triangles);
+  for (const std::uint32_t corner : r->triangles) {
+    r->indices.push_back(r->corners[corner]);
+    r->normal_refs.push_back(r->corner_normals[corner]);
+  }
+}
+
+// The reader's first problem, with its line; or a forward reference past the file's end.
+bool Check(const Reader& r, const std::string& path, std::string* error) {
+  const auto with_line = [&](std::streamoff at, const std::string& message) {
+    *error = "line " + std::to_string(LineAt(path, at)) + ": " + message;
+    return false;
+  };
+  if (!r.error.empty()) return with_line(r.error_at, r.error);
+  const auto vertices = static_cast<long long>(r.positions.size() / 3);
+  const auto normals = static_cast<long long>(r.normals.size() / 3);
+  if (r.forward_vertex > vertices)
+    return with_line(r.forward_vertex_at,
+                     "a face refers to vertex " + std::to_string(r.forward_vertex) +
+                         ", but the file defines " + std::to_string(vertices) + " vertices");
+  if (r.forward_normal > normals)
+    return with_line(r.forward_normal_at,
+                     "a face refers to normal " + std::to_string(r.forward_normal) +
+                         ", but the file defines " + std::to_string(normals) + " normals");
   return true;
 }
 
@@ -110,45 +239,16 @@ std::vector<float> UnitNormals(std::vector<float> normals) {
   return normals;
 }
 
-// How many faces of fewer than three vertices tinyobjloader skipped (it warns once for each).
-std::size_t ShortFaces(std::string_view warnings) {
-  std::size_t count = 0;
-  for (std::size_t at = warnings.find("Degenerated face"); at != std::string_view::npos;
-       at = warnings.find("Degenerated face", at + 1))
-    ++count;
-  return count;
-}
-
-}  // namespace
-
-ObjResult ReadObjMesh(const std::string& path, bool smooth) {
-  std::error_code code;
-  if (std::filesystem::is_directory(path, code)) return Failure(ObjFailure::kFile, "is a folder");
-  std::ifstream stream(path, std::ios::binary);
-  if (!stream) return Failure(ObjFailure::kFile, std::strerror(errno));
-  tinyobj::attrib_t attrib;
-  std::vector<tinyobj::shape_t> shapes;
-  std::vector<tinyobj::material_t> materials;
-  std::string warnings, error;
-  // No material reader: 'mtllib' and 'usemtl' are ignored (one texture for the whole mesh).
-  if (!tinyobj::LoadObj(&attrib, &shapes, &materials, &warnings, &error, &stream, nullptr,
-                        /*triangulate=*/true, /*default_vcols_fallback=*/false))
-    return Failure(ObjFailure::kBroken, Reworded(error));
-  if (stream.bad()) return Failure(ObjFailure::kFile, std::strerror(errno));
-  for (std::size_t i = 0; i < attrib.vertices.size(); ++i) {
-    if (!std::isfinite(attrib.vertices[i]))
-      return Failure(ObjFailure::kBroken, "vertex " + std::to_string(i / 3 + 1) +
-                                              " has a coordinate that is not a finite float");
-  }
+// The mesh of what was read: degenerate triangles left out, normals for a smooth one.
+ObjResult Assemble(Reader reader, bool smooth) {
   ObjResult result;
   shapes::Mesh mesh;
-  bool all_normals = false;
-  if (!CopyIndices(attrib, shapes, &mesh, &all_normals, &error))
-    return Failure(ObjFailure::kBroken, error);
-  mesh.positions = std::move(attrib.vertices);
+  mesh.positions = std::move(reader.positions);
+  mesh.indices = std::move(reader.indices);
+  mesh.normal_refs = std::move(reader.normal_refs);
   result.triangles = mesh.TriangleCount();
   result.degenerate = DropDegenerate(&mesh);
-  result.short_faces = ShortFaces(warnings);
+  result.short_faces = reader.short_faces;
   if (mesh.TriangleCount() == 0) {
     result.failure = ObjFailure::kEmpty;
     if (result.triangles > 0) {
@@ -163,14 +263,39 @@ ObjResult ReadObjMesh(const std::string& path, bool smooth) {
   if (!smooth) {
     mesh.normal_refs.clear();
     mesh.normal_refs.shrink_to_fit();
-  } else if (all_normals) {
-    mesh.normals = UnitNormals(std::move(attrib.normals));
+  } else if (reader.all_normals) {
+    mesh.normals = UnitNormals(std::move(reader.normals));
   } else {
     ComputeVertexNormals(mesh);
   }
   Finish(mesh);
   result.mesh = std::move(mesh);
   return result;
+}
+
+}  // namespace
+
+ObjResult ReadObjMesh(const std::string& path, bool smooth) {
+  std::error_code code;
+  if (std::filesystem::is_directory(path, code)) return Failure(ObjFailure::kFile, "is a folder");
+  std::ifstream stream(path, std::ios::binary);
+  if (!stream) return Failure(ObjFailure::kFile, std::strerror(errno));
+  Reader reader;
+  reader.stream = &stream;
+  tinyobj::callback_t callbacks;
+  callbacks.vertex_cb = OnVertex;
+  callbacks.normal_cb = OnNormal;
+  callbacks.index_cb = OnFace;
+  std::string warnings, error;
+  // The callback interface: no per-face storage in the library (three times faster on a
+  // million triangles than LoadObj), and the stream's position names the line of a problem.
+  // No material reader: 'mtllib' and 'usemtl' are ignored (one texture for the whole mesh).
+  const bool read =
+      tinyobj::LoadObjWithCallback(stream, callbacks, &reader, nullptr, &warnings, &error);
+  if (stream.bad()) return Failure(ObjFailure::kFile, std::strerror(errno));
+  if (!read) return Failure(ObjFailure::kBroken, error);
+  if (!Check(reader, path, &error)) return Failure(ObjFailure::kBroken, error);
+  return Assemble(std::move(reader), smooth);
 }
 
 }  // namespace lancer::lang

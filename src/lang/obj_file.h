@@ -12,7 +12,7 @@ namespace lancer::lang {
 enum class ObjFailure {
   kNone,
   kFile,    // cannot be opened or read (missing, a folder, no permission)
-  kBroken,  // tinyobjloader rejects a line, an index is out of range, a coordinate not finite
+  kBroken,  // an index is 0 or not a number, or out of range; a coordinate is not finite
   kEmpty,   // no triangle with an area
 };
 
@@ -27,8 +27,8 @@ struct ObjResult {
 };
 
 // Reads a Wavefront OBJ file into one mesh (every group and object of the file together;
-// materials, texture coordinates, lines and points are ignored) with tinyobjloader. Faces of
-// more than three vertices are triangulated. With `smooth`, the file's vertex normals are used
+// materials, texture coordinates, lines and points are ignored), parsed by tinyobjloader.
+// Faces of more than three vertices are triangulated (ear clipping: concave ones too). With `smooth`, the file's vertex normals are used
 // when every corner has one, else area-weighted vertex normals are computed; without, the mesh
 // has no normals. Degenerate triangles are left out and counted.
 ObjResult ReadObjMesh(const std::string& path, bool smooth);

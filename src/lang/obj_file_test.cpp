@@ -174,11 +174,29 @@ TEST(ObjFile, ARejectedLineIsNamedByItsNumber) {
   EXPECT_FALSE(zero.mesh);
   EXPECT_EQ(zero.failure, ObjFailure::kBroken);
   EXPECT_EQ(zero.error.rfind("line 6: ", 0), 0u) << zero.error;
-  EXPECT_NE(zero.error.find("'f'"), std::string::npos) << zero.error;
+  EXPECT_NE(zero.error.find("is 0 or not a number"), std::string::npos) << zero.error;
   const ObjResult word =
       ReadObjMesh(WriteObj("word.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 two 3\n"), false);
   EXPECT_EQ(word.failure, ObjFailure::kBroken);
   EXPECT_EQ(word.error.rfind("line 5: ", 0), 0u) << word.error;
+}
+
+TEST(ObjFile, TheLineOfAProblemIsCountedWhateverTheLineEndings) {
+  // CRLF endings, a face in the middle naming a vertex never defined, a later good face.
+  const ObjResult middle =
+      ReadObjMesh(WriteObj("middle.obj",
+                           "v 0 0 0\r\nv 1 0 0\r\nv 0 1 0\r\n\r\nf 1 2 3\r\nf 1 2 12\r\n"
+                           "v 1 1 0\r\nf 1 2 4\r\n"),
+                  false);
+  EXPECT_EQ(middle.error, "line 6: a face refers to vertex 12, but the file defines 4 vertices");
+  // A forward reference the file makes good later is accepted.
+  const ObjResult later =
+      ReadObjMesh(WriteObj("later.obj", "v 0 0 0\nv 1 0 0\nf 1 2 3\nv 0 1 0\n"), false);
+  EXPECT_TRUE(later.mesh) << later.error;
+  // The last line without a newline.
+  const ObjResult last =
+      ReadObjMesh(WriteObj("last.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 0"), false);
+  EXPECT_EQ(last.error.rfind("line 4: ", 0), 0u) << last.error;
 }
 
 TEST(ObjFile, IndicesPastTheVerticesAreBroken) {
@@ -186,14 +204,14 @@ TEST(ObjFile, IndicesPastTheVerticesAreBroken) {
       ReadObjMesh(WriteObj("past.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n"), false);
   EXPECT_FALSE(past.mesh);
   EXPECT_EQ(past.failure, ObjFailure::kBroken);
-  EXPECT_EQ(past.error, "a face refers to vertex 9, but the file defines 3 vertices");
+  EXPECT_EQ(past.error, "line 4: a face refers to vertex 9, but the file defines 3 vertices");
   const ObjResult back =
       ReadObjMesh(WriteObj("back.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -7\n"), false);
   EXPECT_EQ(back.failure, ObjFailure::kBroken);
   const ObjResult normal = ReadObjMesh(
       WriteObj("normal.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//2\n"), true);
   EXPECT_EQ(normal.failure, ObjFailure::kBroken);
-  EXPECT_EQ(normal.error, "a face refers to normal 2, but the file defines 1 normals");
+  EXPECT_EQ(normal.error, "line 5: a face refers to normal 2, but the file defines 1 normals");
   // A quad with an index past the end is not read out of bounds either.
   const ObjResult quad =
       ReadObjMesh(WriteObj("quad_past.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3 40\n"), false);
@@ -234,7 +252,7 @@ TEST(ObjFile, CoordinatesOutOfFloatRangeAreBroken) {
       ReadObjMesh(WriteObj("huge.obj", "v 0 0 0\nv 1e60 0 0\nv 0 1 0\nf 1 2 3\n"), false);
   EXPECT_FALSE(result.mesh);
   EXPECT_EQ(result.failure, ObjFailure::kBroken);
-  EXPECT_EQ(result.error, "vertex 2 has a coordinate that is not a finite float");
+  EXPECT_EQ(result.error, "line 2: vertex 2 has a coordinate that is not a finite float");
 }
 
 }  // namespace

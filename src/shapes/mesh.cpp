@@ -2,7 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <unordered_map>
+#include <utility>
+#include <vector>
 
 namespace lancer::shapes {
 
@@ -32,18 +33,33 @@ std::size_t Mesh::MemoryBytes() const {
 void Finish(Mesh& mesh) {
   mesh.bounds = {};
   for (std::uint32_t v : mesh.indices) mesh.bounds.Grow(mesh.Vertex(v));
-  // Closed when each undirected edge is used by exactly two triangles.
-  std::unordered_map<std::uint64_t, std::uint32_t> edges;
-  edges.reserve(mesh.indices.size());
-  for (std::size_t i = 0; i < mesh.TriangleCount(); ++i) {
+  // Closed when each undirected edge is used by exactly two triangles. The edges are bucketed
+  // by their smaller vertex (a counting sort: linear, where a hash map of a million triangles'
+  // edges took a fifth of a second); each bucket is short.
+  const std::size_t vertices = mesh.positions.size() / 3;
+  std::vector<std::uint32_t> start(vertices + 1, 0);
+  const auto edge = [&](std::size_t i, int k) {
+    const std::uint32_t a = mesh.indices[3 * i + k], b = mesh.indices[3 * i + (k + 1) % 3];
+    return std::pair{std::min(a, b), std::max(a, b)};
+  };
+  const std::size_t triangles = mesh.TriangleCount();
+  for (std::size_t i = 0; i < triangles; ++i)
+    for (int k = 0; k < 3; ++k) ++start[edge(i, k).first + 1];
+  for (std::size_t v = 0; v < vertices; ++v) start[v + 1] += start[v];
+  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1), other(3 * triangles);
+  for (std::size_t i = 0; i < triangles; ++i) {
     for (int k = 0; k < 3; ++k) {
-      std::uint64_t a = mesh.indices[3 * i + k], b = mesh.indices[3 * i + (k + 1) % 3];
-      if (a > b) std::swap(a, b);
-      ++edges[a << 32 | b];
+      const auto [a, b] = edge(i, k);
+      other[fill[a]++] = b;
     }
   }
-  mesh.closed = !edges.empty() && std::all_of(edges.begin(), edges.end(),
-                                              [](const auto& edge) { return edge.second == 2; });
+  mesh.closed = triangles > 0;
+  for (std::size_t v = 0; v < vertices && mesh.closed; ++v) {
+    const auto first = other.begin() + start[v], last = other.begin() + start[v + 1];
+    std::sort(first, last);
+    for (auto run = first; run != last && mesh.closed; run += 2)
+      mesh.closed = run + 1 != last && run[1] == run[0] && (run + 2 == last || run[2] != run[0]);
+  }
 }
 
 void ComputeVertexNormals(Mesh& mesh) {
