@@ -90,6 +90,7 @@ struct Accelerator::Candidate {
   std::uint32_t index = 0;  // the top-level shape (spheres: the block slot)
   std::uint32_t triangle = 0;
   double u = 0, v = 0;
+  Vec3 normal;  // triangles: the geometric normal, unnormalised
   shapes::CsgHit csg;
 };
 
@@ -245,6 +246,7 @@ bool Accelerator::IntersectLeaf(shapes::ShapeRef ref, const Ray& ray, double t_m
       candidate->triangle = hit.id;
       candidate->u = hit.u;
       candidate->v = hit.v;
+      candidate->normal = hit.normal;
     } else {
       const double t = shapes::Intersect(shape, ray, t_min, t_max);
       if (t == kNoHit) return false;
@@ -279,15 +281,8 @@ void Accelerator::Complete(const Candidate& c, const Ray& ray, Hit* hit) const {
       hit->normal = shapes::CsgNormal(*parts_, c.csg, point);
       hit->material = shapes::CsgMaterial(*parts_, c.csg);
     } else if constexpr (std::is_same_v<T, shapes::Instance>) {
-      const shapes::Mesh& mesh = *meshes_[shape.mesh];
-      Vec3 normal;
-      if (shape.smooth) {
-        normal = mesh.ShadingNormal(c.triangle, c.u, c.v);
-      } else {
-        Vec3 a, b, corner_c;
-        mesh.Corners(c.triangle, &a, &b, &corner_c);
-        normal = Normalize(Cross(b - a, corner_c - a));
-      }
+      const Vec3 normal = shape.smooth ? meshes_[shape.mesh]->ShadingNormal(c.triangle, c.u, c.v)
+                                       : Normalize(c.normal);
       hit->normal = shape.to_world.Direction(normal);
       hit->material = shape.material;
     } else {

@@ -102,7 +102,6 @@ TriangleBvh::TriangleBvh(std::size_t count, const std::function<void(std::size_t
   std::size_t leaves = 0;
   for (const BvhNode& node : bvh.nodes) leaves += node.count > 0;
   blocks_.resize(leaves);
-  ids_.assign(leaves * kBlock, 0);
   const float nan = std::numeric_limits<float>::quiet_NaN();
   std::uint32_t next = 0;
   for (BvhNode& node : bvh.nodes) {
@@ -113,9 +112,10 @@ TriangleBvh::TriangleBvh(std::size_t count, const std::function<void(std::size_t
       if (lane < node.count) {
         const std::uint32_t id = bvh.order[node.index + lane];
         corners(id, xyz);
-        ids_[next * kBlock + lane] = id;
+        block.id[lane] = id;
       } else {
         std::fill(xyz, xyz + 9, nan);
+        block.id[lane] = 0;
       }
       for (int k = 0; k < 3; ++k)
         for (int c = 0; c < 3; ++c) block.corner[k][c][lane] = xyz[3 * k + c];
@@ -126,8 +126,7 @@ TriangleBvh::TriangleBvh(std::size_t count, const std::function<void(std::size_t
 }
 
 std::size_t TriangleBvh::MemoryBytes() const {
-  return nodes_.size() * sizeof(Bvh4Node) + blocks_.size() * sizeof(TriangleBlock) +
-         ids_.size() * sizeof(std::uint32_t);
+  return nodes_.size() * sizeof(Bvh4Node) + blocks_.size() * sizeof(TriangleBlock);
 }
 
 bool TriangleBvh::Intersect(const Ray& ray, double t_min, double t_max, TriangleHit* hit) const {
@@ -141,28 +140,35 @@ bool TriangleBvh::Intersect(const Ray& ray, double t_min, double t_max, Triangle
   std::uint32_t slot = 0;
   double best_u = 0, best_v = 0;
   bool found = false;
-  TraverseClosest4(nodes_.data(), TraversalRay4(traversal), t_min_float, Bound(closest),
-                   [&](std::uint32_t block_index, float bound) {
-                     const TriangleBlock& block = blocks_[block_index];
-                     int lanes = CandidateLanes(block, block_ray, t_min_float, bound);
-                     while (lanes != 0) {
-                       const int lane = __builtin_ctz(lanes);
-                       lanes &= lanes - 1;
-                       double u = 0, v = 0;
-                       const double t = LaneHit(block, lane, ray, t_min, closest, &u, &v);
-                       if (t < closest) {
-                         closest = t;
-                         slot = block_index * kBlock + lane;
-                         best_u = u;
-                         best_v = v;
-                         found = true;
-                         bound = Bound(t);
-                       }
-                     }
-                     return bound;
-                   });
+  TraverseClosest4(
+      nodes_.data(), TraversalRay4(traversal), t_min_float,
+      Bound(closest), [&](std::uint32_t block_index, float bound) __attribute__((always_inline)) {
+        const TriangleBlock& block = blocks_[block_index];
+        int lanes = CandidateLanes(block, block_ray, t_min_float, bound);
+        while (lanes != 0) {
+          const int lane = __builtin_ctz(lanes);
+          lanes &= lanes - 1;
+          double u = 0, v = 0;
+          const double t = LaneHit(block, lane, ray, t_min, closest, &u, &v);
+          if (t < closest) {
+            closest = t;
+            slot = block_index * kBlock + lane;
+            best_u = u;
+            best_v = v;
+            found = true;
+            bound = Bound(t);
+          }
+        }
+        return bound;
+      });
   if (!found) return false;
-  *hit = {closest, ids_[slot], best_u, best_v};
+  const TriangleBlock& block = blocks_[slot / kBlock];
+  const int lane = static_cast<int>(slot % kBlock);
+  const auto corner = [&](int k) {
+    return Vec3{block.corner[k][0][lane], block.corner[k][1][lane], block.corner[k][2][lane]};
+  };
+  const Vec3 a = corner(0);
+  *hit = {closest, block.id[lane], best_u, best_v, Cross(corner(1) - a, corner(2) - a)};
   return true;
 }
 

@@ -11,17 +11,22 @@
 namespace lancer::accel {
 
 // The triangles of one BVH leaf (up to 4) in SoA layout: corner k's coordinate c of lane i
-// is corner[k][c][i]. Unused lanes hold NaN, which no test accepts.
+// is corner[k][c][i]; id[i] is lane i's input index (in the cache line padding: no other
+// array to read when a lane is hit). Unused lanes hold NaN, which no test accepts.
 struct alignas(64) TriangleBlock {
   float corner[3][3][4];
+  std::uint32_t id[4];
 };
 
-// Where a ray meets a triangle set: the triangle's id and the barycentric weights (u of the
-// second corner, v of the third).
+// Where a ray meets a triangle set: the triangle's id, the barycentric weights (u of the
+// second corner, v of the third) and the geometric normal (b - a) x (c - a) of the float
+// corners, not normalised: taken from the leaf just tested, so that a flat hit needs no
+// look-up in the mesh's arrays (a cache miss per ray on a large mesh).
 struct TriangleHit {
   double t = kNoHit;
   std::uint32_t id = 0;
   double u = 0, v = 0;
+  Vec3 normal;
 };
 
 // A 4-wide BVH over triangles stored in float (a bottom-level tree: a mesh's, or the scene's
@@ -45,7 +50,6 @@ class TriangleBvh {
  private:
   LargeVector<Bvh4Node> nodes_;
   LargeVector<TriangleBlock> blocks_;
-  LargeVector<std::uint32_t> ids_;  // 4 per block: the input index of each lane
 };
 
 }  // namespace lancer::accel
