@@ -13,8 +13,9 @@
 #    times each, alternating; wall clock and peak RSS of each whole command by /usr/bin/time;
 #    the median of the runs is reported;
 # 5. compares the images pixel by pixel (bench/e2e/image_compare, tolerance ±4 levels);
-# 6. prints the table, then 1 vs THREADS threads, render time at 10^6 over 10^3,
-#    embree_compare and the front-end benchmark.
+# 6. prints the table, then 1 vs THREADS threads, render time at 10^6 over 10^3, the mesh
+#    scenes (a 10^6-triangle OBJ; 10^4 instances of a 10^5-triangle one against one copy: peak
+#    RSS), embree_compare (spheres, then the 10^6-triangle mesh) and the front-end benchmark.
 #
 # Everything it writes is under $BUILD/e2e (the 10^6 scene is ~90 MB; never commit it). The
 # full log, with every run, is $BUILD/e2e/bench.log. Takes ~3-5 minutes on 2 cores.
@@ -52,7 +53,7 @@ done
 
 # --- 2. Release build ------------------------------------------------------------------------
 cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build "$BUILD" --target lancer grid_scene image_compare frontend_bench >/dev/null
+cmake --build "$BUILD" --target lancer grid_scene image_compare frontend_bench icosphere_obj >/dev/null
 # embree_compare exists only when Embree 3 was found.
 cmake --build "$BUILD" --target embree_compare >/dev/null 2>&1 || true
 LANCER=$BUILD/lancer
@@ -161,6 +162,49 @@ g6=$WORK/grid-1000000.lancer.runs
 say "$(printf 'loading the 10^6 file (%s MB): %.3f s (best %.3f s); BVH build 10^6: %.3f s (best %.3f s); peak RSS of the 10^6 run: %.0f MiB' \
   "$(($(stat -c %s "$WORK/grid-1000000.scn") / 1000000))" "$(field "$g6" load_seconds)" "$(best "$g6" load_seconds)" \
   "$(field "$g6" build_seconds)" "$(best "$g6" build_seconds)" "$(echo "$(field "$g6" 2) / 1024" | bc -l)")"
+
+say ""
+# --- Meshes: a 10^6-triangle OBJ end to end; 10^4 instances of a 10^5-triangle mesh ------------
+# The OBJ files are written by icosphere_obj (a geodesic sphere of 20 n^2 triangles).
+mesh_scene() {  # mesh_scene NAME OBJ COPIES_PER_SIDE: COPIES^2 instances, 3 apart, at z = 400
+  local side=$3
+  {
+    echo "put light rotation -0.6, 0, 0.4 intensity 0.8 end"
+    if [ "$side" -eq 1 ]; then
+      echo "put translate mesh file \"$2\" end by 0, 0, 2.2 end"
+    else
+      echo "for i = 0 to $((side - 1)) for j = 0 to $((side - 1))"
+      echo "  put translate mesh file \"$2\" color 200, 150, 100 end by 3 * i - 150, 3 * j - 150, 400 end"
+      echo "end end"
+    fi
+  } >"$WORK/$1.scn"
+}
+"$BENCH/icosphere_obj" 224 "$WORK/ico-1m.obj" >/dev/null
+"$BENCH/icosphere_obj" 71 "$WORK/ico-100k.obj" >/dev/null
+mesh_scene mesh-1m ico-1m.obj 1
+mesh_scene mesh-100k-x1 ico-100k.obj 1
+mesh_scene mesh-100k-x10000 ico-100k.obj 100
+say ""
+say "## Meshes (lancer render, ${WIDTH}x${HEIGHT}, $THREADS threads, median of $RUNS runs)"
+say ""
+say "| scene | triangles | instances | wall | load (OBJ read) / build / render | peak RSS |"
+say "|---|---:|---:|---:|---|---:|"
+for scene in mesh-1m mesh-100k-x1 mesh-100k-x10000; do
+  rm -f "$WORK/$scene.lancer.runs"
+  for ((run = 0; run < RUNS; ++run)); do lancer_run "$scene" "$THREADS" "$scene.lancer"; done
+  case $scene in mesh-1m) tris=1003520 copies=1 ;; mesh-100k-x1) tris=100820 copies=1 ;; *) tris=100820 copies=10000 ;; esac
+  say "$(printf '| %s | %d | %d | %.2f s | %.3f / %.3f / %.3f s | %.1f MiB |' "$scene" "$tris" "$copies" \
+    "$(field "$WORK/$scene.lancer.runs" 1)" "$(field "$WORK/$scene.lancer.runs" load_seconds)" \
+    "$(field "$WORK/$scene.lancer.runs" build_seconds)" "$(field "$WORK/$scene.lancer.runs" render_seconds)" \
+    "$(echo "$(field "$WORK/$scene.lancer.runs" 2) / 1024" | bc -l)")"
+done
+one=$(field "$WORK/mesh-100k-x1.lancer.runs" 2)
+many=$(field "$WORK/mesh-100k-x10000.lancer.runs" 2)
+bound=$(echo "2 * $one + 64 * 10000 / 1024" | bc -l)
+say ""
+say "$(printf 'peak RSS, 10^4 instances: %.1f MiB; bound 2 x one copy (%.1f MiB) + 64 B x 10^4 = %.1f MiB: %s' \
+  "$(echo "$many / 1024" | bc -l)" "$(echo "$one / 1024" | bc -l)" "$(echo "$bound / 1024" | bc -l)" \
+  "$(if (($(echo "$many <= $bound" | bc -l))); then echo met; else echo MISSED; fi)")"
 
 say ""
 if [ -x "$BENCH/embree_compare" ]; then

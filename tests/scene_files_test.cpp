@@ -291,7 +291,7 @@ TEST(SceneFiles, EveryCataloguedDiagnosticHasAScene) {
 
 // Each catalogue entry shows a scene and the first line `lancer check` prints for it; the
 // example must say exactly that. "Run as `lancer check ARGS scene.scn`" gives its options;
-// \xHH in a scene stands for a raw byte.
+// \xHH in a scene stands for a raw byte; a ```obj block is written beside it as model.obj.
 TEST(SceneFiles, CatalogueExamplesSayWhatTheCatalogueShows) {
   const std::string doc = ReadText(SourceDir() / "docs" / "language.md");
   const std::size_t catalogue = doc.find("## 10. Error catalogue");
@@ -336,6 +336,11 @@ TEST(SceneFiles, CatalogueExamplesSayWhatTheCatalogueShows) {
     const fs::path folder = fs::temp_directory_path() / ("lancer_catalogue_" + kind);
     fs::create_directories(folder);
     std::ofstream(folder / "scene.scn", std::ios::binary) << scene;
+    // A ```obj block is the OBJ file model.obj beside it (for the mesh diagnostics).
+    if (const std::size_t obj_at = section.find("```obj\n"); obj_at != std::string::npos) {
+      std::ofstream(folder / "model.obj", std::ios::binary)
+          << section.substr(obj_at + 7, section.find("```", obj_at + 7) - obj_at - 7);
+    }
     const fs::path here = fs::current_path();
     fs::current_path(folder);
     const lang::SourceFile source("scene.scn", scene);

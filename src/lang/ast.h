@@ -73,6 +73,7 @@ enum class ObjectKind : std::uint8_t {
   kDisc,
   kTorus,
   kTriangle,
+  kMesh,
 };
 enum class TransformKind : std::uint8_t { kTranslate, kRotate, kScale };
 

@@ -25,6 +25,8 @@ std::string NotSolidName(const Object& object) {
         if constexpr (std::is_same_v<T, scene::Cone>) return "an open cone";
         if constexpr (std::is_same_v<T, CsgObject>)
           return "a union of shapes that are not all solid";
+        if constexpr (std::is_same_v<T, MeshObject>)
+          return "an open mesh (not every edge of it is shared by two triangles)";
         return "a shape that is not a solid";
       },
       object.shape);
@@ -87,6 +89,18 @@ class Placer {
           if constexpr (std::is_same_v<T, scene::Light>) {
             scene_.lights.push_back(shape);
             return std::nullopt;
+          } else if constexpr (std::is_same_v<T, MeshObject>) {
+            shapes::Instance instance = shape.instance;
+            instance.material = intern_(object.material);
+            set.instances.push_back(instance);
+            // An operand's mesh is looked up in the parts' own list (the scene's ids).
+            auto& meshes = scene_.csg_parts.meshes;
+            if (&set == &scene_.csg_parts.shapes && meshes.size() <= instance.mesh) {
+              meshes.resize(scene_.meshes.size());
+              std::copy(scene_.meshes.begin(), scene_.meshes.end(), meshes.begin());
+            }
+            return ShapeRef{ShapeKind::kInstance,
+                            static_cast<std::uint32_t>(set.instances.size() - 1)};
           } else if constexpr (std::is_same_v<T, CsgObject>) {
             shapes::Csg node = Node(shape);
             set.csgs.push_back(node);
@@ -168,7 +182,7 @@ std::optional<EvalError> CheckCsgOperand(CsgOperation operation, const Object& o
   return EvalError{DiagnosticKind::NotSolid,
                    std::string("an operand of '") + CsgOperationName(operation) +
                        "' must be a solid (sphere, box, plane, capped cylinder or cone, torus, "
-                       "or CSG of them), found " +
+                       "closed mesh, or CSG of them), found " +
                        NotSolidName(operand)};
 }
 

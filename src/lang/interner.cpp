@@ -49,6 +49,8 @@ Interner::Interner() {
                                                     "a",
                                                     "b",
                                                     "c",
+                                                    "file",
+                                                    "smooth",
                                                     "background",
                                                     "objet",
                                                     "object",

@@ -55,6 +55,8 @@ enum WellKnown : Symbol {
   kSymA,
   kSymB,
   kSymC,
+  kSymFile,
+  kSymSmooth,
   kSymBackground,  // the global statement (not a reserved word)
   // Type names (French and English).
   kSymObjet,

@@ -441,6 +441,7 @@ std::uint32_t Interpreter::EvaluateProperties(const ObjectExpr& object, Property
       if (failure_) return 0;
       continue;
     }
+    if (property.name == kSymFile) continue;  // a mesh's: read by EvaluateMesh
     for (std::uint32_t k = 0; k < property.values.size; ++k) {
       const Expr& value = *property.values[k];
       if (value.constant) {  // the checker has range-checked it
@@ -466,7 +467,9 @@ std::optional<Object> Interpreter::BuildBlock(const ObjectExpr& object) {
     Fail(error->error.kind, PropertySpan(object, error->property), error->error.message);
     return std::nullopt;
   }
-  return BuildObject(object.object, {values, count});
+  Object built = BuildObject(object.object, {values, count});
+  if (object.object == ObjectKind::kMesh && !EvaluateMesh(object, built)) return std::nullopt;
+  return built;
 }
 
 Value Interpreter::EvaluateObject(const ObjectExpr& object) {

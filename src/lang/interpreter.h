@@ -65,6 +65,11 @@ class Interpreter {
   double LoadImage(const Expr& file);
   // The object a block describes, or nothing (failed).
   std::optional<Object> BuildBlock(const ObjectExpr& object);
+  // Reads the OBJ file a mesh block names (once per file and shading; relative to the scene
+  // file) into Scene::meshes and points the object's instance at it; false (failed) when it
+  // cannot (interpreter_mesh.cpp).
+  bool EvaluateMesh(const ObjectExpr& block, Object& object);
+  std::optional<std::uint32_t> LoadMesh(const Expr& file, bool smooth);
   [[gnu::noinline]] Value EvaluateObject(const ObjectExpr& object);
   // `put` of a block: its object built in place, without the shared copy a value needs.
   [[gnu::noinline]] void PutBlock(const ObjectExpr& object, Span span);
@@ -88,6 +93,8 @@ class Interpreter {
 
   std::string scene_file_;
   std::unordered_map<std::string, std::size_t> image_ids_;  // resolved path -> Scene::images
+  // Path (as resolved, and canonical) and shading ("\n1" smooth, "\n0" flat) -> Scene::meshes.
+  std::unordered_map<std::string, std::uint32_t> mesh_ids_;
   const Interner& interner_;
   const Limits& limits_;
   scene::Scene& scene_;

@@ -102,13 +102,14 @@ constexpr Spelling kSpellings[] = {
     {TokenKind::kUnion, "'union'"},
     {TokenKind::kIntersection, "'intersection'"},
     {TokenKind::kDifference, "'difference'"},
+    {TokenKind::kMesh, "'mesh'"},
 };
 
 constexpr bool SpellingsFollowTheEnum() {
   for (std::size_t i = 0; i < std::size(kSpellings); ++i) {
     if (static_cast<std::size_t>(kSpellings[i].kind) != i) return false;
   }
-  return std::size(kSpellings) == static_cast<std::size_t>(TokenKind::kDifference) + 1;
+  return std::size(kSpellings) == static_cast<std::size_t>(TokenKind::kMesh) + 1;
 }
 static_assert(SpellingsFollowTheEnum(), "kSpellings must list every TokenKind in order");
 
@@ -131,6 +132,7 @@ TokenKind ShapeKeywordKind(std::string_view text) {
   if (text == "union") return TokenKind::kUnion;
   if (text == "intersection") return TokenKind::kIntersection;
   if (text == "difference") return TokenKind::kDifference;
+  if (text == "mesh") return TokenKind::kMesh;
   return TokenKind::kIdentifier;
 }
 
@@ -149,8 +151,8 @@ TokenKind KeywordKind(std::string_view text) {
     return text == word ? kind : TokenKind::kIdentifier;
   };
   if (text.size() < 2 || text.size() > 12) return TokenKind::kIdentifier;
-  if (text.size() >= 4 &&
-      (text[0] == 'c' || text[0] == 'd' || text[0] == 't' || text[0] == 'u' || text[0] == 'i')) {
+  if (text.size() >= 4 && (text[0] == 'c' || text[0] == 'd' || text[0] == 't' || text[0] == 'u' ||
+                           text[0] == 'i' || text[0] == 'm')) {
     if (const TokenKind kind = ShapeKeywordKind(text); kind != TokenKind::kIdentifier) return kind;
   }
   if (text.size() >= 3 && text.size() <= 7 &&

@@ -28,9 +28,10 @@ struct ObjResult {
 
 // Reads a Wavefront OBJ file into one mesh (every group and object of the file together;
 // materials, texture coordinates, lines and points are ignored), parsed by tinyobjloader.
-// Faces of more than three vertices are triangulated (ear clipping: concave ones too). With `smooth`, the file's vertex normals are used
-// when every corner has one, else area-weighted vertex normals are computed; without, the mesh
-// has no normals. Degenerate triangles are left out and counted.
+// Faces of more than three vertices are triangulated (ear clipping: concave ones too). With
+// `smooth`, the file's vertex normals are used when every corner has one, else area-weighted vertex
+// normals are computed; without, the mesh has no normals. Degenerate triangles are left out and
+// counted.
 ObjResult ReadObjMesh(const std::string& path, bool smooth);
 
 }  // namespace lancer::lang

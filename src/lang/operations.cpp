@@ -820,6 +820,13 @@ Object BuildObject(ObjectKind kind, std::span<const PropertyValues> properties) 
     object.shape = BuildNewShape(kind, properties);
     return object;
   }
+  if (kind == ObjectKind::kMesh) {
+    // The interpreter reads the file and fills in the instance's mesh.
+    MeshObject mesh;
+    for (const PropertyValues& p : properties) mesh.instance.smooth |= p.name == kSymSmooth;
+    object.shape = mesh;
+    return object;
+  }
   Vec3 center, rotation, lengths{1, 1, 1};
   double radius = 1, shift = 0;
   for (const PropertyValues& p : properties) {
@@ -897,7 +904,12 @@ bool OutOfStorage(const Object& object, std::string& what, double& value, bool& 
         [&](const auto& shape) {
           using T = std::decay_t<decltype(shape)>;
           if constexpr (!std::is_same_v<T, scene::Light> && !std::is_same_v<T, CsgObject>) {
-            const Bounds bounds = shapes::BoundsOf(shape);
+            Bounds bounds;
+            if constexpr (std::is_same_v<T, MeshObject>) {
+              bounds = Transformed(shape.bounds, shape.instance.to_world);
+            } else {
+              bounds = shapes::BoundsOf(shape);
+            }
             for (int k = 0; k < 3; ++k) test(bounds.lo[k], false, "a corner of its bounds");
             for (int k = 0; k < 3; ++k) test(bounds.hi[k], false, "a corner of its bounds");
           }
@@ -908,6 +920,18 @@ bool OutOfStorage(const Object& object, std::string& what, double& value, bool& 
         object.shape);
   }
   return !what.empty();
+}
+
+// The similarity of one transformation, as a mesh instance composes it.
+Similarity MeshMove(TransformKind kind, std::span<const double> by) {
+  switch (kind) {
+    case TransformKind::kTranslate:
+      return Similarity::Translation({by[0], by[1], by[2]});
+    case TransformKind::kRotate:
+      return Similarity::Rotation(RotationXYZ({by[0], by[1], by[2]}));
+    default:
+      return Similarity::Scaling(by[0]);
+  }
 }
 
 }  // namespace
@@ -925,6 +949,8 @@ std::optional<EvalError> ApplyTransform(TransformKind kind, const Object& object
       [&](auto& shape) {
         if constexpr (std::is_same_v<std::decay_t<decltype(shape)>, CsgObject>)
           return;
+        else if constexpr (std::is_same_v<std::decay_t<decltype(shape)>, MeshObject>)
+          shape.instance.to_world = MeshMove(kind, by).After(shape.instance.to_world);
         else
           switch (kind) {
             case TransformKind::kTranslate:
@@ -993,6 +1019,15 @@ bool BehindCamera(const Object& object, const ViewPlane& view) {
       reach += std::abs(Dot(box->orientation.Column(axis), forward)) * box->lengths[axis] / 2;
     }
     return Dot(box->center - view.eye, forward) + reach <= 0;
+  }
+  if (const auto* mesh = std::get_if<MeshObject>(&object.shape)) {
+    const Bounds world = Transformed(mesh->bounds, mesh->instance.to_world);
+    for (int i = 0; i < 8; ++i) {
+      const Vec3 corner{i & 1 ? world.hi.x : world.lo.x, i & 2 ? world.hi.y : world.lo.y,
+                        i & 4 ? world.hi.z : world.lo.z};
+      if (Dot(corner - view.eye, forward) > 0) return false;
+    }
+    return true;
   }
   return false;
 }

@@ -88,6 +88,7 @@ bool OpensBlock(TokenKind kind) {
     case TokenKind::kUnion:
     case TokenKind::kIntersection:
     case TokenKind::kDifference:
+    case TokenKind::kMesh:
     case TokenKind::kSphere:
     case TokenKind::kPlane:
     case TokenKind::kBox:
@@ -831,7 +832,7 @@ Expr* Parser::ParsePrimary() {
                    TokenKind::kTranslate, TokenKind::kRotate, TokenKind::kScale,
                    TokenKind::kCylinder, TokenKind::kCone, TokenKind::kDisc, TokenKind::kTorus,
                    TokenKind::kTriangle, TokenKind::kUnion, TokenKind::kIntersection,
-                   TokenKind::kDifference})) {
+                   TokenKind::kDifference, TokenKind::kMesh})) {
         return ParsePrimary();
       }
       Advance();
@@ -878,6 +879,8 @@ Expr* Parser::ParsePrimary() {
       return ParseObject(ObjectKind::kTorus, token.span);
     case TokenKind::kTriangle:
       return ParseObject(ObjectKind::kTriangle, token.span);
+    case TokenKind::kMesh:
+      return ParseObject(ObjectKind::kMesh, token.span);
     case TokenKind::kUnion:
       return ParseCsg(shapes::CsgOperation::kUnion);
     case TokenKind::kIntersection:

@@ -49,6 +49,8 @@ constexpr PropertySpec kTorus[] = {{kSymCenter, 3, 3, true},
                                    {kSymMajor, 1, 1, true},
                                    {kSymMinor, 1, 1, true},
                                    LANCER_TEXTURE};
+constexpr PropertySpec kMesh[] = {
+    {kSymFile, 1, 1, true, ValueKind::kString}, {kSymSmooth, 0, 0, false}, LANCER_TEXTURE};
 constexpr PropertySpec kTriangle[] = {
     {kSymA, 3, 3, true}, {kSymB, 3, 3, true}, {kSymC, 3, 3, true}, LANCER_TEXTURE};
 
@@ -83,6 +85,8 @@ std::span<const PropertySpec> PropertiesOf(ObjectKind kind) {
       return kTorus;
     case ObjectKind::kTriangle:
       return kTriangle;
+    case ObjectKind::kMesh:
+      return kMesh;
   }
   return {};
 }
@@ -122,6 +126,8 @@ const char* ObjectKindName(ObjectKind kind) {
       return "torus";
     case ObjectKind::kTriangle:
       return "triangle";
+    case ObjectKind::kMesh:
+      return "mesh";
   }
   return "?";
 }

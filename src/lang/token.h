@@ -72,6 +72,7 @@ enum class TokenKind : std::uint8_t {
   kUnion,
   kIntersection,
   kDifference,
+  kMesh,
 };
 
 // How a token reads in a message: "'end'", "end of file", "number '3.5'".

@@ -36,11 +36,20 @@ struct CsgObject {
   std::uint32_t depth = 1;   // operations nested, itself included
 };
 
-// An object value: a shape with its texture, a light, or a CSG object (whose material is
-// unused). Immutable once built.
+// A mesh block: an instance of Scene::meshes[instance.mesh] (read once per file), with what
+// the checks need of that mesh: its bounds in its own frame and whether it is closed.
+struct MeshObject {
+  shapes::Instance instance;
+  Bounds bounds;
+  bool closed = false;  // every edge shared by two triangles: a solid
+};
+inline bool IsSolid(const MeshObject& mesh) { return mesh.closed; }
+
+// An object value: a shape with its texture, a light, a mesh, or a CSG object (whose material
+// is unused). Immutable once built.
 struct Object {
   std::variant<scene::Sphere, scene::Plane, scene::Box, scene::Light, scene::Cylinder, scene::Cone,
-               scene::Disc, scene::Torus, scene::Triangle, CsgObject>
+               scene::Disc, scene::Torus, scene::Triangle, CsgObject, MeshObject>
       shape;
   scene::Material material;
 };

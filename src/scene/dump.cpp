@@ -167,6 +167,22 @@ void AppendShape(std::string& out, const Scene& scene, const Triangle& t) {
   AppendMaterial(out, scene, t.material);
 }
 
+// A mesh instance: the mesh (its index in Scene::meshes, its triangle count, whether it is
+// closed) and the similarity that places it.
+void AppendShape(std::string& out, const Scene& scene, const shapes::Instance& instance) {
+  const shapes::Mesh& mesh = *scene.meshes[instance.mesh];
+  out += instance.smooth ? "mesh smooth" : "mesh";
+  Append(out, "id", static_cast<double>(instance.mesh));
+  Append(out, "triangles", static_cast<double>(mesh.TriangleCount()));
+  out += mesh.closed ? " closed" : " open";
+  Append(out, "scale", instance.to_world.scale);
+  Append(out, "axis_x", instance.to_world.rotation.Column(0));
+  Append(out, "axis_y", instance.to_world.rotation.Column(1));
+  Append(out, "axis_z", instance.to_world.rotation.Column(2));
+  Append(out, "translation", instance.to_world.translation);
+  AppendMaterial(out, scene, instance.material);
+}
+
 const char* OperationName(shapes::CsgOperation operation) {
   switch (operation) {
     case shapes::CsgOperation::kUnion:
@@ -189,7 +205,7 @@ void AppendCsg(std::string& out, const Scene& scene, const shapes::Csg& node, in
       using T = std::decay_t<decltype(shape)>;
       if constexpr (std::is_same_v<T, shapes::Csg>) {
         AppendCsg(out, scene, shape, depth + 1);
-      } else if constexpr (!std::is_same_v<T, shapes::Instance>) {
+      } else {
         out += std::string(2 * depth + 2, ' ');
         AppendShape(out, scene, shape);
       }
@@ -232,6 +248,7 @@ std::string DumpScene(const Scene& scene) {
   for (const Disc& d : scene.discs) AppendShape(out, scene, d);
   for (const Torus& t : scene.tori) AppendShape(out, scene, t);
   for (const Triangle& t : scene.triangles) AppendShape(out, scene, t);
+  for (const shapes::Instance& i : scene.instances) AppendShape(out, scene, i);
   for (const shapes::Csg& node : scene.csgs) AppendCsg(out, scene, node, 0);
   return out;
 }

@@ -60,6 +60,8 @@ constexpr Entry kPropertyMeanings[] = {
     {"b", "the second corner `x, y, z`"},
     {"c", "the third corner `x, y, z` (not on the line through the other two)"},
     {"torus.rotation", "turns the torus from the x–z plane: `rx, ry, rz` radians; default 0"},
+    {"file", "the OBJ file of a mesh, a string relative to the scene file; read once"},
+    {"smooth", "a flag: shade a mesh with its vertex normals (the file's, else computed)"},
 };
 
 constexpr Entry kFunctions[] = {
@@ -127,6 +129,7 @@ constexpr Entry kKeywords[] = {
     {"intersection", "`intersection a, b, … end`: the points inside all the solids"},
     {"difference",
      "`difference a, b, … end`: the points inside the solid a and outside the others"},
+    {"mesh", "`mesh file \"model.obj\" [smooth] [texture] end`: a triangle mesh from an OBJ file"},
 };
 
 std::string_view Find(const Entry* begin, const Entry* end, std::string_view name) {

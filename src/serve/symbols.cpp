@@ -79,6 +79,8 @@ std::optional<ObjectKind> BlockKeyword(TokenKind kind) {
       return ObjectKind::kTorus;
     case TokenKind::kTriangle:
       return ObjectKind::kTriangle;
+    case TokenKind::kMesh:
+      return ObjectKind::kMesh;
     default:
       return std::nullopt;
   }
@@ -462,6 +464,7 @@ std::string IndexBuilder::InferType(std::size_t begin, std::size_t end,
       case TokenKind::kUnion:
       case TokenKind::kIntersection:
       case TokenKind::kDifference:
+      case TokenKind::kMesh:
         return "objet";
       case TokenKind::kEqual:
       case TokenKind::kNotEqual:

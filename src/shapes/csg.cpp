@@ -12,6 +12,42 @@ constexpr int kMaxCrossings = 64;
 template <class T>
 constexpr bool kIsPrimitive = !std::is_same_v<T, Csg> && !std::is_same_v<T, Instance>;
 
+// The first triangle of a mesh instance the ray crosses with t in (t_min, t_max), by trying
+// every one: CSG operands are small models (the accelerator's trees are for the scene).
+bool IntersectMesh(const CsgParts& parts, const Instance& instance, ShapeRef ref, const Ray& ray,
+                   double t_min, double t_max, CsgHit* hit) {
+  const Mesh& mesh = *parts.meshes[instance.mesh];
+  const Ray local{instance.to_world.InversePoint(ray.origin),
+                  instance.to_world.InverseVector(ray.direction)};
+  bool found = false;
+  for (std::size_t i = 0; i < mesh.TriangleCount(); ++i) {
+    Vec3 a, b, c;
+    mesh.Corners(i, &a, &b, &c);
+    double u = 0, v = 0;
+    const double t = IntersectTriangle(a, b, c, local, t_min, t_max, &u, &v);
+    if (t == kNoHit) continue;
+    *hit = {t, ref, false, static_cast<std::uint32_t>(i), u, v};
+    t_max = t;
+    found = true;
+  }
+  return found;
+}
+
+// Whether a point is inside a closed mesh: an odd number of its triangles cross a ray from
+// the point (in a direction no axis-aligned model lines up with).
+bool InsideMesh(const CsgParts& parts, const Instance& instance, const Vec3& point) {
+  const Mesh& mesh = *parts.meshes[instance.mesh];
+  if (!mesh.closed) return false;
+  const Ray ray{instance.to_world.InversePoint(point), {0.5773502691896258, 0.5780275, 0.5766727}};
+  int crossings = 0;
+  for (std::size_t i = 0; i < mesh.TriangleCount(); ++i) {
+    Vec3 a, b, c;
+    mesh.Corners(i, &a, &b, &c);
+    crossings += IntersectTriangle(a, b, c, ray, 0, kNoHit) != kNoHit;
+  }
+  return crossings % 2 == 1;
+}
+
 bool IntersectPart(const CsgParts& parts, ShapeRef ref, const Ray& ray, double t_min, double t_max,
                    CsgHit* hit) {
   return Visit(parts.shapes, ref, [&](const auto& shape) {
@@ -19,7 +55,7 @@ bool IntersectPart(const CsgParts& parts, ShapeRef ref, const Ray& ray, double t
     if constexpr (std::is_same_v<T, Csg>) {
       return IntersectCsg(parts, shape, ray, t_min, t_max, hit);
     } else if constexpr (std::is_same_v<T, Instance>) {
-      return false;  // meshes are not CSG operands
+      return IntersectMesh(parts, shape, ref, ray, t_min, t_max, hit);
     } else {
       const double t = Intersect(shape, ray, t_min, t_max);
       if (t == kNoHit) return false;
@@ -35,7 +71,7 @@ bool InsidePart(const CsgParts& parts, ShapeRef ref, const Vec3& point) {
     if constexpr (std::is_same_v<T, Csg>) {
       return InsideCsg(parts, shape, point);
     } else if constexpr (std::is_same_v<T, Instance>) {
-      return false;
+      return InsideMesh(parts, shape, point);
     } else {
       return Inside(shape, point);
     }
@@ -118,8 +154,15 @@ Vec3 CsgNormal(const CsgParts& parts, const CsgHit& hit, const Vec3& point) {
     using T = std::decay_t<decltype(shape)>;
     if constexpr (kIsPrimitive<T>) {
       return NormalAt(shape, point);
+    } else if constexpr (std::is_same_v<T, Instance>) {
+      const Mesh& mesh = *parts.meshes[shape.mesh];
+      if (shape.smooth)
+        return shape.to_world.Direction(mesh.ShadingNormal(hit.triangle, hit.u, hit.v));
+      Vec3 a, b, c;
+      mesh.Corners(hit.triangle, &a, &b, &c);
+      return shape.to_world.Direction(Normalize(Cross(b - a, c - a)));
     } else {
-      return Vec3{0, 1, 0};  // a hit's part is always a primitive
+      return Vec3{0, 1, 0};  // a hit's part is a primitive or a mesh
     }
   });
   return hit.flipped ? -normal : normal;
@@ -128,7 +171,7 @@ Vec3 CsgNormal(const CsgParts& parts, const CsgHit& hit, const Vec3& point) {
 std::uint32_t CsgMaterial(const CsgParts& parts, const CsgHit& hit) {
   return Visit(parts.shapes, hit.part, [&](const auto& shape) -> std::uint32_t {
     using T = std::decay_t<decltype(shape)>;
-    if constexpr (kIsPrimitive<T>) {
+    if constexpr (kIsPrimitive<T> || std::is_same_v<T, Instance>) {
       return shape.material;
     } else {
       return 0;
@@ -142,7 +185,7 @@ Bounds CsgBounds(const CsgParts& parts, CsgOperation operation, std::uint32_t fi
     return Visit(parts.shapes, ref, [&](const auto& shape) {
       using T = std::decay_t<decltype(shape)>;
       if constexpr (std::is_same_v<T, Instance>) {
-        return Bounds{};
+        return BoundsOf(shape, *parts.meshes[shape.mesh]);
       } else {
         return BoundsOf(shape);
       }

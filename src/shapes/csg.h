@@ -12,6 +12,8 @@ struct CsgHit {
   double t = kNoHit;
   ShapeRef part;
   bool flipped = false;
+  std::uint32_t triangle = 0;  // a mesh part: the triangle, and where on it (barycentric)
+  double u = 0, v = 0;
 };
 
 // The closest surface of the node with t in (t_min, t_max), as POV-Ray finds it: each

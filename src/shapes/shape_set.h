@@ -80,10 +80,12 @@ struct ShapeSet {
   }
 };
 
-// The shapes that only exist as operands of CSG nodes, and the nodes' operand lists.
+// The shapes that only exist as operands of CSG nodes, and the nodes' operand lists. An
+// operand that is a mesh instance indexes `meshes` (the scene's list: the same ids).
 struct CsgParts {
   ShapeSet shapes;
   std::vector<ShapeRef> operands;
+  std::vector<std::shared_ptr<const Mesh>> meshes;
 };
 
 // Calls visit(shape) with the shape `ref` names (a Csg or Instance for those kinds).

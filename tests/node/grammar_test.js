@@ -12,7 +12,7 @@ const oniguruma = require('vscode-oniguruma');
 const CONTROL = ['if', 'then', 'else', 'end', 'proc', 'let', 'put', 'include', 'sphere', 'plane',
                  'box', 'light', 'camera', 'ambient', 'translate', 'rotate', 'scale', 'by', 'and',
                  'or', 'not', 'for', 'func', 'return', 'cylinder', 'cone', 'disc', 'torus',
-                 'triangle', 'union', 'intersection', 'difference'];
+                 'triangle', 'union', 'intersection', 'difference', 'mesh'];
 const CONSTANTS = ['true', 'false', 'pi'];
 const EXTRA = [
   'include "dir/a#b.scn" # a comment after a string',
@@ -25,6 +25,7 @@ const EXTRA = [
   'let s = "a \\"quoted\\" name" let t = returned + format',
   'put difference cylinder base 0, 0, 0 apex 0, 1, 0 radius 1 end, torus major 1 minor 0.2 end end',
   'put union cone open end, disc hole 1 end, triangle a 0, 0, 0 end, intersection discs, cones end end',
+  'put scale mesh file "models/vase.obj" smooth color 200, 80, 40 end by 2 end # meshes, meshy',
 ];
 
 // What each piece of a line is, by this test's own reading of the language.

@@ -7,7 +7,7 @@ endif
 syntax keyword lancerConditional if then else end for return
 syntax keyword lancerStatement let put include
 syntax keyword lancerStatement proc func nextgroup=lancerProcName skipwhite
-syntax keyword lancerObject sphere plane box light camera ambient cylinder cone disc torus triangle
+syntax keyword lancerObject sphere plane box light camera ambient cylinder cone disc torus triangle mesh
 syntax keyword lancerTransform translate rotate scale by union intersection difference
 syntax keyword lancerOperatorWord and or not
 syntax keyword lancerConstant true false pi
