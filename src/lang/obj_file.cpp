@@ -278,6 +278,9 @@ ObjResult Assemble(Reader reader, bool smooth) {
 ObjResult ReadObjMesh(const std::string& path, bool smooth) {
   std::error_code code;
   if (std::filesystem::is_directory(path, code)) return Failure(ObjFailure::kFile, "is a folder");
+  // A device or a pipe (/dev/zero, a FIFO) could be read forever.
+  if (std::filesystem::exists(path, code) && !std::filesystem::is_regular_file(path, code))
+    return Failure(ObjFailure::kFile, "not a regular file");
   std::ifstream stream(path, std::ios::binary);
   if (!stream) return Failure(ObjFailure::kFile, std::strerror(errno));
   Reader reader;

@@ -166,6 +166,10 @@ TEST(ObjFile, MissingFileAndFolderAreFileFailures) {
   EXPECT_FALSE(folder.mesh);
   EXPECT_EQ(folder.failure, ObjFailure::kFile);
   EXPECT_EQ(folder.error, "is a folder");
+  // An endless device is refused before it is read.
+  const ObjResult device = ReadObjMesh("/dev/zero", false);
+  EXPECT_EQ(device.failure, ObjFailure::kFile);
+  EXPECT_EQ(device.error, "not a regular file");
 }
 
 TEST(ObjFile, ARejectedLineIsNamedByItsNumber) {
