@@ -13,9 +13,14 @@
 namespace lancer::accel {
 namespace {
 
+// `v` rounded to float, out of line. Inlined, GCC 12 at -O2 (the tsan preset) left the x and y
+// of such round trips in double (observed: z rounded, x and y not), so that the test's "float"
+// corners were 1e-8 away from the ones the accelerator stores, and the hits' t differed.
+[[gnu::noinline]] double RoundedToFloat(double v) { return static_cast<float>(v); }
+
 // Values exactly representable in float, so that stored triangles equal these.
 double FloatValue(std::mt19937& rng, double lo, double hi) {
-  return static_cast<float>(std::uniform_real_distribution<double>(lo, hi)(rng));
+  return RoundedToFloat(std::uniform_real_distribution<double>(lo, hi)(rng));
 }
 
 Vec3 FloatPoint(std::mt19937& rng, double extent) {
@@ -55,7 +60,7 @@ World MakeWorld(std::mt19937& rng, int each) {
     const Vec3 a = FloatPoint(rng, e);
     // Corners exactly in float, as the accelerator stores them.
     const auto rounded = [](const Vec3& p) {
-      return Vec3{static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)};
+      return Vec3{RoundedToFloat(p.x), RoundedToFloat(p.y), RoundedToFloat(p.z)};
     };
     w.shapes.triangles.push_back(
         {a, rounded(a + FloatPoint(rng, 1)), rounded(a + FloatPoint(rng, 1))});
