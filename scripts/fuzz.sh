@@ -9,7 +9,7 @@ cd "$(dirname "$0")/.."
 seconds="${1:-60}"
 LANCER_WITH_FUZZ=1 ./scripts/install-deps.sh
 cmake --preset fuzz >/dev/null
-cmake --build build/fuzz
+cmake --build build/fuzz --target front_end_fuzz render_fuzz
 mkdir -p build/fuzz/findings
 for target in front_end_fuzz render_fuzz; do
   corpus="build/fuzz/corpus/$target"
