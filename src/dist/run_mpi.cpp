@@ -161,7 +161,7 @@ Outcome RunRankZero(const Job& job, int ranks) {
 class Worker {
  public:
   Worker(const Job& job, const lang::SourceFile& source)
-      : job_(job), cache_(source, job.limits, job.load, job.render, job.warnings_as_errors) {}
+      : cache_(source, job.limits, job.load, job.render, job.warnings_as_errors) {}
 
   // Renders units until rank 0 has none left; the outcome rank 0 asked to stop with, or
   // kOk; kLostRank when MPI failed (said on stderr).
@@ -173,7 +173,6 @@ class Worker {
   bool TakeReply(bool wait);
   bool Fail(const std::string& what);
 
-  const Job& job_;
   FrameCache cache_;
   std::deque<Unit> hand_;
   std::deque<double> clocks_;
