@@ -8,7 +8,9 @@
 # Each case is run RUNS times, the configurations alternating (so that a burst of load from
 # elsewhere hits both); the wall clock of each whole command is taken, mpirun's start-up
 # included, and the median of the runs is reported. The baseline is the same mpirun with one
-# rank; the plain single-process `lancer` is shown too. Every output is compared byte for byte
+# rank; the plain single-process `lancer` is shown too, with 1 thread and with 2: 2 threads
+# in one process is what this machine's two cores can give two workers at best, the ceiling
+# of 2 ranks (its vCPUs need not be equal: measure each with `taskset -c N`). Every output is compared byte for byte
 # with the single-process render. Writes only under $BUILD/bench-distributed.
 set -euo pipefail
 
@@ -25,8 +27,8 @@ command -v mpirun >/dev/null || { echo "error: mpirun is missing (scripts/instal
 rm -rf "$WORK"
 mkdir -p "$WORK"
 
-STILL=(render "$SCENE" --clock 0.3 --width 800 --height 600 --spp 64 --threads 1 --quiet)
-ANIMATION=(render "$SCENE" --frames 24 --width 320 --height 240 --spp 16 --threads 1 --quiet)
+STILL=(render "$SCENE" --clock 0.3 --width 1920 --height 1080 --spp 32 --threads 1 --quiet)
+ANIMATION=(render "$SCENE" --frames 48 --width 480 --height 270 --spp 16 --threads 1 --quiet)
 
 # Runs a command, prints its wall-clock seconds; appends the CPU seconds (user + system, of it
 # and every process it waited for: mpirun's ranks) to $CPU_LOG when set.
@@ -38,7 +40,7 @@ seconds() {
 }
 median() { sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
 
-# case NAME OUTPUT-SUFFIX ARGS...: fills $WORK/NAME.{alone,one,two}
+# case NAME OUTPUT-SUFFIX ARGS...: fills $WORK/NAME.{alone,threads,one,two}
 run_case() {
   local name=$1 output=$2
   shift 2
@@ -46,11 +48,12 @@ run_case() {
   for run in $(seq 1 "$RUNS"); do
     rm -rf "$WORK/$name"-*
     seconds "$LANCER" "${args[@]}" -o "$WORK/$name-alone$output" >>"$WORK/$name.alone"
+    seconds "$LANCER" "${args[@]}" --threads 2 -o "$WORK/$name-threads$output" >>"$WORK/$name.threads"
     CPU_LOG=$WORK/$name.one-cpu seconds "${MPIRUN[@]}" -np 1 "$LANCER" "${args[@]}" -o "$WORK/$name-one$output" >>"$WORK/$name.one"
     CPU_LOG=$WORK/$name.two-cpu seconds "${MPIRUN[@]}" -np 2 "$LANCER" "${args[@]}" -o "$WORK/$name-two$output" >>"$WORK/$name.two"
     diff -r "$WORK/$name-alone${output%%/*}" "$WORK/$name-two${output%%/*}" >/dev/null ||
       { echo "error: $name: 2 ranks differ from one process" >&2; exit 1; }
-    echo "  $name run $run: alone $(tail -1 "$WORK/$name.alone") s, 1 rank $(tail -1 "$WORK/$name.one") s, 2 ranks $(tail -1 "$WORK/$name.two") s"
+    echo "  $name run $run: alone $(tail -1 "$WORK/$name.alone") s, 2 threads $(tail -1 "$WORK/$name.threads") s, 1 rank $(tail -1 "$WORK/$name.one") s, 2 ranks $(tail -1 "$WORK/$name.two") s"
   done
 }
 
@@ -59,17 +62,19 @@ run_case still .png "${STILL[@]}"
 run_case animation /f-%02d.png "${ANIMATION[@]}"
 echo "load after: $(cut -d' ' -f1-3 /proc/loadavg)"
 echo
-printf '%-10s %12s %12s %12s %14s %16s\n' case "lancer alone" "1 rank" "2 ranks" "1 rank/2 ranks" "CPU 1 / 2 ranks"
+printf '%-10s %8s %10s %8s %8s %15s %16s %16s\n' case alone "2 threads" "1 rank" "2 ranks" "1 rank/2 ranks" "ceiling (1t/2t)" "CPU 1 / 2 ranks"
 for name in still animation; do
   alone=$(median <"$WORK/$name.alone")
+  threads=$(median <"$WORK/$name.threads")
   one=$(median <"$WORK/$name.one")
   two=$(median <"$WORK/$name.two")
   cpu="$(median <"$WORK/$name.one-cpu")/$(median <"$WORK/$name.two-cpu") s"
-  printf '%-10s %11.2fs %11.2fs %11.2fs %13.2fx %16s\n' "$name" "$alone" "$one" "$two" "$(awk -v a="$one" -v b="$two" 'BEGIN { print a / b }')" "$cpu"
+  printf '%-10s %7.2fs %9.2fs %7.2fs %7.2fs %14.2fx %15.2fx %16s\n' "$name" "$alone" "$threads" "$one" "$two" \
+    "$(awk -v a="$one" -v b="$two" 'BEGIN { print a / b }')" "$(awk -v a="$alone" -v b="$threads" 'BEGIN { print a / b }')" "$cpu"
 done
-echo "min-max of the runs: $(for f in still.one still.two animation.one animation.two; do printf '%s %s-%s  ' "$f" "$(sort -g "$WORK/$f" | head -1)" "$(sort -g "$WORK/$f" | tail -1)"; done)"
+echo "min-max of the runs: $(for f in still.alone still.threads still.one still.two animation.alone animation.threads animation.one animation.two; do printf '%s %s-%s  ' "$f" "$(sort -g "$WORK/$f" | head -1)" "$(sort -g "$WORK/$f" | tail -1)"; done)"
 echo "(medians of $RUNS runs, wall clock of the whole command including mpirun's start-up;"
-echo " still: 800x600, 64 spp, in tiles; animation: 24 frames of 320x240, 16 spp; 1 thread per rank;"
+echo " still: 1920x1080, 32 spp, in tiles; animation: 48 frames of 480x270, 16 spp; 1 thread per rank;"
 echo " CPU: user + system seconds of all the ranks, the work done whatever the machine's load)"
 
 # The inputs of the scaling model of docs/distributed.md, one run each (MODEL=0 skips them).

@@ -8,6 +8,7 @@
 
 #if LANCER_HAVE_MPI
 #include <mpi.h>
+#include <stdlib.h>
 #include <time.h>
 
 #include <algorithm>
@@ -27,14 +28,19 @@ enum Tag : int {
   kTagUnit = 10,    // {id, frame, clock bits, x0, y0, x1, y1}
   kTagDone = 11,    // empty: nothing left to hand out
   kTagStop = 12,    // {outcome}: the job failed, stop now
+  kTagLater = 13,   // empty: no second unit near the end; ask again when the hand is empty
 };
 
 constexpr int kPipeline = 2;  // units a worker holds (one rendering, one waiting)
 constexpr int kResultHeader = 2 * sizeof(std::int64_t);
+constexpr int kShortestNap = 50, kLongestNap = 2000;  // microseconds
 
-void Nap() {
-  const timespec pause{0, 200'000};
+// Sleeps `micros`, then doubles it up to 2 ms: a rank that waits long wakes rarely (each
+// wake-up costs the core's rendering thread), one that was just answered looks again soon.
+void Nap(int& micros) {
+  const timespec pause{0, micros * 1000L};
   nanosleep(&pause, nullptr);
+  micros = std::min(2 * micros, kLongestNap);
 }
 
 std::string MpiError(int code) {
@@ -46,7 +52,7 @@ std::string MpiError(int code) {
 
 // Waits for a request by polling; false (and `error` set) when MPI reports a failure.
 bool Wait(MPI_Request& request, std::string& error) {
-  for (;;) {
+  for (int nap = kShortestNap;;) {
     int done = 0;
     const int code = MPI_Test(&request, &done, MPI_STATUS_IGNORE);
     if (code != MPI_SUCCESS) {
@@ -54,8 +60,18 @@ bool Wait(MPI_Request& request, std::string& error) {
       return false;
     }
     if (done) return true;
-    Nap();
+    Nap(nap);
   }
+}
+
+// Starts MPI (errors come back as codes: a lost rank is reported, not an abort with a core
+// dump); the number of ranks.
+int InitMpi() {
+  int provided = 0, ranks = 1;
+  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+  MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);
+  MPI_Comm_size(MPI_COMM_WORLD, &ranks);
+  return ranks;
 }
 
 // Rank 0: the outcome, then the scene's text, to every rank.
@@ -75,33 +91,41 @@ bool ShareScene(std::int64_t header[2], std::string& text, std::string& error) {
   return true;
 }
 
-// Rank 0's answer to a worker's message: the next unit, or done, or stop.
-bool Reply(Coordinator& coordinator, int worker) {
+// Rank 0's answer to a worker's message: the next unit, or done, or stop, or later. A worker
+// holds two units (one rendering, one waiting) while the queue is long; near its end, one,
+// so that no worker sits on a unit while another has nothing. `held` counts each worker's.
+bool Reply(Coordinator& coordinator, int worker, std::vector<int>& held) {
   if (coordinator.failed()) {
     std::int64_t outcome = static_cast<std::int64_t>(coordinator.outcome());
     return MPI_Send(&outcome, 1, MPI_INT64_T, worker, kTagStop, MPI_COMM_WORLD) == MPI_SUCCESS;
   }
+  const int workers = static_cast<int>(held.size());  // rank 0's own thread included
+  if (held[worker] > 0 && coordinator.queue().remaining() < workers)
+    return MPI_Send(nullptr, 0, MPI_BYTE, worker, kTagLater, MPI_COMM_WORLD) == MPI_SUCCESS;
   const std::optional<Unit> unit = coordinator.queue().Take();
   if (!unit) return MPI_Send(nullptr, 0, MPI_BYTE, worker, kTagDone, MPI_COMM_WORLD) == MPI_SUCCESS;
   std::int64_t message[7] = {unit->id,      unit->frame,  0, unit->rect.x0, unit->rect.y0,
                              unit->rect.x1, unit->rect.y1};
   const double clock = coordinator.pending()[unit->frame].clock;
   std::memcpy(&message[2], &clock, sizeof clock);
+  ++held[worker];
   return MPI_Send(message, 7, MPI_INT64_T, worker, kTagUnit, MPI_COMM_WORLD) == MPI_SUCCESS;
 }
 
 // Rank 0's main thread: answers the workers until each has said goodbye.
 void Serve(Coordinator& coordinator, int ranks) {
-  int active = ranks - 1;
+  int active = ranks - 1, nap = kShortestNap;
+  std::vector<int> held(ranks, 0);
   std::vector<std::uint8_t> buffer;
   while (active > 0) {
     int flag = 0;
     MPI_Status status;
     int code = MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &status);
     if (code == MPI_SUCCESS && !flag) {
-      Nap();
+      Nap(nap);
       continue;
     }
+    nap = kShortestNap;
     int bytes = 0;
     if (code == MPI_SUCCESS) code = MPI_Get_count(&status, MPI_BYTE, &bytes);
     buffer.resize(static_cast<std::size_t>(std::max(bytes, 8)));
@@ -119,6 +143,7 @@ void Serve(Coordinator& coordinator, int ranks) {
       --active;
       continue;
     }
+    if (status.MPI_TAG == kTagResult || status.MPI_TAG == kTagFailed) --held[worker];
     if (status.MPI_TAG == kTagResult && !coordinator.failed()) {
       const Unit& unit = coordinator.queue().unit(static_cast<int>(header[0]));
       coordinator.Deliver(unit, buffer.data() + kResultHeader,
@@ -126,16 +151,25 @@ void Serve(Coordinator& coordinator, int ranks) {
     } else if (status.MPI_TAG == kTagFailed) {
       coordinator.FrameFailed(coordinator.queue().unit(static_cast<int>(header[0])), nullptr);
     }
-    if (!Reply(coordinator, worker)) {
+    if (!Reply(coordinator, worker, held)) {
       coordinator.RankLost("lost rank " + std::to_string(worker) + " of the render");
       return;
     }
   }
 }
 
-Outcome RunRankZero(const Job& job, int ranks) {
+// MPI's start-up (a tenth of a second or more) overlaps rank 0's own rendering: the scene is
+// loaded and the local worker started before MPI_Init, which only the main thread calls.
+Outcome RunRankZero(const Job& job, int expected_ranks) {
   Coordinator coordinator(job);
   const std::optional<Outcome> early = coordinator.Prepare();
+  std::thread local;
+  if (!early) {
+    coordinator.Start(expected_ranks);
+    local =
+        std::thread([&coordinator] { RunLocalWorker(coordinator, /*partial_progress=*/false); });
+  }
+  const int ranks = InitMpi();
   // {0 to go on, else the outcome; the text's length}
   std::int64_t header[2] = {early ? static_cast<std::int64_t>(*early) : 0, 0};
   std::string text;
@@ -146,12 +180,11 @@ Outcome RunRankZero(const Job& job, int ranks) {
   std::string error;
   if (!ShareScene(header, text, error)) {
     coordinator.RankLost("cannot send the scene to the other ranks: " + error);
+    if (local.joinable()) local.join();
     return Outcome::kLostRank;
   }
   if (early) return *early;
   text = {};
-  coordinator.Start(ranks);
-  std::thread local([&coordinator] { RunLocalWorker(coordinator, /*partial_progress=*/false); });
   Serve(coordinator, ranks);
   local.join();
   return coordinator.Finish(ranks);
@@ -178,6 +211,7 @@ class Worker {
   std::deque<double> clocks_;
   int outstanding_ = 0;  // messages sent that rank 0 has not answered yet
   bool stopped_ = false, broken_ = false;
+  bool later_ = false;  // rank 0 said to ask again once the hand is empty
   Outcome stop_outcome_ = Outcome::kOk;
   // Results in flight: each buffer stays alive until its send completes.
   std::vector<std::uint8_t> results_[kPipeline];
@@ -209,7 +243,7 @@ bool Worker::Send(const void* data, int bytes, int tag) {
 }
 
 bool Worker::TakeReply(bool wait) {
-  for (;;) {
+  for (int nap = kShortestNap;;) {
     int flag = 0;
     MPI_Status status;
     if (MPI_Iprobe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &status) != MPI_SUCCESS)
@@ -220,6 +254,7 @@ bool Worker::TakeReply(bool wait) {
           MPI_SUCCESS)
         return Fail("cannot receive");
       --outstanding_;
+      if (status.MPI_TAG == kTagLater) later_ = true;
       if (status.MPI_TAG == kTagStop) {
         stopped_ = true;
         stop_outcome_ = static_cast<Outcome>(message[0]);
@@ -236,7 +271,7 @@ bool Worker::TakeReply(bool wait) {
       return true;
     }
     if (!wait) return false;
-    Nap();
+    Nap(nap);
   }
 }
 
@@ -248,7 +283,11 @@ Outcome Worker::Run() {
     }
     if (broken_ || stopped_) break;
     if (hand_.empty()) {
-      if (outstanding_ == 0) break;
+      if (outstanding_ == 0 && !later_) break;
+      if (outstanding_ == 0) {
+        later_ = false;
+        Send(nullptr, 0, kTagRequest);
+      }
       TakeReply(true);
       continue;
     }
@@ -280,6 +319,7 @@ Outcome Worker::Run() {
 }
 
 Outcome RunOtherRank(const Job& job) {
+  InitMpi();
   std::int64_t header[2] = {0, 0};
   std::string text, error;
   if (!ShareScene(header, text, error)) return Outcome::kLostRank;
@@ -292,18 +332,16 @@ Outcome RunOtherRank(const Job& job) {
 }  // namespace
 
 Outcome RunOnRanks(const Job& job, const Launch& launch) {
-  int provided = 0;
-  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
-  // Errors come back as codes (a lost rank is reported, not an abort with a core dump).
-  MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);
-  int rank = launch.rank, ranks = launch.size;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  MPI_Comm_size(MPI_COMM_WORLD, &ranks);
-  const Outcome outcome = rank == 0 ? RunRankZero(job, ranks) : RunOtherRank(job);
+  // Open MPI's default point-to-point layer probes UCX first, which costs its start-up a
+  // fifth of a second per rank; tiles are few and large, so its own ob1 layer (shared memory
+  // on a node, TCP between nodes) loses nothing. A value set by the user is kept.
+  setenv("OMPI_MCA_pml", "ob1", /*overwrite=*/0);
+  const bool zero = launch.rank == 0;
+  const Outcome outcome = zero ? RunRankZero(job, launch.size) : RunOtherRank(job);
   if (outcome != Outcome::kLostRank) MPI_Finalize();
   // The job's status is rank 0's: a worker that failed first would make mpirun cut rank 0
   // short before it has said why.
-  return rank == 0 || outcome == Outcome::kLostRank ? outcome : Outcome::kOk;
+  return zero || outcome == Outcome::kLostRank ? outcome : Outcome::kOk;
 }
 
 }  // namespace lancer::dist

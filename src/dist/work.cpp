@@ -39,6 +39,11 @@ std::optional<Unit> WorkQueue::Take() {
   return units_[next_++];
 }
 
+int WorkQueue::remaining() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return static_cast<int>(units_.size() - next_);
+}
+
 void WorkQueue::Stop() {
   std::lock_guard<std::mutex> lock(mutex_);
   next_ = units_.size();

@@ -38,6 +38,8 @@ class WorkQueue {
   // Hands out nothing more.
   void Stop();
   int units() const { return static_cast<int>(units_.size()); }
+  // How many units are still to be handed out.
+  int remaining() const;
   // The unit of that id (0 <= id < units()).
   const Unit& unit(int id) const { return units_[id]; }
   int finished() const;

@@ -72,8 +72,11 @@ TEST(WorkQueue, HandsOutInOrderAndAssemblesEachFrameWhenComplete) {
 
 TEST(WorkQueue, StopHandsOutNothingMore) {
   WorkQueue queue(CutIntoUnits(3, 8, 8, 1), 3, 8, 8);
+  EXPECT_EQ(queue.remaining(), 3);
   EXPECT_TRUE(queue.Take());
+  EXPECT_EQ(queue.remaining(), 2);
   queue.Stop();
+  EXPECT_EQ(queue.remaining(), 0);
   EXPECT_FALSE(queue.Take());
 }
 
