@@ -100,11 +100,13 @@ function showImage(state) {
   next.src = '/image.png?v=' + version;
 }
 
+function count(n, what) { return n + ' ' + what + (n === 1 ? '' : 's'); }
+
 function showStats(s) {
   if (!s) return;
   const seconds = s.build_seconds + s.render_seconds;
   $('stats').textContent = s.width + ' × ' + s.height + ', ' + s.samples_per_pixel + ' spp, ' +
-      s.objects + ' objects, ' + s.lights + ' lights — ' + seconds.toFixed(2) + ' s, ' +
+      count(s.objects, 'object') + ', ' + count(s.lights, 'light') + ' — ' + seconds.toFixed(2) + ' s, ' +
       (s.rays / Math.max(seconds, 1e-6) / 1e6).toFixed(1) + ' Mrays/s';
 }
 

@@ -92,6 +92,9 @@ async function main() {
     assert.ok(pixels.lit > 0.1 && pixels.lit < 0.9, 'lit fraction ' + pixels.lit);
     const [r, g, b] = pixels.centre;
     assert.ok(r > 100 && g < 40 && b < 40, 'the centre is the red sphere: ' + pixels.centre);
+    // The scene has one sphere and one light: the counts, in the singular.
+    assert.match(await page.$eval('#stats', (e) => e.textContent),
+                 /^160 × 120, \d+ spp, 1 object, 1 light — \d+\.\d\d s, /);
 
     // A mistake: its message and line on the page within 2 s, the last image kept, dimmed.
     const saved = Date.now();
