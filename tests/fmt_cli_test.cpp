@@ -156,6 +156,12 @@ TEST_F(FmtCli, UsageErrors) {
   run = Fmt("-i -");
   EXPECT_EQ(run.status, 2);
   EXPECT_NE(run.err.find("cannot format standard input"), std::string::npos) << run.err;
+  run = Fmt("-I lib a.scn");
+  EXPECT_EQ(run.status, 2);
+  EXPECT_NE(run.err.find("-I is for check and render"), std::string::npos) << run.err;
+  run = Fmt("--set size=2 a.scn");
+  EXPECT_EQ(run.status, 2);
+  EXPECT_NE(run.err.find("--set is for check and render"), std::string::npos) << run.err;
   run = Fmt("--frobnicate a.scn");
   EXPECT_EQ(run.status, 2);
   EXPECT_NE(run.err.find("unknown option '--frobnicate'"), std::string::npos) << run.err;

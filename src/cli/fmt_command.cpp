@@ -119,6 +119,12 @@ int FmtCommand(const std::vector<std::string>& argument_list) {
     arguments.Fail("no scene file given (try 'lancer fmt --help')");
   if (arguments.error().empty() && options.json)
     arguments.Fail("fmt prints text: --format=json is for check and render");
+  // fmt reads only the syntax of each file: options that would change what the scene means
+  // would be silently ignored, so they are refused.
+  if (arguments.error().empty() && !options.load.include_folders.empty())
+    arguments.Fail("fmt reads no included file: -I is for check and render");
+  if (arguments.error().empty() && !options.load.overrides.empty())
+    arguments.Fail("fmt does not evaluate the scene: --set is for check and render");
   for (const std::string& file : files)
     if (arguments.error().empty() && file == "-" && mode == Mode::kInPlace)
       arguments.Fail("-i rewrites files: it cannot format standard input ('-')");
