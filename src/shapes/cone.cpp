@@ -3,59 +3,42 @@
 #include <algorithm>
 #include <cmath>
 
+#include "shapes/axial.h"
 #include "shapes/quadric.h"
 
 namespace lancer::shapes {
 namespace {
 
-// The cone's frame: unit axis, length, and the radius' growth per unit of height.
-struct Frame {
-  Vec3 unit;
-  double length;
+// The cone's axis, and the radius' growth per unit of height.
+struct Frame : AxialFrame {
   double slope;
 };
 
 Frame FrameOf(const Cone& c) {
-  const Vec3 axis = c.apex - c.base;
-  const double length = Length(axis);
-  return {axis / length, length, (c.apex_radius - c.base_radius) / length};
-}
-
-Vec3 DiscExtent(const Vec3& u, double r) {
-  return {r * std::sqrt(std::max(0.0, 1 - u.x * u.x)), r * std::sqrt(std::max(0.0, 1 - u.y * u.y)),
-          r * std::sqrt(std::max(0.0, 1 - u.z * u.z))};
+  const AxialFrame axis = AxialFrameOf(c.base, c.apex);
+  return {axis, (c.apex_radius - c.base_radius) / axis.length};
 }
 
 }  // namespace
 
 double Intersect(const Cone& c, const Ray& ray, double t_min, double t_max) {
   const Frame f = FrameOf(c);
-  const Vec3 o = ray.origin - c.base;
-  const double oh = Dot(o, f.unit), dh = Dot(ray.direction, f.unit);
-  const Vec3 op = o - f.unit * oh, dp = ray.direction - f.unit * dh;
+  const AxialRay r = InFrame(f, c.base, ray);
   double best = kNoHit;
   const auto consider = [&](double t) {
     if (t > t_min && t < t_max && t < best) best = t;
   };
   // |op + t dp|^2 = (r0 + s t)^2 with the radius r0 + s t along the ray.
-  const double r0 = c.base_radius + f.slope * oh, s = f.slope * dh;
+  const double r0 = c.base_radius + f.slope * r.oh, s = f.slope * r.dh;
   double roots[2];
-  const int n =
-      SolveQuadratic(Dot(dp, dp) - s * s, Dot(op, dp) - r0 * s, Dot(op, op) - r0 * r0, roots);
+  const int n = SolveQuadratic(Dot(r.dp, r.dp) - s * s, Dot(r.op, r.dp) - r0 * s,
+                               Dot(r.op, r.op) - r0 * r0, roots);
   for (int i = 0; i < n; ++i) {
-    const double h = oh + roots[i] * dh;
+    const double h = r.oh + roots[i] * r.dh;
     // Within the height range, where the radius is the cone's (not the mirrored nappe).
     if (h >= 0 && h <= f.length && r0 + s * roots[i] >= 0) consider(roots[i]);
   }
-  if (!c.open && dh != 0) {
-    const double planes[2] = {0.0, f.length}, radii[2] = {c.base_radius, c.apex_radius};
-    for (int k = 0; k < 2; ++k) {
-      if (radii[k] <= 0) continue;
-      const double t = (planes[k] - oh) / dh;
-      const Vec3 across = op + dp * t;
-      if (Dot(across, across) <= radii[k] * radii[k]) consider(t);
-    }
-  }
+  if (!c.open) ForEachCapHit(f, r, {c.base_radius, c.apex_radius}, consider);
   return best;
 }
 
@@ -79,24 +62,12 @@ Vec3 NormalAt(const Cone& c, const Vec3& point) {
 }
 
 Bounds BoundsOf(const Cone& c) {
-  const Frame f = FrameOf(c);
-  const Vec3 eb = DiscExtent(f.unit, c.base_radius), ea = DiscExtent(f.unit, c.apex_radius);
-  Bounds b;
-  b.Grow(c.base - eb);
-  b.Grow(c.base + eb);
-  b.Grow(c.apex - ea);
-  b.Grow(c.apex + ea);
-  return b;
+  return AxialBounds(c.base, c.apex, FrameOf(c).unit, c.base_radius, c.apex_radius);
 }
 
 bool Inside(const Cone& c, const Vec3& point) {
   const Frame f = FrameOf(c);
-  const Vec3 local = point - c.base;
-  const double h = Dot(local, f.unit);
-  if (!(h > 0 && h < f.length)) return false;
-  const Vec3 across = local - f.unit * h;
-  const double r = c.base_radius + f.slope * h;
-  return Dot(across, across) < r * r;
+  return InsideAxial(f, c.base, point, [&](double h) { return c.base_radius + f.slope * h; });
 }
 
 Cone Transformed(const Cone& c, const Similarity& by) {
