@@ -98,6 +98,14 @@ std::string Counted(std::size_t count, const char* singular, const char* plural)
   return std::to_string(count) + ' ' + (count == 1 ? singular : plural);
 }
 
+// A rotation's columns: where the shape's own x, y and z axes point.
+template <typename Rotation>
+void AppendAxes(std::string& out, const Rotation& rotation) {
+  Append(out, "axis_x", rotation.Column(0));
+  Append(out, "axis_y", rotation.Column(1));
+  Append(out, "axis_z", rotation.Column(2));
+}
+
 void AppendShape(std::string& out, const Scene& scene, const Sphere& s) {
   out += "sphere";
   Append(out, "center", s.center);
@@ -116,9 +124,7 @@ void AppendShape(std::string& out, const Scene& scene, const Box& b) {
   out += "box";
   Append(out, "center", b.center);
   Append(out, "lengths", b.lengths);
-  Append(out, "axis_x", b.orientation.Column(0));
-  Append(out, "axis_y", b.orientation.Column(1));
-  Append(out, "axis_z", b.orientation.Column(2));
+  AppendAxes(out, b.orientation);
   AppendMaterial(out, scene, b.material);
 }
 
@@ -151,9 +157,7 @@ void AppendShape(std::string& out, const Scene& scene, const Disc& d) {
 void AppendShape(std::string& out, const Scene& scene, const Torus& t) {
   out += "torus";
   Append(out, "center", t.center);
-  Append(out, "axis_x", t.orientation.Column(0));
-  Append(out, "axis_y", t.orientation.Column(1));
-  Append(out, "axis_z", t.orientation.Column(2));
+  AppendAxes(out, t.orientation);
   Append(out, "major", t.major);
   Append(out, "minor", t.minor);
   AppendMaterial(out, scene, t.material);
@@ -176,9 +180,7 @@ void AppendShape(std::string& out, const Scene& scene, const shapes::Instance& i
   Append(out, "triangles", static_cast<double>(mesh.TriangleCount()));
   out += mesh.closed ? " closed" : " open";
   Append(out, "scale", instance.to_world.scale);
-  Append(out, "axis_x", instance.to_world.rotation.Column(0));
-  Append(out, "axis_y", instance.to_world.rotation.Column(1));
-  Append(out, "axis_z", instance.to_world.rotation.Column(2));
+  AppendAxes(out, instance.to_world.rotation);
   Append(out, "translation", instance.to_world.translation);
   AppendMaterial(out, scene, instance.material);
 }
