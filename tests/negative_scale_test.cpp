@@ -5,29 +5,17 @@
 
 #include <string>
 
-#include "lang/load_scene.h"
-#include "render/renderer.h"
+#include "render_text.h"
 
 namespace lancer {
 namespace {
 
 constexpr int kSize = 64;
 
-render::Image RenderText(const std::string& text) {
-  const lang::SourceFile source("t.scn", text);
-  const lang::LoadResult result = lang::LoadScene(source, {});
-  EXPECT_TRUE(result.scene) << lang::RenderText(source, result.diagnostics, false);
-  if (!result.scene) return {};
-  render::RenderOptions options;
-  options.width = kSize;
-  options.height = kSize;
-  options.samples_per_pixel = 1;
-  options.threads = 1;
-  return render::Render(*result.scene, options, nullptr, {}, nullptr);
-}
+using testing::RenderText;
 
 int Red(const render::Image& image, int column, int row) {
-  return image.rgb.at(static_cast<std::size_t>(row * image.width + column) * 3);
+  return testing::PixelAt(image, column, row).r;
 }
 
 TEST(NegativeScale, AReflectedSceneRendersAsTheSceneItDescribes) {

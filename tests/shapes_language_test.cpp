@@ -11,8 +11,7 @@
 #include <functional>
 #include <string>
 
-#include "lang/load_scene.h"
-#include "render/renderer.h"
+#include "render_text.h"
 
 namespace lancer {
 namespace {
@@ -20,28 +19,9 @@ namespace {
 constexpr int kSize = 64;
 const double kHalfWidth = std::tan(0.4);
 
-render::Image RenderText(const std::string& text, int depth = 5) {
-  const lang::SourceFile source("t.scn", text);
-  const lang::LoadResult result = lang::LoadScene(source, {});
-  EXPECT_TRUE(result.scene) << lang::RenderText(source, result.diagnostics, false);
-  if (!result.scene) return {};
-  render::RenderOptions options;
-  options.width = kSize;
-  options.height = kSize;
-  options.samples_per_pixel = 1;
-  options.threads = 1;
-  options.depth = depth;
-  return render::Render(*result.scene, options, nullptr, {}, nullptr);
-}
-
-struct Rgb {
-  int r, g, b;
-};
-
-Rgb PixelAt(const render::Image& image, int column, int row) {
-  const std::size_t at = static_cast<std::size_t>(row * image.width + column) * 3;
-  return {image.rgb.at(at), image.rgb.at(at + 1), image.rgb.at(at + 2)};
-}
+using testing::PixelAt;
+using testing::RenderText;
+using testing::Rgb;
 
 // The pixel whose centre looks through screen point (x, y) (the nearest one).
 Rgb PixelThrough(const render::Image& image, double x, double y) {
