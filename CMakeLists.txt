@@ -63,7 +63,7 @@ function(lancer_library name)
   endif()
 endfunction()
 
-lancer_library(base Threads::Threads)
+lancer_library(base Threads::Threads ${CMAKE_DL_LIBS})
 lancer_library(geometry)
 lancer_library(scene lancer_shapes lancer_geometry)
 lancer_library(lang lancer_base lancer_scene PNG::PNG tinyobjloader::tinyobjloader)
@@ -78,7 +78,20 @@ target_compile_definitions(lancer_lang PRIVATE
 lancer_library(shapes lancer_geometry)
 lancer_library(accel lancer_shapes lancer_base)
 lancer_library(render lancer_accel lancer_scene lancer_base PNG::PNG)
-lancer_library(serve lancer_lang lancer_render nlohmann_json::nlohmann_json PkgConfig::HTTPLIB)
+lancer_library(serve lancer_lang lancer_render nlohmann_json::nlohmann_json)
+# Modules: what needs heavy libraries, loaded when first used (src/base/modules.h). Next to
+# the binary in the build tree, in <libdir>/lancer when installed.
+file(RELATIVE_PATH lancer_modules_from_binary "${CMAKE_INSTALL_FULL_BINDIR}"
+     "${CMAKE_INSTALL_FULL_LIBDIR}/lancer")
+target_compile_definitions(lancer_base PRIVATE
+  LANCER_MODULES_FROM_BINARY="${lancer_modules_from_binary}")
+# lancer-http.so: the HTTP server of `lancer watch`, on cpp-httplib (and so OpenSSL and brotli).
+add_library(lancer-http MODULE src/modules/http_module.cpp)
+target_include_directories(lancer-http PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(lancer-http PRIVATE PkgConfig::HTTPLIB)
+set_target_properties(lancer-http PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}
+                      CXX_VISIBILITY_PRESET hidden)
+install(TARGETS lancer-http LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/lancer)
 # dist/: animations and MPI distribution; with MPI when LANCER_MPI is on and MPI is found.
 if(LANCER_MPI)
   # The C API from C++, without the deprecated C++ bindings.
@@ -101,6 +114,7 @@ lancer_library(cli lancer_lang lancer_render lancer_serve lancer_dist)
 
 add_executable(lancer src/cli/main.cpp)
 target_link_libraries(lancer PRIVATE lancer_cli)
+add_dependencies(lancer lancer-http)
 set_target_properties(lancer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 install(TARGETS lancer RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY stdlib/ DESTINATION ${CMAKE_INSTALL_DATADIR}/lancer/stdlib FILES_MATCHING PATTERN "*.scn")
@@ -114,6 +128,10 @@ if(BUILD_TESTING AND MPI_CXX_FOUND)
   target_compile_definitions(lancer_without_mpi PRIVATE LANCER_HAVE_MPI=0)
   target_link_libraries(lancer_without_mpi PRIVATE lancer_lang lancer_render lancer_serve)
   set_target_properties(lancer_without_mpi PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+  add_dependencies(lancer_without_mpi lancer-http)
+endif()
+if(TARGET serve_test)
+  add_dependencies(serve_test lancer-http)  # it starts watch servers: the module beside it
 endif()
 
 if(BUILD_TESTING)

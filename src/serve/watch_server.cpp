@@ -1,7 +1,5 @@
 #include "serve/watch_server.h"
 
-#include <httplib.h>
-
 #include <chrono>
 #include <cstdio>
 #include <optional>
@@ -51,7 +49,7 @@ json DiagnosticsJson(const lang::SourceFile& source,
 }  // namespace
 
 WatchServer::WatchServer(WatchOptions options)
-    : options_(std::move(options)), http_(std::make_unique<httplib::Server>()) {
+    : options_(std::move(options)), http_(MakeHttpServer(http_error_)) {
   state_ = {{"scene", options_.scene_path},
             {"phase", "checking"},
             {"progress", 0.0},
@@ -60,41 +58,38 @@ WatchServer::WatchServer(WatchOptions options)
             {"image", nullptr},
             {"stats", nullptr},
             {"target", {{"width", options_.render.width}, {"height", options_.render.height}}}};
-  Routes();
+  if (http_) Routes();
 }
 
 WatchServer::~WatchServer() { Stop(); }
 
 void WatchServer::Routes() {
-  const auto no_store = [](httplib::Response& response) {
-    response.set_header("Cache-Control", "no-store");
-    response.set_header("X-Content-Type-Options", "nosniff");
+  const auto reply = [](HttpReply& reply, const char* type) {
+    reply.content_type = type;
+    reply.headers = {{"Cache-Control", "no-store"}, {"X-Content-Type-Options", "nosniff"}};
   };
-  http_->Get("/", [no_store](const httplib::Request&, httplib::Response& response) {
-    no_store(response);
-    response.set_content(kWatchPage, "text/html; charset=utf-8");
+  http_->Get("/", [reply](HttpReply& out) {
+    reply(out, "text/html; charset=utf-8");
+    out.body = kWatchPage;
   });
-  http_->Get("/app.js", [no_store](const httplib::Request&, httplib::Response& response) {
-    no_store(response);
-    response.set_content(kWatchScript, "text/javascript; charset=utf-8");
+  http_->Get("/app.js", [reply](HttpReply& out) {
+    reply(out, "text/javascript; charset=utf-8");
+    out.body = kWatchScript;
   });
-  http_->Get("/image.png", [this, no_store](const httplib::Request&, httplib::Response& response) {
-    no_store(response);
+  http_->Get("/image.png", [this, reply](HttpReply& out) {
+    reply(out, "image/png");
     std::lock_guard<std::mutex> lock(state_mutex_);
     if (png_.empty()) {
-      response.status = 404;
+      out.status = 404;
       return;
     }
-    response.set_content(png_, "image/png");
+    out.body = png_;
   });
-  http_->Get("/events", [this, no_store](const httplib::Request&, httplib::Response& response) {
-    no_store(response);
+  http_->Get("/events", [this, reply](HttpReply& out) {
+    reply(out, "text/event-stream");
+    // Shared: the stream's function may be copied, the count of what was sent must not be.
     auto sent = std::make_shared<std::uint64_t>(0);
-    response.set_chunked_content_provider(
-        "text/event-stream", [this, sent](std::size_t, httplib::DataSink& sink) {
-          const std::string chunk = EventStreamChunk(*sent);
-          return !chunk.empty() && sink.write(chunk.data(), chunk.size());
-        });
+    out.stream = [this, sent] { return EventStreamChunk(*sent); };
   });
 }
 
@@ -121,17 +116,11 @@ void WatchServer::Publish(Change change) {
 }
 
 bool WatchServer::Bind(std::string& error) {
-  // Not httplib's default SO_REUSEPORT: a second server on a port in use must fail rather
-  // than share the port's requests with the first.
-  http_->set_socket_options([](int socket) {
-    int yes = 1;
-    setsockopt(socket, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
-  });
-  if (options_.port == 0) {
-    port_ = http_->bind_to_any_port(options_.host.c_str());
-  } else {
-    port_ = http_->bind_to_port(options_.host.c_str(), options_.port) ? options_.port : -1;
+  if (!http_) {
+    error = http_error_;
+    return false;
   }
+  port_ = http_->Bind(options_.host, options_.port);
   if (port_ <= 0) {
     error = "cannot listen on " + options_.host + ":" + std::to_string(options_.port) +
             " (in use, or not an address of this machine)";
@@ -153,7 +142,7 @@ void WatchServer::Serve() {
     std::fprintf(stderr, "lancer watch: %s\n", error.c_str());
   worker_ = std::thread([this] { WorkerLoop(); });
   RequestBuild();
-  http_->listen_after_bind();
+  http_->Listen();
 }
 
 void WatchServer::Stop() {
@@ -170,7 +159,7 @@ void WatchServer::Stop() {
     cancel_ = true;
   }
   work_.notify_all();
-  http_->stop();
+  if (http_) http_->Stop();
   if (worker_.joinable()) worker_.join();
 }
 

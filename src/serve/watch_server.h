@@ -12,10 +12,7 @@
 #include "lang/limits.h"
 #include "render/renderer.h"
 #include "scene/scene.h"
-
-namespace httplib {
-class Server;
-}
+#include "serve/http_server.h"
 
 namespace lancer::serve {
 
@@ -39,7 +36,7 @@ class WatchServer {
   explicit WatchServer(WatchOptions options);
   ~WatchServer();
 
-  // Binds the address; false with a reason when it cannot.
+  // Binds the address; false with a reason when it cannot (or the HTTP module is missing).
   bool Bind(std::string& error);
   std::string url() const;
   // Checks and renders once, then on every save, serving until Stop().
@@ -60,7 +57,8 @@ class WatchServer {
   std::string EventStreamChunk(std::uint64_t& sent);
 
   WatchOptions options_;
-  std::unique_ptr<httplib::Server> http_;
+  std::string http_error_;            // why http_ is null (declared first: its maker sets it)
+  std::unique_ptr<HttpServer> http_;  // null when its module could not be loaded
   std::unique_ptr<FileWatcher> watcher_;
   int port_ = 0;
 
