@@ -1,6 +1,6 @@
 // The heavy libraries are loaded only by the commands that need them (src/base/modules.h):
-// the binary itself does not link the HTTP server's libraries, works without its module for
-// everything else, and `lancer watch` says clearly when the module is missing.
+// the binary itself links neither the HTTP server's libraries nor MPI, works without its
+// modules for everything else, and says clearly when one it needs is missing.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -50,7 +50,8 @@ TEST_F(Modules, TheBinaryDoesNotLinkTheHttpServersLibraries) {
   const ShellRun loaded = Shell("LD_TRACE_LOADED_OBJECTS=1 '" + std::string(LANCER_BINARY) + "'");
   ASSERT_EQ(loaded.status, 0) << loaded.output;
   EXPECT_NE(loaded.output.find("libpng"), std::string::npos) << loaded.output;
-  for (const char* library : {"libcpp-httplib", "libssl", "libcrypto", "libbrotli"})
+  for (const char* library :
+       {"libcpp-httplib", "libssl", "libcrypto", "libbrotli", "libmpi", "libopen-pal"})
     EXPECT_EQ(loaded.output.find(library), std::string::npos) << library << " in\n"
                                                               << loaded.output;
 }
@@ -64,13 +65,28 @@ TEST_F(Modules, EveryOtherCommandWorksWithoutThem) {
 
 TEST_F(Modules, WatchSaysWhenItsModuleIsMissing) {
   const ShellRun watch = Shell("'" + (dir_ / "lancer").string() + "' watch --port 0 '" +
-                          (dir_ / "scene.scn").string() + "'");
+                               (dir_ / "scene.scn").string() + "'");
   EXPECT_EQ(watch.status, 2) << watch.output;
   EXPECT_NE(watch.output.find("lancer watch: cannot find lancer-http.so (looked in "),
             std::string::npos)
       << watch.output;
   EXPECT_NE(watch.output.find(dir_.string()), std::string::npos) << watch.output;
 }
+
+#ifdef LANCER_MPIRUN
+TEST_F(Modules, UnderMpirunWithoutItsModuleRankZeroRendersAloneAndSaysWhy) {
+  const std::string image = (dir_ / "alone.png").string();
+  const ShellRun run =
+      Shell(std::string(LANCER_MPIRUN) + " --allow-run-as-root --oversubscribe -np 2 '" +
+            (dir_ / "lancer").string() + "' render '" + (dir_ / "scene.scn").string() +
+            "' --width 8 --height 8 -o '" + image + "'");
+  EXPECT_EQ(run.status, 0) << run.output;
+  EXPECT_NE(run.output.find("started as 2 ranks, but cannot find lancer-mpi.so"), std::string::npos)
+      << run.output;
+  EXPECT_NE(run.output.find("rank 0 renders everything alone"), std::string::npos) << run.output;
+  EXPECT_TRUE(fs::exists(image));
+}
+#endif  // LANCER_MPIRUN
 
 }  // namespace
 }  // namespace lancer

@@ -21,7 +21,8 @@ std::vector<std::string> ModuleFolders() {
 
 }  // namespace
 
-void* ModuleEntry(const std::string& file_name, const char* symbol, std::string& error) {
+void* ModuleEntry(const std::string& file_name, const char* symbol, std::string& error,
+                  bool global) {
   std::string tried;
   for (const std::string& folder : ModuleFolders()) {
     const std::string path = folder + "/" + file_name;
@@ -30,7 +31,7 @@ void* ModuleEntry(const std::string& file_name, const char* symbol, std::string&
       continue;
     }
     // Every symbol bound now: a module that does not fit fails here, not in mid-run.
-    void* module = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+    void* module = ::dlopen(path.c_str(), RTLD_NOW | (global ? RTLD_GLOBAL : RTLD_LOCAL));
     if (module == nullptr) {
       error = "cannot load " + path + ": " + ::dlerror();
       return nullptr;

@@ -10,7 +10,9 @@ namespace lancer::base {
 // <libdir>/lancer when installed.
 
 // The entry point `symbol` of the module `file_name` (e.g. "lancer-http.so"), loading it on
-// first use; null with `error` set when it cannot be found or loaded.
-void* ModuleEntry(const std::string& file_name, const char* symbol, std::string& error);
+// first use; null with `error` set when it cannot be found or loaded. `global`: the module's
+// symbols (and its libraries') are visible to the libraries loaded after it.
+void* ModuleEntry(const std::string& file_name, const char* symbol, std::string& error,
+                  bool global = false);
 
 }  // namespace lancer::base

@@ -32,10 +32,12 @@ Launch DetectLaunch() {
 
 bool BuiltWithMpi() { return LANCER_HAVE_MPI != 0; }
 
-std::string WithoutMpiMessage(int size) {
-  return "lancer render: started as " + std::to_string(size) +
-         " ranks, but this lancer was built without MPI (CMake option LANCER_MPI, Debian "
-         "libopenmpi-dev): rank 0 renders everything alone, the other ranks exit";
+std::string WithoutMpiMessage(int size, const std::string& why) {
+  const std::string what = why.empty() ? "this lancer was built without MPI (CMake option "
+                                         "LANCER_MPI, Debian libopenmpi-dev)"
+                                       : why;
+  return "lancer render: started as " + std::to_string(size) + " ranks, but " + what +
+         ": rank 0 renders everything alone, the other ranks exit";
 }
 
 }  // namespace lancer::dist

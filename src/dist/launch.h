@@ -15,7 +15,8 @@ Launch DetectLaunch();
 // True when this binary was built with MPI (CMake option LANCER_MPI).
 bool BuiltWithMpi();
 
-// What rank 0 of a binary built without MPI says when started with several ranks.
-std::string WithoutMpiMessage(int size);
+// What rank 0 says when started with several ranks by a binary built without MPI (`why`
+// empty), or when its MPI module cannot be loaded (`why` says why).
+std::string WithoutMpiMessage(int size, const std::string& why = "");
 
 }  // namespace lancer::dist

@@ -2,6 +2,8 @@
 
 #include <cstdio>
 
+#include "base/modules.h"
+
 namespace lancer::dist {
 
 void RunLocalWorker(Coordinator& coordinator, bool partial_progress) {
@@ -26,11 +28,18 @@ void RunLocalWorker(Coordinator& coordinator, bool partial_progress) {
 
 Outcome RunJob(const Job& job) {
   const Launch launch = DetectLaunch();
-  if (launch.size > 1 && BuiltWithMpi()) return RunOnRanks(job, launch);
   if (launch.size > 1) {
+    // Over the ranks by the module lancer-mpi.so (modules/mpi_module.cpp), which links MPI.
+    std::string why;
+    if (BuiltWithMpi()) {
+      using Entry = int (*)(const Job*, const Launch*);
+      // Global: Open MPI's own plug-ins look up its symbols.
+      if (void* entry = base::ModuleEntry("lancer-mpi.so", "lancer_run_on_ranks", why, true))
+        return static_cast<Outcome>(reinterpret_cast<Entry>(entry)(&job, &launch));
+    }
     // Without MPI every rank would render the whole job: rank 0 does, alone.
     if (launch.rank != 0) return Outcome::kOk;
-    std::fprintf(stderr, "%s\n", WithoutMpiMessage(launch.size).c_str());
+    std::fprintf(stderr, "%s\n", WithoutMpiMessage(launch.size, why).c_str());
   }
   Coordinator coordinator(job);
   if (std::optional<Outcome> early = coordinator.Prepare()) return *early;

@@ -10,7 +10,4 @@ namespace lancer::dist {
 // `partial_progress`: report progress inside each unit too (when it works alone).
 void RunLocalWorker(Coordinator& coordinator, bool partial_progress);
 
-// The job over all the ranks of an MPI launch (run_mpi.cpp; only when built with MPI).
-Outcome RunOnRanks(const Job& job, const Launch& launch);
-
 }  // namespace lancer::dist

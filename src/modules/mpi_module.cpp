@@ -1,12 +1,10 @@
-// The job over the ranks of an MPI launch. Rank 0 serves the queue from its main thread and
+// The module lancer-mpi.so: the job over the ranks of an MPI launch, loaded by dist/run.cpp
+// when lancer is started with several ranks (so that a single process never maps Open MPI's
+// libraries). It links MPI and calls back into the binary (which exports its symbols) for
+// the rest of dist/. Rank 0 serves the queue from its main thread and
 // renders with a worker thread of its own; every other rank asks for units, renders them
 // with its threads and sends the pixels back. Nothing waits by spinning: ranks share cores
 // with the rendering, so every wait polls and sleeps (MPI's blocking calls would spin).
-#include <thread>
-
-#include "dist/run.h"
-
-#if LANCER_HAVE_MPI
 #include <mpi.h>
 #include <stdlib.h>
 #include <time.h>
@@ -15,6 +13,9 @@
 #include <cstdio>
 #include <cstring>
 #include <deque>
+#include <thread>
+
+#include "dist/run.h"
 
 namespace lancer::dist {
 namespace {
@@ -329,9 +330,7 @@ Outcome RunOtherRank(const Job& job) {
   return worker.Run();
 }
 
-}  // namespace
-
-Outcome RunOnRanks(const Job& job, const Launch& launch) {
+Outcome RunOnRanksWithMpi(const Job& job, const Launch& launch) {
   // Open MPI's default point-to-point layer probes UCX first, which costs its start-up a
   // fifth of a second per rank; tiles are few and large, so its own ob1 layer (shared memory
   // on a node, TCP between nodes) loses nothing. A value set by the user is kept.
@@ -344,14 +343,10 @@ Outcome RunOnRanks(const Job& job, const Launch& launch) {
   return zero || outcome == Outcome::kLostRank ? outcome : Outcome::kOk;
 }
 
+}  // namespace
 }  // namespace lancer::dist
 
-#else
-
-namespace lancer::dist {
-
-Outcome RunOnRanks(const Job&, const Launch&) { return Outcome::kFailed; }
-
-}  // namespace lancer::dist
-
-#endif
+extern "C" __attribute__((visibility("default"))) int lancer_run_on_ranks(
+    const lancer::dist::Job* job, const lancer::dist::Launch* launch) {
+  return static_cast<int>(lancer::dist::RunOnRanksWithMpi(*job, *launch));
+}
