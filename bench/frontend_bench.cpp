@@ -36,11 +36,40 @@ std::string RecursiveSpheres(int count) {
          std::to_string(count) + ", 0)\n";
 }
 
-void Load(benchmark::State& state, const std::string& text) {
+// The lines grid_scene writes for the end-to-end comparison (bench/e2e): negative
+// coordinates, six properties.
+std::string GridSpheres(int count) {
+  std::string text =
+      "ambient 0.2\ncamera angle 0.8 end\nput light rotation -0.6,0,0.4 intensity 0.8 end\n";
+  char line[160];
+  for (int i = 0; i < count; ++i) {
+    std::snprintf(
+        line, sizeof line,
+        "put sphere center %g,%g,%g radius 0.35 kd 0.8 ks 0.3 phong 20 color %d,80,60 end\n",
+        i % 100 - 49.5, i / 100 % 100 - 10.5, 110.0 + i / 10000, 40 + i % 6 * 30);
+    text += line;
+  }
+  return text;
+}
+
+// The same number of spheres put by a 'for' loop (as bench/frontend/instructions.sh's).
+std::string LoopSpheres(int count) {
+  return "ambient 0.2\ncamera distance 1 angle 0.8 end\nput light intensity 0.8 end\n"
+         "for i = 0 to " +
+         std::to_string(count - 1) +
+         "\n"
+         "  put sphere center (i - floor(i / 100) * 100) * 0.01, (floor(i / 100) - floor(i / "
+         "10000) * 100) * 0.01, 3 + floor(i / 10000) * 0.01 radius 0.004 kd 0.9 ks 0.1 phong 10 "
+         "color 40 + (i - floor(i / 3) * 3) * 100, 40, 40 end\n"
+         "end\n";
+}
+
+void Load(benchmark::State& state, const std::string& text,
+          const lancer::lang::LoadOptions& options = {}) {
   lancer::lang::SourceFile source("bench.scn", text);
   std::size_t objects = 0;
   for (auto _ : state) {
-    const lancer::lang::LoadResult result = lancer::lang::LoadScene(source, {});
+    const lancer::lang::LoadResult result = lancer::lang::LoadScene(source, {}, options);
     if (!result.scene) state.SkipWithError("the generated scene does not load");
     objects = result.scene ? result.scene->ObjectCount() : 0;
     benchmark::DoNotOptimize(objects);
@@ -53,11 +82,38 @@ void Load(benchmark::State& state, const std::string& text) {
 void BM_LoadFlatSpheres(benchmark::State& state) {
   Load(state, FlatSpheres(static_cast<int>(state.range(0))));
 }
+// The flat files without the fast path for literal blocks (lang/flat_put.h): every line
+// parsed, checked and run, the baseline of the two above in the same run.
+lancer::lang::LoadOptions GeneralPath() {
+  lancer::lang::LoadOptions options;
+  options.flat_fast_path = false;
+  return options;
+}
+void BM_LoadFlatSpheresGeneralPath(benchmark::State& state) {
+  Load(state, FlatSpheres(static_cast<int>(state.range(0))), GeneralPath());
+}
+void BM_LoadGridSpheres(benchmark::State& state) {
+  Load(state, GridSpheres(static_cast<int>(state.range(0))));
+}
+void BM_LoadGridSpheresGeneralPath(benchmark::State& state) {
+  Load(state, GridSpheres(static_cast<int>(state.range(0))), GeneralPath());
+}
 void BM_LoadRecursiveSpheres(benchmark::State& state) {
   Load(state, RecursiveSpheres(static_cast<int>(state.range(0))));
 }
+void BM_LoadLoopSpheres(benchmark::State& state) {
+  Load(state, LoopSpheres(static_cast<int>(state.range(0))));
+}
 
 BENCHMARK(BM_LoadFlatSpheres)->Arg(1000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_LoadFlatSpheresGeneralPath)
+    ->Arg(1000)
+    ->Arg(100000)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_LoadGridSpheres)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_LoadGridSpheresGeneralPath)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_LoadLoopSpheres)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_LoadRecursiveSpheres)
     ->Arg(1000)
     ->Arg(100000)

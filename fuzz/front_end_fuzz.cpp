@@ -1,7 +1,8 @@
 // Fuzzes the whole front end — lex, parse, check, evaluate — with small limits, so that every
 // input ends quickly; any crash, sanitizer report, hang or blow-up is a bug. The formatter
 // too: an accepted input, formatted, is accepted and evaluates to the same scene, and the
-// formatted text formats to itself.
+// formatted text formats to itself. And the fast path for literal blocks gives what the
+// general path gives.
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -35,6 +36,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const lancer::lang::LoadResult result = lancer::lang::LoadScene(source, limits);
   // Printing is part of the contract too: every span must be printable.
   const std::string text = lancer::lang::RenderText(source, result.diagnostics, /*color=*/true);
+  // The fast path for literal 'put' blocks (lang/flat_put.h) changes nothing: without it,
+  // the same diagnostics and the same scene.
+  lancer::lang::LoadOptions general;
+  general.flat_fast_path = false;
+  const lancer::lang::LoadResult slow = lancer::lang::LoadScene(source, limits, general);
+  if (lancer::lang::RenderText(source, slow.diagnostics, /*color=*/true) != text ||
+      slow.scene.has_value() != result.scene.has_value() ||
+      (result.scene &&
+       lancer::scene::DumpScene(*slow.scene) != lancer::scene::DumpScene(*result.scene))) {
+    __builtin_trap();
+  }
   std::string json;
   bool first = true;
   lancer::lang::AppendJson(source, result.diagnostics, json, first);

@@ -3,6 +3,7 @@
 #include <cstring>
 
 #include "base/big_stack.h"
+#include "base/huge_pages.h"
 #include "lang/csg_values.h"
 #include "lang/image_file.h"
 #include "lang/operations.h"
@@ -46,13 +47,16 @@ std::uint64_t HashMaterial(const scene::Material& m) {
                            m.pattern.to_object.offset.x,
                            m.pattern.to_object.offset.y,
                            m.pattern.to_object.offset.z};
+  // One multiply per field and one full mix at the end (a million materials are hashed as they
+  // are put). Adding 0 makes -0 hash as 0, which it equals.
   std::uint64_t hash = 0;
   for (double field : fields) {
+    const double positive_zero = field + 0.0;
     std::uint64_t bits;
-    std::memcpy(&bits, &field, sizeof bits);
-    hash = Mix(hash ^ bits);
+    std::memcpy(&bits, &positive_zero, sizeof bits);
+    hash = (hash ^ bits) * 0x9e3779b97f4a7c15ull;
   }
-  return hash;
+  return Mix(hash);
 }
 
 // Material equality for interning, cheap on the common case: without a pattern, the pattern's
@@ -108,6 +112,15 @@ void Interpreter::Abandon() {
 
 std::optional<Diagnostic> Interpreter::Run(const Stmt& statement) {
   Execute(statement);
+  return EndStatement();
+}
+
+std::optional<Diagnostic> Interpreter::RunPut(const Object& object, Span statement, Span value) {
+  if (Step(statement)) Put(object, value);
+  return EndStatement();
+}
+
+std::optional<Diagnostic> Interpreter::EndStatement() {
   if (!failure_) return std::nullopt;
   if (abandoned_) {
     abandoned_ = false;
@@ -329,6 +342,14 @@ void Interpreter::Put(const Object& object, Span span) {
       site->second.all_behind = site->second.all_behind && behind;
       last_site_ = &site->second;
     }
+  }
+  if (const auto* sphere = std::get_if<scene::Sphere>(&object.shape)) {
+    // The common case, without PlaceObject's dispatch (as it places a sphere).
+    scene::Sphere placed = *sphere;
+    placed.material = Intern(object.material);
+    ReserveOneMore(scene_.spheres);
+    scene_.spheres.push_back(placed);
+    return;
   }
   PlaceObject(object, scene_, [this](const scene::Material& material) { return Intern(material); });
 }

@@ -27,6 +27,10 @@ class Interpreter {
   // Runs one top-level statement. A run-time error ends the statement: it comes back as a
   // diagnostic with a note for the calls on the way to it.
   std::optional<Diagnostic> Run(const Stmt& statement);
+  // Runs a top-level 'put' of an object known before running (the loader's fast path,
+  // lang/flat_put.h), as Run runs a PutStmt whose value is that constant: `statement` is the
+  // statement's span, `value` its block's.
+  std::optional<Diagnostic> RunPut(const Object& object, Span statement, Span value);
   // Evaluates a checked call of a user function whose arguments are constants, for the
   // checker (functions are pure, so such a call is a constant); a failure comes back as for Run.
   std::optional<Diagnostic> EvaluateConstantCall(const CallExpr& call, Value& result);
@@ -38,6 +42,8 @@ class Interpreter {
   void Fail(DiagnosticKind kind, Span span, std::string message);
   // Ends the statement without an error of its own (it depends on one reported elsewhere).
   void Abandon();
+  // Ends a top-level statement: its failure (none when it only abandoned), the stacks reset.
+  std::optional<Diagnostic> EndStatement();
   // Counts one statement; false (and failed) past the limit.
   bool Step(Span span);
 

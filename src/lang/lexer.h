@@ -19,6 +19,8 @@ class Lexer {
         std::size_t max_identifier_length, std::uint32_t base = 0);
 
   Token Next();
+  // Lexes on from `offset` of the text (the parser's fast path has read up to it).
+  void Seek(std::uint32_t offset) { pos_ = offset; }
 
  private:
   Token Make(TokenKind kind, std::uint32_t begin);

@@ -5,7 +5,9 @@
 
 #include "base/arena.h"
 #include "base/big_stack.h"
+#include "base/huge_pages.h"
 #include "lang/checker.h"
+#include "lang/flat_put.h"
 #include "lang/includes.h"
 #include "lang/interpreter.h"
 #include "lang/parser.h"
@@ -51,6 +53,8 @@ class Loader {
     // A flat file cannot put more than one sphere per ~64 bytes; reserving that much address
     // space spares the copies of a growing vector, and costs no memory until it is used.
     scene_.spheres.reserve(std::min<std::size_t>(source.text().size() / 64, limits.max_objects));
+    // Filled in huge pages: 10^6 spheres are 40 MB, 10,000 page faults in 4 KiB pages.
+    AdviseHugePages(scene_.spheres.data(), scene_.spheres.capacity() * sizeof(scene::Sphere));
     interpreter_.set_scene_file(source.name());
     checker_.SetFunctionEvaluator([this](const CallExpr& call, Value& result) {
       return interpreter_.EvaluateConstantCall(call, result);
@@ -112,10 +116,18 @@ class Loader {
   // run-time errors are reported in the same run. Only a limit stops the rest.
   void RunStatement(const Stmt& statement) {
     if (stopped_) return;
-    if (std::optional<Diagnostic> failure = interpreter_.Run(statement)) {
-      stopped_ = IsLimit(failure->kind);
-      failures_.push_back(std::move(*failure));
-    }
+    Failed(interpreter_.Run(statement));
+  }
+  // A 'put' the fast path read: what checking it would have folded, run as it would be.
+  void RunFlatPut(const FlatPut& put) {
+    if (stopped_) return;
+    const Object object = BuildObject(put.kind, {put.properties, put.count});
+    Failed(interpreter_.RunPut(object, put.statement, put.value));
+  }
+  void Failed(std::optional<Diagnostic> failure) {
+    if (!failure) return;
+    stopped_ = IsLimit(failure->kind);
+    failures_.push_back(std::move(*failure));
   }
   // Runs the statements that waited, in order, once nothing they call is unknown.
   void RunWaiting() {
@@ -149,8 +161,16 @@ void Loader::LoadFile(const SourceFile& source, std::uint32_t base) {
   Parser parser(source.text(), interner_, sink_, limits_, base);
   parser.SetArena(&scratch_);
   TopLevel item;
+  FlatPut flat;
   for (;;) {
     const std::size_t errors_before = sink_.error_count();
+    // Only where HandleItem would run the statement at once (nothing waits).
+    if (options_.flat_fast_path && waiting_.empty() && !checker_.has_forward_calls() &&
+        parser.NextFlatPut(flat)) {
+      // As HandleItem: a statement whose last tokens' lexing reported an error does not run.
+      if (sink_.error_count() == errors_before) RunFlatPut(flat);
+      continue;
+    }
     if (!parser.Next(item)) break;
     if (item.statement && item.statement->kind == StmtKind::kInclude) {
       // Copied out: the included file's items reset the arena that holds the statement.

@@ -24,6 +24,9 @@ struct LoadOptions {
   std::vector<std::pair<std::string, std::string>> overrides;
   // The value of the predefined 'flottant' `clock` (the animation's time, docs/language.md).
   double clock = 0;
+  // Top-level 'put's of literal blocks go straight into the scene (lang/flat_put.h); off,
+  // every statement is parsed, checked and run (the tests and benchmarks compare the two).
+  bool flat_fast_path = true;
 };
 
 struct LoadResult {

@@ -388,11 +388,12 @@ inline std::optional<EvalError> CheckStoredNumber(Symbol property, const Interne
 
 std::optional<EvalError> CheckPropertyValue(ObjectKind kind, Symbol property,
                                             const Interner& interner, double value) {
-  const Value shown = Value::Float(value);
+  // Built only for a message (a Value costs its shared pointer on every call).
+  const auto shown = [&] { return Value::Float(value); };
   const auto outside = [&](const char* range) {
     return EvalError{DiagnosticKind::ValueOutOfRange, "'" + std::string(interner.Name(property)) +
                                                           "' must be " + range + ", found " +
-                                                          FormatNumber(shown)};
+                                                          FormatNumber(shown())};
   };
   switch (property) {
     case kSymColor:
@@ -400,7 +401,7 @@ std::optional<EvalError> CheckPropertyValue(ObjectKind kind, Symbol property,
     case kSymColor2:
       if (!(value >= 0 && value <= 255)) {
         return EvalError{DiagnosticKind::ColourOutOfRange,
-                         "colour component " + FormatNumber(shown) + " is outside 0..255"};
+                         "colour component " + FormatNumber(shown()) + " is outside 0..255"};
       }
       return std::nullopt;
     case kSymKd:

@@ -13,6 +13,8 @@
 
 namespace lancer::lang {
 
+struct FlatPut;  // lang/flat_put.h
+
 // The type a type name ('flottant', 'float', 'vecteur', …) names; false for any other name.
 bool TypeFromName(Symbol name, Type& type);
 // Whether `kind` opens a block that 'end' closes ('sphere', 'if', 'proc', …): the parser's own
@@ -32,6 +34,10 @@ class Parser {
   void SetArena(Arena* arena) { arena_ = arena; }
   // Parses the next top-level item; false at the end of the file.
   bool Next(TopLevel& item);
+  // At a top-level 'put' of a block that ScanFlatPut reads (lang/flat_put.h): reads it into
+  // `put` and moves past it, as Next would without a diagnostic. False, and nothing read,
+  // otherwise (flat_put.cpp).
+  bool NextFlatPut(FlatPut& put);
 
  private:
   // Token stream.

@@ -1,0 +1,48 @@
+#pragma once
+
+#include <cstdint>
+#include <string_view>
+
+#include "lang/ast.h"
+#include "lang/interner.h"
+#include "lang/limits.h"
+#include "lang/operations.h"
+
+// The loader's fast path for the lines of an exported scene: a top-level
+// `put sphere center 1, -2, 3 radius 0.5 … end` whose values are all number literals is read
+// from its bytes straight into property values, without tokens, syntax tree, constants or
+// `Value`s. It is taken only where the general path (parse, check, run) would accept the block
+// without a word: anything else is left to that path, which then reports what it reports.
+namespace lancer::lang {
+
+// More properties than any block has (a block with more repeats one: an error).
+inline constexpr std::uint32_t kMaxFlatProperties = 24;
+
+// A block read by ScanFlatPut: its kind, its properties' values in the order given (a flag
+// with no value), and where it ends.
+struct FlatPut {
+  ObjectKind kind = ObjectKind::kSphere;
+  PropertyValues properties[kMaxFlatProperties];
+  std::uint32_t count = 0;
+  std::uint32_t end = 0;  // offset in the text just past the block's 'end'
+  Span statement;         // the 'put' statement (set by the parser, with the file's base)
+  Span value;             // the block, from its keyword
+};
+
+// The object kind a 'put' of this keyword puts, when the fast path takes it (not a mesh,
+// whose file is read by the interpreter).
+bool FlatPutKind(TokenKind keyword, ObjectKind& kind);
+
+// Reads the properties of a `kind` block from `from` (just past its keyword) to its 'end'
+// when the general path would accept it without any diagnostic: every property known to the
+// block, given once, with the number of values it takes, each a number literal (optionally
+// negated) in its range; the required properties given; the rules between properties kept;
+// no colour on the 0..1 scale; and the block not followed by an operator or a '.' that would
+// make it part of an expression. Blanks are any of the lexer's; a comment, a name, an
+// expression, a string, a number with an exponent or more than 15 digits, a non-ASCII byte or
+// anything else returns false, and `out` is then meaningless. The numbers read as the lexer
+// reads them (the same correctly rounded fast path, so the same bits).
+bool ScanFlatPut(std::string_view text, std::uint32_t from, ObjectKind kind,
+                 const Interner& interner, const Limits& limits, FlatPut& out);
+
+}  // namespace lancer::lang

@@ -1,0 +1,290 @@
+// The loader's fast path for literal 'put' blocks (lang/flat_put.h) against the general path:
+// whatever it takes, the scene and every diagnostic must be what parsing, checking and
+// running the statement give.
+#include "lang/flat_put.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "lang/load_scene.h"
+#include "scene/dump.h"
+
+namespace lancer::lang {
+namespace {
+
+// The diagnostics as printed, then the dump of the scene (or that there is none).
+std::string Outcome(const std::string& text, const Limits& limits, bool fast) {
+  const SourceFile source("flat.scn", text);
+  LoadOptions options;
+  options.find_standard_library = false;
+  options.flat_fast_path = fast;
+  const LoadResult result = LoadScene(source, limits, options);
+  std::string outcome = RenderText(result.files, result.diagnostics, /*color=*/false);
+  outcome += result.scene ? scene::DumpScene(*result.scene) : "(no scene)\n";
+  return outcome;
+}
+
+void ExpectSameOutcome(const std::string& text, const Limits& limits = {}) {
+  EXPECT_EQ(Outcome(text, limits, true), Outcome(text, limits, false)) << text;
+}
+
+// Whether ScanFlatPut takes `statement` ("put KEYWORD …").
+bool Takes(const std::string& statement, const Limits& limits = {}) {
+  const Interner interner;
+  const std::size_t space = statement.find_first_of(" \t\r\n", 4);
+  const std::string keyword = statement.substr(4, space - 4);
+  ObjectKind kind;
+  if (!FlatPutKind(KeywordKind(keyword), kind)) return false;
+  FlatPut put;
+  return ScanFlatPut(statement, static_cast<std::uint32_t>(space), kind, interner, limits, put);
+}
+
+constexpr const char* kPrelude = "ambient 0.2\ncamera angle 0.8 end\nput light intensity 0.8 end\n";
+
+TEST(FlatPut, TakesTheLinesOfExportedScenes) {
+  EXPECT_TRUE(
+      Takes("put sphere center -49.5,-10.5,110 radius 0.35 kd 0.8 ks 0.3 phong 20 "
+            "color 230,80,60 end"));
+  EXPECT_TRUE(Takes("put sphere center 1, 2, 3 radius 5 end\nput"));
+  EXPECT_TRUE(
+      Takes("put plane rotation 0,0,0 shift -7.5 kd 0.8 ks 0.2 phong 5 color 200,200,200 end"));
+  EXPECT_TRUE(Takes("put light rotation -0.6,0,0.4 intensity 0.8 end"));
+  EXPECT_TRUE(Takes("put box center 0,0,5 length 1,2,3 rotation 0,.5,0 fresnel ior 1.5 end"));
+  EXPECT_TRUE(Takes("put cylinder base 0,0,5 apex 0,1,5 radius 1 open end"));
+  EXPECT_TRUE(Takes("put sphere\tcenter\r\n1 ,2,\n3 radius 1. colour 0,0,0 end"));
+}
+
+TEST(FlatPut, LeavesEverythingElseToTheGeneralPath) {
+  const char* const others[] = {
+      "put sphere center 1,2,3 radius 1 # a comment\n end",
+      "put sphere center 1,2,3 radius 1 + 1 end",
+      "put sphere center 1,2,3 radius r end",
+      "put sphere center 1,2,3 radius - 1 end",
+      "put sphere center 1,2,3 radius 1e2 end",
+      "put sphere center 1,2,3 radius 0.1234567890123456 end",   // 16 digits
+      "put sphere center 1,2,3 radius 1234567890123456789 end",  // 19 digits
+      "put sphere center 1,2,3 radius 1.2.3 end",
+      "put sphere center 1,2,3 radius 1 color 0.5,0.5,0.5 end",  // the 0..1 warning
+      "put sphere center 1,2,3 radius 1 color 300,0,0 end",
+      "put sphere center 1,2,3 radius 0 end",
+      "put sphere center 1,2,3 end",
+      "put sphere center 1,2 radius 1 end",
+      "put sphere center 1,2,3,4 radius 1 end",
+      "put sphere center 1,2,3 radius 1 radius 2 end",
+      "put sphere center 1,2,3 radius 1 color 1,2,3 colour 1,2,3 end",
+      "put sphere center 1,2,3 radius 1 centre 1,2,3 end",
+      "put sphere center 1,2,3 radius 1 pattern checker end",
+      "put sphere center 1,2,3 radius 1 end + 1",
+      "put sphere center 1,2,3 radius 1 end.x",
+      "put sphere center 1,2,3 radius 1 end or",
+      "put sphere center 1,2,3 radius 1 end;",
+      "put sphere center 1,2,3 radius 1 endé",
+      "put sphere center 1,2,3 radius 1 fresnel 1 end",
+      "put sphere center 1,2,3 radius 1",
+      "put light intensity 0.5, 0.5 end",
+      "put light angle 0.5 falloff 0.2 position 0,0,0 intensity 1 end",  // falloff < angle
+      "put cylinder base 0,0,5 apex 0,0,5 radius 1 end",                 // no axis
+      "put mesh file 1 end",
+  };
+  for (const char* other : others) EXPECT_FALSE(Takes(other)) << other;
+  Limits short_names;
+  short_names.max_identifier_length = 5;
+  EXPECT_FALSE(Takes("put sphere center 1,2,3 radius 1 end", short_names));
+}
+
+TEST(FlatPut, SameSceneAndDiagnosticsAsTheGeneralPath) {
+  const char* const statements[] = {
+      "put sphere center 0,0,5 radius 1 end",
+      "put sphere center 0,0,-5 radius 1 end",  // behind the camera: a warning
+      "put sphere center -1.5, .5, 5. radius 0.25 kd 0.9 ks 0.1 phong 10 color 40,40,40 end",
+      "put sphere center -0, -0.0, 5 radius 1 end",
+      "put sphere center 123456789012345678, 0.123456789012345, 5 radius 1 end",
+      "put sphere center 1,2,3 radius 1 end put sphere center 1,2,3 radius 2 end",
+      "put sphere center 1,2,3 radius 1 end $",
+      "put sphere center 1,2,3 radius 1 end\n$ $ put sphere center 1,2,3 radius 1 end",
+      "put sphere center 1,2,3 radius 1 end end",
+      "put sphere center 1,2,3 radius 1 end + 1",
+      "put sphere center 1,2,3 radius 1 end.x",
+      "put plane rotation 0.1,0,0 shift -3 color 1,1,1 end",
+      "put torus center 0,0,6 major 1 minor 0.2 rotation 1,0,0 end",
+      "put disc center 0,0,6 normal 0,0,0 radius 1 end",
+      "put triangle a 0,0,5 b 1,0,5 c 0,1,5 end",
+      "put light position 0,5,0 intensity 1,0.5,0.5 angle 0.3 falloff 0.5 end",
+      "put sphere center 1,2,3 radius 1 end\nproc p() put sphere center 1,2,3 radius 1 end end\n"
+      "put sphere center 1,2,3 radius 3 end\np()",
+      "q()\nput sphere center 1,2,3 radius 3 end\nproc q() put sphere center 1,2,3 radius 1 end "
+      "end",
+  };
+  for (const char* statement : statements) ExpectSameOutcome(kPrelude + std::string(statement));
+  ExpectSameOutcome("put sphere center 1,2,3 radius 1 end");  // no light: a warning
+  ExpectSameOutcome("put sphere center 1,2,3 radius 1 end\n");
+}
+
+TEST(FlatPut, LimitsStopItAsTheyStopTheGeneralPath) {
+  std::string text = kPrelude;
+  for (int i = 0; i < 20; ++i)
+    text += "put sphere center " + std::to_string(i) + ",0,5 radius 1 end\n";
+  Limits objects;
+  objects.max_objects = 7;
+  ExpectSameOutcome(text, objects);
+  Limits steps;
+  steps.max_steps = 9;
+  ExpectSameOutcome(text, steps);
+  for (std::size_t nesting = 0; nesting <= 5; ++nesting) {
+    Limits limits;
+    limits.max_nesting = nesting;
+    ExpectSameOutcome(kPrelude + std::string("put sphere center -1,0,5 radius 1 end\n"), limits);
+  }
+}
+
+TEST(FlatPut, IncludedFilesToo) {
+  const std::filesystem::path folder =
+      std::filesystem::temp_directory_path() / ("flat_put_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(folder);
+  std::ofstream(folder / "part.scn") << "put sphere center 1,2,5 radius 1 end\n"
+                                        "put sphere center 1,2,-5 radius 1 end\n"
+                                        "put sphere center 1,2,5 radius 0 end\n";
+  const std::string main = (folder / "main.scn").string();
+  std::ofstream(main) << kPrelude << "put sphere center 0,0,5 radius 2 end\n"
+                      << "include \"part.scn\"\nput sphere center 0,0,-9 radius 2 end\n";
+  std::string outcomes[2];
+  for (int fast = 0; fast < 2; ++fast) {
+    std::optional<SourceFile> source;
+    std::string error;
+    ASSERT_TRUE(SourceFile::Read(main, Limits{}.max_file_bytes, source, error)) << error;
+    LoadOptions options;
+    options.find_standard_library = false;
+    options.flat_fast_path = fast == 1;
+    const LoadResult result = LoadScene(*source, Limits{}, options);
+    outcomes[fast] = RenderText(result.files, result.diagnostics, /*color=*/false);
+    EXPECT_EQ(result.diagnostics.size(), 3u) << outcomes[fast];  // 2 behind, 1 radius
+  }
+  EXPECT_EQ(outcomes[1], outcomes[0]);
+  std::filesystem::remove_all(folder);
+}
+
+// Random statements: blocks each kind accepts, with random texture properties, numbers of
+// every spelling, blanks and breaks, some of them broken in the ways a fast path could get
+// wrong (a value out of range or odd, a property missing, repeated, unknown, with a value too
+// many, a comment, a byte that is not ASCII, an operator after the block).
+std::string RandomStatement(std::mt19937& random) {
+  const auto pick = [&](const std::vector<std::string>& choices) {
+    return choices[std::uniform_int_distribution<std::size_t>(0, choices.size() - 1)(random)];
+  };
+  const auto chance = [&](double p) { return std::bernoulli_distribution(p)(random); };
+  // A keyword and the properties it needs ('#' stands for a number, '##' for three).
+  static const std::vector<std::string> kBlocks = {
+      "sphere center ## radius #",
+      "sphere center ## radius #",
+      "box center ## length ##",
+      "plane rotation ## shift #",
+      "plane shift #",
+      "light intensity #",
+      "light rotation ## intensity ##",
+      "cylinder base ## apex ## radius #",
+      "cone base ## base_radius # apex ## apex_radius #",
+      "disc center ## radius #",
+      "torus center ## major # minor #",
+      "triangle a ## b ## c ##",
+      "light position ## intensity # radius # samples #"};
+  static const std::vector<std::string> kExtras = {
+      "kd #",           "ks #",      "phong #",  "color ##",  "colour ##",      "reflect #",
+      "transparency #", "ior #",     "fresnel",  "open",      "rotation ##",    "normal ##",
+      "hole #",         "centre ##", "radius #", "color2 ##", "pattern_scale #"};
+  static const std::vector<std::string> kOddValues = {"1e3",
+                                                      "-1e-2",
+                                                      "12345678901234567",
+                                                      "0.1234567890123456",
+                                                      "1e400",
+                                                      "x",
+                                                      "1+2",
+                                                      "(4)",
+                                                      "- 5",
+                                                      "pi",
+                                                      "2*3",
+                                                      "1.2.3",
+                                                      "7abc",
+                                                      "0x10",
+                                                      "[1,2,3]",
+                                                      "checker",
+                                                      "1 2"};
+  static const std::vector<std::string> kBlanks = {" ", " ", " ", "  ", "\n", "\t", "\r\n"};
+  const auto number = [&]() -> std::string {
+    const int form = std::uniform_int_distribution<int>(0, 12)(random);
+    const int digits = std::uniform_int_distribution<int>(1, 18)(random);
+    std::string text;  // 18 random digits, cut as each form needs
+    for (int i = 0; i < 18; ++i) text += static_cast<char>('0' + random() % 10);
+    const int whole = digits % 9 + 1, fraction = digits * 7 % 9;
+    if (chance(0.02)) return pick(kOddValues);
+    if (form < 4) return std::to_string(random() % 256);
+    if (form < 7) return "0." + text.substr(0, digits % 4 + 1);
+    if (form == 7) return "-" + std::to_string(random() % 20);
+    if (form == 8) return text.substr(0, whole) + "." + text.substr(whole, fraction);
+    if (form == 9) return "-" + text.substr(0, 2) + "." + text.substr(2, digits % 5);
+    if (form == 10) return "." + text.substr(0, 3);
+    if (form == 11) return "1";
+    return text.substr(0, digits);
+  };
+  std::string block = pick(kBlocks);
+  const int extras = std::uniform_int_distribution<int>(0, 5)(random);
+  for (int i = 0; i < extras; ++i) block += " " + pick(kExtras);
+  if (chance(0.05)) block = block.substr(0, block.rfind(' '));  // a value or property less
+  std::string statement = "put ";
+  bool first = true;
+  for (std::size_t i = 0; i < block.size(); ++i) {
+    if (block[i] != '#' && block[i] != ' ') {
+      statement += block[i];
+      first = true;
+      continue;
+    }
+    if (block[i] == ' ') {
+      statement += pick(kBlanks);
+      continue;
+    }
+    const bool three = i + 1 < block.size() && block[i + 1] == '#';
+    const int count = three ? 3 : 1;
+    i += three;
+    const int given = chance(0.03) ? count + 1 : count;
+    for (int v = 0; v < given; ++v) {
+      if (!first || v > 0) statement += pick({",", ", ", " , ", ",\n"});
+      statement += number();
+    }
+    first = false;
+  }
+  if (chance(0.03)) statement += " # note\n";
+  if (chance(0.02)) statement += " \xC3\xA9";
+  if (!chance(0.03)) statement += pick(kBlanks) + "end";
+  if (chance(0.08)) statement += pick({" + 1", ".x", " or true", ";", "$", " end", "\xC3\xA9"});
+  return statement + "\n";
+}
+
+TEST(FlatPut, RandomStatementsGiveWhatTheGeneralPathGives) {
+  std::mt19937 random(20261216);
+  Limits small;
+  small.max_objects = 30;
+  small.max_steps = 40;
+  int taken = 0;
+  for (int file = 0; file < 150; ++file) {
+    std::string text = kPrelude;
+    for (int i = 0; i < 20; ++i) {
+      const std::string statement = RandomStatement(random);
+      taken += Takes(statement);
+      text += statement;
+    }
+    ExpectSameOutcome(text);
+    if (file % 10 == 0) ExpectSameOutcome(text, small);
+  }
+  // Both paths are exercised: the fast one on a good share of the statements.
+  EXPECT_GT(taken, 300);
+  EXPECT_LT(taken, 2700);
+}
+
+}  // namespace
+}  // namespace lancer::lang
