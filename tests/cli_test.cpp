@@ -532,8 +532,34 @@ TEST_F(Cli, StatsJsonIsTheLastLineOfStdout) {
   EXPECT_EQ(last.front(), '{');
   EXPECT_EQ(last.back(), '}');
   for (const char* key : {"\"load_seconds\":", "\"build_seconds\":", "\"render_seconds\":",
-                          "\"shapes\":1,", "\"rays\":", "\"peak_rss_bytes\":"}) {
+                          "\"shapes\":1,", "\"rays\":", "\"peak_rss_bytes\":", "\"simd\":\""}) {
     EXPECT_NE(last.find(key), std::string::npos) << key << " in " << last;
+  }
+}
+
+// LANCER_SIMD forces the BVH walks' instruction set (the SSE2 4-wide trees or the AVX2
+// 8-wide ones; this machine has both): the images are the same bytes on either path, for the
+// seed's Annex A and gallery scenes of spheres, CSG, boxes, glass and a mesh.
+TEST_F(Cli, ImagesAreTheSameOnEverySimdPath) {
+  const std::string examples = std::string(LANCER_SOURCE_DIR) + "/examples/";
+  for (const char* name : {"annex-a", "sphereflake", "chess", "glass-and-lamp", "vases"}) {
+    SCOPED_TRACE(name);
+    std::string images[2];
+    int path = 0;
+    for (const char* simd : {"sse2", "avx2"}) {
+      const std::string out = (dir_ / (std::string(name) + "." + simd + ".png")).string();
+      Options options;
+      options.environment = {std::string("LANCER_SIMD=") + simd};
+      const Result run = Lancer({"render", examples + name + ".scn", "-o", out, "--width", "160",
+                                 "--height", "120", "--spp", "4", "--stats=json", "--quiet"},
+                                options);
+      ASSERT_EQ(run.exit_code, 0) << run.err;
+      EXPECT_NE(run.out.find(std::string("\"simd\":\"") + simd + "\""), std::string::npos)
+          << run.out;
+      images[path++] = Read(out);
+    }
+    ASSERT_GT(images[0].size(), 1000u);
+    EXPECT_TRUE(images[0] == images[1]) << "the sse2 and avx2 images differ";
   }
 }
 

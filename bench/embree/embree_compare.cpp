@@ -9,6 +9,12 @@
 // and prints build times, Mrays/s and the ratio Lancer / Embree. Each figure is the best of
 // several passes. Hits are cross-checked (same sphere for every ray).
 //
+// The whole path (whole_Mr/s, whole/embree): the same spheres as a scene (one ambient-only
+// material, no light, so every ray is a primary ray) rendered by lancer::render::Render, what
+// `lancer render` runs: camera rays, traversal, shading, samples, film, tiles on the threads;
+// 800x600 at --spp S samples per pixel (16; --quick: 4), rays / render seconds, best of the
+// passes, against Embree's rtcIntersect1 on the pixel-centre rays above.
+//
 // Then the mesh (CompareMesh): a geodesic sphere of 1,003,520 triangles is written as an OBJ
 // file (FILE, default /tmp/lancer_icosphere_224.obj), read back by Lancer's OBJ reader
 // (tinyobjloader; timed against reading the file's bytes), put once as a mesh instance filling
@@ -20,6 +26,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <limits>
@@ -35,6 +42,8 @@
 #include "lang/obj_file.h"
 #include "mesh/icosphere.h"
 #include "render/camera.h"
+#include "render/renderer.h"
+#include "scene/scene.h"
 
 namespace {
 
@@ -94,32 +103,63 @@ double BestMrays(int threads, std::size_t ray_count, int passes, Trace&& trace) 
   return ray_count / best / 1e6;
 }
 
-void CompareSpheres(const std::vector<Ray>& rays, int passes);
+void CompareSpheres(const std::vector<Ray>& rays, int passes, int spp);
 bool CompareMesh(const std::vector<Ray>& rays, int passes, const std::string& obj);
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool quick = false, mesh_only = false;
+  bool quick = false, mesh_only = false, spheres_only = false;
+  int spp = 0;
   std::string obj = "/tmp/lancer_icosphere_224.obj";
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--quick") == 0) quick = true;
     if (std::strcmp(argv[i], "--mesh-only") == 0) mesh_only = true;
+    if (std::strcmp(argv[i], "--spheres-only") == 0) spheres_only = true;
     if (std::strcmp(argv[i], "--obj") == 0 && i + 1 < argc) obj = argv[++i];
+    if (std::strcmp(argv[i], "--spp") == 0 && i + 1 < argc) spp = std::atoi(argv[++i]);
   }
   const int passes = quick ? 2 : 7;
+  if (spp <= 0) spp = quick ? 4 : 16;
   const std::vector<Ray> rays = PrimaryRays();
-  if (!mesh_only) CompareSpheres(rays, passes);
+  if (!mesh_only) CompareSpheres(rays, passes, spp);
+  if (spheres_only) return 0;
   return CompareMesh(rays, passes, obj) ? 0 : 1;
 }
 
 namespace {
 
-void CompareSpheres(const std::vector<Ray>& rays, int passes) {
-  std::printf("%zu primary rays (%dx%d), best of %d passes\n\n", rays.size(), kWidth, kHeight,
-              passes);
-  std::printf("%9s %7s %12s %12s %12s %12s %7s %9s\n", "spheres", "threads", "lancer_build",
-              "embree_build", "lancer_Mr/s", "embree_Mr/s", "ratio", "mismatch");
+// Rays per second through the whole of lancer::render::Render (best of `passes` renders of
+// 800x600 at spp samples per pixel) for these spheres, ambient-only.
+double WholePathMrays(const std::vector<Sphere>& spheres, int threads, int passes, int spp) {
+  lancer::scene::Scene scene;
+  scene.spheres = spheres;
+  lancer::scene::Material material;
+  material.color = {0.9, 0.6, 0.3};
+  scene.materials = {material};
+  scene.ambient = {0.5, 0.5, 0.5};
+  lancer::render::RenderOptions options;
+  options.width = kWidth;
+  options.height = kHeight;
+  options.samples_per_pixel = spp;
+  options.threads = threads;
+  double best = 0;
+  for (int p = 0; p < std::max(1, passes / 2); ++p) {
+    lancer::render::RenderStats stats;
+    lancer::render::Render(scene, options, &stats, {}, nullptr);
+    best = std::max(best, stats.rays / stats.render_seconds / 1e6);
+  }
+  return best;
+}
+
+void CompareSpheres(const std::vector<Ray>& rays, int passes, int spp) {
+  std::printf(
+      "%zu primary rays (%dx%d), best of %d passes; whole path: lancer::render::Render of the "
+      "ambient-only spheres, %d samples per pixel, best of %d\n\n",
+      rays.size(), kWidth, kHeight, passes, spp, std::max(1, passes / 2));
+  std::printf("%9s %7s %12s %12s %12s %12s %7s %9s %12s %13s\n", "spheres", "threads",
+              "lancer_build", "embree_build", "lancer_Mr/s", "embree_Mr/s", "ratio", "mismatch",
+              "whole_Mr/s", "whole/embree");
   for (int count : {1000, 100000, 1000000}) {
     const std::vector<Sphere> spheres = SphereGrid(count);
     for (int threads : {1, 2}) {
@@ -186,9 +226,10 @@ void CompareSpheres(const std::vector<Ray>& rays, int passes) {
           });
       std::size_t mismatches = 0;
       for (std::size_t r = 0; r < rays.size(); ++r) mismatches += lancer_hits[r] != embree_hits[r];
-      std::printf("%9d %7d %11.3fs %11.3fs %12.2f %12.2f %7.2f %9zu\n", count, threads,
-                  lancer_build_seconds, embree_build_seconds, lancer_mrays, embree_mrays,
-                  lancer_mrays / embree_mrays, mismatches);
+      const double whole_mrays = WholePathMrays(spheres, threads, passes, spp);
+      std::printf("%9d %7d %11.3fs %11.3fs %12.2f %12.2f %7.2f %9zu %12.2f %13.2f\n", count,
+                  threads, lancer_build_seconds, embree_build_seconds, lancer_mrays, embree_mrays,
+                  lancer_mrays / embree_mrays, mismatches, whole_mrays, whole_mrays / embree_mrays);
       std::fflush(stdout);
       rtcReleaseScene(scene);
       rtcReleaseDevice(device);

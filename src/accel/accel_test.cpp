@@ -1,7 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <memory>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "accel/accelerator.h"
@@ -14,6 +17,14 @@ namespace {
 using lancer::kNoHit;
 
 using RandomScene = shapes::ShapeSet;
+
+// The walks this processor can run. This machine's (AVX2) runs both; elsewhere the AVX2
+// cases are said to be missing rather than passed.
+std::vector<SimdPath> AvailablePaths() {
+  if (DetectedSimd() == SimdPath::kAvx2) return {SimdPath::kSse2, SimdPath::kAvx2};
+  ADD_FAILURE() << "this processor has no AVX2: the 8-wide walks are not tested";
+  return {SimdPath::kSse2};
+}
 
 // Values exactly representable in float, so that the accelerator's stored spheres equal these.
 double FloatValue(std::mt19937& rng, double lo, double hi) {
@@ -83,24 +94,32 @@ void ExpectAgreesWithBruteForce(int leaf_size, int threads, int spheres, int box
   std::mt19937 rng(seed);
   const double extent = 100;
   const RandomScene scene = MakeScene(rng, spheres, boxes, planes, extent);
-  const Accelerator accelerator(scene, {.max_leaf_size = leaf_size, .threads = threads});
-  int hits = 0;
-  for (int r = 0; r < 3000; ++r) {
-    const Ray ray = RandomRay(rng, extent);
-    const double t_max = r % 3 == 0 ? 1.0 * extent : kNoHit;
-    const BruteHit expected = BruteForce(scene, ray, t_max);
-    Hit hit;
-    const bool found = accelerator.Intersect(ray, 0, t_max, &hit);
-    ASSERT_EQ(found, expected.t != kNoHit) << "ray " << r;
-    EXPECT_EQ(accelerator.Occluded(ray, 0, t_max), found) << "ray " << r;
-    if (!found) continue;
-    ++hits;
-    EXPECT_EQ(hit.t, expected.t) << "ray " << r;
-    EXPECT_EQ(hit.kind, expected.kind) << "ray " << r;
-    EXPECT_EQ(hit.index, expected.index) << "ray " << r;
+  std::vector<Ray> rays;
+  for (int r = 0; r < 3000; ++r) rays.push_back(RandomRay(rng, extent));
+  // Every walk this processor runs: the SSE2 4-wide trees and the AVX2 8-wide ones.
+  for (const SimdPath simd : AvailablePaths()) {
+    SCOPED_TRACE(SimdName(simd));
+    const Accelerator accelerator(scene,
+                                  {.max_leaf_size = leaf_size, .threads = threads, .simd = simd});
+    ASSERT_EQ(accelerator.simd(), simd);
+    int hits = 0;
+    for (int r = 0; r < 3000; ++r) {
+      const Ray& ray = rays[r];
+      const double t_max = r % 3 == 0 ? 1.0 * extent : kNoHit;
+      const BruteHit expected = BruteForce(scene, ray, t_max);
+      Hit hit;
+      const bool found = accelerator.Intersect(ray, 0, t_max, &hit);
+      ASSERT_EQ(found, expected.t != kNoHit) << "ray " << r;
+      EXPECT_EQ(accelerator.Occluded(ray, 0, t_max), found) << "ray " << r;
+      if (!found) continue;
+      ++hits;
+      EXPECT_EQ(hit.t, expected.t) << "ray " << r;
+      EXPECT_EQ(hit.kind, expected.kind) << "ray " << r;
+      EXPECT_EQ(hit.index, expected.index) << "ray " << r;
+    }
+    // The scene is dense enough for the comparison to mean something.
+    EXPECT_GE(hits, min_hits);
   }
-  // The scene is dense enough for the comparison to mean something.
-  EXPECT_GE(hits, min_hits);
 }
 
 TEST(Accelerator, ClosestAndAnyHitAgreeWithBruteForceForEveryLeafSize) {
@@ -200,13 +219,26 @@ TEST(Accelerator, AgreesWithBruteForceAtHundredThousandSpheres) {
   ExpectAgreesWithBruteForce(3, 1, 100000, 0, 1, 22);
 }
 
-// Walks the 4-wide sphere BVH: every sphere is in exactly one leaf, every child box lies
-// inside the slot box its parent gives it, leaves' spheres inside their box, unused slots empty.
-void ExpectWellFormedBvh4(const std::vector<shapes::Sphere>& spheres, int leaf_size, int threads) {
+// Walks the wide sphere BVH (Bvh4Node or Bvh8Node): every sphere is in exactly one leaf, every
+// child box lies inside the slot box its parent gives it, leaves' spheres inside their box,
+// unused slots empty.
+template <class Node>
+void ExpectWellFormedWideBvh(const std::vector<shapes::Sphere>& spheres, int leaf_size,
+                             int threads) {
+  constexpr std::uint32_t kWidth = sizeof(Node::child) / sizeof(Node::child[0]);
+  constexpr bool kEight = kWidth == 8;
   shapes::ShapeSet shape_set;
   shape_set.spheres = spheres;
-  const Accelerator accelerator(shape_set, {.max_leaf_size = leaf_size, .threads = threads});
-  const LargeVector<Bvh4Node>& nodes = accelerator.sphere_nodes();
+  const Accelerator accelerator(shape_set, {.max_leaf_size = leaf_size,
+                                            .threads = threads,
+                                            .simd = kEight ? SimdPath::kAvx2 : SimdPath::kSse2});
+  const LargeVector<Node>* nodes_of = nullptr;
+  if constexpr (kEight) {
+    nodes_of = &accelerator.sphere_nodes8();
+  } else {
+    nodes_of = &accelerator.sphere_nodes();
+  }
+  const LargeVector<Node>& nodes = *nodes_of;
   const LargeVector<SphereBlock>& blocks = accelerator.sphere_blocks();
   const LargeVector<std::uint32_t>& ids = accelerator.sphere_block_ids();
   ASSERT_FALSE(nodes.empty());
@@ -230,14 +262,14 @@ void ExpectWellFormedBvh4(const std::vector<shapes::Sphere>& spheres, int leaf_s
     ASSERT_LT(item.node, nodes.size());
     ASSERT_LT(item.depth, kMaxDepth);
     ++node_visits[item.node];
-    const Bvh4Node& node = nodes[item.node];
+    const Node& node = nodes[item.node];
     ASSERT_GE(node.count, 1u);
-    ASSERT_LE(node.count, 4u);
+    ASSERT_LE(node.count, kWidth);
     // An interior node other than a one-leaf root has at least two children.
     if (nodes.size() > 1) {
       EXPECT_GE(node.count, 2u);
     }
-    for (std::uint32_t i = 0; i < 4; ++i) {
+    for (std::uint32_t i = 0; i < kWidth; ++i) {
       Aabb box;
       for (int k = 0; k < 3; ++k) {
         box.lo[k] = node.bounds[k][i];
@@ -287,8 +319,95 @@ TEST(Bvh4, EverySphereInExactlyOneLeafAndChildBoxesInsideParents) {
       spheres.push_back(
           {{FloatValue(rng, -50, 50), FloatValue(rng, -50, 50), FloatValue(rng, -50, 50)},
            FloatValue(rng, 0.1, 2)});
-    for (int leaf_size : {1, 4}) ExpectWellFormedBvh4(spheres, leaf_size, 2);
+    for (int leaf_size : {1, 4}) ExpectWellFormedWideBvh<Bvh4Node>(spheres, leaf_size, 2);
   }
+}
+
+TEST(Bvh8, EverySphereInExactlyOneLeafAndChildBoxesInsideParents) {
+  ASSERT_EQ(DetectedSimd(), SimdPath::kAvx2) << "the 8-wide walks need AVX2";
+  for (int count : {1, 3, 4, 5, 17, 1000, 100000}) {
+    SCOPED_TRACE(count);
+    std::mt19937 rng(count);
+    std::vector<shapes::Sphere> spheres;
+    for (int i = 0; i < count; ++i)
+      spheres.push_back(
+          {{FloatValue(rng, -50, 50), FloatValue(rng, -50, 50), FloatValue(rng, -50, 50)},
+           FloatValue(rng, 0.1, 2)});
+    for (int leaf_size : {1, 4}) ExpectWellFormedWideBvh<Bvh8Node>(spheres, leaf_size, 2);
+  }
+}
+
+// Coincident spheres (the same sphere put twice, in another colour) and a mesh's shared edges
+// give exactly equal distances: both walks must pick the same one, whatever order they reach
+// the leaves in.
+TEST(Accelerator, EqualDistancesGiveTheSameShapeOnEveryPath) {
+  std::mt19937 rng(5);
+  shapes::ShapeSet shape_set;
+  for (int i = 0; i < 3000; ++i) {
+    const shapes::Sphere s{
+        {FloatValue(rng, -20, 20), FloatValue(rng, -20, 20), FloatValue(rng, -20, 20)},
+        FloatValue(rng, 0.5, 2)};
+    shape_set.spheres.push_back(s);
+    shape_set.spheres.push_back(s);
+  }
+  std::shuffle(shape_set.spheres.begin(), shape_set.spheres.end(), rng);
+  for (int i = 0; i < 1000; ++i) {
+    const Vec3 a{FloatValue(rng, -20, 20), FloatValue(rng, -20, 20), FloatValue(rng, -20, 20)};
+    const shapes::Triangle t{a, a + Vec3{FloatValue(rng, 1, 3), 0, 0},
+                             a + Vec3{0, FloatValue(rng, 1, 3), FloatValue(rng, -1, 1)}};
+    shape_set.triangles.push_back(t);
+    shape_set.triangles.push_back(t);
+  }
+  const std::vector<SimdPath> paths = AvailablePaths();
+  std::vector<std::unique_ptr<Accelerator>> accelerators;
+  for (const SimdPath simd : paths)
+    accelerators.push_back(std::make_unique<Accelerator>(shape_set, BuildOptions{.simd = simd}));
+  int hits = 0;
+  for (int r = 0; r < 3000; ++r) {
+    const Ray ray = RandomRay(rng, 20);
+    Hit first;
+    const bool found = accelerators[0]->Intersect(ray, 0, kNoHit, &first);
+    hits += found;
+    for (std::size_t p = 1; p < paths.size(); ++p) {
+      Hit hit;
+      ASSERT_EQ(accelerators[p]->Intersect(ray, 0, kNoHit, &hit), found) << "ray " << r;
+      if (!found) continue;
+      EXPECT_EQ(hit.t, first.t) << "ray " << r;
+      EXPECT_EQ(hit.kind, first.kind) << "ray " << r;
+      EXPECT_EQ(hit.index, first.index) << "ray " << r;
+      EXPECT_EQ(hit.normal, first.normal) << "ray " << r;
+    }
+    // Each hit is a tie: the shape's twin is met at exactly the same distance.
+    if (found && first.kind == ShapeKind::kSphere) {
+      int twins = 0;
+      for (const shapes::Sphere& o : shape_set.spheres)
+        twins += shapes::Intersect(o, ray, 0, kNoHit) == first.t;
+      EXPECT_GE(twins, 2) << "ray " << r;
+    }
+  }
+  EXPECT_GE(hits, 300);
+}
+
+TEST(Simd, NamesRoundTrip) {
+  for (const SimdPath path : {SimdPath::kSse2, SimdPath::kAvx2})
+    EXPECT_EQ(ParseSimd(SimdName(path)), path);
+  EXPECT_EQ(ParseSimd("avx512"), std::nullopt);
+  EXPECT_EQ(ParseSimd(""), std::nullopt);
+  EXPECT_EQ(std::string(SimdName(SimdPath::kAvx2)), "avx2");
+}
+
+// An accelerator asked for a path the processor has runs it; BuildOptions' default is the
+// process's choice (LANCER_SIMD or the widest the processor has).
+TEST(Simd, AcceleratorsRunTheRequestedPath) {
+  shapes::ShapeSet shape_set;
+  shape_set.spheres = {{{0, 0, 5}, 1}};
+  EXPECT_EQ(Accelerator(shape_set, {.simd = SimdPath::kSse2}).simd(), SimdPath::kSse2);
+  EXPECT_EQ(Accelerator(shape_set, {}).simd(), DefaultSimd());
+  EXPECT_LE(DefaultSimd(), DetectedSimd());
+  const Accelerator wide(shape_set, {.simd = SimdPath::kAvx2});
+  EXPECT_EQ(wide.simd(), DetectedSimd());
+  EXPECT_EQ(wide.sphere_nodes().empty(), wide.simd() == SimdPath::kAvx2);
+  EXPECT_EQ(wide.sphere_nodes8().empty(), wide.simd() == SimdPath::kSse2);
 }
 
 }  // namespace

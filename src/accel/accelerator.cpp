@@ -7,77 +7,15 @@
 #include <cstring>
 #include <type_traits>
 
+#include "accel/leaf_tests.h"
 #include "accel/rounding.h"
+#include "accel/wide_avx2.h"
 
 namespace lancer::accel {
 namespace {
 
-constexpr int kBlock = 4;
-
-shapes::Sphere BlockSphere(const SphereBlock& block, int lane) {
-  return {{block.x[lane], block.y[lane], block.z[lane]}, block.radius[lane]};
-}
-
-// A ray broadcast for the SSE sphere prefilter.
-struct BlockRay {
-  __m128 ox, oy, oz, dx, dy, dz;
-  __m128 inverse_a;         // 1 / |d|^2
-  __m128 inverse_length;    // 1 / |d|
-  __m128 origin_magnitude;  // max |o_k|
-
-  explicit BlockRay(const Ray& ray) {
-    ox = _mm_set1_ps(static_cast<float>(ray.origin.x));
-    oy = _mm_set1_ps(static_cast<float>(ray.origin.y));
-    oz = _mm_set1_ps(static_cast<float>(ray.origin.z));
-    dx = _mm_set1_ps(static_cast<float>(ray.direction.x));
-    dy = _mm_set1_ps(static_cast<float>(ray.direction.y));
-    dz = _mm_set1_ps(static_cast<float>(ray.direction.z));
-    const double a = Dot(ray.direction, ray.direction);
-    inverse_a = _mm_set1_ps(static_cast<float>(1 / a));
-    inverse_length = _mm_set1_ps(static_cast<float>(1 / std::sqrt(a)));
-    origin_magnitude = _mm_set1_ps(static_cast<float>(
-        std::max({std::abs(ray.origin.x), std::abs(ray.origin.y), std::abs(ray.origin.z)})));
-  }
-};
-
-__m128 Abs(__m128 v) { return _mm_andnot_ps(_mm_set1_ps(-0.0f), v); }
-
-// Lanes whose sphere the ray may meet with t in [t_min, t_max]: a float test on a sphere
-// widened by more than float rounding can move it, so it never rejects a true hit; the
-// double test decides. Inlined into the leaf tests of both walks (one call per leaf otherwise).
-[[gnu::always_inline]] inline int CandidateLanes(const SphereBlock& block, const BlockRay& ray,
-                                                 float t_min, float t_max) {
-  const __m128 x = _mm_load_ps(block.x), y = _mm_load_ps(block.y), z = _mm_load_ps(block.z);
-  const __m128 r = _mm_load_ps(block.radius);
-  const __m128 fx = _mm_sub_ps(ray.ox, x), fy = _mm_sub_ps(ray.oy, y), fz = _mm_sub_ps(ray.oz, z);
-  const __m128 b = _mm_add_ps(_mm_add_ps(_mm_mul_ps(fx, ray.dx), _mm_mul_ps(fy, ray.dy)),
-                              _mm_mul_ps(fz, ray.dz));
-  const __m128 s = _mm_mul_ps(b, ray.inverse_a);  // -t of the point closest to the centre
-  const __m128 lx = _mm_sub_ps(fx, _mm_mul_ps(ray.dx, s));
-  const __m128 ly = _mm_sub_ps(fy, _mm_mul_ps(ray.dy, s));
-  const __m128 lz = _mm_sub_ps(fz, _mm_mul_ps(ray.dz, s));
-  const __m128 ll =
-      _mm_add_ps(_mm_add_ps(_mm_mul_ps(lx, lx), _mm_mul_ps(ly, ly)), _mm_mul_ps(lz, lz));
-  const __m128 centre_magnitude = _mm_max_ps(_mm_max_ps(Abs(x), Abs(y)), Abs(z));
-  const __m128 widen = _mm_add_ps(
-      _mm_mul_ps(r, _mm_set1_ps(1e-4f)),
-      _mm_mul_ps(_mm_add_ps(ray.origin_magnitude, centre_magnitude), _mm_set1_ps(1e-5f)));
-  const __m128 wide_r = _mm_add_ps(r, widen);
-  const __m128 discriminant = _mm_sub_ps(_mm_mul_ps(wide_r, wide_r), ll);
-  // Most blocks a ray reaches it passes between: no line meets a sphere, no distances needed.
-  const int meets = _mm_movemask_ps(_mm_cmpge_ps(discriminant, _mm_setzero_ps()));
-  if (meets == 0) return 0;
-  const __m128 half_chord =
-      _mm_sqrt_ps(_mm_mul_ps(_mm_max_ps(discriminant, _mm_setzero_ps()), ray.inverse_a));
-  const __m128 slack =
-      _mm_add_ps(_mm_mul_ps(widen, ray.inverse_length), _mm_mul_ps(Abs(s), _mm_set1_ps(1e-5f)));
-  const __m128 t_centre = _mm_sub_ps(_mm_setzero_ps(), s);
-  const __m128 t_near = _mm_sub_ps(_mm_sub_ps(t_centre, half_chord), slack);
-  const __m128 t_far = _mm_add_ps(_mm_add_ps(t_centre, half_chord), slack);
-  const __m128 mask =
-      _mm_and_ps(_mm_cmpge_ps(t_far, _mm_set1_ps(t_min)), _mm_cmple_ps(t_near, _mm_set1_ps(t_max)));
-  return meets & _mm_movemask_ps(mask);
-}
+constexpr int kBlock = leaf::kBlock;
+using leaf::BlockSphere;
 
 const shapes::CsgParts kNoParts;
 
@@ -105,7 +43,7 @@ Accelerator::Accelerator(const shapes::ShapeSet& shapes, const BuildOptions& opt
 Accelerator::Accelerator(const shapes::ShapeSet& shapes, const shapes::CsgParts& parts,
                          std::span<const std::shared_ptr<const shapes::Mesh>> meshes,
                          const BuildOptions& options)
-    : shapes_(&shapes), parts_(&parts) {
+    : shapes_(&shapes), parts_(&parts), simd_(std::min(options.simd, DetectedSimd())) {
   BuildSpheres(options);
   const auto& triangles = shapes.triangles;
   triangles_ = TriangleBvh(
@@ -176,7 +114,11 @@ void Accelerator::BuildSpheres(const BuildOptions& options) {
     }
     node.index = next++;
   }
-  sphere_nodes_ = CollapseToBvh4(bvh.nodes);
+  if (simd_ == SimdPath::kAvx2) {
+    sphere_nodes8_ = CollapseToBvh8(bvh.nodes);
+  } else {
+    sphere_nodes_ = CollapseToBvh4(bvh.nodes);
+  }
 }
 
 void Accelerator::BuildGeneric(const BuildOptions& options) {
@@ -220,9 +162,10 @@ void Accelerator::BuildGeneric(const BuildOptions& options) {
 
 std::size_t Accelerator::MemoryBytes() const {
   std::size_t bytes =
-      sphere_nodes_.size() * sizeof(Bvh4Node) + blocks_.size() * sizeof(SphereBlock) +
-      block_ids_.size() * sizeof(std::uint32_t) + triangles_.MemoryBytes() +
-      generic_bvh_.MemoryBytes() + (generic_.size() + unbounded_.size()) * sizeof(shapes::ShapeRef);
+      sphere_nodes_.size() * sizeof(Bvh4Node) + sphere_nodes8_.size() * sizeof(Bvh8Node) +
+      blocks_.size() * sizeof(SphereBlock) + block_ids_.size() * sizeof(std::uint32_t) +
+      triangles_.MemoryBytes() + generic_bvh_.MemoryBytes() +
+      (generic_.size() + unbounded_.size()) * sizeof(shapes::ShapeRef);
   for (const TriangleBvh& tree : mesh_trees_) bytes += tree.MemoryBytes();
   return bytes;
 }
@@ -324,28 +267,21 @@ bool Accelerator::Intersect(const Ray& ray, double t_min, double t_max, Hit* hit
   }
   // Culling runs in float (widened); each candidate is decided in double.
   const float t_min_float = RoundDown(t_min);
-  if (!sphere_nodes_.empty()) {
-    const BlockRay block_ray(ray);
-    TraverseClosest4(sphere_nodes_.data(), TraversalRay4(traversal), t_min_float, Bound(closest),
-                     [&](std::uint32_t block_index, float bound) {
-                       const SphereBlock& block = blocks_[block_index];
-                       int lanes = CandidateLanes(block, block_ray, t_min_float, bound);
-                       while (lanes != 0) {
-                         const int lane = __builtin_ctz(lanes);
-                         lanes &= lanes - 1;
-                         const double t =
-                             shapes::Intersect(BlockSphere(block, lane), ray, t_min, closest);
-                         if (t < closest) {
-                           closest = t;
-                           best.t = t;
-                           best.kind = ShapeKind::kSphere;
-                           best.index = block_index * kBlock + lane;
-                           found = true;
-                           bound = Bound(t);
-                         }
-                       }
-                       return bound;
-                     });
+  if (!blocks_.empty()) {
+    leaf::SphereClosest spheres(blocks_.data(), ray, t_min, closest);
+    if (simd_ == SimdPath::kAvx2) {
+      avx2::Closest(sphere_nodes8_.data(), traversal, t_min_float, Bound(closest), spheres);
+    } else {
+      TraverseClosest4(sphere_nodes_.data(), TraversalRay4(traversal), t_min_float, Bound(closest),
+                       spheres);
+    }
+    if (spheres.found) {
+      closest = spheres.closest;
+      best.t = spheres.closest;
+      best.kind = ShapeKind::kSphere;
+      best.index = spheres.slot;
+      found = true;
+    }
   }
   TriangleHit triangle;
   if (!triangles_.empty() && triangles_.Intersect(ray, t_min, closest, &triangle)) {
@@ -390,21 +326,12 @@ bool Accelerator::Occluded(const Ray& ray, double t_min, double t_max) const {
   const double direction[3] = {ray.direction.x, ray.direction.y, ray.direction.z};
   const TraversalRay traversal(origin, direction);
   const float t_min_float = RoundDown(t_min), t_max_float = Bound(t_max);
-  if (!sphere_nodes_.empty()) {
-    const BlockRay block_ray(ray);
-    if (TraverseAny4(sphere_nodes_.data(), TraversalRay4(traversal), t_min_float, t_max_float,
-                     [&](std::uint32_t block_index) {
-                       const SphereBlock& block = blocks_[block_index];
-                       int lanes = CandidateLanes(block, block_ray, t_min_float, t_max_float);
-                       while (lanes != 0) {
-                         const int lane = __builtin_ctz(lanes);
-                         lanes &= lanes - 1;
-                         if (shapes::Intersect(BlockSphere(block, lane), ray, t_min, t_max) !=
-                             kNoHit)
-                           return true;
-                       }
-                       return false;
-                     }))
+  if (!blocks_.empty()) {
+    const leaf::SphereAny spheres(blocks_.data(), ray, t_min, t_max);
+    if (simd_ == SimdPath::kAvx2
+            ? avx2::Any(sphere_nodes8_.data(), traversal, t_min_float, t_max_float, spheres)
+            : TraverseAny4(sphere_nodes_.data(), TraversalRay4(traversal), t_min_float, t_max_float,
+                           spheres))
       return true;
   }
   if (!triangles_.empty() && triangles_.Occluded(ray, t_min, t_max)) return true;

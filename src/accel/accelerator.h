@@ -64,8 +64,13 @@ class Accelerator {
 
   // Bytes held by the BVHs and shape arrays (meshes' own arrays excluded).
   std::size_t MemoryBytes() const;
+  // The walks this accelerator runs (BuildOptions::simd, or kSse2 where the processor lacks
+  // AVX2): kSse2 walks sphere_nodes(), kAvx2 sphere_nodes8().
+  SimdPath simd() const { return simd_; }
   // The sphere BVH, 4 wide; its leaf children are positions in the block array.
   const LargeVector<Bvh4Node>& sphere_nodes() const { return sphere_nodes_; }
+  // The same spheres' BVH 8 wide (the same leaves).
+  const LargeVector<Bvh8Node>& sphere_nodes8() const { return sphere_nodes8_; }
   // The blocks of spheres the leaves point at.
   const LargeVector<SphereBlock>& sphere_blocks() const { return blocks_; }
   // The input sphere index of each lane of each block (4 per block).
@@ -81,7 +86,9 @@ class Accelerator {
 
   const shapes::ShapeSet* shapes_ = nullptr;
   const shapes::CsgParts* parts_ = nullptr;
+  SimdPath simd_ = SimdPath::kSse2;
   LargeVector<Bvh4Node> sphere_nodes_;
+  LargeVector<Bvh8Node> sphere_nodes8_;
   LargeVector<SphereBlock> blocks_;
   LargeVector<std::uint32_t> block_ids_;  // 4 per block: indices of the input spheres
   TriangleBvh triangles_;                 // the loose triangles

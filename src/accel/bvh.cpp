@@ -336,19 +336,20 @@ float HalfArea(const BvhNode& node) {
   return dx * dy + dy * dz + dz * dx;
 }
 
-// Appends the 4-wide node for binary node `root` (and, depth first, its subtree) to `out`.
-void Collapse(const LargeVector<BvhNode>& binary, std::uint32_t root, LargeVector<Bvh4Node>& out) {
+// Appends the W-wide node for binary node `root` (and, depth first, its subtree) to `out`.
+template <int W, class Node>
+void Collapse(const LargeVector<BvhNode>& binary, std::uint32_t root, LargeVector<Node>& out) {
   const std::size_t self = out.size();
   out.emplace_back();
-  std::uint32_t children[4];
+  std::uint32_t children[W];
   int count = 0;
   if (binary[root].count > 0) {
     children[count++] = root;
   } else {
     children[count++] = root + 1;
     children[count++] = binary[root].index;
-    // Open the interior child of largest area until there are four.
-    while (count < 4) {
+    // Open the interior child of largest area until there are W.
+    while (count < W) {
       int widest = -1;
       float widest_area = -1;
       for (int i = 0; i < count; ++i) {
@@ -364,8 +365,8 @@ void Collapse(const LargeVector<BvhNode>& binary, std::uint32_t root, LargeVecto
       children[count++] = binary[opened].index;
     }
   }
-  Bvh4Node node{};
-  for (int i = 0; i < 4; ++i) {
+  Node node{};
+  for (int i = 0; i < W; ++i) {
     for (int k = 0; k < 3; ++k) {
       node.bounds[k][i] = std::numeric_limits<float>::infinity();
       node.bounds[3 + k][i] = -std::numeric_limits<float>::infinity();
@@ -382,24 +383,33 @@ void Collapse(const LargeVector<BvhNode>& binary, std::uint32_t root, LargeVecto
       node.child[i] = kBvh4Leaf | c.index;
     } else {
       node.child[i] = static_cast<std::uint32_t>(out.size());
-      Collapse(binary, children[i], out);
+      Collapse<W>(binary, children[i], out);
     }
   }
   out[self] = node;
 }
 
+template <int W, class Node>
+LargeVector<Node> CollapseTo(const LargeVector<BvhNode>& binary) {
+  LargeVector<Node> nodes;
+  if (binary.empty()) return nodes;
+  // Each wide node but a one-leaf root has its own binary interior node at its top, so this
+  // bounds the count. As with the binary build, the untouched part of the reservation costs
+  // address space only (about a third of it is used with 4 children), and nothing is copied.
+  const std::size_t interior = (binary.size() - 1) / 2;
+  nodes.reserve(interior + 1);
+  Collapse<W>(binary, 0, nodes);
+  return nodes;
+}
+
 }  // namespace
 
 LargeVector<Bvh4Node> CollapseToBvh4(const LargeVector<BvhNode>& binary) {
-  LargeVector<Bvh4Node> nodes;
-  if (binary.empty()) return nodes;
-  // Each 4-wide node but a one-leaf root has its own binary interior node at its top, so this
-  // bounds the count. As with the binary build, the untouched part of the reservation costs
-  // address space only (about a third of it is used), and nothing is ever copied.
-  const std::size_t interior = (binary.size() - 1) / 2;
-  nodes.reserve(interior + 1);
-  Collapse(binary, 0, nodes);
-  return nodes;
+  return CollapseTo<4, Bvh4Node>(binary);
+}
+
+LargeVector<Bvh8Node> CollapseToBvh8(const LargeVector<BvhNode>& binary) {
+  return CollapseTo<8, Bvh8Node>(binary);
 }
 
 }  // namespace lancer::accel

@@ -10,6 +10,7 @@
 #include <span>
 #include <vector>
 
+#include "accel/simd.h"
 #include "base/huge_pages.h"
 #include "geometry/aabb.h"
 
@@ -39,6 +40,9 @@ struct BuildOptions {
   // Primitives one leaf test handles together (a SIMD block): the SAH costs a leaf of n
   // primitives as ceil(n / leaf_block) tests.
   int leaf_block = 1;
+  // The walks to build for: kAvx2 gives 8-wide trees (walked by wide_avx2.cpp), kSse2 4-wide
+  // ones. A path the processor lacks is never used (kAvx2 falls back to kSse2).
+  SimdPath simd = DefaultSimd();
 };
 
 // A bounding volume hierarchy built with the binned surface area heuristic.
@@ -214,6 +218,20 @@ inline constexpr std::uint32_t kBvh4Leaf = 0x80000000u;
 // leaf call handles (the count is not kept), and their `index` must stay below kBvh4Leaf.
 // Nodes are in depth-first order; nodes[0] is the root (also for a tree that is one leaf).
 LargeVector<Bvh4Node> CollapseToBvh4(const LargeVector<BvhNode>& binary);
+
+// One node of an 8-wide BVH, 256 bytes (four cache lines): Bvh4Node's layout for eight
+// children (kBvh4Leaf marks leaves here too), for the AVX2 walks (wide_avx2.cpp).
+struct alignas(64) Bvh8Node {
+  float bounds[6][8];
+  std::uint32_t child[8];
+  std::uint32_t count;
+  std::uint32_t padding[7];
+};
+static_assert(sizeof(Bvh8Node) == 256);
+
+// CollapseToBvh4 for eight children: the same greedy opening of the largest child, the same
+// leaves (so both trees reach the same leaf blocks).
+LargeVector<Bvh8Node> CollapseToBvh8(const LargeVector<BvhNode>& binary);
 
 // A ray broadcast to four lanes for the 4-wide slab test, with the rows of Bvh4Node::bounds
 // that hold the near and far planes along each axis.

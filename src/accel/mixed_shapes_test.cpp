@@ -137,33 +137,38 @@ BruteHit BruteForce(const World& w, const Ray& ray) {
   return best;
 }
 
+// On both walks: the SSE2 4-wide trees and the AVX2 8-wide ones (spheres, triangles, meshes).
 TEST(Accelerator, MixedShapesAgreeWithBruteForce) {
-  for (int threads : {1, 2}) {
-    std::mt19937 rng(21 + threads);
-    const World w = MakeWorld(rng, 150);
-    const Accelerator accelerator(w.shapes, w.parts, w.meshes,
-                                  {.max_leaf_size = 4, .threads = threads});
-    int hits_by_kind[10] = {};
-    for (int r = 0; r < 4000; ++r) {
-      const Vec3 origin = FloatPoint(rng, 12);
-      // Rays towards the CSG nodes at the origin now and then.
-      const Vec3 target = r % 4 == 0 ? FloatPoint(rng, 1.5) : FloatPoint(rng, 10);
-      const Ray ray{origin, Normalize(target - origin)};
-      const BruteHit expected = BruteForce(w, ray);
-      Hit hit;
-      const bool found = accelerator.Intersect(ray, 0, kNoHit, &hit);
-      ASSERT_EQ(found, expected.t != kNoHit) << "ray " << r;
-      EXPECT_EQ(accelerator.Occluded(ray, 0, kNoHit), found) << "ray " << r;
-      if (!found) continue;
-      EXPECT_EQ(hit.t, expected.t) << "ray " << r;
-      EXPECT_EQ(hit.kind, expected.kind) << "ray " << r;
-      EXPECT_EQ(hit.index, expected.index) << "ray " << r;
-      EXPECT_NEAR(Length(hit.normal), 1, 1e-9) << "ray " << r;
-      ++hits_by_kind[static_cast<int>(hit.kind)];
+  ASSERT_EQ(DetectedSimd(), SimdPath::kAvx2) << "the 8-wide walks need AVX2";
+  for (const int threads : {1, 2})
+    for (const SimdPath simd : {SimdPath::kSse2, SimdPath::kAvx2}) {
+      SCOPED_TRACE(SimdName(simd));
+      std::mt19937 rng(21 + threads);
+      const World w = MakeWorld(rng, 150);
+      const Accelerator accelerator(w.shapes, w.parts, w.meshes,
+                                    {.max_leaf_size = 4, .threads = threads, .simd = simd});
+      ASSERT_EQ(accelerator.simd(), simd);
+      int hits_by_kind[10] = {};
+      for (int r = 0; r < 4000; ++r) {
+        const Vec3 origin = FloatPoint(rng, 12);
+        // Rays towards the CSG nodes at the origin now and then.
+        const Vec3 target = r % 4 == 0 ? FloatPoint(rng, 1.5) : FloatPoint(rng, 10);
+        const Ray ray{origin, Normalize(target - origin)};
+        const BruteHit expected = BruteForce(w, ray);
+        Hit hit;
+        const bool found = accelerator.Intersect(ray, 0, kNoHit, &hit);
+        ASSERT_EQ(found, expected.t != kNoHit) << "ray " << r;
+        EXPECT_EQ(accelerator.Occluded(ray, 0, kNoHit), found) << "ray " << r;
+        if (!found) continue;
+        EXPECT_EQ(hit.t, expected.t) << "ray " << r;
+        EXPECT_EQ(hit.kind, expected.kind) << "ray " << r;
+        EXPECT_EQ(hit.index, expected.index) << "ray " << r;
+        EXPECT_NEAR(Length(hit.normal), 1, 1e-9) << "ray " << r;
+        ++hits_by_kind[static_cast<int>(hit.kind)];
+      }
+      // Every kind was seen hit.
+      for (int kind = 0; kind < 10; ++kind) EXPECT_GT(hits_by_kind[kind], 3) << "kind " << kind;
     }
-    // Every kind was seen hit.
-    for (int kind = 0; kind < 10; ++kind) EXPECT_GT(hits_by_kind[kind], 3) << "kind " << kind;
-  }
 }
 
 TEST(Accelerator, InstancesShareOneTreePerMesh) {

@@ -44,11 +44,13 @@ class TriangleBvh {
   bool Intersect(const Ray& ray, double t_min, double t_max, TriangleHit* hit) const;
   // Whether any triangle is hit with t in (t_min, t_max).
   bool Occluded(const Ray& ray, double t_min, double t_max) const;
-  bool empty() const { return nodes_.empty(); }
+  bool empty() const { return blocks_.empty(); }
   std::size_t MemoryBytes() const;
 
  private:
+  SimdPath simd_ = SimdPath::kSse2;  // kAvx2: nodes8_ is the tree, else nodes_
   LargeVector<Bvh4Node> nodes_;
+  LargeVector<Bvh8Node> nodes8_;
   LargeVector<TriangleBlock> blocks_;
 };
 

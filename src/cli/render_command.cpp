@@ -9,6 +9,7 @@
 #include <limits>
 #include <string>
 
+#include "accel/simd.h"
 #include "cli/arguments.h"
 #include "cli/cli.h"
 #include "dist/frames.h"
@@ -394,15 +395,17 @@ int RenderCommand(const std::vector<std::string>& argument_list) {
           "%.6f,"
           "\"total_seconds\":%.6f,\"shapes\":%zu,\"lights\":%zu,\"rays\":%llu,\"peak_rss_bytes\":%"
           "lld,"
-          "\"width\":%d,\"height\":%d,\"spp\":%d}\n",
+          "\"width\":%d,\"height\":%d,\"spp\":%d,\"simd\":\"%s\"}\n",
           load_seconds, render_stats.build_seconds, render_stats.render_seconds, write_seconds,
           total, shapes, scene->lights.size(), static_cast<unsigned long long>(render_stats.rays),
-          peak, options.width, options.height, options.samples_per_pixel);
+          peak, options.width, options.height, options.samples_per_pixel,
+          accel::SimdName(accel::DefaultSimd()));
     } else {
       std::printf("load     %8.3f s  (read, check, evaluate)\n", load_seconds);
       std::printf("build    %8.3f s  (BVH)\n", render_stats.build_seconds);
       std::printf("render   %8.3f s  (%.1f Mrays/s)\n", render_stats.render_seconds, mrays);
       std::printf("write    %8.3f s\n", write_seconds);
+      std::printf("simd     %8s  (BVH walks)\n", accel::SimdName(accel::DefaultSimd()));
       std::printf("shapes   %8zu\nlights   %8zu\nrays     %8llu\npeak     %8.1f MiB\n", shapes,
                   scene->lights.size(), static_cast<unsigned long long>(render_stats.rays),
                   peak / 1048576.0);

@@ -1,0 +1,139 @@
+// The BVH walks on each SIMD path, in the same run: the SSE2 4-wide trees (the portable
+// baseline) against the AVX2 8-wide ones, on the same shapes and rays.
+//
+//   build/release/bench/simd_bench --benchmark_filter=Primary
+//
+// Args: shape count, path (0 = sse2, 1 = avx2). Primary: the 800x600 pixel-centre rays of an
+// 0.8 rad camera into a grid of spheres filling the view (embree_compare's scene), one thread;
+// Random: rays from the origin through a cloud of random spheres (render_bench's); Mesh: the
+// primary rays through a geodesic sphere of 20 n^2 triangles filling the view.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include "accel/accelerator.h"
+#include "mesh/icosphere.h"
+#include "render/camera.h"
+#include "shapes/mesh.h"
+
+namespace {
+
+using namespace lancer;
+
+accel::SimdPath PathOf(const benchmark::State& state) {
+  return state.range(1) == 1 ? accel::SimdPath::kAvx2 : accel::SimdPath::kSse2;
+}
+
+// Refuses to time a path the processor lacks (it would time the other one under its name).
+bool Runnable(benchmark::State& state) {
+  if (PathOf(state) <= accel::DetectedSimd()) return true;
+  state.SkipWithError("this processor has no AVX2");
+  return false;
+}
+
+std::vector<Ray> PrimaryRays(int width, int height) {
+  scene::Camera camera;
+  camera.angle = 0.8;
+  std::vector<Ray> rays;
+  for (int j = 0; j < height; ++j)
+    for (int i = 0; i < width; ++i)
+      rays.push_back(render::CameraRay(camera, width, height, i + 0.5, j + 0.5, 0.5, 0.5));
+  return rays;
+}
+
+std::vector<shapes::Sphere> SphereGrid(int count) {
+  const int side = static_cast<int>(std::ceil(std::cbrt(static_cast<double>(count)) - 1e-9));
+  std::vector<shapes::Sphere> spheres;
+  const double z0 = 1.2 * side;
+  for (int k = 0; k < side && static_cast<int>(spheres.size()) < count; ++k)
+    for (int j = 0; j < side && static_cast<int>(spheres.size()) < count; ++j)
+      for (int i = 0; i < side && static_cast<int>(spheres.size()) < count; ++i)
+        spheres.push_back({{i - (side - 1) / 2.0, j - (side - 1) / 2.0, z0 + k}, 0.3});
+  return spheres;
+}
+
+// Closest hit of each ray in turn; items = rays.
+void TraceAll(benchmark::State& state, const accel::Accelerator& accelerator,
+              const std::vector<Ray>& rays) {
+  std::size_t i = 0;
+  for (auto _ : state) {
+    accel::Hit hit;
+    benchmark::DoNotOptimize(accelerator.Intersect(rays[i], 0, kNoHit, &hit));
+    if (++i == rays.size()) i = 0;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+void BM_Primary(benchmark::State& state) {
+  if (!Runnable(state)) return;
+  shapes::ShapeSet shape_set;
+  shape_set.spheres = SphereGrid(static_cast<int>(state.range(0)));
+  const accel::Accelerator accelerator(shape_set, {.threads = 2, .simd = PathOf(state)});
+  TraceAll(state, accelerator, PrimaryRays(800, 600));
+}
+BENCHMARK(BM_Primary)->ArgsProduct({{1000, 100000, 1000000}, {0, 1}});
+
+std::vector<shapes::Sphere> RandomSpheres(int count, unsigned seed) {
+  std::mt19937 rng(seed);
+  const double extent = std::cbrt(static_cast<double>(count));
+  std::uniform_real_distribution<double> u(-extent, extent);
+  std::vector<shapes::Sphere> spheres;
+  for (int i = 0; i < count; ++i) spheres.push_back({{u(rng), u(rng), 2 * extent + u(rng)}, 0.25});
+  return spheres;
+}
+
+std::vector<Ray> RandomRays(int count, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-0.45, 0.45);
+  std::vector<Ray> rays;
+  for (int i = 0; i < count; ++i) rays.push_back({{0, 0, 0}, Normalize({u(rng), u(rng), 1})});
+  return rays;
+}
+
+void BM_RandomClosest(benchmark::State& state) {
+  if (!Runnable(state)) return;
+  shapes::ShapeSet shape_set;
+  shape_set.spheres = RandomSpheres(static_cast<int>(state.range(0)), 5);
+  const accel::Accelerator accelerator(shape_set, {.threads = 2, .simd = PathOf(state)});
+  TraceAll(state, accelerator, RandomRays(1 << 16, 6));
+}
+BENCHMARK(BM_RandomClosest)->ArgsProduct({{1000, 1000000}, {0, 1}});
+
+void BM_RandomAny(benchmark::State& state) {
+  if (!Runnable(state)) return;
+  shapes::ShapeSet shape_set;
+  shape_set.spheres = RandomSpheres(static_cast<int>(state.range(0)), 5);
+  const accel::Accelerator accelerator(shape_set, {.threads = 2, .simd = PathOf(state)});
+  const std::vector<Ray> rays = RandomRays(1 << 16, 6);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(accelerator.Occluded(rays[i], 0, kNoHit));
+    if (++i == rays.size()) i = 0;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_RandomAny)->ArgsProduct({{1000, 1000000}, {0, 1}});
+
+// Args: icosphere frequency n (20 n^2 triangles), path.
+void BM_Mesh(benchmark::State& state) {
+  if (!Runnable(state)) return;
+  const bench::Icosphere ico = bench::MakeIcosphere(static_cast<int>(state.range(0)));
+  auto mesh = std::make_shared<shapes::Mesh>();
+  mesh->positions = ico.positions;
+  mesh->indices = ico.indices;
+  shapes::Finish(*mesh);
+  shapes::ShapeSet shape_set;
+  shape_set.instances.push_back({0, Similarity::Translation({0, 0, 2.2}), false, 0});
+  const std::vector<std::shared_ptr<const shapes::Mesh>> meshes = {mesh};
+  const accel::Accelerator accelerator(shape_set, shapes::CsgParts{}, meshes,
+                                       {.threads = 2, .simd = PathOf(state)});
+  TraceAll(state, accelerator, PrimaryRays(800, 600));
+}
+BENCHMARK(BM_Mesh)->ArgsProduct({{71, 224}, {0, 1}})->Unit(benchmark::kNanosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

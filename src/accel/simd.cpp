@@ -1,0 +1,32 @@
+#include "accel/simd.h"
+
+#include <algorithm>
+#include <cstdlib>
+
+namespace lancer::accel {
+
+SimdPath DetectedSimd() {
+  // libgcc's cpuid also checks that the system saves the YMM registers (XGETBV).
+  static const SimdPath detected =
+      __builtin_cpu_supports("avx2") ? SimdPath::kAvx2 : SimdPath::kSse2;
+  return detected;
+}
+
+SimdPath DefaultSimd() {
+  static const SimdPath chosen = [] {
+    const char* forced = std::getenv("LANCER_SIMD");
+    const std::optional<SimdPath> path = forced != nullptr ? ParseSimd(forced) : std::nullopt;
+    return path ? std::min(*path, DetectedSimd()) : DetectedSimd();
+  }();
+  return chosen;
+}
+
+const char* SimdName(SimdPath path) { return path == SimdPath::kAvx2 ? "avx2" : "sse2"; }
+
+std::optional<SimdPath> ParseSimd(std::string_view name) {
+  if (name == "sse2") return SimdPath::kSse2;
+  if (name == "avx2") return SimdPath::kAvx2;
+  return std::nullopt;
+}
+
+}  // namespace lancer::accel
