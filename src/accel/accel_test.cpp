@@ -337,9 +337,9 @@ TEST(Bvh8, EverySphereInExactlyOneLeafAndChildBoxesInsideParents) {
   }
 }
 
-// Coincident spheres (the same sphere put twice, in another colour) and a mesh's shared edges
-// give exactly equal distances: both walks must pick the same one, whatever order they reach
-// the leaves in.
+// Coincident spheres (the same sphere put twice, in another colour) and coincident triangles
+// give exactly equal distances: every walk picks the shape put first, whatever order it
+// reaches the leaves in.
 TEST(Accelerator, EqualDistancesGiveTheSameShapeOnEveryPath) {
   std::mt19937 rng(5);
   shapes::ShapeSet shape_set;
@@ -377,12 +377,17 @@ TEST(Accelerator, EqualDistancesGiveTheSameShapeOnEveryPath) {
       EXPECT_EQ(hit.index, first.index) << "ray " << r;
       EXPECT_EQ(hit.normal, first.normal) << "ray " << r;
     }
-    // Each hit is a tie: the shape's twin is met at exactly the same distance.
+    // Each sphere hit is a tie with the sphere's twin; the one put first is the answer.
     if (found && first.kind == ShapeKind::kSphere) {
       int twins = 0;
-      for (const shapes::Sphere& o : shape_set.spheres)
-        twins += shapes::Intersect(o, ray, 0, kNoHit) == first.t;
+      std::uint32_t lowest = ~0u;
+      for (std::uint32_t i = 0; i < shape_set.spheres.size(); ++i) {
+        if (shapes::Intersect(shape_set.spheres[i], ray, 0, kNoHit) != first.t) continue;
+        ++twins;
+        lowest = std::min(lowest, i);
+      }
       EXPECT_GE(twins, 2) << "ray " << r;
+      EXPECT_EQ(first.index, lowest) << "ray " << r;
     }
   }
   EXPECT_GE(hits, 300);

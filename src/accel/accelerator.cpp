@@ -268,7 +268,7 @@ bool Accelerator::Intersect(const Ray& ray, double t_min, double t_max, Hit* hit
   // Culling runs in float (widened); each candidate is decided in double.
   const float t_min_float = RoundDown(t_min);
   if (!blocks_.empty()) {
-    leaf::SphereClosest spheres(blocks_.data(), ray, t_min, closest);
+    leaf::SphereClosest spheres(blocks_.data(), block_ids_.data(), ray, t_min, closest);
     if (simd_ == SimdPath::kAvx2) {
       avx2::Closest(sphere_nodes8_.data(), traversal, t_min_float, Bound(closest), spheres);
     } else {

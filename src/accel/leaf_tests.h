@@ -33,15 +33,6 @@ inline double Above(double t) {
   return t;
 }
 
-// Whether a hit at t in slot replaces the closest one so far (closest, best_slot, found): a
-// nearer one does, and on equal distances the lower slot (block * 4 + lane) wins, so that the
-// answer does not depend on the order the walk reaches the leaves in (the SSE2 and AVX2 trees
-// reach them in different orders).
-inline bool Replaces(double t, std::uint32_t slot, double closest, std::uint32_t best_slot,
-                     bool found) {
-  return t < closest || (found && t == closest && slot < best_slot);
-}
-
 inline shapes::Sphere BlockSphere(const SphereBlock& block, int lane) {
   return {{block.x[lane], block.y[lane], block.z[lane]}, block.radius[lane]};
 }
@@ -105,11 +96,18 @@ struct SphereRay {
   return meets & _mm_movemask_ps(mask);
 }
 
+// The closest-hit leaf tests keep the nearest hit, and of hits at exactly the same distance
+// the shape put first (the lower input index): so the answer does not depend on the order the
+// walk reaches the leaves in (the SSE2 and AVX2 trees reach them in different orders), and it
+// is the brute-force answer.
+//
 // The closest-hit leaf test of the sphere walks: leaf(block, bound) returns the new float
 // bound. `closest` starts as the caller's bound (a hit at exactly it is not taken: it belongs
-// to a shape tested before); slot is block * 4 + lane of the closest sphere when found.
+// to a shape tested before); slot is block * 4 + lane of the closest sphere when found. ids
+// are the input index of each slot.
 struct SphereClosest {
   const SphereBlock* blocks;
+  const std::uint32_t* ids;
   const Ray* ray;
   SphereRay block_ray;
   double t_min;
@@ -118,8 +116,10 @@ struct SphereClosest {
   std::uint32_t slot = 0;
   bool found = false;
 
-  SphereClosest(const SphereBlock* blocks_, const Ray& ray_, double t_min_, double t_max)
+  SphereClosest(const SphereBlock* blocks_, const std::uint32_t* ids_, const Ray& ray_,
+                double t_min_, double t_max)
       : blocks(blocks_),
+        ids(ids_),
         ray(&ray_),
         block_ray(ray_),
         t_min(t_min_),
@@ -135,7 +135,7 @@ struct SphereClosest {
       const double limit = found ? Above(closest) : closest;
       const double t = shapes::Intersect(BlockSphere(block, lane), *ray, t_min, limit);
       const std::uint32_t s = block_index * kBlock + lane;
-      if (Replaces(t, s, closest, slot, found)) {
+      if (t < closest || (found && t == closest && ids[s] < ids[slot])) {
         closest = t;
         slot = s;
         found = true;
@@ -268,7 +268,8 @@ struct TriangleClosest {
       const double limit = found ? Above(closest) : closest;
       const double t = TriangleLaneHit(block, lane, *ray, t_min, limit, &lane_u, &lane_v);
       const std::uint32_t s = block_index * kBlock + lane;
-      if (Replaces(t, s, closest, slot, found)) {
+      if (t < closest ||
+          (found && t == closest && block.id[lane] < blocks[slot / kBlock].id[slot % kBlock])) {
         closest = t;
         slot = s;
         u = lane_u;
