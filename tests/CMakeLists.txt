@@ -36,3 +36,6 @@ set_tests_properties(watch.cancel PROPERTIES TIMEOUT 240)
 add_test(NAME watch.include
          COMMAND ${LANCER_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/node/watch_include_test.js $<TARGET_FILE:lancer>)
 set_tests_properties(watch.include PROPERTIES TIMEOUT 180)
+# The baseline binary holds AVX instructions only in the AVX2 walks (src/accel/wide_avx2.cpp).
+add_test(NAME simd.baseline_has_no_avx
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/simd/baseline_has_no_avx_test.sh $<TARGET_FILE:lancer>)
