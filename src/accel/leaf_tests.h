@@ -6,8 +6,11 @@
 
 #include <emmintrin.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 
 #include "accel/accelerator.h"
 #include "accel/rounding.h"
