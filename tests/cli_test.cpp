@@ -542,16 +542,24 @@ TEST_F(Cli, StatsJsonIsTheLastLineOfStdout) {
 // seed's Annex A and gallery scenes of spheres, CSG, boxes, glass and a mesh.
 TEST_F(Cli, ImagesAreTheSameOnEverySimdPath) {
   const std::string examples = std::string(LANCER_SOURCE_DIR) + "/examples/";
-  for (const char* name : {"annex-a", "sphereflake", "chess", "glass-and-lamp", "vases"}) {
+  // vases at 320x240: a pixel there (252, 150) once differed, a mirror ray grazing the flat
+  // base of a mesh that rests on the table (bvh.h, StillOpen).
+  const std::pair<const char*, const char*> scenes[] = {{"annex-a", "160"},
+                                                        {"sphereflake", "160"},
+                                                        {"chess", "160"},
+                                                        {"glass-and-lamp", "160"},
+                                                        {"vases", "320"}};
+  for (const auto& [name, width] : scenes) {
     SCOPED_TRACE(name);
+    const std::string height = std::to_string(std::stoi(width) * 3 / 4);
     std::string images[2];
     int path = 0;
     for (const char* simd : {"sse2", "avx2"}) {
       const std::string out = (dir_ / (std::string(name) + "." + simd + ".png")).string();
       Options options;
       options.environment = {std::string("LANCER_SIMD=") + simd};
-      const Result run = Lancer({"render", examples + name + ".scn", "-o", out, "--width", "160",
-                                 "--height", "120", "--spp", "4", "--stats=json", "--quiet"},
+      const Result run = Lancer({"render", examples + name + ".scn", "-o", out, "--width", width,
+                                 "--height", height, "--spp", "4", "--stats=json", "--quiet"},
                                 options);
       ASSERT_EQ(run.exit_code, 0) << run.err;
       EXPECT_NE(run.out.find(std::string("\"simd\":\"") + simd + "\""), std::string::npos)

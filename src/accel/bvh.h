@@ -85,12 +85,21 @@ struct TraversalRay {
   }
 };
 
+// Robust traversal (pbrt, "Conservative Ray-Bounds Intersections"): far distances, and the
+// bound a node's entry is compared with, are widened by 2 * gamma(3) of float rounding.
+inline constexpr float kSlabWiden = 1 + 2 * (3 * std::numeric_limits<float>::epsilon() * 0.5f) /
+                                            (1 - 3 * std::numeric_limits<float>::epsilon() * 0.5f);
+
+// Whether a node whose entry distance was found before the bound fell to t_max may still hold
+// a hit: the slab test's own condition (entry <= t_max * widening), so that a node the walk
+// keeps for later is culled exactly as if it were tested again now. (Comparing with t_max
+// unwidened culled the leaf of a hit a float ulp below its rounded-up bound, e.g. a mesh's
+// flat base resting on a floor, depending on whether the walk reached it directly or later.)
+inline bool StillOpen(float entry, float t_max) { return entry <= t_max * kSlabWiden; }
+
 // Ray-box slab test: on a hit, the entry distance into the node, else +infinity.
 inline float NodeEntry(const BvhNode& node, const TraversalRay& ray, float t_min, float t_max) {
-  // Robust traversal (pbrt, "Conservative Ray-Bounds Intersections"): widen far distances by 2 *
-  // gamma(3) of float rounding.
-  constexpr float kWiden = 1 + 2 * (3 * std::numeric_limits<float>::epsilon() * 0.5f) /
-                                   (1 - 3 * std::numeric_limits<float>::epsilon() * 0.5f);
+  constexpr float kWiden = kSlabWiden;
   const char* base = reinterpret_cast<const char*>(&node);
   auto plane = [base](int offset) { return *reinterpret_cast<const float*>(base + offset); };
   const float x0 = (plane(ray.near_offset[0]) - ray.origin[0]) * ray.inverse_direction[0];
@@ -152,7 +161,7 @@ void TraverseClosest(const BvhNode* nodes, const TraversalRay& ray, float t_min,
     for (;;) {
       if (size == 0) return;
       const Entry entry = stack[--size];
-      if (entry.t <= t_max) {
+      if (StillOpen(entry.t, t_max)) {
         current = entry.node;
         break;
       }
@@ -257,8 +266,7 @@ struct TraversalRay4 {
 // as the binary walk does.
 inline int ChildEntries(const Bvh4Node& node, const TraversalRay4& ray, __m128 t_min, __m128 t_max,
                         __m128* entries) {
-  constexpr float kWiden = 1 + 2 * (3 * std::numeric_limits<float>::epsilon() * 0.5f) /
-                                   (1 - 3 * std::numeric_limits<float>::epsilon() * 0.5f);
+  constexpr float kWiden = kSlabWiden;
   auto distance = [&](int row, int k) {
     return _mm_mul_ps(_mm_sub_ps(_mm_load_ps(node.bounds[row]), ray.origin[k]),
                       ray.inverse_direction[k]);
@@ -349,7 +357,7 @@ void TraverseClosest4(const Bvh4Node* nodes, const TraversalRay4& ray, float t_m
     for (;;) {
       if (size == 0) return;
       const Entry entry = stack[--size];
-      if (entry.t > t_max) continue;
+      if (!StillOpen(entry.t, t_max)) continue;
       if ((entry.child & kBvh4Leaf) == 0) {
         current = entry.child;
         break;

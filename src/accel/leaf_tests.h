@@ -261,9 +261,13 @@ struct TriangleClosest {
         t_min_float(RoundDown(t_min_)),
         closest(t_max) {}
 
+  // The prefilter is not given the bound: its float distance can be far off for a ray that
+  // grazes a triangle's plane, so culling by the bound would make the answer depend on which
+  // hit the walk met first (on the tree); every lane it passes is decided in double.
   [[gnu::always_inline]] float operator()(std::uint32_t block_index, float bound) {
     const TriangleBlock& block = blocks[block_index];
-    int lanes = TriangleCandidates(block, block_ray, t_min_float, bound);
+    int lanes =
+        TriangleCandidates(block, block_ray, t_min_float, std::numeric_limits<float>::infinity());
     while (lanes != 0) {
       const int lane = __builtin_ctz(lanes);
       lanes &= lanes - 1;

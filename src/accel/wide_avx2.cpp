@@ -44,8 +44,7 @@ struct TraversalRay8 {
 // ChildEntries (bvh.h) for eight children: the same float operations lane by lane.
 [[gnu::always_inline]] inline int ChildEntries8(const Bvh8Node& node, const TraversalRay8& ray,
                                                 __m256 t_min, __m256 t_max, __m256* entries) {
-  constexpr float kWiden = 1 + 2 * (3 * std::numeric_limits<float>::epsilon() * 0.5f) /
-                                   (1 - 3 * std::numeric_limits<float>::epsilon() * 0.5f);
+  constexpr float kWiden = kSlabWiden;
   auto distance = [&](int row, int k) {
     return _mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(node.bounds[row]), ray.origin[k]),
                          ray.inverse_direction[k]);
@@ -131,7 +130,7 @@ void TraverseClosest8(const Bvh8Node* nodes, const TraversalRay8& ray, float t_m
     for (;;) {
       if (size == 0) return;
       const Entry entry = stack[--size];
-      if (entry.t > t_max) continue;
+      if (!StillOpen(entry.t, t_max)) continue;
       if ((entry.child & kBvh4Leaf) == 0) {
         current = entry.child;
         break;
