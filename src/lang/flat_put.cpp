@@ -1,6 +1,7 @@
 #include "lang/flat_put.h"
 
 #include <array>
+#include <cstring>
 
 #include "lang/parser.h"
 #include "lang/properties.h"
@@ -96,25 +97,85 @@ const PropertySpec* FindByName(std::span<const PropertySpec> specs, std::string_
 // 'color' and 'colour' are one property (Checker::CheckObject).
 inline Symbol Normalised(Symbol name) { return name == kSymColour ? Symbol{kSymColor} : name; }
 
+constexpr Symbol kNoProperty = kWellKnownCount;
+
+// The symbol of the names an exported scene is made of (the seed's shapes, textures and
+// lights), from their letters; kNoProperty for others, which FindByName looks up.
+inline Symbol CommonProperty(std::string_view w) {
+  const auto is = [&](const char* name, Symbol symbol) {
+    return SameWord(w, name) ? symbol : kNoProperty;
+  };
+  switch (w.size()) {
+    case 2:
+      return w[0] != 'k' ? kNoProperty : w[1] == 'd' ? kSymKd : w[1] == 's' ? kSymKs : kNoProperty;
+    case 5:
+      return w[0] == 'c'   ? is("color", kSymColor)
+             : w[0] == 'p' ? is("phong", kSymPhong)
+                           : is("shift", kSymShift);
+    case 6:
+      return w[0] == 'r'   ? is("radius", kSymRadius)
+             : w[0] == 'l' ? is("length", kSymLength)
+             : w[1] == 'e' ? is("center", kSymCenter)
+                           : is("colour", kSymColour);
+    case 7:
+      return is("reflect", kSymReflect);
+    case 8:
+      return is("rotation", kSymRotation);
+    case 9:
+      return is("intensity", kSymIntensity);
+    default:
+      return kNoProperty;
+  }
+}
+
+// The required properties of each kind of block, as bits by their place in PropertiesOf.
+std::uint32_t RequiredOf(ObjectKind kind) {
+  static const auto kRequired = [] {
+    std::array<std::uint32_t, static_cast<std::size_t>(ObjectKind::kMesh) + 1> required{};
+    for (std::size_t k = 0; k < required.size(); ++k) {
+      const std::span<const PropertySpec> specs = PropertiesOf(static_cast<ObjectKind>(k));
+      for (std::size_t i = 0; i < specs.size() && i < 31; ++i) {
+        if (specs[i].required) required[k] |= 1u << i;
+      }
+    }
+    return required;
+  }();
+  return kRequired[static_cast<std::size_t>(kind)];
+}
+
 // The values of one numeric property at `p`, checked as CheckObject checks them; false where
-// it would report something.
-bool ReadValues(const char*& p, ObjectKind kind, const PropertySpec& spec, const Interner& interner,
-                PropertyValues& property) {
+// it would report something. Locals, not `property`: a store through its byte-sized count
+// could alias anything, and the compiler would reload everything after it.
+bool ReadValues(const char*& cursor, ObjectKind kind, const PropertySpec& spec,
+                const Interner& interner, PropertyValues& property,
+                std::uint64_t (&accepted)[kFirstType][3]) {
+  const char* p = cursor;
+  double values[3];
+  std::uint32_t count = 0;
   for (;;) {
     p = SkipBlanks(p);
-    if (property.count == 3 || !ReadNumber(p, property.values[property.count])) return false;
-    ++property.count;
+    if (count == 3 || !ReadNumber(p, values[count])) return false;
+    ++count;
     p = SkipBlanks(p);
     if (*p != ',') break;
     ++p;
   }
-  if (property.count != spec.min_values && property.count != spec.max_values) return false;
-  for (std::uint32_t k = 0; k < property.count; ++k) {
-    if (CheckPropertyValue(kind, spec.name, interner, property.values[k])) return false;
+  cursor = p;
+  if (count != spec.min_values && count != spec.max_values) return false;
+  if (spec.name >= kFirstType) return false;
+  for (std::uint32_t k = 0; k < count; ++k) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &values[k], sizeof bits);
+    if (bits == accepted[spec.name][k]) continue;
+    if (CheckPropertyValue(kind, spec.name, interner, values[k])) return false;
+    accepted[spec.name][k] = bits;
   }
   // The warning about a colour on POV-Ray's 0..1 scale.
-  return !(Normalised(spec.name) == kSymColor && property.count == 3 &&
-           LooksLikeUnitColour(property.values));
+  if (Normalised(spec.name) == kSymColor && count == 3 &&
+      !(values[0] > 1 || values[1] > 1 || values[2] > 1) && LooksLikeUnitColour(values))
+    return false;
+  property = {spec.name, static_cast<std::uint8_t>(count), {values[0], values[1], values[2]}};
+  return true;
 }
 
 // The 'put' and the block keyword of the statement after `from` (after blanks), as the lexer
@@ -130,7 +191,7 @@ bool ReadPutKeyword(std::string_view text, std::uint32_t from, std::size_t max_l
   const char* const keyword_begin = p;
   const std::string_view block = ReadWord(p);
   ObjectKind object;
-  kind = KeywordKind(block);
+  kind = SameWord(block, "sphere") ? TokenKind::kSphere : KeywordKind(block);
   if (block.size() > max_length || !FlatPutKind(kind, object)) return false;
   const auto at = [&](const char* q) { return static_cast<std::uint32_t>(q - data); };
   put = {at(put_begin), at(put_begin) + 3};
@@ -139,6 +200,11 @@ bool ReadPutKeyword(std::string_view text, std::uint32_t from, std::size_t max_l
 }
 
 }  // namespace
+
+FlatPut::FlatPut() {
+  // ~0 is a NaN, which no literal reads as.
+  std::memset(accepted, 0xFF, sizeof accepted);
+}
 
 bool FlatPutKind(TokenKind keyword, ObjectKind& kind) {
   switch (keyword) {
@@ -179,38 +245,53 @@ bool ScanFlatPut(std::string_view text, std::uint32_t from, ObjectKind kind,
   const char* const data = text.data();  // followed by a NUL, as the lexer's text
   const char* p = data + from;
   const std::span<const PropertySpec> specs = PropertiesOf(kind);
-  out.kind = kind;
-  out.count = 0;
+  const std::size_t max_length = limits.max_identifier_length;
+  std::uint32_t count = 0;
+  std::uint32_t given = 0;  // bits by place in `specs`; the top one for 'color' or 'colour'
   for (;;) {
     p = SkipBlanks(p);
     const std::string_view word = ReadWord(p);
-    if (word.empty() || word.size() > limits.max_identifier_length) return false;
+    if (word.empty() || word.size() > max_length) return false;
     if (SameWord(word, "end")) break;
-    const PropertySpec* spec = FindByName(specs, word, interner);
-    if (!spec || out.count == kMaxFlatProperties) return false;
-    for (std::uint32_t i = 0; i < out.count; ++i) {
-      if (Normalised(out.properties[i].name) == Normalised(spec->name)) return false;
+    const Symbol symbol = CommonProperty(word);
+    const PropertySpec* spec = nullptr;
+    if (symbol == kNoProperty) {
+      spec = FindByName(specs, word, interner);
+    } else {
+      for (const PropertySpec& candidate : specs) {
+        if (candidate.name == symbol) {
+          spec = &candidate;
+          break;
+        }
+      }
     }
-    PropertyValues& property = out.properties[out.count++];
-    property = {spec->name, 0, {0, 0, 0}};
-    if (spec->max_values == 0) continue;  // a flag
-    if (spec->kind != ValueKind::kNumber || !ReadValues(p, kind, *spec, interner, property))
+    if (!spec || count == kMaxFlatProperties) return false;
+    const auto place = static_cast<std::uint32_t>(spec - specs.data());
+    if (place >= 31) return false;
+    const std::uint32_t bit =
+        Normalised(spec->name) == kSymColor ? (1u << 31) | (1u << place) : 1u << place;
+    if (given & bit) return false;  // given twice
+    given |= bit;
+    PropertyValues& property = out.properties[count++];
+    if (spec->max_values == 0) {  // a flag
+      property = {spec->name, 0, {0, 0, 0}};
+      continue;
+    }
+    if (spec->kind != ValueKind::kNumber ||
+        !ReadValues(p, kind, *spec, interner, property, out.accepted[static_cast<int>(kind)]))
       return false;
   }
-  for (const PropertySpec& spec : specs) {
-    if (!spec.required) continue;
-    bool given = false;
-    for (std::uint32_t i = 0; i < out.count; ++i)
-      given = given || out.properties[i].name == spec.name;
-    if (!given) return false;
-  }
-  if (CheckCombination(kind, {out.properties, out.count})) return false;
+  const std::uint32_t required = RequiredOf(kind);
+  if ((given & required) != required) return false;
+  out.kind = kind;
+  out.count = count;
+  if (CheckCombination(kind, {out.properties, count})) return false;
   out.end = static_cast<std::uint32_t>(p - data);
   // What follows must not go on with the block as an expression ('end + 1', 'end.x', 'end or').
   p = SkipBlanks(p);
   if (p == data + text.size()) return true;
   const std::string_view next = ReadWord(p);
-  return !next.empty() && next != "and" && next != "or";
+  return !next.empty() && !SameWord(next, "and") && !SameWord(next, "or");
 }
 
 bool Parser::NextFlatPut(FlatPut& put) {

@@ -21,12 +21,17 @@ inline constexpr std::uint32_t kMaxFlatProperties = 24;
 // A block read by ScanFlatPut: its kind, its properties' values in the order given (a flag
 // with no value), and where it ends.
 struct FlatPut {
+  FlatPut();
   ObjectKind kind = ObjectKind::kSphere;
   PropertyValues properties[kMaxFlatProperties];
   std::uint32_t count = 0;
   std::uint32_t end = 0;  // offset in the text just past the block's 'end'
   Span statement;         // the 'put' statement (set by the parser, with the file's base)
   Span value;             // the block, from its keyword
+  // The bits of the last value CheckPropertyValue accepted, per kind of block, property and
+  // place (a NaN's at first): it is a function of these alone, and an exported scene repeats
+  // most of its values from line to line. Kept from one ScanFlatPut to the next.
+  std::uint64_t accepted[static_cast<int>(ObjectKind::kMesh) + 1][kFirstType][3];
 };
 
 // The object kind a 'put' of this keyword puts, when the fast path takes it (not a mesh,

@@ -269,6 +269,18 @@ scene::MaterialId Interpreter::Intern(const scene::Material& material) {
   if (!materials.empty() && SameMaterial(materials.back(), material)) {
     return static_cast<scene::MaterialId>(materials.size() - 1);
   }
+  // Or one of the last few (a scene's textures often come round in turn). Equal materials
+  // have one id (equal ones hash alike), so this finds the id the table would.
+  for (const scene::MaterialId id : recent_materials_) {
+    if (id != kNoMaterial && SameMaterial(materials[id], material)) return id;
+  }
+  const scene::MaterialId id = InternInTable(material);
+  recent_materials_[next_recent_++ % std::size(recent_materials_)] = id;
+  return id;
+}
+
+scene::MaterialId Interpreter::InternInTable(const scene::Material& material) {
+  std::vector<scene::Material>& materials = scene_.materials;
   if ((materials.size() + 1) * 2 > material_table_.size()) {
     // Grow to keep the table at most half full, and re-insert every id.
     material_table_.assign(std::max<std::size_t>(64, material_table_.size() * 2), kNoMaterial);
@@ -480,27 +492,33 @@ std::uint32_t Interpreter::EvaluateProperties(const ObjectExpr& object, Property
   return count;
 }
 
-std::optional<Object> Interpreter::BuildBlock(const ObjectExpr& object) {
-  PropertyValues values[kMaxProperties];
-  const std::uint32_t count = EvaluateProperties(object, values);
-  if (failure_) return std::nullopt;
+bool Interpreter::EvaluateBlock(const ObjectExpr& object, PropertyValues* values,
+                                std::uint32_t& count) {
+  count = EvaluateProperties(object, values);
+  if (failure_) return false;
   if (auto error = CheckCombination(object.object, {values, count})) {
     Fail(error->error.kind, PropertySpan(object, error->property), error->error.message);
-    return std::nullopt;
+    return false;
   }
-  Object built = BuildObject(object.object, {values, count});
-  if (object.object == ObjectKind::kMesh && !EvaluateMesh(object, built)) return std::nullopt;
-  return built;
+  return true;
 }
 
 Value Interpreter::EvaluateObject(const ObjectExpr& object) {
-  std::optional<Object> built = BuildBlock(object);
-  if (!built) return {};
-  return Value::Obj(std::make_shared<const Object>(std::move(*built)));
+  PropertyValues values[kMaxProperties];
+  std::uint32_t count = 0;
+  if (!EvaluateBlock(object, values, count)) return {};
+  Object built = BuildObject(object.object, {values, count});
+  if (object.object == ObjectKind::kMesh && !EvaluateMesh(object, built)) return {};
+  return Value::Obj(std::make_shared<const Object>(std::move(built)));
 }
 
 void Interpreter::PutBlock(const ObjectExpr& object, Span span) {
-  if (const std::optional<Object> built = BuildBlock(object)) Put(*built, span);
+  PropertyValues values[kMaxProperties];
+  std::uint32_t count = 0;
+  if (!EvaluateBlock(object, values, count)) return;
+  Object built = BuildObject(object.object, {values, count});
+  if (object.object == ObjectKind::kMesh && !EvaluateMesh(object, built)) return;
+  Put(built, span);
 }
 
 void Interpreter::EvaluateCamera(const ObjectExpr& object) {

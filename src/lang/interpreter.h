@@ -61,6 +61,9 @@ class Interpreter {
   // (interpreter_numbers.cpp).
   double EvaluateNumber(const Expr& expr);
   std::int64_t EvaluateInteger(const Expr& expr);
+  // A constant's or a local's value without a call (false for any other node).
+  bool LeafNumber(const Expr& expr, double& value) const;
+  bool LeafInteger(const Expr& expr, std::int64_t& value) const;
   [[gnu::cold]] void FailArithmetic(Operator op, double a, double b, Span span);
   [[gnu::cold]] void FailArithmetic(Operator op, std::int64_t a, std::int64_t b, Span span);
   [[gnu::cold]] void FailRounding(const CallExpr& call, double x);
@@ -69,8 +72,10 @@ class Interpreter {
   // Reads the image a texture's 'image' names (once per file; relative to the scene file)
   // into the scene; its index, or fails at the string.
   double LoadImage(const Expr& file);
-  // The object a block describes, or nothing (failed).
-  std::optional<Object> BuildBlock(const ObjectExpr& object);
+  // Evaluates a block's properties into `values` (kMaxProperties of them) and checks how
+  // they go together; false when it failed. The caller builds the object in place (an
+  // Object is a few hundred bytes, and every 'put' of a loop builds one).
+  bool EvaluateBlock(const ObjectExpr& object, PropertyValues* values, std::uint32_t& count);
   // Reads the OBJ file a mesh block names (once per file and shading; relative to the scene
   // file) into Scene::meshes and points the object's instance at it; false (failed) when it
   // cannot (interpreter_mesh.cpp).
@@ -83,6 +88,8 @@ class Interpreter {
   [[gnu::noinline]] Value EvaluateTransform(const TransformExpr& transform);
   [[gnu::noinline]] Value EvaluateCsg(const CsgExpr& csg);
   scene::MaterialId Intern(const scene::Material& material);
+  // The table's id of a material, added when new.
+  scene::MaterialId InternInTable(const scene::Material& material);
 
   // The extensions (interpreter_extensions.cpp).
   [[gnu::noinline]] void ExecuteFor(const ForStmt& loop);
@@ -126,6 +133,9 @@ class Interpreter {
   // Open-addressing set of material ids (kNoMaterial = empty), keyed by the material's value:
   // a million distinct textures cost 8 bytes each here, not a map node each.
   std::vector<scene::MaterialId> material_table_;
+  // The ids the table gave last, tried before hashing (~0: none yet).
+  scene::MaterialId recent_materials_[8] = {~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u};
+  std::uint32_t next_recent_ = 0;
 };
 
 }  // namespace lancer::lang

@@ -63,6 +63,35 @@ void Interpreter::FailRounding(const CallExpr& call, double x) {
   }
 }
 
+// The leaves of arithmetic (a constant, a local), read in place: half the nodes of a scene's
+// arithmetic, each a call otherwise. They cannot fail. As EvaluateNumber and EvaluateInteger
+// read them.
+inline bool Interpreter::LeafNumber(const Expr& expr, double& value) const {
+  if (expr.constant) {
+    value = expr.constant->AsNumber();
+    return true;
+  }
+  if (expr.kind != ExprKind::kName) return false;
+  const Value& local = stack_[frame_base_ + static_cast<const NameExpr&>(expr).slot.index];
+  if (expr.type == Type::kInt) {
+    value = static_cast<double>(local.integer);
+    return true;
+  }
+  if (expr.type != Type::kFloat) return false;
+  value = local.AsNumber();
+  return true;
+}
+
+inline bool Interpreter::LeafInteger(const Expr& expr, std::int64_t& value) const {
+  if (expr.constant) {
+    value = expr.constant->integer;
+    return true;
+  }
+  if (expr.kind != ExprKind::kName) return false;
+  value = stack_[frame_base_ + static_cast<const NameExpr&>(expr).slot.index].integer;
+  return true;
+}
+
 double Interpreter::EvaluateNumber(const Expr& expr) {
   if (expr.constant) return expr.constant->AsNumber();
   if (expr.type == Type::kInt) return static_cast<double>(EvaluateInteger(expr));
@@ -77,10 +106,15 @@ double Interpreter::EvaluateNumber(const Expr& expr) {
     case ExprKind::kBinary: {
       const auto& binary = static_cast<const BinaryExpr&>(expr);
       if (!IsArithmetic(binary.op)) break;
-      const double a = EvaluateNumber(*binary.left);
-      if (failure_) return 0;
-      const double b = EvaluateNumber(*binary.right);
-      if (failure_) return 0;
+      double a, b;
+      if (!LeafNumber(*binary.left, a)) {
+        a = EvaluateNumber(*binary.left);
+        if (failure_) return 0;
+      }
+      if (!LeafNumber(*binary.right, b)) {
+        b = EvaluateNumber(*binary.right);
+        if (failure_) return 0;
+      }
       double answer = 0;
       if (TryFloat(binary.op, a, b, answer)) return answer;
       FailArithmetic(binary.op, a, b, expr.span);
@@ -101,10 +135,15 @@ std::int64_t Interpreter::EvaluateInteger(const Expr& expr) {
       // An 'entier' operation has two 'entier' operands ('/' gives a 'flottant').
       const auto& binary = static_cast<const BinaryExpr&>(expr);
       if (!IsArithmetic(binary.op)) break;
-      const std::int64_t a = EvaluateInteger(*binary.left);
-      if (failure_) return 0;
-      const std::int64_t b = EvaluateInteger(*binary.right);
-      if (failure_) return 0;
+      std::int64_t a, b;
+      if (!LeafInteger(*binary.left, a)) {
+        a = EvaluateInteger(*binary.left);
+        if (failure_) return 0;
+      }
+      if (!LeafInteger(*binary.right, b)) {
+        b = EvaluateInteger(*binary.right);
+        if (failure_) return 0;
+      }
       std::int64_t answer = 0;
       if (TryInteger(binary.op, a, b, answer)) return answer;
       FailArithmetic(binary.op, a, b, expr.span);
@@ -115,8 +154,11 @@ std::int64_t Interpreter::EvaluateInteger(const Expr& expr) {
       if (!IsRounding(call)) break;
       const Expr& argument = *call.arguments[0];
       if (argument.type == Type::kInt) return EvaluateInteger(argument);
-      const double x = EvaluateNumber(argument);
-      if (failure_) return 0;
+      double x;
+      if (!LeafNumber(argument, x)) {
+        x = EvaluateNumber(argument);
+        if (failure_) return 0;
+      }
       std::int64_t answer = 0;
       if (TryRound(call.name, x, answer)) return answer;
       FailRounding(call, x);

@@ -811,22 +811,15 @@ decltype(Object::shape) BuildNewShape(ObjectKind kind, std::span<const PropertyV
 }  // namespace
 
 Object BuildObject(ObjectKind kind, std::span<const PropertyValues> properties) {
-  Object object;
-  if (kind == ObjectKind::kLight) {
-    object.shape = BuildLight(properties);
-    return object;
-  }
-  object.material = BuildMaterial(properties);
-  if (IsNewShape(kind)) {
-    object.shape = BuildNewShape(kind, properties);
-    return object;
-  }
+  // Each object is built at once, shape and material in place (not defaulted, then
+  // overwritten): a loop of a million puts builds a million.
+  if (kind == ObjectKind::kLight) return Object{BuildLight(properties), scene::Material()};
+  if (IsNewShape(kind)) return Object{BuildNewShape(kind, properties), BuildMaterial(properties)};
   if (kind == ObjectKind::kMesh) {
     // The interpreter reads the file and fills in the instance's mesh.
     MeshObject mesh;
     for (const PropertyValues& p : properties) mesh.instance.smooth |= p.name == kSymSmooth;
-    object.shape = mesh;
-    return object;
+    return Object{mesh, BuildMaterial(properties)};
   }
   Vec3 center, rotation, lengths{1, 1, 1};
   double radius = 1, shift = 0;
@@ -839,16 +832,14 @@ Object BuildObject(ObjectKind kind, std::span<const PropertyValues> properties) 
   }
   switch (kind) {
     case ObjectKind::kSphere:
-      object.shape = scene::Sphere{center, radius, 0};
-      break;
+      return Object{scene::Sphere{center, radius, 0}, BuildMaterial(properties)};
     case ObjectKind::kPlane:
-      object.shape = scene::Plane{RotationXYZ(rotation) * Vec3{0, 1, 0}, shift, 0};
-      break;
+      return Object{scene::Plane{RotationXYZ(rotation) * Vec3{0, 1, 0}, shift, 0},
+                    BuildMaterial(properties)};
     default:
-      object.shape = scene::Box{center, lengths, RotationXYZ(rotation), 0};
-      break;
+      return Object{scene::Box{center, lengths, RotationXYZ(rotation), 0},
+                    BuildMaterial(properties)};
   }
-  return object;
 }
 
 scene::Camera BuildCamera(std::span<const PropertyValues> properties) {
