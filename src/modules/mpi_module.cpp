@@ -239,7 +239,10 @@ bool Worker::Send(const void* data, int bytes, int tag) {
   next_buffer_ = (next_buffer_ + 1) % kPipeline;
   if (MPI_Isend(buffer.data(), bytes, MPI_BYTE, 0, tag, MPI_COMM_WORLD, &request) != MPI_SUCCESS)
     return Fail("cannot send");
-  if (tag != kTagBye) ++outstanding_;
+  if (tag != kTagBye) {
+    ++outstanding_;
+    later_ = false;  // a result, a failure or a request each ask for the next unit
+  }
   return true;
 }
 
