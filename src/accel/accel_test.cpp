@@ -393,6 +393,43 @@ TEST(Accelerator, EqualDistancesGiveTheSameShapeOnEveryPath) {
   EXPECT_GE(hits, 300);
 }
 
+// Each thread's last occluding leaf is tested first by its next any-hit query on the same tree
+// (a hint for coherent shadow rays). Coherent rays, interleaved with queries on another
+// accelerator and with rays that miss, get the brute-force answers on every path.
+TEST(Accelerator, LastLeafHintChangesNoAnswer) {
+  std::mt19937 rng(9);
+  const RandomScene a = MakeScene(rng, 3000, 0, 1, 50), b = MakeScene(rng, 500, 0, 0, 50);
+  for (const SimdPath simd : AvailablePaths()) {
+    SCOPED_TRACE(SimdName(simd));
+    const Accelerator first(a, {.simd = simd}), second(b, {.simd = simd});
+    int hits = 0;
+    for (int r = 0; r < 4000; ++r) {
+      // A fan of rays from one point, row by row: neighbours mostly meet the same sphere.
+      const Ray ray{{0, 0, -90}, Normalize({(r % 64 - 32) / 80.0, (r / 64 - 32) / 80.0, 1})};
+      const double t_max = r % 5 == 0 ? 120 : kNoHit;
+      const BruteHit expected = BruteForce(a, ray, t_max);
+      Hit hit;
+      const bool found = first.Intersect(ray, 0, t_max, &hit);
+      ASSERT_EQ(found, expected.t != kNoHit) << "ray " << r;
+      EXPECT_EQ(first.Occluded(ray, 0, t_max), found) << "ray " << r;
+      if (found) {
+        ++hits;
+        EXPECT_EQ(hit.t, expected.t) << "ray " << r;
+        EXPECT_EQ(hit.index, expected.index) << "ray " << r;
+        EXPECT_EQ(hit.kind, expected.kind) << "ray " << r;
+      }
+      if (r % 7 == 0) {
+        // Another tree's query in between, and a query that misses everything.
+        Hit other;
+        second.Intersect(ray, 0, kNoHit, &other);
+        second.Occluded(ray, 0, kNoHit);
+        first.Intersect({{0, 0, -90}, {0, 0, -1}}, 0, kNoHit, &other);
+      }
+    }
+    EXPECT_GE(hits, 1000);
+  }
+}
+
 TEST(Simd, NamesRoundTrip) {
   for (const SimdPath path : {SimdPath::kSse2, SimdPath::kAvx2})
     EXPECT_EQ(ParseSimd(SimdName(path)), path);

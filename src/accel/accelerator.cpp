@@ -19,6 +19,17 @@ using leaf::BlockSphere;
 
 const shapes::CsgParts kNoParts;
 
+// The sphere leaf block that answered this thread's last any-hit query on an accelerator,
+// tested first by the next one there: the shadow rays of neighbouring points mostly meet the
+// same occluder, and then no walk is needed. It changes no answer (any hit is any hit). The
+// same hint for closest hits did not pay (simd_bench): the near-first walk reaches the hit's
+// leaf first anyway, and testing it twice cost more than the tighter bound saved.
+struct LeafHint {
+  const void* tree = nullptr;
+  std::uint32_t block = 0;
+};
+thread_local LeafHint any_hint;
+
 }  // namespace
 
 // What the walks remember of the closest hit until its normal and material are looked up.
@@ -201,17 +212,19 @@ bool Accelerator::IntersectLeaf(shapes::ShapeRef ref, const Ray& ray, double t_m
   });
 }
 
-void Accelerator::Complete(const Candidate& c, const Ray& ray, Hit* hit) const {
+void Accelerator::Complete(const Candidate& c, const Ray& ray, bool normal, Hit* hit) const {
   hit->t = c.t;
   hit->kind = c.kind;
   hit->index = c.index;
-  const Vec3 point = ray.At(c.t);
   if (c.kind == ShapeKind::kSphere) {
     hit->index = block_ids_[c.index];
-    hit->normal = shapes::NormalAt(BlockSphere(blocks_[c.index / kBlock], c.index % kBlock), point);
+    if (normal)
+      hit->normal =
+          shapes::NormalAt(BlockSphere(blocks_[c.index / kBlock], c.index % kBlock), ray.At(c.t));
     hit->material = shapes_->spheres[hit->index].material;
     return;
   }
+  const Vec3 point = ray.At(c.t);
   if (c.kind == ShapeKind::kPlane) {
     const shapes::Plane& plane = shapes_->planes[c.index];
     hit->normal = plane.normal;
@@ -235,7 +248,8 @@ void Accelerator::Complete(const Candidate& c, const Ray& ray, Hit* hit) const {
   });
 }
 
-bool Accelerator::Intersect(const Ray& ray, double t_min, double t_max, Hit* hit) const {
+bool Accelerator::Intersect(const Ray& ray, double t_min, double t_max, Hit* hit,
+                            bool normal) const {
   if (shapes_ == nullptr) return false;
   const double origin[3] = {ray.origin.x, ray.origin.y, ray.origin.z};
   const double direction[3] = {ray.direction.x, ray.direction.y, ray.direction.z};
@@ -269,11 +283,11 @@ bool Accelerator::Intersect(const Ray& ray, double t_min, double t_max, Hit* hit
   const float t_min_float = RoundDown(t_min);
   if (!blocks_.empty()) {
     leaf::SphereClosest spheres(blocks_.data(), block_ids_.data(), ray, t_min, closest);
+    const float bound = Bound(closest);
     if (simd_ == SimdPath::kAvx2) {
-      avx2::Closest(sphere_nodes8_.data(), traversal, t_min_float, Bound(closest), spheres);
+      avx2::Closest(sphere_nodes8_.data(), traversal, t_min_float, bound, spheres);
     } else {
-      TraverseClosest4(sphere_nodes_.data(), TraversalRay4(traversal), t_min_float, Bound(closest),
-                       spheres);
+      TraverseClosest4(sphere_nodes_.data(), TraversalRay4(traversal), t_min_float, bound, spheres);
     }
     if (spheres.found) {
       closest = spheres.closest;
@@ -308,7 +322,7 @@ bool Accelerator::Intersect(const Ray& ray, double t_min, double t_max, Hit* hit
                     });
   }
   if (!found) return false;
-  Complete(best, ray, hit);
+  Complete(best, ray, normal, hit);
   return true;
 }
 
@@ -328,11 +342,15 @@ bool Accelerator::Occluded(const Ray& ray, double t_min, double t_max) const {
   const float t_min_float = RoundDown(t_min), t_max_float = Bound(t_max);
   if (!blocks_.empty()) {
     const leaf::SphereAny spheres(blocks_.data(), ray, t_min, t_max);
+    const LeafHint hint = any_hint;
+    if (hint.tree == this && hint.block < blocks_.size() && spheres(hint.block)) return true;
     if (simd_ == SimdPath::kAvx2
             ? avx2::Any(sphere_nodes8_.data(), traversal, t_min_float, t_max_float, spheres)
             : TraverseAny4(sphere_nodes_.data(), TraversalRay4(traversal), t_min_float, t_max_float,
-                           spheres))
+                           spheres)) {
+      any_hint = {this, spheres.hit_block};
       return true;
+    }
   }
   if (!triangles_.empty() && triangles_.Occluded(ray, t_min, t_max)) return true;
   return !generic_.empty() &&

@@ -57,8 +57,9 @@ class Accelerator {
   Accelerator(Accelerator&&) = default;
   Accelerator& operator=(Accelerator&&) = default;
 
-  // The closest hit with t in (t_min, t_max), or false.
-  bool Intersect(const Ray& ray, double t_min, double t_max, Hit* hit) const;
+  // The closest hit with t in (t_min, t_max), or false. With normal false, a sphere hit's
+  // normal is not computed (hit->normal is left as it was): for shading that does not use it.
+  bool Intersect(const Ray& ray, double t_min, double t_max, Hit* hit, bool normal = true) const;
   // Whether any shape is hit with t in (t_min, t_max).
   bool Occluded(const Ray& ray, double t_min, double t_max) const;
 
@@ -82,7 +83,7 @@ class Accelerator {
   void BuildGeneric(const BuildOptions& options);
   bool IntersectLeaf(shapes::ShapeRef ref, const Ray& ray, double t_min, double t_max,
                      Candidate* candidate) const;
-  void Complete(const Candidate& candidate, const Ray& ray, Hit* hit) const;
+  void Complete(const Candidate& candidate, const Ray& ray, bool normal, Hit* hit) const;
 
   const shapes::ShapeSet* shapes_ = nullptr;
   const shapes::CsgParts* parts_ = nullptr;

@@ -143,19 +143,23 @@ struct SphereClosest {
         slot = s;
         found = true;
         bound = Bound(t);
+        // The hit's input index is read once the walk ends (a cache miss in a large scene).
+        __builtin_prefetch(&ids[s]);
       }
     }
     return bound;
   }
 };
 
-// The any-hit leaf test of the sphere walks: whether a sphere of the block is hit.
+// The any-hit leaf test of the sphere walks: whether a sphere of the block is hit (the block
+// is then hit_block).
 struct SphereAny {
   const SphereBlock* blocks;
   const Ray* ray;
   SphereRay block_ray;
   double t_min, t_max;
   float t_min_float, t_max_float;
+  mutable std::uint32_t hit_block = 0;
 
   SphereAny(const SphereBlock* blocks_, const Ray& ray_, double t_min_, double t_max_)
       : blocks(blocks_),
@@ -172,7 +176,10 @@ struct SphereAny {
     while (lanes != 0) {
       const int lane = __builtin_ctz(lanes);
       lanes &= lanes - 1;
-      if (shapes::Intersect(BlockSphere(block, lane), *ray, t_min, t_max) != kNoHit) return true;
+      if (shapes::Intersect(BlockSphere(block, lane), *ray, t_min, t_max) != kNoHit) {
+        hit_block = block_index;
+        return true;
+      }
     }
     return false;
   }
@@ -289,13 +296,14 @@ struct TriangleClosest {
   }
 };
 
-// The any-hit leaf test of the triangle walks.
+// The any-hit leaf test of the triangle walks (the block hit is then hit_block).
 struct TriangleAny {
   const TriangleBlock* blocks;
   const Ray* ray;
   TriangleRay block_ray;
   double t_min, t_max;
   float t_min_float, t_max_float;
+  mutable std::uint32_t hit_block = 0;
 
   TriangleAny(const TriangleBlock* blocks_, const Ray& ray_, double t_min_, double t_max_)
       : blocks(blocks_),
@@ -313,7 +321,10 @@ struct TriangleAny {
       const int lane = __builtin_ctz(lanes);
       lanes &= lanes - 1;
       double u = 0, v = 0;
-      if (TriangleLaneHit(block, lane, *ray, t_min, t_max, &u, &v) != kNoHit) return true;
+      if (TriangleLaneHit(block, lane, *ray, t_min, t_max, &u, &v) != kNoHit) {
+        hit_block = block_index;
+        return true;
+      }
     }
     return false;
   }

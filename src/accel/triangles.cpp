@@ -16,6 +16,14 @@ namespace {
 
 constexpr int kBlock = leaf::kBlock;
 
+// The leaf block that answered this thread's last any-hit query on a tree, tested first by
+// the next one (as the sphere walks do, accelerator.cpp): no answer changes.
+struct LeafHint {
+  const void* tree = nullptr;
+  std::uint32_t block = 0;
+};
+thread_local LeafHint any_hint;
+
 }  // namespace
 
 TriangleBvh::TriangleBvh(std::size_t count, const std::function<void(std::size_t, float*)>& corners,
@@ -79,10 +87,11 @@ bool TriangleBvh::Intersect(const Ray& ray, double t_min, double t_max, Triangle
   const double direction[3] = {ray.direction.x, ray.direction.y, ray.direction.z};
   const TraversalRay traversal(origin, direction);
   leaf::TriangleClosest triangles(blocks_.data(), ray, t_min, t_max);
+  const float bound = Bound(t_max);
   if (simd_ == SimdPath::kAvx2) {
-    avx2::Closest(nodes8_.data(), traversal, triangles.t_min_float, Bound(t_max), triangles);
+    avx2::Closest(nodes8_.data(), traversal, triangles.t_min_float, bound, triangles);
   } else {
-    TraverseClosest4(nodes_.data(), TraversalRay4(traversal), triangles.t_min_float, Bound(t_max),
+    TraverseClosest4(nodes_.data(), TraversalRay4(traversal), triangles.t_min_float, bound,
                      triangles);
   }
   if (!triangles.found) return false;
@@ -103,11 +112,15 @@ bool TriangleBvh::Occluded(const Ray& ray, double t_min, double t_max) const {
   const double direction[3] = {ray.direction.x, ray.direction.y, ray.direction.z};
   const TraversalRay traversal(origin, direction);
   const leaf::TriangleAny triangles(blocks_.data(), ray, t_min, t_max);
-  if (simd_ == SimdPath::kAvx2)
-    return avx2::Any(nodes8_.data(), traversal, triangles.t_min_float, triangles.t_max_float,
-                     triangles);
-  return TraverseAny4(nodes_.data(), TraversalRay4(traversal), triangles.t_min_float,
-                      triangles.t_max_float, triangles);
+  const LeafHint hint = any_hint;
+  if (hint.tree == this && hint.block < blocks_.size() && triangles(hint.block)) return true;
+  const bool hit = simd_ == SimdPath::kAvx2
+                       ? avx2::Any(nodes8_.data(), traversal, triangles.t_min_float,
+                                   triangles.t_max_float, triangles)
+                       : TraverseAny4(nodes_.data(), TraversalRay4(traversal),
+                                      triangles.t_min_float, triangles.t_max_float, triangles);
+  if (hit) any_hint = {this, triangles.hit_block};
+  return hit;
 }
 
 }  // namespace lancer::accel

@@ -150,6 +150,21 @@ TEST(Tracer, FacingPointIsAmbientPlusDiffusePlusHighlight) {
   EXPECT_EQ(rays, 2u);  // primary and shadow
 }
 
+// Without lights (and no mirror, glass or pattern) every surface shows ambient x colour, with
+// a colour above 1 clamped: the shortcut that skips the normal and the lighting (issue 14).
+TEST(Tracer, WithoutLightsASurfaceIsAmbientTimesItsColour) {
+  scene::Scene scene = OneSphere();
+  scene.lights.clear();
+  scene.ambient = {0.5, 4, 0.2};
+  const Tracer tracer(scene, 1);
+  std::uint64_t rays = 0;
+  for (const Vec3 direction : {Vec3{0, 0, 1}, Normalize({0.15, -0.1, 1})}) {
+    ExpectVecNear(tracer.Trace({{0, 0, 0}, direction}, 5, &rays), {0.5, 1, 0.2 * 0.25});
+  }
+  EXPECT_EQ(rays, 2u);
+  ExpectVecNear(tracer.Trace({{0, 0, 0}, {0, 1, 0}}, 5, &rays), scene.background);
+}
+
 TEST(Tracer, MissIsBlack) {
   const scene::Scene scene = OneSphere();
   const Tracer tracer(scene, 1);

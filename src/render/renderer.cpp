@@ -83,6 +83,9 @@ std::uint64_t FrameRenderer::RenderRect(const PixelRect& rect, std::uint8_t* rgb
   const bool srgb = options_.encoding == RenderOptions::Encoding::kSrgb;
   const CameraFrame frame = MakeCameraFrame(scene_.camera, width, height);
   const Tracer& tracer = *tracer_;
+  // The sample positions inside a pixel, the same for every pixel.
+  std::vector<double> offsets(2 * static_cast<std::size_t>(samples));
+  for (int s = 0; s < samples; ++s) SampleOffset(s, samples, &offsets[2 * s], &offsets[2 * s + 1]);
 
   RunOnThreads(std::min(options_.threads, tile_count), [&](int) {
     std::uint64_t rays = 0;
@@ -97,8 +100,7 @@ std::uint64_t FrameRenderer::RenderRect(const PixelRect& rect, std::uint8_t* rgb
         for (int i = x0; i < x1; ++i) {
           Vec3 sum;
           for (int s = 0; s < samples; ++s) {
-            double u, v;
-            SampleOffset(s, samples, &u, &v);
+            const double u = offsets[2 * s], v = offsets[2 * s + 1];
             double lens_u = 0.5, lens_v = 0.5;
             if (lens) {
               lens_u = HashToUnit(i, j, s, 0);

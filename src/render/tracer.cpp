@@ -31,8 +31,12 @@ Tracer::Tracer(const scene::Scene& scene, int build_threads)
     : scene_(scene), accelerator_(BuildAccelerator(scene, build_threads)) {
   for (const scene::Light& light : scene.lights)
     directional_only_ = directional_only_ && light.kind == scene::LightKind::kDirectional;
-  for (const scene::Material& material : scene.materials)
+  surface_needed_ = !scene.lights.empty();
+  for (const scene::Material& material : scene.materials) {
     has_transparent_ = has_transparent_ || material.transparency > 0;
+    surface_needed_ = surface_needed_ || material.reflect > 0 || material.transparency > 0 ||
+                      material.pattern.kind != scene::PatternKind::kNone || material.fresnel;
+  }
 }
 
 const scene::Material& Tracer::MaterialOf(const accel::Hit& hit) const {
@@ -43,8 +47,11 @@ const scene::Material& Tracer::MaterialOf(const accel::Hit& hit) const {
 Vec3 Tracer::Trace(const Ray& ray, int depth, std::uint64_t* rays, double weight) const {
   ++*rays;
   accel::Hit hit;
-  if (!accelerator_.Intersect(ray, 0, kNoHit, &hit)) return scene_.background;
+  if (!accelerator_.Intersect(ray, 0, kNoHit, &hit, surface_needed_)) return scene_.background;
   const scene::Material& material = MaterialOf(hit);
+  // Without lights, mirrors, glass or patterns a surface shows its ambient colour (what the
+  // path below computes then), and its normal is not needed.
+  if (!surface_needed_) return Saturate(scene_.ambient * material.color);
   // The seed's surfaces keep the seed's path, unchanged: opaque, one colour, lights at infinity.
   if (!directional_only_ || has_transparent_ ||
       material.pattern.kind != scene::PatternKind::kNone || material.fresnel) {

@@ -57,6 +57,9 @@ class Tracer {
   scene::Material default_material_;
   bool directional_only_ = true;  // every light is at infinity
   bool has_transparent_ = false;  // some material lets light through
+  // Some surface's colour depends on more than its material's colour and the ambient light:
+  // there are lights, or a material reflects, lets light through or has a pattern.
+  bool surface_needed_ = true;
 };
 
 }  // namespace lancer::render
