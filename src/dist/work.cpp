@@ -6,6 +6,8 @@ namespace lancer::dist {
 
 std::vector<Unit> CutIntoUnits(int frames, int width, int height, int workers) {
   std::vector<Unit> units;
+  // Nothing to cut (--resume found every frame done): no tile size to work out.
+  if (frames <= 0) return units;
   const bool whole_frames = workers <= 1 || frames >= 2 * workers;
   int side = std::max(width, height);
   if (!whole_frames) {

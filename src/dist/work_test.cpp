@@ -32,6 +32,9 @@ TEST(WorkQueue, WholeFramesWhenThereAreEnoughElseTiles) {
   ExpectEachPixelOnce(CutIntoUnits(2, 70, 50, 3), 2, 70, 50);
   ExpectEachPixelOnce(CutIntoUnits(1, 1, 1, 4), 1, 1, 1);
   ExpectEachPixelOnce(CutIntoUnits(5, 3840, 2160, 64), 5, 3840, 2160);
+  // No frame left (a --resume of a finished animation): no unit, on any number of workers
+  // (two ranks divided by the zero frames: SIGFPE).
+  for (int workers : {1, 2, 3}) EXPECT_TRUE(CutIntoUnits(0, 240, 180, workers).empty());
 }
 
 TEST(WorkQueue, HandsOutInOrderAndAssemblesEachFrameWhenComplete) {
