@@ -16,8 +16,13 @@
 #include "accel/bvh.h"
 #include "accel/leaf_tests.h"
 
+// GCC's pragma; clang (the fuzz build) spells it as an attribute applied to each function.
+#if defined(__clang__)
+#pragma clang attribute push(__attribute__((target("avx2"))), apply_to = function)
+#else
 #pragma GCC push_options
 #pragma GCC target("avx2")
+#endif
 
 namespace lancer::accel::avx2 {
 namespace {
@@ -210,4 +215,8 @@ bool Any(const Bvh8Node* nodes, const TraversalRay& ray, float t_min, float t_ma
 
 }  // namespace lancer::accel::avx2
 
+#if defined(__clang__)
+#pragma clang attribute pop
+#else
 #pragma GCC pop_options
+#endif
