@@ -439,12 +439,18 @@ TEST(Simd, NamesRoundTrip) {
 }
 
 // An accelerator asked for a path the processor has runs it; BuildOptions' default is the
-// process's choice (LANCER_SIMD or the widest the processor has).
+// process's choice (LANCER_SIMD or the widest the processor has), but 4 wide for a sphere
+// tree of at most 16 spheres unless LANCER_SIMD forces a path.
 TEST(Simd, AcceleratorsRunTheRequestedPath) {
   shapes::ShapeSet shape_set;
   shape_set.spheres = {{{0, 0, 5}, 1}};
   EXPECT_EQ(Accelerator(shape_set, {.simd = SimdPath::kSse2}).simd(), SimdPath::kSse2);
-  EXPECT_EQ(Accelerator(shape_set, {}).simd(), DefaultSimd());
+  EXPECT_EQ(Accelerator(shape_set, {}).simd(), SimdForced() ? DefaultSimd() : SimdPath::kSse2);
+  shapes::ShapeSet many;
+  for (int i = 0; i < 17; ++i) many.spheres.push_back({{3.0 * i, 0, 5}, 1});
+  EXPECT_EQ(Accelerator(many, {}).simd(), DefaultSimd());
+  shape_set.spheres.resize(16, shape_set.spheres[0]);
+  EXPECT_EQ(Accelerator(shape_set, {}).simd(), SimdForced() ? DefaultSimd() : SimdPath::kSse2);
   EXPECT_LE(DefaultSimd(), DetectedSimd());
   const Accelerator wide(shape_set, {.simd = SimdPath::kAvx2});
   EXPECT_EQ(wide.simd(), DetectedSimd());

@@ -51,10 +51,18 @@ PackedSphere Pack(const shapes::Sphere& sphere) {
 Accelerator::Accelerator(const shapes::ShapeSet& shapes, const BuildOptions& options)
     : Accelerator(shapes, kNoParts, {}, options) {}
 
+SimdPath Accelerator::SpherePath(const BuildOptions& options, std::size_t spheres) {
+  if (options.simd) return std::min(*options.simd, DetectedSimd());
+  // Up to 16 spheres are four leaves, one 4-wide node: an 8-wide walk then tests empty lanes
+  // for nothing (Annex A's 6 spheres rendered 7 % slower, on one core, pinned).
+  if (spheres <= kFourWideSpheres && !SimdForced()) return SimdPath::kSse2;
+  return DefaultSimd();
+}
+
 Accelerator::Accelerator(const shapes::ShapeSet& shapes, const shapes::CsgParts& parts,
                          std::span<const std::shared_ptr<const shapes::Mesh>> meshes,
                          const BuildOptions& options)
-    : shapes_(&shapes), parts_(&parts), simd_(std::min(options.simd, DetectedSimd())) {
+    : shapes_(&shapes), parts_(&parts), simd_(SpherePath(options, shapes.spheres.size())) {
   BuildSpheres(options);
   const auto& triangles = shapes.triangles;
   triangles_ = TriangleBvh(

@@ -68,6 +68,10 @@ class Accelerator {
   // The walks this accelerator runs (BuildOptions::simd, or kSse2 where the processor lacks
   // AVX2): kSse2 walks sphere_nodes(), kAvx2 sphere_nodes8().
   SimdPath simd() const { return simd_; }
+  // The path the sphere tree is built for: the one `options` asks for; else 4 wide for at
+  // most kFourWideSpheres spheres (unless LANCER_SIMD forces a path), else DefaultSimd().
+  static SimdPath SpherePath(const BuildOptions& options, std::size_t spheres);
+  static constexpr std::size_t kFourWideSpheres = 16;
   // The sphere BVH, 4 wide; its leaf children are positions in the block array.
   const LargeVector<Bvh4Node>& sphere_nodes() const { return sphere_nodes_; }
   // The same spheres' BVH 8 wide (the same leaves).

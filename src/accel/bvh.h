@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -41,8 +42,10 @@ struct BuildOptions {
   // primitives as ceil(n / leaf_block) tests.
   int leaf_block = 1;
   // The walks to build for: kAvx2 gives 8-wide trees (walked by wide_avx2.cpp), kSse2 4-wide
-  // ones. A path the processor lacks is never used (kAvx2 falls back to kSse2).
-  SimdPath simd = DefaultSimd();
+  // ones. A path the processor lacks is never used (kAvx2 falls back to kSse2). Unset:
+  // DefaultSimd(), except that a sphere tree too small to fill 8-wide nodes is built 4 wide
+  // unless LANCER_SIMD forces a path (Accelerator::SpherePath).
+  std::optional<SimdPath> simd = std::nullopt;
 };
 
 // A bounding volume hierarchy built with the binned surface area heuristic.

@@ -12,14 +12,24 @@ SimdPath DetectedSimd() {
   return detected;
 }
 
-SimdPath DefaultSimd() {
-  static const SimdPath chosen = [] {
-    const char* forced = std::getenv("LANCER_SIMD");
-    const std::optional<SimdPath> path = forced != nullptr ? ParseSimd(forced) : std::nullopt;
-    return path ? std::min(*path, DetectedSimd()) : DetectedSimd();
+namespace {
+
+std::optional<SimdPath> Forced() {
+  static const std::optional<SimdPath> forced = [] {
+    const char* name = std::getenv("LANCER_SIMD");
+    return name != nullptr ? ParseSimd(name) : std::nullopt;
   }();
-  return chosen;
+  return forced;
 }
+
+}  // namespace
+
+SimdPath DefaultSimd() {
+  const std::optional<SimdPath> forced = Forced();
+  return forced ? std::min(*forced, DetectedSimd()) : DetectedSimd();
+}
+
+bool SimdForced() { return Forced().has_value(); }
 
 const char* SimdName(SimdPath path) { return path == SimdPath::kAvx2 ? "avx2" : "sse2"; }
 

@@ -20,6 +20,9 @@ SimdPath DetectedSimd();
 // value: DetectedSimd().
 SimdPath DefaultSimd();
 
+// Whether LANCER_SIMD names a path (then DefaultSimd() is that one, and nothing else chooses).
+bool SimdForced();
+
 // "sse2", "avx2".
 const char* SimdName(SimdPath path);
 // The path of a name SimdName gives, or nothing.

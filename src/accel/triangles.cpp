@@ -28,7 +28,7 @@ thread_local LeafHint any_hint;
 
 TriangleBvh::TriangleBvh(std::size_t count, const std::function<void(std::size_t, float*)>& corners,
                          const BuildOptions& options)
-    : simd_(std::min(options.simd, DetectedSimd())) {
+    : simd_(options.simd ? std::min(*options.simd, DetectedSimd()) : DefaultSimd()) {
   if (count == 0) return;
   BuildOptions leaf_options = options;
   leaf_options.max_leaf_size = kBlock;
