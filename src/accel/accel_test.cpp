@@ -27,7 +27,9 @@ std::vector<SimdPath> AvailablePaths() {
 }
 
 // Values exactly representable in float, so that the accelerator's stored spheres equal these.
-double FloatValue(std::mt19937& rng, double lo, double hi) {
+// Out of line, as in mixed_shapes_test.cpp: inlined at -O2 (the tsan preset), GCC 12 gave
+// spheres whose hits differed from the accelerator's in the last bits.
+[[gnu::noinline]] double FloatValue(std::mt19937& rng, double lo, double hi) {
   return static_cast<float>(std::uniform_real_distribution<double>(lo, hi)(rng));
 }
 
