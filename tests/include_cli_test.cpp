@@ -9,27 +9,15 @@
 #include <sstream>
 #include <string>
 
+#include "shell.h"
+
 namespace lancer {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct ShellRun {
-  int status = -1;
-  std::string output;  // stdout and stderr
-};
-
-ShellRun Shell(const std::string& command) {
-  ShellRun run;
-  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
-  if (!pipe) return run;
-  char buffer[4096];
-  for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;)
-    run.output.append(buffer, n);
-  const int status = ::pclose(pipe);
-  run.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return run;
-}
+using testing::Shell;
+using testing::ShellRun;
 
 void Write(const fs::path& path, const std::string& text) {
   fs::create_directories(path.parent_path());

@@ -10,27 +10,15 @@
 #include <fstream>
 #include <string>
 
+#include "shell.h"
+
 namespace lancer {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct ShellRun {
-  int status = -1;
-  std::string output;  // stdout and stderr
-};
-
-ShellRun Shell(const std::string& command) {
-  ShellRun run;
-  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
-  if (!pipe) return run;
-  char buffer[4096];
-  for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;)
-    run.output.append(buffer, n);
-  const int status = ::pclose(pipe);
-  run.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return run;
-}
+using testing::Shell;
+using testing::ShellRun;
 
 class Modules : public ::testing::Test {
  protected:
