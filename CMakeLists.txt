@@ -35,6 +35,7 @@ endif()
 
 find_package(Threads REQUIRED)
 find_package(PNG REQUIRED)
+find_package(ZLIB REQUIRED)  # the PNG writer sets its compression strategy
 find_package(nlohmann_json 3 REQUIRED)
 # Debian's libtinyobjloader-dev ships a CMake config (and a pkg-config file); float build.
 find_package(tinyobjloader CONFIG REQUIRED)
@@ -77,7 +78,7 @@ target_compile_definitions(lancer_lang PRIVATE
   LANCER_STDLIB_FROM_BINARY="${lancer_stdlib_from_binary}")
 lancer_library(shapes lancer_geometry)
 lancer_library(accel lancer_shapes lancer_base)
-lancer_library(render lancer_accel lancer_scene lancer_base PNG::PNG)
+lancer_library(render lancer_accel lancer_scene lancer_base PNG::PNG ZLIB::ZLIB)
 lancer_library(serve lancer_lang lancer_render nlohmann_json::nlohmann_json)
 # Modules: what needs heavy libraries, loaded when first used (src/base/modules.h). Next to
 # the binary in the build tree, in <libdir>/lancer when installed.

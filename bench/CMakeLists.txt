@@ -7,6 +7,7 @@ foreach(source ${bench_sources})
   target_link_libraries(${name} PRIVATE lancer_cli benchmark::benchmark)
   # bench/ for the shared scene makers (mesh/icosphere.h).
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE LANCER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 endforeach()
 

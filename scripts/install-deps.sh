@@ -6,7 +6,7 @@
 # LANCER_WITH_FUZZ=1 adds CI's extra tools: clang, its fuzzer runtime, clang-format.
 set -eu
 # Building and rendering (Open MPI: renders spread over ranks by mpirun).
-packages="g++ cmake ninja-build make pkg-config libpng-dev libcpp-httplib-dev nlohmann-json3-dev libopenmpi-dev openmpi-bin libtinyobjloader-dev"
+packages="g++ cmake ninja-build make pkg-config libpng-dev zlib1g-dev libcpp-httplib-dev nlohmann-json3-dev libopenmpi-dev openmpi-bin libtinyobjloader-dev"
 # The test suite, the micro-benchmarks, and the real clients the tests drive (ffmpeg: --video).
 test_packages="libgtest-dev libgmock-dev libbenchmark-dev chromium neovim nodejs ffmpeg"
 # npm comes with some builds of nodejs; Debian's is a package of its own.

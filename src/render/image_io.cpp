@@ -4,6 +4,7 @@
 #include <png.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <zlib.h>
 
 #include <atomic>
 #include <cerrno>
@@ -50,7 +51,8 @@ std::string CannotWrite(const std::string& path, const std::string& reason) {
   return "cannot write '" + path + "': " + reason;
 }
 
-// Writes the encoded image to `file`; returns an error reason or empty.
+// Writes the encoded image to `file`; returns an error reason or empty. The caller holds
+// g_write_mutex.
 std::string Encode(std::FILE* file, Format format, const Image& image) {
   if (format == Format::kPpm) {
     if (std::fprintf(file, "P6\n%d %d\n255\n", image.width, image.height) < 0 ||
@@ -70,10 +72,13 @@ std::string Encode(std::FILE* file, Format format, const Image& image) {
   png_set_IHDR(png, info, static_cast<png_uint_32>(image.width),
                static_cast<png_uint_32>(image.height), 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-  // Renders compress well with the 'up' filter alone; zlib's level 3 keeps the files within
-  // a few percent of the default while writing several times faster.
+  // Renders compress well with the 'up' filter alone, and the filtered rows then mostly with
+  // runs: zlib's run-length strategy writes them twice as fast as its level 3 (which was
+  // several times faster than the default), into files of about the same size (a sphere grid
+  // 2 % smaller, Annex A 6 % larger).
   png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
-  png_set_compression_level(png, 3);
+  png_set_compression_level(png, g_testing.png_run_length ? 1 : 3);
+  png_set_compression_strategy(png, g_testing.png_run_length ? Z_RLE : Z_DEFAULT_STRATEGY);
   png_write_info(png, info);
   for (int j = 0; j < image.height; ++j)
     png_write_row(png, image.rgb.data() + static_cast<std::size_t>(j) * image.width * 3);

@@ -33,6 +33,9 @@ struct WriteTesting {
   // Called while a named temporary exists (its name is taken, the image not yet renamed over
   // the target), as a signal could arrive then.
   void (*while_temporary_exists)() = nullptr;
+  // false: PNGs compressed as before the run-length strategy (zlib level 3, its default
+  // strategy), the baseline of the writing benchmark.
+  bool png_run_length = true;
 };
 // Sets how later WriteImage calls behave; returns the previous setting.
 WriteTesting SetWriteTesting(const WriteTesting& testing);

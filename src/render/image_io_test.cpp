@@ -78,6 +78,39 @@ TEST(ImageIo, PngRoundTripsExactly) {
   EXPECT_EQ(ListDirectory(dir), std::vector<std::string>{"a.png"});
 }
 
+// Flat bands (what run-length coding is for) above rows of noise (what it is not for): both
+// compressions, the run-length one and the one before it, give back every byte, and the flat
+// image shrinks to a small fraction of its pixels.
+TEST(ImageIo, PngCompressionsRoundTripFlatAndNoisyPixels) {
+  const TemporaryDirectory temporary("png_compression");
+  const std::string& dir = temporary.path();
+  const int width = 400, height = 300;
+  Image flat{width, height, std::vector<std::uint8_t>(std::size_t{width} * height * 3)};
+  for (std::size_t k = 0; k < flat.rgb.size(); ++k)
+    flat.rgb[k] = k < flat.rgb.size() / 2 ? 200 : static_cast<std::uint8_t>(40 + k % 3);
+  Image noisy = flat;
+  std::uint32_t state = 12345;
+  for (std::size_t k = 0; k < noisy.rgb.size() / 4; ++k) {
+    state = state * 1664525u + 1013904223u;  // a linear congruential generator
+    noisy.rgb[k] = static_cast<std::uint8_t>(state >> 24);
+  }
+  for (const bool run_length : {true, false}) {
+    WriteTesting testing;
+    testing.png_run_length = run_length;
+    const WriteTesting previous = SetWriteTesting(testing);
+    for (const Image* image : {&flat, &noisy}) {
+      ASSERT_EQ(WriteImage(dir + "/a.png", *image), std::nullopt);
+      std::string error;
+      const std::optional<Image> back = ReadImage(dir + "/a.png", &error);
+      ASSERT_TRUE(back.has_value()) << error;
+      EXPECT_EQ(back->rgb, image->rgb) << "run length " << run_length;
+    }
+    ASSERT_EQ(WriteImage(dir + "/flat.png", flat), std::nullopt);
+    EXPECT_LT(Contents(dir + "/flat.png").size(), flat.rgb.size() / 100) << run_length;
+    SetWriteTesting(previous);
+  }
+}
+
 TEST(ImageIo, PpmRoundTripsExactlyAndHasAP6Header) {
   const TemporaryDirectory temporary("ppm");
   const std::string& dir = temporary.path();
