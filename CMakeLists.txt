@@ -80,6 +80,15 @@ lancer_library(shapes lancer_geometry)
 lancer_library(accel lancer_shapes lancer_base)
 lancer_library(render lancer_accel lancer_scene lancer_base PNG::PNG ZLIB::ZLIB)
 lancer_library(serve lancer_lang lancer_render nlohmann_json::nlohmann_json)
+# The sanitizer presets compile at -O1, which halves their build; the ray-tracing kernels and
+# their brute-force tests, where the suites spend their time, stay at -O2.
+if(LANCER_SANITIZE)
+  foreach(hot lancer_shapes lancer_accel lancer_render accel_test shapes_test render_test)
+    if(TARGET ${hot})
+      target_compile_options(${hot} PRIVATE -O2)
+    endif()
+  endforeach()
+endif()
 # Modules: what needs heavy libraries, loaded when first used (src/base/modules.h). Next to
 # the binary in the build tree, in <libdir>/lancer when installed.
 file(RELATIVE_PATH lancer_modules_from_binary "${CMAKE_INSTALL_FULL_BINDIR}"

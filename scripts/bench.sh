@@ -17,7 +17,7 @@
 #    scenes (a 10^6-triangle OBJ; 10^4 instances of a 10^5-triangle one against one copy: peak
 #    RSS), embree_compare (spheres: the BVH alone and the whole path of Render, ambient-only,
 #    against rtcIntersect1; then the 10^6-triangle mesh), simd_bench (the SSE2 and AVX2 walks)
-#    and the front-end benchmark.
+#    image_bench (PNG writing) and the front-end benchmark.
 #
 # Everything it writes is under $BUILD/e2e (the 10^6 scene is ~90 MB; never commit it). The
 # full log, with every run, is $BUILD/e2e/bench.log. Takes ~3-5 minutes on 2 cores.
@@ -55,7 +55,7 @@ done
 
 # --- 2. Release build ------------------------------------------------------------------------
 cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build "$BUILD" --target lancer grid_scene image_compare frontend_bench icosphere_obj simd_bench >/dev/null
+cmake --build "$BUILD" --target lancer grid_scene image_compare frontend_bench icosphere_obj simd_bench image_bench >/dev/null
 # embree_compare exists only when Embree 3 was found.
 cmake --build "$BUILD" --target embree_compare >/dev/null 2>&1 || true
 LANCER=$BUILD/lancer
@@ -219,6 +219,10 @@ fi
 say ""
 say "## simd_bench (the BVH walks on each path, one thread: sse2 = /0, avx2 = /1)"
 "$BENCH/simd_bench" --benchmark_min_time=0.5 --benchmark_filter='Primary|Mesh' 2>&1 | grep -v '^\*\*\*' | tee -a "$WORK/bench.log"
+
+say ""
+say "## image_bench (writing an 800x600 PNG: the run-length compression, rle:1, against level 3, rle:0)"
+"$BENCH/image_bench" --benchmark_repetitions=3 --benchmark_report_aggregates_only=true 2>&1 | grep -v '^\*\*\*' | tee -a "$WORK/bench.log"
 
 say ""
 say "## frontend_bench"

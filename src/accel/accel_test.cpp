@@ -91,6 +91,9 @@ BruteHit BruteForce(const RandomScene& scene, const Ray& ray, double t_max) {
   return best;
 }
 
+// Every third ray of the brute-force comparisons stops at `extent`, the others go on.
+double TMax(int ray, double extent) { return ray % 3 == 0 ? 1.0 * extent : kNoHit; }
+
 void ExpectAgreesWithBruteForce(int leaf_size, int threads, int spheres, int boxes, int planes,
                                 unsigned seed, int min_hits = 300) {
   std::mt19937 rng(seed);
@@ -98,6 +101,9 @@ void ExpectAgreesWithBruteForce(int leaf_size, int threads, int spheres, int box
   const RandomScene scene = MakeScene(rng, spheres, boxes, planes, extent);
   std::vector<Ray> rays;
   for (int r = 0; r < 3000; ++r) rays.push_back(RandomRay(rng, extent));
+  // The brute-force answers once (they are most of the test's time, under the sanitizers too).
+  std::vector<BruteHit> answers;
+  for (int r = 0; r < 3000; ++r) answers.push_back(BruteForce(scene, rays[r], TMax(r, extent)));
   // Every walk this processor runs: the SSE2 4-wide trees and the AVX2 8-wide ones.
   for (const SimdPath simd : AvailablePaths()) {
     SCOPED_TRACE(SimdName(simd));
@@ -107,8 +113,8 @@ void ExpectAgreesWithBruteForce(int leaf_size, int threads, int spheres, int box
     int hits = 0;
     for (int r = 0; r < 3000; ++r) {
       const Ray& ray = rays[r];
-      const double t_max = r % 3 == 0 ? 1.0 * extent : kNoHit;
-      const BruteHit expected = BruteForce(scene, ray, t_max);
+      const double t_max = TMax(r, extent);
+      const BruteHit& expected = answers[r];
       Hit hit;
       const bool found = accelerator.Intersect(ray, 0, t_max, &hit);
       ASSERT_EQ(found, expected.t != kNoHit) << "ray " << r;
