@@ -5,31 +5,21 @@
 
 #include "lang/parser.h"
 #include "lang/properties.h"
+#include "lang/scan.h"
 
 namespace lancer::lang {
 namespace {
 
-// The lexer's character classes (lexer.cpp): its blanks, digits and ASCII name characters.
-enum : std::uint8_t { kSpace = 1, kDigit = 2, kLetter = 4 };
-constexpr auto kClasses = [] {
-  std::array<std::uint8_t, 256> classes{};
-  for (char c : {' ', '\n', '\t', '\r', '\f', '\v'})
-    classes[static_cast<unsigned char>(c)] = kSpace;
-  for (int c = '0'; c <= '9'; ++c) classes[c] = kDigit;
-  for (int c = 'a'; c <= 'z'; ++c) classes[c] = kLetter;
-  for (int c = 'A'; c <= 'Z'; ++c) classes[c] = kLetter;
-  classes['_'] = kLetter;
-  return classes;
-}();
-inline std::uint8_t ClassOf(char c) { return kClasses[static_cast<unsigned char>(c)]; }
-inline bool IsDigit(char c) { return ClassOf(c) & kDigit; }
+using scan::ClassOf;
+using scan::IsDigit;
+using scan::kDigit;
+using scan::kLetter;
+using scan::kSpace;
+
 inline const char* SkipBlanks(const char* p) {
   while (ClassOf(*p) & kSpace) ++p;
   return p;
 }
-
-constexpr double kPowersOfTen[] = {1e0, 1e1, 1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
-                                   1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15};
 
 // A number literal at `cursor`, negated after a '-' glued to it, read as Lexer::LexNumber's
 // fast path reads it (digits [ "." digits ], at most 18 digits for an 'entier', 15 for a
@@ -40,25 +30,17 @@ inline bool ReadNumber(const char*& cursor, double& value) {
   const bool negative = *p == '-';
   p += negative;
   if (!IsDigit(*p) && !(*p == '.' && IsDigit(p[1]))) return false;
-  std::uint64_t mantissa = 0;
-  const char* const first = p;
-  for (; IsDigit(*p); ++p) mantissa = mantissa * 10 + static_cast<unsigned>(*p - '0');
-  const bool is_float = *p == '.';
-  const char* fraction = p;
-  if (is_float) {
-    for (fraction = ++p; IsDigit(*p); ++p)
-      mantissa = mantissa * 10 + static_cast<unsigned>(*p - '0');
-  }
-  const auto digits = (p - first) - (is_float ? 1 : 0);
+  const scan::Digits digits = scan::ScanDigits(p);
+  p = digits.end;
   // An exponent, a letter glued on or a second '.': the lexer's slow path (or its error).
   if (*p == '.' || (ClassOf(*p) & (kLetter | kDigit))) return false;
-  if (is_float) {
-    if (digits > 15) return false;
-    value = static_cast<double>(mantissa) / kPowersOfTen[p - fraction];
+  if (digits.is_float) {
+    if (!scan::FitsDecimal(digits)) return false;
+    value = scan::DecimalValue(digits);
     if (negative) value = -value;
   } else {
-    if (digits > 18) return false;
-    const auto integer = static_cast<std::int64_t>(mantissa);
+    if (!scan::FitsInteger(digits)) return false;
+    const auto integer = static_cast<std::int64_t>(digits.mantissa);
     value = static_cast<double>(negative ? -integer : integer);
   }
   cursor = p;

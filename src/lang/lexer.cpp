@@ -6,33 +6,19 @@
 #include <cstdio>
 #include <string>
 
+#include "lang/scan.h"
 #include "lang/utf8.h"
 
 namespace lancer::lang {
 namespace {
 
-// Character classes, one table lookup per byte.
-// kForeign: the first byte of another language's habit ('//', '/*', ';', '{').
-enum : std::uint8_t { kSpace = 1, kDigit = 2, kLetter = 4, kForeign = 8 };
-constexpr auto kClasses = [] {
-  std::array<std::uint8_t, 256> classes{};
-  for (char c : {' ', '\n', '\t', '\r', '\f', '\v'})
-    classes[static_cast<unsigned char>(c)] = kSpace;
-  for (int c = '0'; c <= '9'; ++c) classes[c] = kDigit;
-  for (int c = 'a'; c <= 'z'; ++c) classes[c] = kLetter;
-  for (int c = 'A'; c <= 'Z'; ++c) classes[c] = kLetter;
-  classes['_'] = kLetter;
-  for (char c : {'/', ';', '{'}) classes[static_cast<unsigned char>(c)] = kForeign;
-  return classes;
-}();
-inline std::uint8_t ClassOf(char c) { return kClasses[static_cast<unsigned char>(c)]; }
-inline bool IsDigit(char c) { return ClassOf(c) & kDigit; }
-inline bool IsIdentifierStart(char c) { return ClassOf(c) & kLetter; }
-inline bool IsIdentifierPart(char c) { return ClassOf(c) & (kLetter | kDigit); }
-
-constexpr double kPowersOfTen[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
-                                   1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
-                                   1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+using scan::ClassOf;
+using scan::IsDigit;
+using scan::IsIdentifierPart;
+using scan::IsIdentifierStart;
+using scan::kForeign;
+using scan::kLetter;
+using scan::kSpace;
 
 struct Spelling {
   TokenKind kind;
@@ -466,34 +452,21 @@ Token Lexer::LexUnusual(std::uint32_t begin, char c) {
 // an exponent, more than 15 digits or a malformed tail take the slow path.
 Token Lexer::LexNumber(std::uint32_t begin) {
   const char* const data = text_.data();
-  const char* p = data + pos_;  // a local cursor, as in Next
-  std::uint64_t mantissa = 0;
-  const char* const first = p;
-  for (; IsDigit(*p); ++p) mantissa = mantissa * 10 + static_cast<unsigned>(*p - '0');
-  const bool is_float = *p == '.';
-  const char* fraction = p;
-  if (is_float) {
-    for (fraction = ++p; IsDigit(*p); ++p)
-      mantissa = mantissa * 10 + static_cast<unsigned>(*p - '0');
-  }
-  const auto digits = (p - first) - (is_float ? 1 : 0);
-  const auto decimals = p - fraction;
-  pos_ = static_cast<std::uint32_t>(p - data);
-  const char after = *p;
+  const scan::Digits digits = scan::ScanDigits(data + pos_);
+  pos_ = static_cast<std::uint32_t>(digits.end - data);
+  const char after = *digits.end;
   if (after != 'e' && after != 'E' && !IsIdentifierPart(after) && after != '.') {
-    Token token = Make(is_float ? TokenKind::kFloat : TokenKind::kInteger, begin);
-    if (!is_float && digits <= 18) {  // up to 18 digits cannot overflow 64 bits
-      token.integer = static_cast<std::int64_t>(mantissa);
+    Token token = Make(digits.is_float ? TokenKind::kFloat : TokenKind::kInteger, begin);
+    if (scan::FitsInteger(digits)) {
+      token.integer = static_cast<std::int64_t>(digits.mantissa);
       return token;
     }
-    // Clinger's fast path: a decimal whose digits fit in 53 bits, scaled by at most 10^22,
-    // is the correctly rounded quotient of two exact doubles.
-    if (is_float && digits <= 15) {
-      token.number = static_cast<double>(mantissa) / kPowersOfTen[decimals];
+    if (scan::FitsDecimal(digits)) {
+      token.number = scan::DecimalValue(digits);
       return token;
     }
   }
-  return LexNumberSlowly(begin, is_float);
+  return LexNumberSlowly(begin, digits.is_float);
 }
 
 // The rest of a number LexNumber could not finish: its exponent, its malformed tail, and the
