@@ -110,6 +110,7 @@ bool OpensBlock(TokenKind kind) {
 }  // namespace
 
 bool IsBlockOpener(TokenKind kind) { return OpensBlock(kind); }
+bool IsStatementStart(TokenKind kind) { return StartsStatement(kind); }
 
 Parser::Parser(std::string_view text, Interner& interner, DiagnosticSink& sink,
                const Limits& limits, std::uint32_t base)

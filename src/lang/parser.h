@@ -20,6 +20,9 @@ bool TypeFromName(Symbol name, Type& type);
 // Whether `kind` opens a block that 'end' closes ('sphere', 'if', 'proc', …): the parser's own
 // list, which the formatter indents by.
 bool IsBlockOpener(TokenKind kind);
+// Whether `kind` begins a statement ('let', 'put', 'if', 'for', …): the parser's own list,
+// where it resynchronises after an error and the editor support finds statement boundaries.
+bool IsStatementStart(TokenKind kind);
 
 // Recursive-descent parser with panic-mode recovery: after a syntax error it reports nothing
 // more until it has resynchronised at a statement boundary, so one mistake gives one message.

@@ -4,6 +4,8 @@
 
 #include <string>
 
+#include "lang/lexer.h"
+
 namespace lancer::lang {
 namespace {
 
@@ -116,6 +118,15 @@ class Parsed {
   Parser parser_;
   std::vector<TopLevel> items_;
 };
+
+TEST(Parser, StatementStartsAreTheWordsThatBeginAStatement) {
+  // The editor support (serve/symbols.cpp) finds statement boundaries with this list.
+  for (const char* word :
+       {"let", "put", "if", "proc", "ambient", "camera", "for", "func", "return", "include"})
+    EXPECT_TRUE(IsStatementStart(KeywordKind(word))) << word;
+  for (const char* word : {"end", "else", "then", "sphere", "translate", "by", "and", "pi", "x"})
+    EXPECT_FALSE(IsStatementStart(KeywordKind(word))) << word;
+}
 
 TEST(Parser, PrecedenceFollowsTheTable) {
   const Parsed parsed("let a = 1 + 2 * 3 - 4 let b = not x and y or z let c = -2 * 3 < 4 + 5");

@@ -5,6 +5,7 @@
 #include "lang/diagnostic.h"
 #include "lang/interner.h"
 #include "lang/lexer.h"
+#include "lang/parser.h"
 #include "lang/properties.h"
 
 namespace lancer::serve {
@@ -36,25 +37,10 @@ bool EndsValue(TokenKind kind) {
   }
 }
 
+// Where a value's tokens stop: a new statement, or the end of the block or file.
 bool StartsStatement(TokenKind kind) {
-  switch (kind) {
-    case TokenKind::kLet:
-    case TokenKind::kPut:
-    case TokenKind::kIf:
-    case TokenKind::kProc:
-    case TokenKind::kAmbient:
-    case TokenKind::kCamera:
-    case TokenKind::kEnd:
-    case TokenKind::kElse:
-    case TokenKind::kEof:
-    case TokenKind::kFor:
-    case TokenKind::kFunc:
-    case TokenKind::kReturn:
-    case TokenKind::kInclude:
-      return true;
-    default:
-      return false;
-  }
+  return lang::IsStatementStart(kind) || kind == TokenKind::kEnd || kind == TokenKind::kElse ||
+         kind == TokenKind::kEof;
 }
 
 std::optional<ObjectKind> BlockKeyword(TokenKind kind) {
