@@ -49,8 +49,6 @@ std::optional<EvalError> CallVectorBuiltin(Symbol name, std::span<const Value> a
                                            Value& result);
 // Uniform in [0, 1), a function of the seed's value only (random(3) == random(3.0)).
 double RandomOf(const Value& seed);
-// Perlin's gradient noise (2002), in about -1..1; 0 at every point of integer coordinates.
-double PerlinNoise(double x, double y, double z);
 
 // The spelling of an operator in messages: "'+'", "'and'".
 std::string OperatorSpelling(Operator op);

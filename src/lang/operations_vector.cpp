@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "geometry/noise.h"
 #include "lang/operations.h"
 
 namespace lancer::lang {
@@ -24,56 +25,7 @@ std::uint64_t Mix(std::uint64_t x) {
   return x ^ (x >> 31);
 }
 
-// Ken Perlin's permutation of 0..255, drawn here by a fixed shuffle (so no table is copied),
-// repeated once so that p[i + 1] needs no wrap.
-struct Permutation {
-  int p[512];
-  Permutation() {
-    int q[256];
-    for (int i = 0; i < 256; ++i) q[i] = i;
-    std::uint64_t state = 2026;
-    for (int i = 255; i > 0; --i) {
-      state = Mix(state);
-      const int j = static_cast<int>(state % static_cast<std::uint64_t>(i + 1));
-      std::swap(q[i], q[j]);
-    }
-    for (int i = 0; i < 512; ++i) p[i] = q[i & 255];
-  }
-};
-
-double Fade(double t) { return t * t * t * (t * (t * 6 - 15) + 10); }
-double Lerp(double t, double a, double b) { return a + t * (b - a); }
-// The dot product of (x, y, z) with one of the 12 edge directions of a cube, picked by hash.
-double Gradient(int hash, double x, double y, double z) {
-  const int h = hash & 15;
-  const double u = h < 8 ? x : y;
-  const double v = h < 4 ? y : (h == 12 || h == 14 ? x : z);
-  return ((h & 1) ? -u : u) + ((h & 2) ? -v : v);
-}
-
 }  // namespace
-
-double PerlinNoise(double x, double y, double z) {
-  static const Permutation permutation;
-  const int* p = permutation.p;
-  const double fx = std::floor(x), fy = std::floor(y), fz = std::floor(z);
-  const int X = static_cast<int>(static_cast<std::int64_t>(fx) & 255);
-  const int Y = static_cast<int>(static_cast<std::int64_t>(fy) & 255);
-  const int Z = static_cast<int>(static_cast<std::int64_t>(fz) & 255);
-  x -= fx;
-  y -= fy;
-  z -= fz;
-  const double u = Fade(x), v = Fade(y), w = Fade(z);
-  const int A = p[X] + Y, AA = p[A] + Z, AB = p[A + 1] + Z;
-  const int B = p[X + 1] + Y, BA = p[B] + Z, BB = p[B + 1] + Z;
-  return Lerp(
-      w,
-      Lerp(v, Lerp(u, Gradient(p[AA], x, y, z), Gradient(p[BA], x - 1, y, z)),
-           Lerp(u, Gradient(p[AB], x, y - 1, z), Gradient(p[BB], x - 1, y - 1, z))),
-      Lerp(
-          v, Lerp(u, Gradient(p[AA + 1], x, y, z - 1), Gradient(p[BA + 1], x - 1, y, z - 1)),
-          Lerp(u, Gradient(p[AB + 1], x, y - 1, z - 1), Gradient(p[BB + 1], x - 1, y - 1, z - 1))));
-}
 
 double RandomOf(const Value& seed) {
   std::uint64_t bits;
@@ -174,7 +126,7 @@ std::optional<EvalError> CallVectorBuiltin(Symbol name, std::span<const Value> a
       return std::nullopt;
     case kSymNoise:
       result = Value::Float(
-          PerlinNoise(arguments[0].AsNumber(), arguments[1].AsNumber(), arguments[2].AsNumber()));
+          PerlinNoise({arguments[0].AsNumber(), arguments[1].AsNumber(), arguments[2].AsNumber()}));
       return std::nullopt;
     default:
       return EvalError{DiagnosticKind::NotFinite, "internal error: unknown function"};

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "geometry/noise.h"
 #include "lang/operations.h"
 
 namespace lancer::lang {
@@ -26,23 +27,18 @@ TEST(Random, UniformInZeroOneAndAFunctionOfTheSeed) {
   EXPECT_NE(RandomOf(Value::Float(0.5)), RandomOf(Value::Float(0.25)));
 }
 
-TEST(Noise, ZeroAtIntegerPointsSmoothAndBounded) {
-  for (int x = -3; x <= 3; ++x) {
-    for (int y = -3; y <= 3; ++y) EXPECT_EQ(PerlinNoise(x, y, 7), 0.0);
+// noise(x, y, z) is the patterns' noise (geometry/noise.h), at any point.
+TEST(VectorOperations, NoiseIsThePatternsNoise) {
+  for (const Vec3& p : {Vec3{0.5, 0.25, 0.75}, Vec3{-3.7, 12.01, 0.3}, Vec3{100.5, -0.001, 7}}) {
+    const Value arguments[3] = {Value::Float(p.x), Value::Float(p.y), Value::Float(p.z)};
+    Value r;
+    ASSERT_FALSE(CallVectorBuiltin(kSymNoise, arguments, r));
+    EXPECT_EQ(r.number, PerlinNoise(p));
   }
-  double largest = 0;
-  bool varies = false;
-  for (double x = -2; x < 2; x += 0.0937) {
-    for (double y = -2; y < 2; y += 0.1031) {
-      const double n = PerlinNoise(x, y, 0.37);
-      largest = std::max(largest, std::fabs(n));
-      varies = varies || std::fabs(n) > 0.05;
-      // Continuous: a tiny step moves it very little.
-      EXPECT_NEAR(PerlinNoise(x + 1e-7, y, 0.37), n, 1e-5);
-    }
-  }
-  EXPECT_LE(largest, 1.0);
-  EXPECT_TRUE(varies);
+  const Value lattice[3] = {Value::Int(1), Value::Int(-2), Value::Int(3)};
+  Value r;
+  ASSERT_FALSE(CallVectorBuiltin(kSymNoise, lattice, r));
+  EXPECT_EQ(r.number, 0.0);
 }
 
 TEST(VectorOperations, ArithmeticAndBuiltins) {

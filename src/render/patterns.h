@@ -12,11 +12,7 @@ Vec3 SurfaceColour(const scene::Material& material, const Vec3& point, const sce
 // The pattern's value at a point of pattern space (already scaled): 0 (`color`) .. 1 (`color2`).
 double PatternValue(const scene::Pattern& pattern, const Vec3& p);
 
-// Gradient noise (Perlin's improved noise, with our own fixed permutation): smooth, about
-// -1..1, 0 at every integer lattice point.
-double Noise(const Vec3& p);
-
-// Sum over six octaves of |Noise(2^i p)| / 2^i: rough, about 0..1.
+// Sum over six octaves of |PerlinNoise(2^i p)| / 2^i (geometry/noise.h): rough, about 0..1.
 double Turbulence(const Vec3& p);
 
 }  // namespace lancer::render

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "geometry/noise.h"
 #include "geometry/rotation.h"
 #include "geometry/vec3_testing.h"
 #include "render/camera.h"
@@ -319,14 +320,14 @@ TEST(Patterns, PatternMovesTurnsAndScalesWithTheObject) {
 }
 
 TEST(Patterns, NoiseIsZeroOnTheLatticeBoundedAndDeterministic) {
-  EXPECT_EQ(Noise({3, -2, 7}), 0);
+  EXPECT_EQ(PerlinNoise({3, -2, 7}), 0);
   double low = 0, high = 0;
   for (int i = 0; i < 2000; ++i) {
     const Vec3 p{i * 0.137, i * 0.071 - 3, i * 0.0193};
-    const double n = Noise(p);
+    const double n = PerlinNoise(p);
     low = std::min(low, n);
     high = std::max(high, n);
-    EXPECT_EQ(n, Noise(p));
+    EXPECT_EQ(n, PerlinNoise(p));
     EXPECT_GE(Turbulence(p), 0);
   }
   EXPECT_GE(low, -1.1);
