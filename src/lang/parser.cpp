@@ -428,6 +428,9 @@ ProcDecl* Parser::ParseProcedure() {
   reserved_name_ = false;
   if (!proc->broken && !ParseParameters(parameters)) proc->broken = true;
   if (!proc->broken && is_function && !ParseResultType(proc)) proc->broken = true;
+  // A function whose result type was never read: its calls have an unknown type, which no use
+  // reports again (the header's error is the one message).
+  if (proc->broken && is_function && proc->result == Type::kVoid) proc->result = Type::kError;
   // A parameter named by a reserved word cannot be used in the body ('put light' starts a
   // light): checking the body would only report the consequences.
   const bool header_reported = reserved_name_;
