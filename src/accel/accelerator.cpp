@@ -8,6 +8,7 @@
 #include <type_traits>
 
 #include "accel/leaf_tests.h"
+#include "accel/packet_avx2.h"
 #include "accel/rounding.h"
 #include "accel/wide_avx2.h"
 
@@ -63,6 +64,8 @@ Accelerator::Accelerator(const shapes::ShapeSet& shapes, const shapes::CsgParts&
                          std::span<const std::shared_ptr<const shapes::Mesh>> meshes,
                          const BuildOptions& options)
     : shapes_(&shapes), parts_(&parts), simd_(SpherePath(options, shapes.spheres.size())) {
+  packets_ = options.packets && PacketsEnabled() && DetectedSimd() == SimdPath::kAvx2 &&
+             options.simd.value_or(DefaultSimd()) == SimdPath::kAvx2;
   BuildSpheres(options);
   const auto& triangles = shapes.triangles;
   triangles_ = TriangleBvh(
@@ -256,55 +259,57 @@ void Accelerator::Complete(const Candidate& c, const Ray& ray, bool normal, Hit*
   });
 }
 
-bool Accelerator::Intersect(const Ray& ray, double t_min, double t_max, Hit* hit,
-                            bool normal) const {
-  if (shapes_ == nullptr) return false;
-  const double origin[3] = {ray.origin.x, ray.origin.y, ray.origin.z};
-  const double direction[3] = {ray.direction.x, ray.direction.y, ray.direction.z};
-  const TraversalRay traversal(origin, direction);
-  double closest = t_max;
-  Candidate best;
+bool Accelerator::IntersectUnbounded(const Ray& ray, double t_min, double* closest,
+                                     Candidate* best) const {
   bool found = false;
-  // Unbounded shapes first: a floor hit bounds the walks below, which then skip what lies
-  // beyond it.
   for (const shapes::ShapeRef ref : unbounded_) {
     if (ref.kind == ShapeKind::kPlane) {
       // The seed's floors and walls: tested here, without the generic leaf's dispatch.
-      const double t = shapes::Intersect(shapes_->planes[ref.index], ray, t_min, closest);
-      if (t < closest) {
-        closest = t;
-        best.t = t;
-        best.kind = ShapeKind::kPlane;
-        best.index = ref.index;
+      const double t = shapes::Intersect(shapes_->planes[ref.index], ray, t_min, *closest);
+      if (t < *closest) {
+        *closest = t;
+        best->t = t;
+        best->kind = ShapeKind::kPlane;
+        best->index = ref.index;
         found = true;
       }
       continue;
     }
     Candidate candidate;
-    if (IntersectLeaf(ref, ray, t_min, closest, &candidate) && candidate.t < closest) {
-      best = candidate;
-      closest = candidate.t;
+    if (IntersectLeaf(ref, ray, t_min, *closest, &candidate) && candidate.t < *closest) {
+      *best = candidate;
+      *closest = candidate.t;
       found = true;
     }
   }
+  return found;
+}
+
+bool Accelerator::IntersectSpheres(const Ray& ray, const TraversalRay& traversal, double t_min,
+                                   double* closest, Candidate* best) const {
+  if (blocks_.empty()) return false;
   // Culling runs in float (widened); each candidate is decided in double.
-  const float t_min_float = RoundDown(t_min);
-  if (!blocks_.empty()) {
-    leaf::SphereClosest spheres(blocks_.data(), block_ids_.data(), ray, t_min, closest);
-    const float bound = Bound(closest);
-    if (simd_ == SimdPath::kAvx2) {
-      avx2::Closest(sphere_nodes8_.data(), traversal, t_min_float, bound, spheres);
-    } else {
-      TraverseClosest4(sphere_nodes_.data(), TraversalRay4(traversal), t_min_float, bound, spheres);
-    }
-    if (spheres.found) {
-      closest = spheres.closest;
-      best.t = spheres.closest;
-      best.kind = ShapeKind::kSphere;
-      best.index = spheres.slot;
-      found = true;
-    }
+  leaf::SphereClosest spheres(blocks_.data(), block_ids_.data(), ray, t_min, *closest);
+  const float bound = Bound(*closest);
+  if (simd_ == SimdPath::kAvx2) {
+    avx2::Closest(sphere_nodes8_.data(), traversal, RoundDown(t_min), bound, spheres);
+  } else {
+    TraverseClosest4(sphere_nodes_.data(), TraversalRay4(traversal), RoundDown(t_min), bound,
+                     spheres);
   }
+  if (!spheres.found) return false;
+  *closest = spheres.closest;
+  best->t = spheres.closest;
+  best->kind = ShapeKind::kSphere;
+  best->index = spheres.slot;
+  return true;
+}
+
+bool Accelerator::IntersectOthers(const Ray& ray, const TraversalRay& traversal, double t_min,
+                                  double* closest_out, Candidate* best_out) const {
+  double closest = *closest_out;
+  Candidate& best = *best_out;
+  bool found = false;
   TriangleHit triangle;
   if (!triangles_.empty() && triangles_.Intersect(ray, t_min, closest, &triangle)) {
     closest = triangle.t;
@@ -314,7 +319,7 @@ bool Accelerator::Intersect(const Ray& ray, double t_min, double t_max, Hit* hit
     found = true;
   }
   if (!generic_.empty()) {
-    TraverseClosest(generic_bvh_.nodes.data(), traversal, t_min_float, Bound(closest),
+    TraverseClosest(generic_bvh_.nodes.data(), traversal, RoundDown(t_min), Bound(closest),
                     [&](std::uint32_t first, std::uint32_t count, float bound) {
                       for (std::uint32_t i = first; i < first + count; ++i) {
                         Candidate candidate;
@@ -329,9 +334,84 @@ bool Accelerator::Intersect(const Ray& ray, double t_min, double t_max, Hit* hit
                       return bound;
                     });
   }
+  *closest_out = closest;
+  return found;
+}
+
+namespace {
+
+TraversalRay TraversalOf(const Ray& ray) {
+  const double origin[3] = {ray.origin.x, ray.origin.y, ray.origin.z};
+  const double direction[3] = {ray.direction.x, ray.direction.y, ray.direction.z};
+  return TraversalRay(origin, direction);
+}
+
+}  // namespace
+
+bool Accelerator::Intersect(const Ray& ray, double t_min, double t_max, Hit* hit,
+                            bool normal) const {
+  if (shapes_ == nullptr) return false;
+  double closest = t_max;
+  Candidate best;
+  // Unbounded shapes first: a floor hit bounds the walks below, which then skip what lies
+  // beyond it.
+  bool found = IntersectUnbounded(ray, t_min, &closest, &best);
+  const TraversalRay traversal = TraversalOf(ray);
+  found = IntersectSpheres(ray, traversal, t_min, &closest, &best) || found;
+  found = IntersectOthers(ray, traversal, t_min, &closest, &best) || found;
   if (!found) return false;
   Complete(best, ray, normal, hit);
   return true;
+}
+
+bool Accelerator::PacketSpheres(std::span<const Ray> rays, double t_min, double* closest,
+                                Candidate* best, unsigned* found) const {
+  avx2::SpherePacket packet(rays.data(), static_cast<int>(rays.size()), t_min);
+  for (std::size_t r = 0; r < rays.size(); ++r) packet.closest[r] = closest[r];
+  const bool walked =
+      simd_ == SimdPath::kAvx2
+          ? avx2::ClosestPacket(sphere_nodes8_.data(), blocks_.data(), block_ids_.data(), packet)
+          : avx2::ClosestPacket(sphere_nodes_.data(), blocks_.data(), block_ids_.data(), packet);
+  if (!walked) return false;
+  for (std::size_t r = 0; r < rays.size(); ++r) {
+    if ((packet.found >> r & 1) == 0) continue;
+    closest[r] = packet.closest[r];
+    best[r].t = packet.closest[r];
+    best[r].kind = ShapeKind::kSphere;
+    best[r].index = packet.slot[r];
+    *found |= 1u << r;
+  }
+  return true;
+}
+
+unsigned Accelerator::IntersectPacket(std::span<const Ray> rays, double t_min, double t_max,
+                                      Hit* hits, bool normal) const {
+  const std::size_t count = std::min<std::size_t>(rays.size(), kPacket);
+  unsigned result = 0;
+  if (shapes_ == nullptr) return result;
+  if (!packets_ || blocks_.empty() || count < 2) {
+    for (std::size_t r = 0; r < count; ++r)
+      result |= static_cast<unsigned>(Intersect(rays[r], t_min, t_max, &hits[r], normal)) << r;
+    return result;
+  }
+  double closest[kPacket];
+  Candidate best[kPacket];
+  unsigned found = 0;
+  for (std::size_t r = 0; r < count; ++r) {
+    closest[r] = t_max;
+    found |= static_cast<unsigned>(IntersectUnbounded(rays[r], t_min, &closest[r], &best[r])) << r;
+  }
+  const bool walked = PacketSpheres(rays.first(count), t_min, closest, best, &found);
+  for (std::size_t r = 0; r < count; ++r) {
+    const TraversalRay traversal = TraversalOf(rays[r]);
+    if (!walked && IntersectSpheres(rays[r], traversal, t_min, &closest[r], &best[r]))
+      found |= 1u << r;
+    if (IntersectOthers(rays[r], traversal, t_min, &closest[r], &best[r])) found |= 1u << r;
+    if ((found >> r & 1) == 0) continue;
+    Complete(best[r], rays[r], normal, &hits[r]);
+    result |= 1u << r;
+  }
+  return result;
 }
 
 bool Accelerator::Occluded(const Ray& ray, double t_min, double t_max) const {

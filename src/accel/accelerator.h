@@ -60,6 +60,16 @@ class Accelerator {
   // The closest hit with t in (t_min, t_max), or false. With normal false, a sphere hit's
   // normal is not computed (hit->normal is left as it was): for shading that does not use it.
   bool Intersect(const Ray& ray, double t_min, double t_max, Hit* hit, bool normal = true) const;
+  // Intersect for each of up to kPacket rays (more are an error): bit i of the result is
+  // Intersect(rays[i], t_min, t_max, &hits[i], normal), the same hits to the last bit. Where
+  // packets() and the rays share their float origin and the signs of their directions (a
+  // pinhole camera's primary rays), the sphere tree is walked once for the packet.
+  unsigned IntersectPacket(std::span<const Ray> rays, double t_min, double t_max, Hit* hits,
+                           bool normal = true) const;
+  static constexpr int kPacket = 8;
+  // Whether IntersectPacket walks packets: BuildOptions::packets, the AVX2 path (the
+  // processor has it and the options or LANCER_SIMD do not ask for SSE2), PacketsEnabled().
+  bool packets() const { return packets_; }
   // Whether any shape is hit with t in (t_min, t_max).
   bool Occluded(const Ray& ray, double t_min, double t_max) const;
 
@@ -88,10 +98,20 @@ class Accelerator {
   bool IntersectLeaf(shapes::ShapeRef ref, const Ray& ray, double t_min, double t_max,
                      Candidate* candidate) const;
   void Complete(const Candidate& candidate, const Ray& ray, bool normal, Hit* hit) const;
+  // The parts of Intersect, in its order; each lowers *closest and fills *best on a hit.
+  bool IntersectUnbounded(const Ray& ray, double t_min, double* closest, Candidate* best) const;
+  bool IntersectSpheres(const Ray& ray, const TraversalRay& traversal, double t_min,
+                        double* closest, Candidate* best) const;
+  bool IntersectOthers(const Ray& ray, const TraversalRay& traversal, double t_min, double* closest,
+                       Candidate* best) const;
+  // The sphere walk of a packet (packet_avx2.cpp); false when it cannot be one packet.
+  bool PacketSpheres(std::span<const Ray> rays, double t_min, double* closest, Candidate* best,
+                     unsigned* found) const;
 
   const shapes::ShapeSet* shapes_ = nullptr;
   const shapes::CsgParts* parts_ = nullptr;
   SimdPath simd_ = SimdPath::kSse2;
+  bool packets_ = false;
   LargeVector<Bvh4Node> sphere_nodes_;
   LargeVector<Bvh8Node> sphere_nodes8_;
   LargeVector<SphereBlock> blocks_;

@@ -46,6 +46,9 @@ struct BuildOptions {
   // DefaultSimd(), except that a sphere tree too small to fill 8-wide nodes is built 4 wide
   // unless LANCER_SIMD forces a path (Accelerator::SpherePath).
   std::optional<SimdPath> simd = std::nullopt;
+  // Whether Accelerator::IntersectPacket may walk the sphere tree with packets of rays (only
+  // on the AVX2 path, and unless LANCER_PACKETS=off); the answers are the same either way.
+  bool packets = true;
 };
 
 // A bounding volume hierarchy built with the binned surface area heuristic.

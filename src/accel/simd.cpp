@@ -31,6 +31,14 @@ SimdPath DefaultSimd() {
 
 bool SimdForced() { return Forced().has_value(); }
 
+bool PacketsEnabled() {
+  static const bool enabled = [] {
+    const char* value = std::getenv("LANCER_PACKETS");
+    return value == nullptr || std::string_view(value) != "off";
+  }();
+  return enabled;
+}
+
 const char* SimdName(SimdPath path) { return path == SimdPath::kAvx2 ? "avx2" : "sse2"; }
 
 std::optional<SimdPath> ParseSimd(std::string_view name) {

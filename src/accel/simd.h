@@ -23,6 +23,10 @@ SimdPath DefaultSimd();
 // Whether LANCER_SIMD names a path (then DefaultSimd() is that one, and nothing else chooses).
 bool SimdForced();
 
+// Whether packets of rays may be walked together (Accelerator::IntersectPacket): false when
+// LANCER_PACKETS=off (asked once per process), else true.
+bool PacketsEnabled();
+
 // "sse2", "avx2".
 const char* SimdName(SimdPath path);
 // The path of a name SimdName gives, or nothing.

@@ -51,6 +51,63 @@ std::uint8_t ToByte(double c) {
   return static_cast<std::uint8_t>(std::lround(255 * std::clamp(c, 0.0, 1.0)));
 }
 
+// What every tile of one render reads.
+struct FrameContext {
+  const Tracer& tracer;
+  const CameraFrame& camera;
+  const std::vector<double>& offsets;  // the sample positions inside a pixel
+  int width, height, samples, depth;
+  bool lens, srgb;
+  Vec3 background;
+};
+
+// Pixels x0 .. x1-1 of row j (at most one tile wide) into out (RGB). The samples of the row,
+// a pixel's in order and then the next pixel's, are traced in packets of consecutive samples
+// (Tracer::TracePacket); each pixel's colours are summed in sample order, as one by one.
+void RenderRow(const FrameContext& frame, int j, int x0, int x1, std::uint8_t* out,
+               std::uint64_t* rays) {
+  constexpr int kPacket = accel::Accelerator::kPacket;
+  Vec3 sums[kTileSize];
+  Ray packet[kPacket];
+  int pixel_of[kPacket];  // each pending sample's pixel, from x0
+  bool traced[kPacket];   // false: the camera sees no scene there (the background)
+  int pending = 0, packet_size = 0;
+  const auto flush = [&] {
+    Vec3 colours[kPacket];
+    if (packet_size > 0)
+      frame.tracer.TracePacket(std::span<const Ray>(packet, packet_size), frame.depth, rays,
+                               colours);
+    for (int e = 0, next = 0; e < pending; ++e)
+      sums[pixel_of[e]] += traced[e] ? colours[next++] : frame.background;
+    pending = packet_size = 0;
+  };
+  for (int i = x0; i < x1; ++i) {
+    sums[i - x0] = Vec3{};
+    for (int s = 0; s < frame.samples; ++s) {
+      const double u = frame.offsets[2 * s], v = frame.offsets[2 * s + 1];
+      double lens_u = 0.5, lens_v = 0.5;
+      if (frame.lens) {
+        lens_u = HashToUnit(i, j, s, 0);
+        lens_v = HashToUnit(i, j, s, 1);
+      }
+      traced[pending] = CameraRay(frame.camera, frame.width, frame.height, i + u, j + v, lens_u,
+                                  lens_v, &packet[packet_size]);
+      packet_size += traced[pending];
+      pixel_of[pending++] = i - x0;
+      if (pending == kPacket) flush();
+    }
+  }
+  flush();
+  for (int i = x0; i < x1; ++i) {
+    Vec3 sum = sums[i - x0] * (1.0 / frame.samples);
+    if (frame.srgb) sum = {EncodeSrgb(sum.x), EncodeSrgb(sum.y), EncodeSrgb(sum.z)};
+    std::uint8_t* pixel = &out[(i - x0) * 3];
+    pixel[0] = ToByte(sum.x);
+    pixel[1] = ToByte(sum.y);
+    pixel[2] = ToByte(sum.z);
+  }
+}
+
 }  // namespace
 
 FrameRenderer::FrameRenderer(const scene::Scene& scene, const RenderOptions& options)
@@ -87,6 +144,8 @@ std::uint64_t FrameRenderer::RenderRect(const PixelRect& rect, std::uint8_t* rgb
   std::vector<double> offsets(2 * static_cast<std::size_t>(samples));
   for (int s = 0; s < samples; ++s) SampleOffset(s, samples, &offsets[2 * s], &offsets[2 * s + 1]);
 
+  const FrameContext context{tracer,  frame, offsets, width, height,
+                             samples, depth, lens,    srgb,  scene_.background};
   RunOnThreads(std::min(options_.threads, tile_count), [&](int) {
     std::uint64_t rays = 0;
     for (;;) {
@@ -97,30 +156,9 @@ std::uint64_t FrameRenderer::RenderRect(const PixelRect& rect, std::uint8_t* rgb
       const int y0 = rect.y0 + tile / tiles_x * kTileSize;
       const int x1 = std::min(x0 + kTileSize, rect.x1), y1 = std::min(y0 + kTileSize, rect.y1);
       for (int j = y0; j < y1; ++j) {
-        for (int i = x0; i < x1; ++i) {
-          Vec3 sum;
-          for (int s = 0; s < samples; ++s) {
-            const double u = offsets[2 * s], v = offsets[2 * s + 1];
-            double lens_u = 0.5, lens_v = 0.5;
-            if (lens) {
-              lens_u = HashToUnit(i, j, s, 0);
-              lens_v = HashToUnit(i, j, s, 1);
-            }
-            Ray ray;
-            if (CameraRay(frame, width, height, i + u, j + v, lens_u, lens_v, &ray)) {
-              sum += tracer.Trace(ray, depth, &rays);
-            } else {
-              sum += scene_.background;
-            }
-          }
-          sum *= 1.0 / samples;
-          if (srgb) sum = {EncodeSrgb(sum.x), EncodeSrgb(sum.y), EncodeSrgb(sum.z)};
-          std::uint8_t* pixel =
-              &rgb[(static_cast<std::size_t>(j - rect.y0) * rect.width() + (i - rect.x0)) * 3];
-          pixel[0] = ToByte(sum.x);
-          pixel[1] = ToByte(sum.y);
-          pixel[2] = ToByte(sum.z);
-        }
+        RenderRow(context, j, x0, x1,
+                  &rgb[(static_cast<std::size_t>(j - rect.y0) * rect.width() + (x0 - rect.x0)) * 3],
+                  &rays);
       }
       reporter.TileDone();
     }

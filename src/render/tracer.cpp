@@ -48,6 +48,22 @@ Vec3 Tracer::Trace(const Ray& ray, int depth, std::uint64_t* rays, double weight
   ++*rays;
   accel::Hit hit;
   if (!accelerator_.Intersect(ray, 0, kNoHit, &hit, surface_needed_)) return scene_.background;
+  return Shade(ray, hit, depth, rays, weight);
+}
+
+void Tracer::TracePacket(std::span<const Ray> rays, int depth, std::uint64_t* rays_traced,
+                         Vec3* colours) const {
+  accel::Hit hits[accel::Accelerator::kPacket];
+  const unsigned found = accelerator_.IntersectPacket(rays, 0, kNoHit, hits, surface_needed_);
+  const std::size_t count = std::min<std::size_t>(rays.size(), accel::Accelerator::kPacket);
+  *rays_traced += count;
+  for (std::size_t i = 0; i < count; ++i)
+    colours[i] = (found >> i & 1) != 0 ? Shade(rays[i], hits[i], depth, rays_traced, 1.0)
+                                       : scene_.background;
+}
+
+Vec3 Tracer::Shade(const Ray& ray, const accel::Hit& hit, int depth, std::uint64_t* rays,
+                   double weight) const {
   const scene::Material& material = MaterialOf(hit);
   // Without lights, mirrors, glass or patterns a surface shows its ambient colour (what the
   // path below computes then), and its normal is not needed.

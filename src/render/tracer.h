@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "accel/accelerator.h"
@@ -31,12 +32,21 @@ class Tracer {
   // Adds the rays it traces to *rays.
   Vec3 Trace(const Ray& ray, int depth, std::uint64_t* rays, double weight = 1.0) const;
 
+  // Trace for each of up to accel::Accelerator::kPacket primary rays (weight 1), their
+  // closest hits found together (Accelerator::IntersectPacket): colours[i] is
+  // Trace(rays[i], depth, rays_traced), the same bytes.
+  void TracePacket(std::span<const Ray> rays, int depth, std::uint64_t* rays_traced,
+                   Vec3* colours) const;
+
   static constexpr double kBailout = 1.0 / 255;
 
   const accel::Accelerator& accelerator() const { return accelerator_; }
 
  private:
   const scene::Material& MaterialOf(const accel::Hit& hit) const;
+  // The colour of a ray's closest hit: everything Trace does after finding it.
+  Vec3 Shade(const Ray& ray, const accel::Hit& hit, int depth, std::uint64_t* rays,
+             double weight) const;
   // Everything but the seed's opaque, plain, directionally lit surface: patterns, point, spot
   // and area lights, transparency, refraction, Fresnel.
   Vec3 ShadeGeneral(const Ray& ray, const accel::Hit& hit, const scene::Material& material,
