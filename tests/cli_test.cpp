@@ -571,6 +571,52 @@ TEST_F(Cli, ImagesAreTheSameOnEverySimdPath) {
   }
 }
 
+// Primary rays are traced in packets of 8 where the AVX2 path runs (LANCER_PACKETS=off: one
+// by one): the images are the same bytes with packets, without them and on the SSE2 path (no
+// packets), for the seed's Annex A (a 4-wide tree), gallery scenes, and grids of spheres seen
+// ambient-only, lit over a floor, through a lens, through a fisheye and from inside a glass sphere.
+TEST_F(Cli, ImagesAreTheSameWithAndWithoutPackets) {
+  const std::string examples = std::string(LANCER_SOURCE_DIR) + "/examples/";
+  const std::string grid =
+      "for i = 0 to 7\n for j = 0 to 7\n  for k = 0 to 7\n"
+      "   put sphere center i - 3.5, j - 3.5, 10 + k radius 0.3 color 200, 100, 50 end\n"
+      "  end\n end\nend\n";
+  const std::string lit =
+      "put light rotation -0.6, 0, 0.4 intensity 0.8 end\n"
+      "put plane shift -4 reflect 0.3 end\n";
+  const std::string scenes[] = {
+      examples + "annex-a.scn",
+      examples + "sphereflake.scn",
+      examples + "chess.scn",
+      Write("ambient.scn", "ambient 0.5\ncamera angle 0.8 end\n" + grid),
+      Write("lit.scn", "camera angle 0.8 end\n" + lit + grid),
+      Write("lens.scn", "camera angle 0.8 aperture 0.4 distance 12 end\n" + lit + grid),
+      Write("fisheye.scn", "camera angle 4 end\n" + lit + grid),
+      Write("inside.scn",
+            "camera position 0, 0, 8 look_at 0.5, 0.3, 20 angle 1.2 end\n"
+            "put sphere center 0, 0, 8.5 radius 1 transparency 0.7 end\n" +
+                lit + grid)};
+  for (const std::string& scene : scenes) {
+    SCOPED_TRACE(scene);
+    std::string images[3];
+    int variant = 0;
+    for (const char* environment :
+         {"LANCER_PACKETS=on", "LANCER_PACKETS=off", "LANCER_SIMD=sse2"}) {
+      const std::string out = (dir_ / ("image" + std::to_string(variant) + ".png")).string();
+      Options options;
+      options.environment = {environment};
+      const Result run = Lancer({"render", scene, "-o", out, "--width", "160", "--height", "120",
+                                 "--spp", "4", "--quiet"},
+                                options);
+      ASSERT_EQ(run.exit_code, 0) << run.err;
+      images[variant++] = Read(out);
+    }
+    ASSERT_GT(images[0].size(), 1000u);
+    EXPECT_TRUE(images[0] == images[1]) << "the images with and without packets differ";
+    EXPECT_TRUE(images[0] == images[2]) << "the images with packets and on sse2 differ";
+  }
+}
+
 TEST_F(Cli, ImagesAreTheSameWhateverTheThreads) {
   const std::string one = (dir_ / "one.ppm").string(), three = (dir_ / "three.ppm").string();
   EXPECT_EQ(
