@@ -2,6 +2,7 @@
 // baseline) against the AVX2 8-wide ones, on the same shapes and rays.
 //
 //   build/release/bench/simd_bench --benchmark_filter=Primary
+//   build/release/bench/simd_bench --benchmark_filter=Packets   (single rays against packets)
 //
 // Args: shape count, path (0 = sse2, 1 = avx2). Primary: the 800x600 pixel-centre rays of an
 // 0.8 rad camera into a grid of spheres filling the view (embree_compare's scene), one thread;
@@ -12,6 +13,7 @@
 #include <cmath>
 #include <memory>
 #include <random>
+#include <span>
 #include <vector>
 
 #include "accel/accelerator.h"
@@ -116,6 +118,61 @@ void BM_RandomAny(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_RandomAny)->ArgsProduct({{1000, 1000000}, {0, 1}});
+
+// Primary rays in the renderer's order (each pixel's samples in turn, row by row) traced 8 at a
+// time, one by one (Intersect) or as one packet (IntersectPacket), on the AVX2 path: the ratio
+// of the two is what packets gain. Args: sphere count, samples per pixel (1: the 800x600
+// pixel centres, a packet is 8 pixels of a row; 16: the 4x4 samples of the central 200x150
+// pixels of 800x600, a packet is half a pixel's), mode (0 = one by one, 1 = packets).
+// items = rays.
+std::vector<Ray> SampleRays(int samples) {
+  scene::Camera camera;
+  camera.angle = 0.8;
+  const render::CameraFrame frame = render::MakeCameraFrame(camera, 800, 600);
+  const int x0 = samples == 1 ? 0 : 300, y0 = samples == 1 ? 0 : 225;
+  const int x1 = samples == 1 ? 800 : 500, y1 = samples == 1 ? 600 : 375;
+  std::vector<Ray> rays;
+  for (int j = y0; j < y1; ++j) {
+    for (int i = x0; i < x1; ++i) {
+      for (int s = 0; s < samples; ++s) {
+        double u, v;
+        render::SampleOffset(s, samples, &u, &v);
+        Ray ray;
+        render::CameraRay(frame, 800, 600, i + u, j + v, 0.5, 0.5, &ray);
+        rays.push_back(ray);
+      }
+    }
+  }
+  return rays;
+}
+
+void BM_Packets(benchmark::State& state) {
+  if (accel::DetectedSimd() != accel::SimdPath::kAvx2) {
+    state.SkipWithError("this processor has no AVX2");
+    return;
+  }
+  shapes::ShapeSet shape_set;
+  shape_set.spheres = SphereGrid(static_cast<int>(state.range(0)));
+  const accel::Accelerator accelerator(shape_set, {.threads = 2, .simd = accel::SimdPath::kAvx2});
+  const std::vector<Ray> rays = SampleRays(static_cast<int>(state.range(1)));
+  const bool packets = state.range(2) == 1;
+  constexpr std::size_t kPacket = accel::Accelerator::kPacket;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    accel::Hit hits[kPacket];
+    const std::span<const Ray> packet(&rays[i], kPacket);
+    if (packets) {
+      benchmark::DoNotOptimize(accelerator.IntersectPacket(packet, 0, kNoHit, hits));
+    } else {
+      for (std::size_t r = 0; r < kPacket; ++r)
+        benchmark::DoNotOptimize(accelerator.Intersect(packet[r], 0, kNoHit, &hits[r]));
+    }
+    i += kPacket;
+    if (i + kPacket > rays.size()) i = 0;
+  }
+  state.SetItemsProcessed(state.iterations() * kPacket);
+}
+BENCHMARK(BM_Packets)->ArgsProduct({{1000, 100000, 1000000}, {1, 16}, {0, 1}});
 
 // Args: icosphere frequency n (20 n^2 triangles), path.
 void BM_Mesh(benchmark::State& state) {
