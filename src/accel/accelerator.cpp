@@ -399,14 +399,18 @@ unsigned Accelerator::IntersectPacket(std::span<const Ray> rays, double t_min, d
   unsigned found = 0;
   for (std::size_t r = 0; r < count; ++r) {
     closest[r] = t_max;
-    found |= static_cast<unsigned>(IntersectUnbounded(rays[r], t_min, &closest[r], &best[r])) << r;
+    if (!unbounded_.empty() && IntersectUnbounded(rays[r], t_min, &closest[r], &best[r]))
+      found |= 1u << r;
   }
   const bool walked = PacketSpheres(rays.first(count), t_min, closest, best, &found);
+  const bool others = !triangles_.empty() || !generic_.empty();
   for (std::size_t r = 0; r < count; ++r) {
-    const TraversalRay traversal = TraversalOf(rays[r]);
-    if (!walked && IntersectSpheres(rays[r], traversal, t_min, &closest[r], &best[r]))
-      found |= 1u << r;
-    if (IntersectOthers(rays[r], traversal, t_min, &closest[r], &best[r])) found |= 1u << r;
+    if (!walked || others) {
+      const TraversalRay traversal = TraversalOf(rays[r]);
+      if (!walked && IntersectSpheres(rays[r], traversal, t_min, &closest[r], &best[r]))
+        found |= 1u << r;
+      if (IntersectOthers(rays[r], traversal, t_min, &closest[r], &best[r])) found |= 1u << r;
+    }
     if ((found >> r & 1) == 0) continue;
     Complete(best[r], rays[r], normal, &hits[r]);
     result |= 1u << r;
