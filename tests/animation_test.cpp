@@ -452,12 +452,12 @@ pid_t RankProcess(pid_t parent, int rank) {
 }
 
 TEST_F(Distributed, AKilledRankFailsTheJobWithoutPartialFilesAndResumeFinishesIt) {
-  // 64 samples: each frame lasts about 0.3 s (more under a sanitizer), so that the kill lands
-  // while frames are left even when the machine is busy (at 16, all six were sometimes done
-  // before this process saw the first one).
+  // 128 samples: each frame lasts about 0.3-0.5 s (more under a sanitizer), so that the kill
+  // lands while frames are left even when the machine is busy (at 16, all six were sometimes
+  // done before this process saw the first one; at 64 too once primary rays went in packets).
   const std::vector<std::string> animation = {
       "render", kAnimatedOrrery, "--frames", "6",         "--width", "240", "--height",
-      "180",    "--spp",         "64",       "--threads", "1",       "-o",  "out/f-%d.png"};
+      "180",    "--spp",         "128",      "--threads", "1",       "-o",  "out/f-%d.png"};
   // Once the first frame is written, rank 1 is killed as the out-of-memory killer would.
   bool killed = false;
   const Outcome run = MpiRun(2, animation, [&](pid_t mpirun) {
