@@ -19,7 +19,8 @@
 // file (FILE, default /tmp/lancer_icosphere_224.obj), read back by Lancer's OBJ reader
 // (tinyobjloader; timed against reading the file's bytes), put once as a mesh instance filling
 // the view, and traced with the same rays as an RTC_GEOMETRY_TYPE_TRIANGLE geometry of the same
-// float corners. Hits are cross-checked by distance.
+// float corners, Lancer's passes alternated with Embree's (the best of each). Hits are
+// cross-checked by distance.
 #include <embree3/rtcore.h>
 
 #include <algorithm>
@@ -101,6 +102,20 @@ double BestMrays(int threads, std::size_t ray_count, int passes, Trace&& trace) 
   double best = 1e30;
   for (int p = 0; p < passes; ++p) best = std::min(best, TimePass(threads, ray_count, trace));
   return ray_count / best / 1e6;
+}
+
+// BestMrays of two traces, their passes alternated (a, b, a, b, ...), so that both see the
+// same share of a busy machine's load; the best of each, in *a_mrays and *b_mrays.
+template <class TraceA, class TraceB>
+void BestMraysAlternated(int threads, std::size_t ray_count, int passes, TraceA&& a, TraceB&& b,
+                         double* a_mrays, double* b_mrays) {
+  double best_a = 1e30, best_b = 1e30;
+  for (int p = 0; p < passes; ++p) {
+    best_a = std::min(best_a, TimePass(threads, ray_count, a));
+    best_b = std::min(best_b, TimePass(threads, ray_count, b));
+  }
+  *a_mrays = ray_count / best_a / 1e6;
+  *b_mrays = ray_count / best_b / 1e6;
 }
 
 void CompareSpheres(const std::vector<Ray>& rays, int passes, int spp);
@@ -349,20 +364,22 @@ bool CompareMesh(const std::vector<Ray>& rays, int passes, const std::string& ob
       embree_build_seconds = std::min(embree_build_seconds, build.Seconds());
     }
     std::vector<float> lancer_t(rays.size()), embree_t(rays.size());
-    const double lancer_mrays =
-        BestMrays(threads, rays.size(), passes, [&](std::size_t first, std::size_t last) {
+    double lancer_mrays = 0, embree_mrays = 0;
+    BestMraysAlternated(
+        threads, rays.size(), passes,
+        [&](std::size_t first, std::size_t last) {
           for (std::size_t r = first; r < last; ++r) {
             lancer::accel::Hit hit;
             lancer_t[r] = accelerator->Intersect(rays[r], 0, lancer::kNoHit, &hit)
                               ? static_cast<float>(hit.t)
                               : std::numeric_limits<float>::infinity();
           }
-        });
-    const double embree_mrays =
-        BestMrays(threads, rays.size(), passes, [&](std::size_t first, std::size_t last) {
+        },
+        [&](std::size_t first, std::size_t last) {
           for (std::size_t r = first; r < last; ++r)
             embree_t[r] = EmbreeDistance(scene, rays[r], offset);
-        });
+        },
+        &lancer_mrays, &embree_mrays);
     std::size_t mismatches = 0;
     for (std::size_t r = 0; r < rays.size(); ++r)
       mismatches += !(lancer_t[r] == embree_t[r] ||

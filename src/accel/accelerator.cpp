@@ -192,6 +192,7 @@ std::size_t Accelerator::MemoryBytes() const {
   return bytes;
 }
 
+// Writes *candidate only on a hit (t in (t_min, t_max)).
 bool Accelerator::IntersectLeaf(shapes::ShapeRef ref, const Ray& ray, double t_min, double t_max,
                                 Candidate* candidate) const {
   return shapes::Visit(*shapes_, ref, [&](const auto& shape) {
@@ -275,10 +276,10 @@ bool Accelerator::IntersectUnbounded(const Ray& ray, double t_min, double* close
       }
       continue;
     }
-    Candidate candidate;
-    if (IntersectLeaf(ref, ray, t_min, *closest, &candidate) && candidate.t < *closest) {
-      *best = candidate;
-      *closest = candidate.t;
+    // IntersectLeaf writes only on a hit, which is closer: straight into best (a Candidate
+    // made and copied per shape was two memsets and a copy of ~100 bytes per ray).
+    if (IntersectLeaf(ref, ray, t_min, *closest, best)) {
+      *closest = best->t;
       found = true;
     }
   }
@@ -322,13 +323,10 @@ bool Accelerator::IntersectOthers(const Ray& ray, const TraversalRay& traversal,
     TraverseClosest(generic_bvh_.nodes.data(), traversal, RoundDown(t_min), Bound(closest),
                     [&](std::uint32_t first, std::uint32_t count, float bound) {
                       for (std::uint32_t i = first; i < first + count; ++i) {
-                        Candidate candidate;
-                        if (IntersectLeaf(generic_[i], ray, t_min, closest, &candidate) &&
-                            candidate.t < closest) {
-                          best = candidate;
-                          closest = candidate.t;
+                        if (IntersectLeaf(generic_[i], ray, t_min, closest, &best)) {
+                          closest = best.t;
                           found = true;
-                          bound = Bound(candidate.t);
+                          bound = Bound(best.t);
                         }
                       }
                       return bound;

@@ -11,9 +11,11 @@
 #include <span>
 #include <vector>
 
+#include "accel/rounding.h"
 #include "accel/simd.h"
 #include "base/huge_pages.h"
 #include "geometry/aabb.h"
+#include "geometry/ray.h"
 
 namespace lancer::accel {
 
@@ -49,6 +51,10 @@ struct BuildOptions {
   // Whether Accelerator::IntersectPacket may walk the sphere tree with packets of rays (only
   // on the AVX2 path, and unless LANCER_PACKETS=off); the answers are the same either way.
   bool packets = true;
+  // Triangles per leaf of a TriangleBvh's AVX2 tree: 8 (TriangleBlock8, tested 8 wide), or 4
+  // (TriangleBlock, tested 4 wide: the layout before the 8-wide leaves, kept so that
+  // benchmarks and tests can set the two side by side). The SSE2 tree always has 4.
+  int avx2_triangle_leaf = 8;
 };
 
 // A bounding volume hierarchy built with the binned surface area heuristic.
@@ -267,6 +273,50 @@ struct TraversalRay4 {
   }
 };
 
+// The float origins a triangle walk measures one axis's slab planes from, for a double origin
+// coordinate o: `near` at or beyond o along the ray (a near plane's distance never above the
+// double ray's), `far` at or before it, each one float further than rounding needs, so that a
+// ray running along a box's face with a zero direction component still meets the box. With the
+// float origin of TraversalRay, a box the double ray crosses within 1 ulp of its face could be
+// culled (rounding the origin moves the ray by more than the slab test's widening covers when
+// the direction is nearly parallel to the face): a crack between leaves.
+// Never subnormal (a subnormal operand slowed every slab test of a ray from an origin
+// coordinate 0 by a fifth): the smallest normal float, or 0, on the same side of o instead.
+inline void SlabOrigins(double o, bool negative, float* near, float* far) {
+  constexpr float kMin = std::numeric_limits<float>::min();
+  float up = RoundUp(o), down = RoundDown(o);
+  if (std::isfinite(up) && std::isfinite(down)) {
+    up = NextUp(up);
+    down = NextDown(down);
+  }
+  if (std::abs(up) < kMin) up = up > 0 ? kMin : 0;
+  if (std::abs(down) < kMin) down = down < 0 ? -kMin : 0;
+  *near = negative ? down : up;
+  *far = negative ? up : down;
+}
+
+// A ray for the triangle walks' 4-wide slab test: TraversalRay4's, each plane measured from its
+// SlabOrigins origin.
+struct SlabRay4 {
+  __m128 near_origin[3], far_origin[3];
+  __m128 inverse_direction[3];
+  int near_row[3];
+  int far_row[3];
+
+  SlabRay4(const TraversalRay& ray, const Ray& exact) {
+    for (int k = 0; k < 3; ++k) {
+      const bool negative = ray.near_offset[k] >= 16;
+      float near, far;
+      SlabOrigins(exact.origin[k], negative, &near, &far);
+      near_origin[k] = _mm_set1_ps(near);
+      far_origin[k] = _mm_set1_ps(far);
+      inverse_direction[k] = _mm_set1_ps(ray.inverse_direction[k]);
+      near_row[k] = (negative ? 3 : 0) + k;
+      far_row[k] = (negative ? 0 : 3) + k;
+    }
+  }
+};
+
 // The 4-wide NodeEntry: entry distances into the node's children (lanes whose bit is clear in
 // the returned mask are misses). The same float operations as NodeEntry, so it culls exactly
 // as the binary walk does.
@@ -287,6 +337,26 @@ inline int ChildEntries(const Bvh4Node& node, const TraversalRay4& ray, __m128 t
   return _mm_movemask_ps(_mm_cmple_ps(entry, exit)) & ((1 << node.count) - 1);
 }
 
+// The same for a SlabRay4.
+inline int ChildEntries(const Bvh4Node& node, const SlabRay4& ray, __m128 t_min, __m128 t_max,
+                        __m128* entries) {
+  constexpr float kWiden = kSlabWiden;
+  auto distance = [&](int row, __m128 origin, int k) {
+    return _mm_mul_ps(_mm_sub_ps(_mm_load_ps(node.bounds[row]), origin), ray.inverse_direction[k]);
+  };
+  const __m128 x0 = distance(ray.near_row[0], ray.near_origin[0], 0);
+  const __m128 x1 = distance(ray.far_row[0], ray.far_origin[0], 0);
+  const __m128 y0 = distance(ray.near_row[1], ray.near_origin[1], 1);
+  const __m128 y1 = distance(ray.far_row[1], ray.far_origin[1], 1);
+  const __m128 z0 = distance(ray.near_row[2], ray.near_origin[2], 2);
+  const __m128 z1 = distance(ray.far_row[2], ray.far_origin[2], 2);
+  const __m128 entry = _mm_max_ps(_mm_max_ps(x0, y0), _mm_max_ps(z0, t_min));
+  const __m128 exit =
+      _mm_mul_ps(_mm_min_ps(_mm_min_ps(x1, y1), _mm_min_ps(z1, t_max)), _mm_set1_ps(kWiden));
+  *entries = entry;
+  return _mm_movemask_ps(_mm_cmple_ps(entry, exit)) & ((1 << node.count) - 1);
+}
+
 // Starts fetching a child that waits on a traversal stack (both cache lines of a node).
 inline void PrefetchChild(const Bvh4Node* nodes, std::uint32_t child) {
   if ((child & kBvh4Leaf) == 0) {
@@ -297,8 +367,9 @@ inline void PrefetchChild(const Bvh4Node* nodes, std::uint32_t child) {
 
 // Closest-hit traversal of a 4-wide BVH, children visited nearest first. leaf(index, t_max)
 // tests the leaf and returns the new (smaller or equal) float bound on the closest hit.
-template <class Leaf>
-void TraverseClosest4(const Bvh4Node* nodes, const TraversalRay4& ray, float t_min, float t_max,
+// Ray4: TraversalRay4, or SlabRay4 (the triangle walks).
+template <class Leaf, class Ray4>
+void TraverseClosest4(const Bvh4Node* nodes, const Ray4& ray, float t_min, float t_max,
                       Leaf&& leaf) {
   struct Entry {
     std::uint32_t child;
@@ -376,9 +447,8 @@ void TraverseClosest4(const Bvh4Node* nodes, const TraversalRay4& ray, float t_m
 // Any-hit traversal of a 4-wide BVH: stops as soon as leaf(index) returns true; returns
 // whether it did. Children go in slot order, last first: finding the nearest one cost more
 // than it saved on the benchmark scenes.
-template <class Leaf>
-bool TraverseAny4(const Bvh4Node* nodes, const TraversalRay4& ray, float t_min, float t_max,
-                  Leaf&& leaf) {
+template <class Leaf, class Ray4>
+bool TraverseAny4(const Bvh4Node* nodes, const Ray4& ray, float t_min, float t_max, Leaf&& leaf) {
   std::uint32_t stack[3 * kMaxDepth + 1];
   int size = 0;
   const __m128 t_min4 = _mm_set1_ps(t_min), t_max4 = _mm_set1_ps(t_max);

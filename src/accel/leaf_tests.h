@@ -239,8 +239,9 @@ struct TriangleRay {
   return _mm_movemask_ps(mask);
 }
 
-// The double test of one lane, on the float corners.
-inline double TriangleLaneHit(const TriangleBlock& block, int lane, const Ray& ray, double t_min,
+// The double test of one lane, on the float corners (of a TriangleBlock or TriangleBlock8).
+template <class Block>
+inline double TriangleLaneHit(const Block& block, int lane, const Ray& ray, double t_min,
                               double t_max, double* u, double* v) {
   const auto corner = [&](int k) {
     return Vec3{block.corner[k][0][lane], block.corner[k][1][lane], block.corner[k][2][lane]};

@@ -18,6 +18,13 @@ struct alignas(64) TriangleBlock {
   std::uint32_t id[4];
 };
 
+// The same for the leaves of the AVX2 trees: up to 8 triangles, tested 8 wide (five cache
+// lines, one leaf test where the 4-wide layout needs two).
+struct alignas(64) TriangleBlock8 {
+  float corner[3][3][8];
+  std::uint32_t id[8];
+};
+
 // Where a ray meets a triangle set: the triangle's id, the barycentric weights (u of the
 // second corner, v of the third) and the geometric normal (b - a) x (c - a) of the float
 // corners, not normalised: taken from the leaf just tested, so that a flat hit needs no
@@ -29,10 +36,12 @@ struct TriangleHit {
   Vec3 normal;
 };
 
-// A 4-wide BVH over triangles stored in float (a bottom-level tree: a mesh's, or the scene's
-// loose triangles). Each 4-triangle leaf is tested with SSE in float on triangles widened by
-// 1e-4 of their size; the candidates are decided in double on the same float corners, so hit
-// points are as exact as for the other shapes and neighbours sharing corners leave no cracks.
+// A BVH over triangles stored in float (a bottom-level tree: a mesh's, or the scene's loose
+// triangles): 4 wide with 4-triangle leaves (TriangleBlock) on the SSE2 path, 8 wide with
+// 8-triangle leaves (TriangleBlock8) on the AVX2 one. Each leaf is tested in float, all its
+// lanes at once, on triangles widened by 1e-4 of their size; the candidates are decided in
+// double on the same float corners, so hit points are as exact as for the other shapes,
+// neighbours sharing corners leave no cracks, and both paths give the same answers.
 class TriangleBvh {
  public:
   TriangleBvh() = default;
@@ -44,14 +53,22 @@ class TriangleBvh {
   bool Intersect(const Ray& ray, double t_min, double t_max, TriangleHit* hit) const;
   // Whether any triangle is hit with t in (t_min, t_max).
   bool Occluded(const Ray& ray, double t_min, double t_max) const;
-  bool empty() const { return blocks_.empty(); }
+  bool empty() const { return blocks_.empty() && blocks8_.empty(); }
+  SimdPath simd() const { return simd_; }
+  // Triangles per leaf: 8 (TriangleBlock8) or 4 (TriangleBlock); 0 when empty.
+  int leaf_width() const { return !blocks8_.empty() ? 8 : !blocks_.empty() ? 4 : 0; }
   std::size_t MemoryBytes() const;
 
  private:
-  SimdPath simd_ = SimdPath::kSse2;  // kAvx2: nodes8_ is the tree, else nodes_
+  bool IntersectEight(const Ray& ray, double t_min, double t_max, TriangleHit* hit) const;
+
+  // kAvx2: nodes8_ is the tree, else nodes_; its leaves are blocks8_ (8 wide, AVX2 only) or
+  // blocks_ (4 wide), the other one is empty.
+  SimdPath simd_ = SimdPath::kSse2;
   LargeVector<Bvh4Node> nodes_;
   LargeVector<Bvh8Node> nodes8_;
   LargeVector<TriangleBlock> blocks_;
+  LargeVector<TriangleBlock8> blocks8_;
 };
 
 }  // namespace lancer::accel

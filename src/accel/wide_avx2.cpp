@@ -15,6 +15,8 @@
 
 #include "accel/bvh.h"
 #include "accel/leaf_tests.h"
+#include "accel/rounding.h"
+#include "accel/triangles.h"
 
 // GCC's pragma; clang (the fuzz build) spells it as an attribute applied to each function.
 #if defined(__clang__)
@@ -64,6 +66,51 @@ struct TraversalRay8 {
   return _mm256_movemask_ps(_mm256_cmp_ps(entry, exit, _CMP_LE_OS)) & ((1 << node.count) - 1);
 }
 
+// SlabRay4 (bvh.h) for eight lanes: the triangle walks' ray.
+struct SlabRay8 {
+  __m256 near_origin[3], far_origin[3];
+  __m256 inverse_direction[3];
+  int near_row[3];
+  int far_row[3];
+
+  explicit SlabRay8(const Ray& exact) {
+    const double origin[3] = {exact.origin.x, exact.origin.y, exact.origin.z};
+    const double direction[3] = {exact.direction.x, exact.direction.y, exact.direction.z};
+    const TraversalRay ray(origin, direction);
+    for (int k = 0; k < 3; ++k) {
+      const bool negative = ray.near_offset[k] >= 16;
+      float near, far;
+      SlabOrigins(origin[k], negative, &near, &far);
+      near_origin[k] = _mm256_set1_ps(near);
+      far_origin[k] = _mm256_set1_ps(far);
+      inverse_direction[k] = _mm256_set1_ps(ray.inverse_direction[k]);
+      near_row[k] = (negative ? 3 : 0) + k;
+      far_row[k] = (negative ? 0 : 3) + k;
+    }
+  }
+};
+
+// ChildEntries8 for a SlabRay8.
+[[gnu::always_inline]] inline int ChildEntries8(const Bvh8Node& node, const SlabRay8& ray,
+                                                __m256 t_min, __m256 t_max, __m256* entries) {
+  constexpr float kWiden = kSlabWiden;
+  auto distance = [&](int row, __m256 origin, int k) {
+    return _mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(node.bounds[row]), origin),
+                         ray.inverse_direction[k]);
+  };
+  const __m256 x0 = distance(ray.near_row[0], ray.near_origin[0], 0);
+  const __m256 x1 = distance(ray.far_row[0], ray.far_origin[0], 0);
+  const __m256 y0 = distance(ray.near_row[1], ray.near_origin[1], 1);
+  const __m256 y1 = distance(ray.far_row[1], ray.far_origin[1], 1);
+  const __m256 z0 = distance(ray.near_row[2], ray.near_origin[2], 2);
+  const __m256 z1 = distance(ray.far_row[2], ray.far_origin[2], 2);
+  const __m256 entry = _mm256_max_ps(_mm256_max_ps(x0, y0), _mm256_max_ps(z0, t_min));
+  const __m256 exit = _mm256_mul_ps(_mm256_min_ps(_mm256_min_ps(x1, y1), _mm256_min_ps(z1, t_max)),
+                                    _mm256_set1_ps(kWiden));
+  *entries = entry;
+  return _mm256_movemask_ps(_mm256_cmp_ps(entry, exit, _CMP_LE_OS)) & ((1 << node.count) - 1);
+}
+
 // Starts fetching a child that waits on the stack (its four cache lines).
 [[gnu::always_inline]] inline void Prefetch(const Bvh8Node* nodes, std::uint32_t child) {
   if ((child & kBvh4Leaf) == 0) {
@@ -73,8 +120,9 @@ struct TraversalRay8 {
 }
 
 // TraverseClosest4 (bvh.h) for eight children: nearest first, the others on the stack.
-template <class Leaf>
-void TraverseClosest8(const Bvh8Node* nodes, const TraversalRay8& ray, float t_min, float t_max,
+// Ray8: TraversalRay8, or SlabRay8 (the triangle walks).
+template <class Leaf, class Ray8>
+void TraverseClosest8(const Bvh8Node* nodes, const Ray8& ray, float t_min, float t_max,
                       Leaf& leaf) {
   struct Entry {
     std::uint32_t child;
@@ -146,8 +194,8 @@ void TraverseClosest8(const Bvh8Node* nodes, const TraversalRay8& ray, float t_m
 }
 
 // TraverseAny4 (bvh.h) for eight children.
-template <class Leaf>
-bool TraverseAny8(const Bvh8Node* nodes, const TraversalRay8& ray, float t_min, float t_max,
+template <class Leaf, class Ray8>
+bool TraverseAny8(const Bvh8Node* nodes, const Ray8& ray, float t_min, float t_max,
                   const Leaf& leaf) {
   std::uint32_t stack[7 * kMaxDepth + 1];
   int size = 0;
@@ -183,24 +231,160 @@ bool TraverseAny8(const Bvh8Node* nodes, const TraversalRay8& ray, float t_min, 
 }
 
 // The leaf test is copied in and out, so that its state lives in registers during the walk.
-template <class Leaf>
-void ClosestWith(const Bvh8Node* nodes, const TraversalRay& ray, float t_min, float t_max,
-                 Leaf& leaf) {
+template <class Leaf, class Ray8>
+void ClosestWith(const Bvh8Node* nodes, const Ray8& ray, float t_min, float t_max, Leaf& leaf) {
   Leaf local = leaf;
-  TraverseClosest8(nodes, TraversalRay8(ray), t_min, t_max, local);
+  TraverseClosest8(nodes, ray, t_min, t_max, local);
   leaf = local;
 }
+
+// leaf::TriangleRay for eight lanes.
+struct TriangleRay8 {
+  __m256 o[3], d[3];
+  explicit TriangleRay8(const Ray& ray) {
+    for (int k = 0; k < 3; ++k) {
+      o[k] = _mm256_set1_ps(static_cast<float>(ray.origin[k]));
+      d[k] = _mm256_set1_ps(static_cast<float>(ray.direction[k]));
+    }
+  }
+};
+
+inline __m256 Abs8(__m256 v) { return _mm256_andnot_ps(_mm256_set1_ps(-0.0f), v); }
+
+// leaf::TriangleCandidates for the eight lanes of a TriangleBlock8: the same float operations
+// lane by lane (no multiply-add), so the same lanes pass.
+[[gnu::always_inline]] inline int TriangleCandidates8(const TriangleBlock8& block,
+                                                      const TriangleRay8& ray, float t_min,
+                                                      float t_max) {
+  __m256 a[3], e1[3], e2[3];
+  for (int k = 0; k < 3; ++k) {
+    a[k] = _mm256_load_ps(block.corner[0][k]);
+    e1[k] = _mm256_sub_ps(_mm256_load_ps(block.corner[1][k]), a[k]);
+    e2[k] = _mm256_sub_ps(_mm256_load_ps(block.corner[2][k]), a[k]);
+  }
+  // Capturing lambdas: a captureless one's function-pointer thunk is compiled without AVX.
+  const auto cross = [&](const __m256* x, const __m256* y, int i, int j) {
+    return _mm256_sub_ps(_mm256_mul_ps(x[i], y[j]), _mm256_mul_ps(x[j], y[i]));
+  };
+  const auto dot = [&](const __m256* x, const __m256* y) {
+    return _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(x[0], y[0]), _mm256_mul_ps(x[1], y[1])),
+                         _mm256_mul_ps(x[2], y[2]));
+  };
+  const auto ge = [&](__m256 x, __m256 y) { return _mm256_cmp_ps(x, y, _CMP_GE_OS); };
+  const auto le = [&](__m256 x, __m256 y) { return _mm256_cmp_ps(x, y, _CMP_LE_OS); };
+  const __m256 p[3] = {cross(ray.d, e2, 1, 2), cross(ray.d, e2, 2, 0), cross(ray.d, e2, 0, 1)};
+  const __m256 det = dot(e1, p);
+  const __m256 s[3] = {_mm256_sub_ps(ray.o[0], a[0]), _mm256_sub_ps(ray.o[1], a[1]),
+                       _mm256_sub_ps(ray.o[2], a[2])};
+  const __m256 sign = _mm256_and_ps(det, _mm256_set1_ps(-0.0f));
+  const __m256 abs_det = Abs8(det);
+  const __m256 u = _mm256_xor_ps(dot(s, p), sign);
+  const __m256 q[3] = {cross(s, e1, 1, 2), cross(s, e1, 2, 0), cross(s, e1, 0, 1)};
+  const __m256 v = _mm256_xor_ps(dot(ray.d, q), sign);
+  const __m256 margin = _mm256_mul_ps(abs_det, _mm256_set1_ps(1e-4f));
+  const __m256 minus_margin = _mm256_sub_ps(_mm256_setzero_ps(), margin);
+  __m256 mask = _mm256_and_ps(ge(u, minus_margin), ge(v, minus_margin));
+  mask = _mm256_and_ps(mask, le(_mm256_add_ps(u, v), _mm256_add_ps(abs_det, margin)));
+  if (_mm256_movemask_ps(mask) == 0) return 0;
+  const __m256 t = _mm256_xor_ps(dot(e2, q), sign);
+  const __m256 t_slack = _mm256_mul_ps(Abs8(t), _mm256_set1_ps(1e-4f));
+  mask = _mm256_and_ps(
+      mask, ge(_mm256_add_ps(t, t_slack), _mm256_mul_ps(_mm256_set1_ps(t_min), abs_det)));
+  mask = _mm256_and_ps(
+      mask, le(_mm256_sub_ps(t, t_slack), _mm256_mul_ps(_mm256_set1_ps(t_max), abs_det)));
+  mask = _mm256_and_ps(mask, _mm256_cmp_ps(abs_det, _mm256_setzero_ps(), _CMP_GT_OS));
+  return _mm256_movemask_ps(mask);
+}
+
+// leaf::TriangleClosest on 8-triangle leaves: the same decisions, the same tie rule.
+struct TriangleClosest8 {
+  const TriangleBlock8* blocks;
+  const Ray* ray;
+  TriangleRay8 block_ray;
+  double t_min;
+  float t_min_float;
+  double closest;
+  std::uint32_t slot = 0;
+  double u = 0, v = 0;
+  bool found = false;
+
+  TriangleClosest8(const TriangleBlock8* blocks_, const Ray& ray_, double t_min_, double t_max)
+      : blocks(blocks_),
+        ray(&ray_),
+        block_ray(ray_),
+        t_min(t_min_),
+        t_min_float(RoundDown(t_min_)),
+        closest(t_max) {}
+
+  // Not culled by the bound in float, as on the SSE2 path (leaf::TriangleClosest).
+  [[gnu::always_inline]] float operator()(std::uint32_t block_index, float bound) {
+    const TriangleBlock8& block = blocks[block_index];
+    int lanes =
+        TriangleCandidates8(block, block_ray, t_min_float, std::numeric_limits<float>::infinity());
+    while (lanes != 0) {
+      const int lane = __builtin_ctz(lanes);
+      lanes &= lanes - 1;
+      double lane_u = 0, lane_v = 0;
+      const double limit = found ? leaf::Above(closest) : closest;
+      const double t = leaf::TriangleLaneHit(block, lane, *ray, t_min, limit, &lane_u, &lane_v);
+      if (t < closest ||
+          (found && t == closest && block.id[lane] < blocks[slot / 8].id[slot % 8])) {
+        closest = t;
+        slot = block_index * 8 + lane;
+        u = lane_u;
+        v = lane_v;
+        found = true;
+        bound = Bound(t);
+      }
+    }
+    return bound;
+  }
+};
+
+// leaf::TriangleAny on 8-triangle leaves.
+struct TriangleAny8 {
+  const TriangleBlock8* blocks;
+  const Ray* ray;
+  TriangleRay8 block_ray;
+  double t_min, t_max;
+  float t_min_float, t_max_float;
+  mutable std::uint32_t hit_block = 0;
+
+  TriangleAny8(const TriangleBlock8* blocks_, const Ray& ray_, double t_min_, double t_max_)
+      : blocks(blocks_),
+        ray(&ray_),
+        block_ray(ray_),
+        t_min(t_min_),
+        t_max(t_max_),
+        t_min_float(RoundDown(t_min_)),
+        t_max_float(Bound(t_max_)) {}
+
+  [[gnu::always_inline]] bool operator()(std::uint32_t block_index) const {
+    const TriangleBlock8& block = blocks[block_index];
+    int lanes = TriangleCandidates8(block, block_ray, t_min_float, t_max_float);
+    while (lanes != 0) {
+      const int lane = __builtin_ctz(lanes);
+      lanes &= lanes - 1;
+      double u = 0, v = 0;
+      if (leaf::TriangleLaneHit(block, lane, *ray, t_min, t_max, &u, &v) != kNoHit) {
+        hit_block = block_index;
+        return true;
+      }
+    }
+    return false;
+  }
+};
 
 }  // namespace
 
 void Closest(const Bvh8Node* nodes, const TraversalRay& ray, float t_min, float t_max,
              leaf::SphereClosest& leaf) {
-  ClosestWith(nodes, ray, t_min, t_max, leaf);
+  ClosestWith(nodes, TraversalRay8(ray), t_min, t_max, leaf);
 }
 
-void Closest(const Bvh8Node* nodes, const TraversalRay& ray, float t_min, float t_max,
+void Closest(const Bvh8Node* nodes, const Ray& ray, float t_min, float t_max,
              leaf::TriangleClosest& leaf) {
-  ClosestWith(nodes, ray, t_min, t_max, leaf);
+  ClosestWith(nodes, SlabRay8(ray), t_min, t_max, leaf);
 }
 
 bool Any(const Bvh8Node* nodes, const TraversalRay& ray, float t_min, float t_max,
@@ -208,9 +392,27 @@ bool Any(const Bvh8Node* nodes, const TraversalRay& ray, float t_min, float t_ma
   return TraverseAny8(nodes, TraversalRay8(ray), t_min, t_max, leaf);
 }
 
-bool Any(const Bvh8Node* nodes, const TraversalRay& ray, float t_min, float t_max,
+bool Any(const Bvh8Node* nodes, const Ray& ray, float t_min, float t_max,
          const leaf::TriangleAny& leaf) {
-  return TraverseAny8(nodes, TraversalRay8(ray), t_min, t_max, leaf);
+  return TraverseAny8(nodes, SlabRay8(ray), t_min, t_max, leaf);
+}
+
+bool ClosestTriangle(const Bvh8Node* nodes, const TriangleBlock8* blocks, const Ray& ray,
+                     double t_min, double t_max, TriangleSlotHit* hit) {
+  TriangleClosest8 leaf(blocks, ray, t_min, t_max);
+  TraverseClosest8(nodes, SlabRay8(ray), leaf.t_min_float, Bound(t_max), leaf);
+  if (!leaf.found) return false;
+  *hit = {leaf.closest, leaf.slot, leaf.u, leaf.v};
+  return true;
+}
+
+bool AnyTriangle(const Bvh8Node* nodes, const TriangleBlock8* blocks, const Ray& ray, double t_min,
+                 double t_max, std::uint32_t* block) {
+  const TriangleAny8 leaf(blocks, ray, t_min, t_max);
+  if (*block != kNoBlock && leaf(*block)) return true;
+  if (!TraverseAny8(nodes, SlabRay8(ray), leaf.t_min_float, leaf.t_max_float, leaf)) return false;
+  *block = leaf.hit_block;
+  return true;
 }
 
 }  // namespace lancer::accel::avx2
