@@ -7,9 +7,14 @@
 // Args: shape count, path (0 = sse2, 1 = avx2). Primary: the 800x600 pixel-centre rays of an
 // 0.8 rad camera into a grid of spheres filling the view (embree_compare's scene), one thread;
 // Random: rays from the origin through a cloud of random spheres (render_bench's); Mesh: the
-// primary rays through a geodesic sphere of 20 n^2 triangles filling the view.
+// primary rays through a geodesic sphere of 20 n^2 triangles filling the view. MeshLeaves: the
+// AVX2 mesh walk's leaf layouts side by side (after / before).
+//
+//   build/release/bench/simd_bench --benchmark_filter=MeshLeaves
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <memory>
 #include <random>
@@ -190,6 +195,57 @@ void BM_Mesh(benchmark::State& state) {
   TraceAll(state, accelerator, PrimaryRays(800, 600));
 }
 BENCHMARK(BM_Mesh)->ArgsProduct({{71, 224}, {0, 1}})->Unit(benchmark::kNanosecond);
+
+// The AVX2 mesh walk with 8-triangle leaves (after) against the same tree with 4-triangle
+// leaves (before: the layout until 8-wide leaves), in the same run: each iteration traces the
+// next 1024 primary rays through both, alternating which goes first, each timed on its own.
+// Counters: Mrays/s of each, and after / before. Arg: icosphere frequency n.
+void BM_MeshLeaves(benchmark::State& state) {
+  if (accel::DetectedSimd() != accel::SimdPath::kAvx2) {
+    state.SkipWithError("this processor has no AVX2");
+    return;
+  }
+  const bench::Icosphere ico = bench::MakeIcosphere(static_cast<int>(state.range(0)));
+  auto mesh = std::make_shared<shapes::Mesh>();
+  mesh->positions = ico.positions;
+  mesh->indices = ico.indices;
+  shapes::Finish(*mesh);
+  shapes::ShapeSet shape_set;
+  shape_set.instances.push_back({0, Similarity::Translation({0, 0, 2.2}), false, 0});
+  const std::vector<std::shared_ptr<const shapes::Mesh>> meshes = {mesh};
+  const accel::BuildOptions four{
+      .threads = 2, .simd = accel::SimdPath::kAvx2, .avx2_triangle_leaf = 4};
+  const accel::BuildOptions eight{.threads = 2, .simd = accel::SimdPath::kAvx2};
+  const accel::Accelerator before(shape_set, shapes::CsgParts{}, meshes, four);
+  const accel::Accelerator after(shape_set, shapes::CsgParts{}, meshes, eight);
+  const std::vector<Ray> rays = PrimaryRays(800, 600);
+  constexpr std::size_t kChunk = 1024;
+  double seconds[2] = {0, 0};
+  std::size_t first = 0, traced = 0;
+  bool swap = false;
+  for (auto _ : state) {
+    const std::size_t last = std::min(first + kChunk, rays.size());
+    for (int k = 0; k < 2; ++k) {
+      const int which = (k == 1) != swap;  // 0: before, 1: after
+      const accel::Accelerator& accelerator = which == 0 ? before : after;
+      const auto start = std::chrono::steady_clock::now();
+      for (std::size_t r = first; r < last; ++r) {
+        accel::Hit hit;
+        benchmark::DoNotOptimize(accelerator.Intersect(rays[r], 0, kNoHit, &hit));
+      }
+      seconds[which] +=
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    }
+    traced += last - first;
+    first = last == rays.size() ? 0 : last;
+    swap = !swap;
+  }
+  state.counters["before_Mrays"] = traced / seconds[0] / 1e6;
+  state.counters["after_Mrays"] = traced / seconds[1] / 1e6;
+  state.counters["after/before"] = seconds[0] / seconds[1];
+  state.SetItemsProcessed(2 * traced);
+}
+BENCHMARK(BM_MeshLeaves)->Arg(224)->Unit(benchmark::kMicrosecond)->MinTime(5);
 
 }  // namespace
 
