@@ -210,8 +210,11 @@ say "$(printf 'peak RSS, 10^4 instances: %.1f MiB; bound 2 x one copy (%.1f MiB)
 
 say ""
 if [ -x "$BENCH/embree_compare" ]; then
-  say "## embree_compare (primary rays, closest hit)"
+  say "## embree_compare (primary rays, closest hit; the whole path at 16 spp)"
   "$BENCH/embree_compare" 2>&1 | tee -a "$WORK/bench.log"
+  say ""
+  say "## embree_compare --spp 1 (the whole path on exactly Embree's rays: one per pixel centre)"
+  "$BENCH/embree_compare" --spheres-only --spp 1 2>&1 | tee -a "$WORK/bench.log"
 else
   say "embree_compare is not built (Embree 3 not found: install libembree-dev)"
 fi

@@ -13,7 +13,9 @@
 // material, no light, so every ray is a primary ray) rendered by lancer::render::Render, what
 // `lancer render` runs: camera rays, traversal, shading, samples, film, tiles on the threads;
 // 800x600 at --spp S samples per pixel (16; --quick: 4), rays / render seconds, best of the
-// passes, against Embree's rtcIntersect1 on the pixel-centre rays above.
+// passes, against Embree's rtcIntersect1 on the pixel-centre rays above. With --spp 1 the whole
+// path's camera rays are exactly those rays (one sample per pixel is at its centre); with more
+// samples they are more coherent than Embree's, which the renderer's ray packets use.
 //
 // Then the mesh (CompareMesh): a geodesic sphere of 1,003,520 triangles is written as an OBJ
 // file (FILE, default /tmp/lancer_icosphere_224.obj), read back by Lancer's OBJ reader
