@@ -224,6 +224,18 @@ bool Accelerator::IntersectLeaf(shapes::ShapeRef ref, const Ray& ray, double t_m
   });
 }
 
+bool Accelerator::OccludedLeaf(shapes::ShapeRef ref, const Ray& ray, double t_min,
+                               double t_max) const {
+  if (ref.kind == ShapeKind::kInstance) {
+    const shapes::Instance& instance = shapes_->instances[ref.index];
+    const Ray local{instance.to_world.InversePoint(ray.origin),
+                    instance.to_world.InverseVector(ray.direction)};
+    return mesh_trees_[instance.mesh].Occluded(local, t_min, t_max);
+  }
+  Candidate candidate;
+  return IntersectLeaf(ref, ray, t_min, t_max, &candidate);
+}
+
 void Accelerator::Complete(const Candidate& c, const Ray& ray, bool normal, Hit* hit) const {
   hit->t = c.t;
   hit->kind = c.kind;
@@ -423,8 +435,7 @@ bool Accelerator::Occluded(const Ray& ray, double t_min, double t_max) const {
       if (shapes::Intersect(shapes_->planes[ref.index], ray, t_min, t_max) != kNoHit) return true;
       continue;
     }
-    Candidate candidate;
-    if (IntersectLeaf(ref, ray, t_min, t_max, &candidate)) return true;
+    if (OccludedLeaf(ref, ray, t_min, t_max)) return true;
   }
   const double origin[3] = {ray.origin.x, ray.origin.y, ray.origin.z};
   const double direction[3] = {ray.direction.x, ray.direction.y, ray.direction.z};
@@ -446,10 +457,8 @@ bool Accelerator::Occluded(const Ray& ray, double t_min, double t_max) const {
   return !generic_.empty() &&
          TraverseAny(generic_bvh_.nodes.data(), traversal, t_min_float, t_max_float,
                      [&](std::uint32_t first, std::uint32_t count) {
-                       for (std::uint32_t i = first; i < first + count; ++i) {
-                         Candidate candidate;
-                         if (IntersectLeaf(generic_[i], ray, t_min, t_max, &candidate)) return true;
-                       }
+                       for (std::uint32_t i = first; i < first + count; ++i)
+                         if (OccludedLeaf(generic_[i], ray, t_min, t_max)) return true;
                        return false;
                      });
 }

@@ -97,6 +97,9 @@ class Accelerator {
   void BuildGeneric(const BuildOptions& options);
   bool IntersectLeaf(shapes::ShapeRef ref, const Ray& ray, double t_min, double t_max,
                      Candidate* candidate) const;
+  // Whether the shape is hit with t in (t_min, t_max): a mesh instance by its tree's any-hit
+  // walk, which stops at the first triangle, every other shape as IntersectLeaf.
+  bool OccludedLeaf(shapes::ShapeRef ref, const Ray& ray, double t_min, double t_max) const;
   void Complete(const Candidate& candidate, const Ray& ray, bool normal, Hit* hit) const;
   // The parts of Intersect, in its order; each lowers *closest and fills *best on a hit.
   bool IntersectUnbounded(const Ray& ray, double t_min, double* closest, Candidate* best) const;

@@ -160,6 +160,10 @@ TEST(Accelerator, MixedShapesAgreeWithBruteForce) {
         ASSERT_EQ(found, expected.t != kNoHit) << "ray " << r;
         EXPECT_EQ(accelerator.Occluded(ray, 0, kNoHit), found) << "ray " << r;
         if (!found) continue;
+        // A shadow ray's bound: nothing lies before the closest hit, which itself lies
+        // before a bound just past it (any kind, meshes by their any-hit walk).
+        EXPECT_FALSE(accelerator.Occluded(ray, 0, expected.t)) << "ray " << r;
+        EXPECT_TRUE(accelerator.Occluded(ray, 0, expected.t * (1 + 1e-9))) << "ray " << r;
         EXPECT_EQ(hit.t, expected.t) << "ray " << r;
         EXPECT_EQ(hit.kind, expected.kind) << "ray " << r;
         EXPECT_EQ(hit.index, expected.index) << "ray " << r;
