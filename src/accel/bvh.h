@@ -109,6 +109,33 @@ inline constexpr float kSlabWiden = 1 + 2 * (3 * std::numeric_limits<float>::eps
 // flat base resting on a floor, depending on whether the walk reached it directly or later.)
 inline bool StillOpen(float entry, float t_max) { return entry <= t_max * kSlabWiden; }
 
+// The children in `hits` (two or more, child i's entry distance t[i]) nearest first, ties in
+// slot order: writes their slots to `order` and returns how many. The wide walks visit
+// order[0] now and push the others, farthest first, so that they pop nearest first.
+[[gnu::always_inline]] inline int NearestFirst(int hits, const float* t, int* order) {
+  const int first = __builtin_ctz(hits);
+  const int others = hits & (hits - 1);
+  if ((others & (others - 1)) == 0) {  // two children, the common case
+    const int second = __builtin_ctz(others);
+    const bool swap = t[second] < t[first];
+    order[0] = swap ? second : first;
+    order[1] = swap ? first : second;
+    return 2;
+  }
+  int n = 0;  // insertion sort by entry distance
+  while (hits != 0) {
+    const int i = __builtin_ctz(hits);
+    hits &= hits - 1;
+    int j = n++;
+    while (j > 0 && t[order[j - 1]] > t[i]) {
+      order[j] = order[j - 1];
+      --j;
+    }
+    order[j] = i;
+  }
+  return n;
+}
+
 // Ray-box slab test: on a hit, the entry distance into the node, else +infinity.
 inline float NodeEntry(const BvhNode& node, const TraversalRay& ray, float t_min, float t_max) {
   constexpr float kWiden = kSlabWiden;
@@ -394,35 +421,13 @@ void TraverseClosest4(const Bvh4Node* nodes, const Ray4& ray, float t_min, float
       } else {
         alignas(16) float t[4];
         _mm_store_ps(t, entries);
-        if ((others & (others - 1)) == 0) {
-          // Two children (the common case): the far one waits on the stack.
-          const int second = __builtin_ctz(others);
-          const bool swap = t[second] < t[first];
-          const int near = swap ? second : first, far = swap ? first : second;
-          stack[size++] = {node.child[far], t[far]};
-          PrefetchChild(nodes, node.child[far]);
-          next = node.child[near];
-        } else {
-          // Three or four: sorted by entry distance (insertion sort), nearest visited first.
-          Entry sorted[4];
-          int n = 0;
-          while (hits != 0) {
-            const int i = __builtin_ctz(hits);
-            hits &= hits - 1;
-            const Entry e{node.child[i], t[i]};
-            int j = n++;
-            while (j > 0 && sorted[j - 1].t > e.t) {
-              sorted[j] = sorted[j - 1];
-              --j;
-            }
-            sorted[j] = e;
-          }
-          for (int j = n - 1; j > 0; --j) {
-            stack[size++] = sorted[j];
-            PrefetchChild(nodes, sorted[j].child);
-          }
-          next = sorted[0].child;
+        int order[4];
+        const int n = NearestFirst(hits, t, order);
+        for (int j = n - 1; j > 0; --j) {
+          stack[size++] = {node.child[order[j]], t[order[j]]};
+          PrefetchChild(nodes, node.child[order[j]]);
         }
+        next = node.child[order[0]];
       }
       if ((next & kBvh4Leaf) == 0) {
         current = next;

@@ -363,35 +363,15 @@ template <class Node>
   const auto entry = [&](int i) {
     return Entry{node.child[i], t[i], current, static_cast<std::uint32_t>(i)};
   };
-  const int first = __builtin_ctz(hits);
-  const int others = hits & (hits - 1);
-  if (others == 0) return entry(first);
-  if ((others & (others - 1)) == 0) {
-    const int second = __builtin_ctz(others);
-    const bool swap = t[second] < t[first];
-    const int near = swap ? second : first, far = swap ? first : second;
-    stack[(*size)++] = entry(far);
-    Prefetch(nodes, node.child[far]);
-    return entry(near);
-  }
-  Entry sorted[8];
-  int n = 0;
-  while (hits != 0) {
-    const int i = __builtin_ctz(hits);
-    hits &= hits - 1;
-    const Entry e = entry(i);
-    int j = n++;
-    while (j > 0 && sorted[j - 1].t > e.t) {
-      sorted[j] = sorted[j - 1];
-      --j;
-    }
-    sorted[j] = e;
-  }
+  if ((hits & (hits - 1)) == 0) return entry(__builtin_ctz(hits));
+  constexpr int kWidth = sizeof(Node::child) / sizeof(std::uint32_t);
+  int order[kWidth];
+  const int n = NearestFirst(hits, t, order);
   for (int j = n - 1; j > 0; --j) {
-    stack[(*size)++] = sorted[j];
-    Prefetch(nodes, sorted[j].child);
+    stack[(*size)++] = entry(order[j]);
+    Prefetch(nodes, node.child[order[j]]);
   }
-  return sorted[0];
+  return entry(order[0]);
 }
 
 // Nearest first for the frustum; a node waiting on the stack is dropped once its entry is past

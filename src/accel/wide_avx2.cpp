@@ -146,33 +146,13 @@ void TraverseClosest8(const Bvh8Node* nodes, const Ray8& ray, float t_min, float
       } else {
         alignas(32) float t[8];
         _mm256_store_ps(t, entries);
-        if ((others & (others - 1)) == 0) {
-          const int second = __builtin_ctz(others);
-          const bool swap = t[second] < t[first];
-          const int near = swap ? second : first, far = swap ? first : second;
-          stack[size++] = {node.child[far], t[far]};
-          Prefetch(nodes, node.child[far]);
-          next = node.child[near];
-        } else {
-          Entry sorted[8];
-          int n = 0;
-          while (hits != 0) {
-            const int i = __builtin_ctz(hits);
-            hits &= hits - 1;
-            const Entry e{node.child[i], t[i]};
-            int j = n++;
-            while (j > 0 && sorted[j - 1].t > e.t) {
-              sorted[j] = sorted[j - 1];
-              --j;
-            }
-            sorted[j] = e;
-          }
-          for (int j = n - 1; j > 0; --j) {
-            stack[size++] = sorted[j];
-            Prefetch(nodes, sorted[j].child);
-          }
-          next = sorted[0].child;
+        int order[8];
+        const int n = NearestFirst(hits, t, order);
+        for (int j = n - 1; j > 0; --j) {
+          stack[size++] = {node.child[order[j]], t[order[j]]};
+          Prefetch(nodes, node.child[order[j]]);
         }
+        next = node.child[order[0]];
       }
       if ((next & kBvh4Leaf) == 0) {
         current = next;
