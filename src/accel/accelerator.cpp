@@ -203,9 +203,8 @@ bool Accelerator::IntersectLeaf(shapes::ShapeRef ref, const Ray& ray, double t_m
       candidate->t = hit.t;
       candidate->csg = hit;
     } else if constexpr (std::is_same_v<T, shapes::Instance>) {
-      // The ray in the mesh's frame, its direction scaled too, so that t is the same.
-      const Ray local{shape.to_world.InversePoint(ray.origin),
-                      shape.to_world.InverseVector(ray.direction)};
+      // The ray in the mesh's frame, with the same t.
+      const Ray local = shape.to_world.InverseRay(ray);
       TriangleHit hit;
       if (!mesh_trees_[shape.mesh].Intersect(local, t_min, t_max, &hit)) return false;
       candidate->t = hit.t;
@@ -228,9 +227,7 @@ bool Accelerator::OccludedLeaf(shapes::ShapeRef ref, const Ray& ray, double t_mi
                                double t_max) const {
   if (ref.kind == ShapeKind::kInstance) {
     const shapes::Instance& instance = shapes_->instances[ref.index];
-    const Ray local{instance.to_world.InversePoint(ray.origin),
-                    instance.to_world.InverseVector(ray.direction)};
-    return mesh_trees_[instance.mesh].Occluded(local, t_min, t_max);
+    return mesh_trees_[instance.mesh].Occluded(instance.to_world.InverseRay(ray), t_min, t_max);
   }
   Candidate candidate;
   return IntersectLeaf(ref, ray, t_min, t_max, &candidate);

@@ -1,6 +1,7 @@
 #pragma once
 
 #include "geometry/bounds.h"
+#include "geometry/ray.h"
 #include "geometry/rotation.h"
 #include "geometry/vec3.h"
 
@@ -43,6 +44,11 @@ struct Similarity {
   Vec3 InverseVector(const Vec3& d) const {
     Vec3 q = scale != 1 ? d / scale : d;
     return rotates ? rotation.Transposed() * q : q;
+  }
+  // A world ray in the local frame: its origin mapped back, its direction scaled too, so that
+  // ray parameters t agree.
+  Ray InverseRay(const Ray& ray) const {
+    return {InversePoint(ray.origin), InverseVector(ray.direction)};
   }
   // This one after `first`: p -> this(first(p)).
   Similarity After(const Similarity& first) const {

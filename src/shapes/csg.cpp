@@ -17,8 +17,7 @@ constexpr bool kIsPrimitive = !std::is_same_v<T, Csg> && !std::is_same_v<T, Inst
 bool IntersectMesh(const CsgParts& parts, const Instance& instance, ShapeRef ref, const Ray& ray,
                    double t_min, double t_max, CsgHit* hit) {
   const Mesh& mesh = *parts.meshes[instance.mesh];
-  const Ray local{instance.to_world.InversePoint(ray.origin),
-                  instance.to_world.InverseVector(ray.direction)};
+  const Ray local = instance.to_world.InverseRay(ray);
   bool found = false;
   for (std::size_t i = 0; i < mesh.TriangleCount(); ++i) {
     Vec3 a, b, c;
