@@ -179,18 +179,26 @@ void BM_Packets(benchmark::State& state) {
 }
 BENCHMARK(BM_Packets)->ArgsProduct({{1000, 100000, 1000000}, {1, 16}, {0, 1}});
 
+// A geodesic sphere of 20 n^2 triangles, one instance of it filling the view.
+struct IcosphereScene {
+  explicit IcosphereScene(int n) {
+    const bench::Icosphere ico = bench::MakeIcosphere(n);
+    auto mesh = std::make_shared<shapes::Mesh>();
+    mesh->positions = ico.positions;
+    mesh->indices = ico.indices;
+    shapes::Finish(*mesh);
+    meshes = {mesh};
+    shape_set.instances.push_back({0, Similarity::Translation({0, 0, 2.2}), false, 0});
+  }
+  shapes::ShapeSet shape_set;
+  std::vector<std::shared_ptr<const shapes::Mesh>> meshes;
+};
+
 // Args: icosphere frequency n (20 n^2 triangles), path.
 void BM_Mesh(benchmark::State& state) {
   if (!Runnable(state)) return;
-  const bench::Icosphere ico = bench::MakeIcosphere(static_cast<int>(state.range(0)));
-  auto mesh = std::make_shared<shapes::Mesh>();
-  mesh->positions = ico.positions;
-  mesh->indices = ico.indices;
-  shapes::Finish(*mesh);
-  shapes::ShapeSet shape_set;
-  shape_set.instances.push_back({0, Similarity::Translation({0, 0, 2.2}), false, 0});
-  const std::vector<std::shared_ptr<const shapes::Mesh>> meshes = {mesh};
-  const accel::Accelerator accelerator(shape_set, shapes::CsgParts{}, meshes,
+  const IcosphereScene scene(static_cast<int>(state.range(0)));
+  const accel::Accelerator accelerator(scene.shape_set, shapes::CsgParts{}, scene.meshes,
                                        {.threads = 2, .simd = PathOf(state)});
   TraceAll(state, accelerator, PrimaryRays(800, 600));
 }
@@ -205,19 +213,12 @@ void BM_MeshLeaves(benchmark::State& state) {
     state.SkipWithError("this processor has no AVX2");
     return;
   }
-  const bench::Icosphere ico = bench::MakeIcosphere(static_cast<int>(state.range(0)));
-  auto mesh = std::make_shared<shapes::Mesh>();
-  mesh->positions = ico.positions;
-  mesh->indices = ico.indices;
-  shapes::Finish(*mesh);
-  shapes::ShapeSet shape_set;
-  shape_set.instances.push_back({0, Similarity::Translation({0, 0, 2.2}), false, 0});
-  const std::vector<std::shared_ptr<const shapes::Mesh>> meshes = {mesh};
+  const IcosphereScene scene(static_cast<int>(state.range(0)));
   const accel::BuildOptions four{
       .threads = 2, .simd = accel::SimdPath::kAvx2, .avx2_triangle_leaf = 4};
   const accel::BuildOptions eight{.threads = 2, .simd = accel::SimdPath::kAvx2};
-  const accel::Accelerator before(shape_set, shapes::CsgParts{}, meshes, four);
-  const accel::Accelerator after(shape_set, shapes::CsgParts{}, meshes, eight);
+  const accel::Accelerator before(scene.shape_set, shapes::CsgParts{}, scene.meshes, four);
+  const accel::Accelerator after(scene.shape_set, shapes::CsgParts{}, scene.meshes, eight);
   const std::vector<Ray> rays = PrimaryRays(800, 600);
   constexpr std::size_t kChunk = 1024;
   double seconds[2] = {0, 0};
