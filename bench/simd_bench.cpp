@@ -11,6 +11,10 @@
 // AVX2 mesh walk's leaf layouts side by side (after / before).
 //
 //   build/release/bench/simd_bench --benchmark_filter=MeshLeaves
+//
+// MeshPackets: the same mesh's primary rays one by one against 8-ray packets (after / before).
+//
+//   taskset -c 1 build/release/bench/simd_bench --benchmark_filter=MeshPackets
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -247,6 +251,54 @@ void BM_MeshLeaves(benchmark::State& state) {
   state.SetItemsProcessed(2 * traced);
 }
 BENCHMARK(BM_MeshLeaves)->Arg(224)->Unit(benchmark::kMicrosecond)->MinTime(5);
+
+// The primary rays of the renderer's order (SampleRays) through the icosphere instance of
+// 1,003,520 triangles (n = 224) on the AVX2 path, 8 at a time: one by one (Intersect: before)
+// against one packet (IntersectPacket: after, the mesh's tree walked once for the 8 rays), in
+// the same run: each iteration traces the next 1024 rays both ways, alternating which goes
+// first, each timed on its own. Counters: Mrays/s of each, and after / before. Arg: samples
+// per pixel (1: the 800x600 pixel centres; 16: the central 200x150 pixels' 4x4 samples).
+void BM_MeshPackets(benchmark::State& state) {
+  if (accel::DetectedSimd() != accel::SimdPath::kAvx2) {
+    state.SkipWithError("this processor has no AVX2");
+    return;
+  }
+  const IcosphereScene scene(224);
+  const accel::Accelerator accelerator(scene.shape_set, shapes::CsgParts{}, scene.meshes,
+                                       {.threads = 2, .simd = accel::SimdPath::kAvx2});
+  const std::vector<Ray> rays = SampleRays(static_cast<int>(state.range(0)));
+  constexpr std::size_t kPacket = accel::Accelerator::kPacket, kChunk = 1024;
+  double seconds[2] = {0, 0};
+  std::size_t first = 0, traced = 0;
+  bool swap = false;
+  for (auto _ : state) {
+    const std::size_t last = std::min(first + kChunk, rays.size() / kPacket * kPacket);
+    for (int k = 0; k < 2; ++k) {
+      const int which = (k == 1) != swap;  // 0: one by one, 1: packets
+      const auto start = std::chrono::steady_clock::now();
+      for (std::size_t r = first; r < last; r += kPacket) {
+        accel::Hit hits[kPacket];
+        const std::span<const Ray> packet(&rays[r], kPacket);
+        if (which == 1) {
+          benchmark::DoNotOptimize(accelerator.IntersectPacket(packet, 0, kNoHit, hits));
+        } else {
+          for (std::size_t i = 0; i < kPacket; ++i)
+            benchmark::DoNotOptimize(accelerator.Intersect(packet[i], 0, kNoHit, &hits[i]));
+        }
+      }
+      seconds[which] +=
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    }
+    traced += last - first;
+    first = last == rays.size() / kPacket * kPacket ? 0 : last;
+    swap = !swap;
+  }
+  state.counters["single_Mrays"] = traced / seconds[0] / 1e6;
+  state.counters["packet_Mrays"] = traced / seconds[1] / 1e6;
+  state.counters["packet/single"] = seconds[0] / seconds[1];
+  state.SetItemsProcessed(2 * traced);
+}
+BENCHMARK(BM_MeshPackets)->Arg(1)->Arg(16)->Unit(benchmark::kMicrosecond)->MinTime(5);
 
 }  // namespace
 

@@ -574,7 +574,10 @@ TEST_F(Cli, ImagesAreTheSameOnEverySimdPath) {
 // Primary rays are traced in packets of 8 where the AVX2 path runs (LANCER_PACKETS=off: one
 // by one): the images are the same bytes with packets, without them and on the SSE2 path (no
 // packets), for the seed's Annex A (a 4-wide tree), gallery scenes, and grids of spheres seen
-// ambient-only, lit over a floor, through a lens, through a fisheye and from inside a glass sphere.
+// ambient-only, lit over a floor, through a lens, through a fisheye and from inside a glass sphere;
+// and meshes: one instance turned and scaled (its tree walked by packets) ambient-only and lit,
+// flat, with loose triangles in front (walked by packets too), and the gallery's vases (many
+// instances: the top-level BVH ray by ray).
 TEST_F(Cli, ImagesAreTheSameWithAndWithoutPackets) {
   const std::string examples = std::string(LANCER_SOURCE_DIR) + "/examples/";
   const std::string grid =
@@ -584,6 +587,12 @@ TEST_F(Cli, ImagesAreTheSameWithAndWithoutPackets) {
   const std::string lit =
       "put light rotation -0.6, 0, 0.4 intensity 0.8 end\n"
       "put plane shift -4 reflect 0.3 end\n";
+  const std::string vase = "put rotate scale mesh file \"" + examples + "models/vase.obj\"";
+  const std::string triangles =
+      "for i = 0 to 5\n for j = 0 to 3\n"
+      "  put triangle a 0.25 * i - 0.7, 0.3 * j, -0.8 b 0.25 * i - 0.45, 0.3 * j, -0.7\n"
+      "   c 0.25 * i - 0.6, 0.3 * j + 0.25, -0.75 color 50, 200, 90 end\n"
+      " end\nend\n";
   const std::string scenes[] = {
       examples + "annex-a.scn",
       examples + "sphereflake.scn",
@@ -595,7 +604,15 @@ TEST_F(Cli, ImagesAreTheSameWithAndWithoutPackets) {
       Write("inside.scn",
             "camera position 0, 0, 8 look_at 0.5, 0.3, 20 angle 1.2 end\n"
             "put sphere center 0, 0, 8.5 radius 1 transparency 0.7 end\n" +
-                lit + grid)};
+                lit + grid),
+      examples + "vases.scn",
+      Write("vase.scn", "ambient 0.5\ncamera position 0, 0.9, -2.2 look_at 0, 0.6, 0 end\n" + vase +
+                            " smooth color 200, 100, 50 end by 1.2 end by 0.3, 0.5, 0.1 end\n"),
+      Write("lit_vase.scn", "camera position 0, 1.5, -3 look_at 0, 0.6, 0 end\n" + lit + vase +
+                                " color 200, 100, 50 kd 0.8 end by 1.2 end by 0.3, 0.5, 0.1 end\n"),
+      Write("triangles.scn",
+            "ambient 0.5\ncamera position 0, 0.9, -2.2 look_at 0, 0.6, 0 end\n" + vase +
+                " color 200, 100, 50 end by 1.2 end by 0.3, 0.5, 0.1 end\n" + triangles)};
   for (const std::string& scene : scenes) {
     SCOPED_TRACE(scene);
     std::string images[3];

@@ -22,7 +22,11 @@
 // (tinyobjloader; timed against reading the file's bytes), put once as a mesh instance filling
 // the view, and traced with the same rays as an RTC_GEOMETRY_TYPE_TRIANGLE geometry of the same
 // float corners, Lancer's passes alternated with Embree's (the best of each). Hits are
-// cross-checked by distance.
+// cross-checked by distance. lancer_Mr/s there is Accelerator::Intersect ray by ray (the
+// single-ray path, as rtcIntersect1); whole_Mr/s is the whole path as for the spheres: the
+// instance in an ambient-only scene rendered by lancer::render::Render at --spp S (its primary
+// rays traced as 8-ray packets, the mesh's tree walked once per packet), rays / render seconds,
+// against the same Embree figure (rtcIntersect1 on the pixel-centre rays).
 #include <embree3/rtcore.h>
 
 #include <algorithm>
@@ -121,7 +125,7 @@ void BestMraysAlternated(int threads, std::size_t ray_count, int passes, TraceA&
 }
 
 void CompareSpheres(const std::vector<Ray>& rays, int passes, int spp);
-bool CompareMesh(const std::vector<Ray>& rays, int passes, const std::string& obj);
+bool CompareMesh(const std::vector<Ray>& rays, int passes, int spp, const std::string& obj);
 
 }  // namespace
 
@@ -141,16 +145,14 @@ int main(int argc, char** argv) {
   const std::vector<Ray> rays = PrimaryRays();
   if (!mesh_only) CompareSpheres(rays, passes, spp);
   if (spheres_only) return 0;
-  return CompareMesh(rays, passes, obj) ? 0 : 1;
+  return CompareMesh(rays, passes, spp, obj) ? 0 : 1;
 }
 
 namespace {
 
 // Rays per second through the whole of lancer::render::Render (best of `passes` renders of
-// 800x600 at spp samples per pixel) for these spheres, ambient-only.
-double WholePathMrays(const std::vector<Sphere>& spheres, int threads, int passes, int spp) {
-  lancer::scene::Scene scene;
-  scene.spheres = spheres;
+// 800x600 at spp samples per pixel) for the scene's shapes, ambient-only.
+double WholePathMrays(lancer::scene::Scene scene, int threads, int passes, int spp) {
   lancer::scene::Material material;
   material.color = {0.9, 0.6, 0.3};
   scene.materials = {material};
@@ -243,7 +245,9 @@ void CompareSpheres(const std::vector<Ray>& rays, int passes, int spp) {
           });
       std::size_t mismatches = 0;
       for (std::size_t r = 0; r < rays.size(); ++r) mismatches += lancer_hits[r] != embree_hits[r];
-      const double whole_mrays = WholePathMrays(spheres, threads, passes, spp);
+      lancer::scene::Scene whole;
+      whole.spheres = spheres;
+      const double whole_mrays = WholePathMrays(std::move(whole), threads, passes, spp);
       std::printf("%9d %7d %11.3fs %11.3fs %12.2f %12.2f %7.2f %9zu %12.2f %13.2f\n", count,
                   threads, lancer_build_seconds, embree_build_seconds, lancer_mrays, embree_mrays,
                   lancer_mrays / embree_mrays, mismatches, whole_mrays, whole_mrays / embree_mrays);
@@ -314,7 +318,7 @@ float EmbreeDistance(RTCScene scene, const Ray& ray, const Vec3& offset) {
                                                       : rayhit.ray.tfar;
 }
 
-bool CompareMesh(const std::vector<Ray>& rays, int passes, const std::string& obj) {
+bool CompareMesh(const std::vector<Ray>& rays, int passes, int spp, const std::string& obj) {
   constexpr int kFrequency = 224;  // 20 * 224^2 = 1,003,520 triangles
   if (!lancer::bench::WriteObj(lancer::bench::MakeIcosphere(kFrequency), obj)) {
     std::fprintf(stderr, "cannot write %s\n", obj.c_str());
@@ -339,8 +343,14 @@ bool CompareMesh(const std::vector<Ray>& rays, int passes, const std::string& ob
       mesh->TriangleCount(), mesh->positions.size() / 3, mesh->closed ? "yes" : "no",
       static_cast<double>(std::filesystem::file_size(obj)) / 1e6, load_seconds, bytes_seconds,
       load_seconds / bytes_seconds);
-  std::printf("%9s %7s %12s %12s %12s %12s %7s %9s\n", "triangles", "threads", "lancer_build",
-              "embree_build", "lancer_Mr/s", "embree_Mr/s", "ratio", "mismatch");
+  std::printf(
+      "lancer_Mr/s: Accelerator::Intersect ray by ray; whole_Mr/s: lancer::render::Render of "
+      "the ambient-only instance, %d samples per pixel (primary rays in 8-ray packets); both "
+      "against embree_Mr/s, rtcIntersect1 on the pixel-centre rays\n\n",
+      spp);
+  std::printf("%9s %7s %12s %12s %12s %12s %7s %9s %12s %13s\n", "triangles", "threads",
+              "lancer_build", "embree_build", "lancer_Mr/s", "embree_Mr/s", "ratio", "mismatch",
+              "whole_Mr/s", "whole/embree");
   const Vec3 offset{0, 0, 2.2};  // the sphere fills the 0.8 rad view
   lancer::shapes::ShapeSet shape_set;
   shape_set.instances.push_back({0, lancer::Similarity::Translation(offset), false, 0});
@@ -386,9 +396,14 @@ bool CompareMesh(const std::vector<Ray>& rays, int passes, const std::string& ob
     for (std::size_t r = 0; r < rays.size(); ++r)
       mismatches += !(lancer_t[r] == embree_t[r] ||
                       std::abs(lancer_t[r] - embree_t[r]) <= 1e-4f * embree_t[r]);
-    std::printf("%9zu %7d %11.3fs %11.3fs %12.2f %12.2f %7.2f %9zu\n", mesh->TriangleCount(),
-                threads, lancer_build_seconds, embree_build_seconds, lancer_mrays, embree_mrays,
-                lancer_mrays / embree_mrays, mismatches);
+    lancer::scene::Scene whole;
+    whole.instances = shape_set.instances;
+    whole.meshes = meshes;
+    const double whole_mrays = WholePathMrays(std::move(whole), threads, passes, spp);
+    std::printf("%9zu %7d %11.3fs %11.3fs %12.2f %12.2f %7.2f %9zu %12.2f %13.2f\n",
+                mesh->TriangleCount(), threads, lancer_build_seconds, embree_build_seconds,
+                lancer_mrays, embree_mrays, lancer_mrays / embree_mrays, mismatches, whole_mrays,
+                whole_mrays / embree_mrays);
     std::fflush(stdout);
     rtcReleaseScene(scene);
     rtcReleaseDevice(device);

@@ -328,19 +328,27 @@ bool Accelerator::IntersectOthers(const Ray& ray, const TraversalRay& traversal,
     best.index = triangle.id;
     found = true;
   }
-  if (!generic_.empty()) {
-    TraverseClosest(generic_bvh_.nodes.data(), traversal, RoundDown(t_min), Bound(closest),
-                    [&](std::uint32_t first, std::uint32_t count, float bound) {
-                      for (std::uint32_t i = first; i < first + count; ++i) {
-                        if (IntersectLeaf(generic_[i], ray, t_min, closest, &best)) {
-                          closest = best.t;
-                          found = true;
-                          bound = Bound(best.t);
-                        }
+  found = IntersectGeneric(ray, traversal, t_min, &closest, &best) || found;
+  *closest_out = closest;
+  return found;
+}
+
+bool Accelerator::IntersectGeneric(const Ray& ray, const TraversalRay& traversal, double t_min,
+                                   double* closest_out, Candidate* best) const {
+  if (generic_.empty()) return false;
+  double closest = *closest_out;
+  bool found = false;
+  TraverseClosest(generic_bvh_.nodes.data(), traversal, RoundDown(t_min), Bound(closest),
+                  [&](std::uint32_t first, std::uint32_t count, float bound) {
+                    for (std::uint32_t i = first; i < first + count; ++i) {
+                      if (IntersectLeaf(generic_[i], ray, t_min, closest, best)) {
+                        closest = best->t;
+                        found = true;
+                        bound = Bound(best->t);
                       }
-                      return bound;
-                    });
-  }
+                    }
+                    return bound;
+                  });
   *closest_out = closest;
   return found;
 }
@@ -391,12 +399,67 @@ bool Accelerator::PacketSpheres(std::span<const Ray> rays, double t_min, double*
   return true;
 }
 
+bool Accelerator::PacketOthers(std::span<const Ray> rays, double t_min, double* closest,
+                               Candidate* best, unsigned* found) const {
+  if (!triangles_.empty()) {
+    TriangleHit hits[kPacket];
+    unsigned hit = 0;
+    if (!triangles_.IntersectPacket(rays, ~0u, t_min, closest, hits, &hit)) return false;
+    for (unsigned bits = hit; bits != 0; bits &= bits - 1) {
+      const int r = __builtin_ctz(bits);
+      closest[r] = best[r].t = hits[r].t;
+      best[r].kind = ShapeKind::kTriangle;
+      best[r].index = hits[r].id;
+    }
+    *found |= hit;
+  }
+  if (generic_.empty() || PacketInstance(rays, t_min, closest, best, found)) return true;
+  for (std::size_t r = 0; r < rays.size(); ++r)
+    if (IntersectGeneric(rays[r], TraversalOf(rays[r]), t_min, &closest[r], &best[r]))
+      *found |= 1u << r;
+  return true;
+}
+
+bool Accelerator::PacketInstance(std::span<const Ray> rays, double t_min, double* closest,
+                                 Candidate* best, unsigned* found) const {
+  if (generic_.size() != 1 || generic_[0].kind != ShapeKind::kInstance) return false;
+  const shapes::Instance& instance = shapes_->instances[generic_[0].index];
+  // The rays that enter the generic BVH's one node (a leaf), as TraverseClosest tests it.
+  const float t_min_float = RoundDown(t_min);
+  unsigned entering = 0;
+  Ray local[kPacket];
+  for (std::size_t r = 0; r < rays.size(); ++r) {
+    const float entry =
+        NodeEntry(generic_bvh_.nodes[0], TraversalOf(rays[r]), t_min_float, Bound(closest[r]));
+    if (entry != std::numeric_limits<float>::infinity()) entering |= 1u << r;
+    local[r] = instance.to_world.InverseRay(rays[r]);
+  }
+  TriangleHit hits[kPacket];
+  unsigned hit = 0;
+  if (entering != 0 && !mesh_trees_[instance.mesh].IntersectPacket(
+                           std::span(local, rays.size()), entering, t_min, closest, hits, &hit))
+    return false;
+  for (unsigned bits = hit; bits != 0; bits &= bits - 1) {
+    const int r = __builtin_ctz(bits);
+    Candidate& c = best[r];
+    closest[r] = c.t = hits[r].t;
+    c.kind = ShapeKind::kInstance;
+    c.index = generic_[0].index;
+    c.triangle = hits[r].id;
+    c.u = hits[r].u;
+    c.v = hits[r].v;
+    c.normal = hits[r].normal;
+  }
+  *found |= hit;
+  return true;
+}
+
 unsigned Accelerator::IntersectPacket(std::span<const Ray> rays, double t_min, double t_max,
                                       Hit* hits, bool normal) const {
   const std::size_t count = std::min<std::size_t>(rays.size(), kPacket);
   unsigned result = 0;
   if (shapes_ == nullptr) return result;
-  if (!packets_ || blocks_.empty() || count < 2) {
+  if (!packets_ || count < 2) {
     for (std::size_t r = 0; r < count; ++r)
       result |= static_cast<unsigned>(Intersect(rays[r], t_min, t_max, &hits[r], normal)) << r;
     return result;
@@ -409,14 +472,18 @@ unsigned Accelerator::IntersectPacket(std::span<const Ray> rays, double t_min, d
     if (!unbounded_.empty() && IntersectUnbounded(rays[r], t_min, &closest[r], &best[r]))
       found |= 1u << r;
   }
-  const bool walked = PacketSpheres(rays.first(count), t_min, closest, best, &found);
-  const bool others = !triangles_.empty() || !generic_.empty();
+  // The spheres before the others, as in Intersect (a tie goes to the part walked first).
+  const bool spheres =
+      blocks_.empty() || PacketSpheres(rays.first(count), t_min, closest, best, &found);
+  const bool others = (triangles_.empty() && generic_.empty()) ||
+                      (spheres && PacketOthers(rays.first(count), t_min, closest, best, &found));
   for (std::size_t r = 0; r < count; ++r) {
-    if (!walked || others) {
+    if (!spheres || !others) {
       const TraversalRay traversal = TraversalOf(rays[r]);
-      if (!walked && IntersectSpheres(rays[r], traversal, t_min, &closest[r], &best[r]))
+      if (!spheres && IntersectSpheres(rays[r], traversal, t_min, &closest[r], &best[r]))
         found |= 1u << r;
-      if (IntersectOthers(rays[r], traversal, t_min, &closest[r], &best[r])) found |= 1u << r;
+      if (!others && IntersectOthers(rays[r], traversal, t_min, &closest[r], &best[r]))
+        found |= 1u << r;
     }
     if ((found >> r & 1) == 0) continue;
     Complete(best[r], rays[r], normal, &hits[r]);

@@ -63,7 +63,9 @@ class Accelerator {
   // Intersect for each of up to kPacket rays (more are an error): bit i of the result is
   // Intersect(rays[i], t_min, t_max, &hits[i], normal), the same hits to the last bit. Where
   // packets() and the rays share their float origin and the signs of their directions (a
-  // pinhole camera's primary rays), the sphere tree is walked once for the packet.
+  // pinhole camera's primary rays), the sphere tree is walked once for the packet, and so are
+  // the loose triangles' tree and, where the generic BVH holds one mesh instance, its mesh's
+  // (in the instance's frame, where the rays share their origin too).
   unsigned IntersectPacket(std::span<const Ray> rays, double t_min, double t_max, Hit* hits,
                            bool normal = true) const;
   static constexpr int kPacket = 8;
@@ -110,6 +112,18 @@ class Accelerator {
   // The sphere walk of a packet (packet_avx2.cpp); false when it cannot be one packet.
   bool PacketSpheres(std::span<const Ray> rays, double t_min, double* closest, Candidate* best,
                      unsigned* found) const;
+  // The generic BVH's part of IntersectOthers.
+  bool IntersectGeneric(const Ray& ray, const TraversalRay& traversal, double t_min,
+                        double* closest, Candidate* best) const;
+  // IntersectOthers for a packet: the loose triangles walked as one packet, then the generic
+  // BVH, as one packet through the mesh's tree where it is one mesh instance, else ray by ray;
+  // false, having done nothing, when the loose triangles cannot be one packet.
+  bool PacketOthers(std::span<const Ray> rays, double t_min, double* closest, Candidate* best,
+                    unsigned* found) const;
+  // The generic BVH's part of a packet when it holds one mesh instance (mesh_packet_avx2.cpp);
+  // false, having done nothing, when it does not or the rays cannot be one packet there.
+  bool PacketInstance(std::span<const Ray> rays, double t_min, double* closest, Candidate* best,
+                      unsigned* found) const;
 
   const shapes::ShapeSet* shapes_ = nullptr;
   const shapes::CsgParts* parts_ = nullptr;

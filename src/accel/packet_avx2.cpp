@@ -1,7 +1,8 @@
 // The sphere walk of a packet of rays, compiled for AVX2 as wide_avx2.cpp is (and nothing
 // more: not FMA, so that no multiply-add is contracted and every float operation rounds as in
 // the single-ray walks). Every header is included before the target switch, for the reason
-// given in wide_avx2.cpp; only this file's own functions are AVX2.
+// given in wide_avx2.cpp, but packet_walk_avx2.h (the frustum walk, shared with the triangle
+// packets: functions of this file's own); only this file's own functions are AVX2.
 //
 // Why the hits are the single-ray walks' hits: those walks cull with float slab tests (and a
 // float prefilter per sphere) and decide each candidate in double, keeping the nearest and, of
@@ -36,6 +37,8 @@
 #pragma GCC target("avx2")
 #endif
 
+#include "accel/packet_walk_avx2.h"
+
 namespace lancer::accel::avx2 {
 namespace {
 
@@ -44,10 +47,9 @@ constexpr float kInfinity = std::numeric_limits<float>::infinity();
 
 // The packet's rays, lane i holding ray i (lanes past the count repeat ray 0, masked off).
 struct PacketRays {
-  float origin[3];              // every ray's float origin (they are the same)
-  int near_row[3], far_row[3];  // the rows of the node bounds, the same for every ray
-  __m256 inverse[3];            // each ray's reciprocal direction, rounded as TraversalRay's
-  __m256 inverse_lo[3], inverse_hi[3];  // the smallest and largest of them, broadcast
+  // The frustum: every ray's float origin (they are the same) for the near and far planes,
+  // each ray's reciprocal direction, rounded as TraversalRay's.
+  Frustum frustum;
   // leaf::SphereRay's values of each ray.
   __m256 o[3], d[3], inverse_a, inverse_length, origin_magnitude;
   // What shapes::Intersect computes with in double: the origin, each direction and its a.
@@ -112,14 +114,15 @@ bool Prepare(const SpherePacket& packet, PacketRays* out) {
   for (int k = 0; k < 3; ++k) {
     if (v.negative[k] != 0 && v.negative[k] != (1 << kLanes) - 1) return false;
     const bool negative = v.negative[k] != 0;
-    out->origin[k] = v.o[k][0];
-    out->near_row[k] = (negative ? 3 : 0) + k;
-    out->far_row[k] = (negative ? 0 : 3) + k;
-    out->inverse[k] = _mm256_load_ps(v.inverse[k]);
+    Frustum& f = out->frustum;
+    f.near_origin[k] = f.far_origin[k] = v.o[k][0];
+    f.near_row[k] = (negative ? 3 : 0) + k;
+    f.far_row[k] = (negative ? 0 : 3) + k;
+    f.inverse[k] = _mm256_load_ps(v.inverse[k]);
     const float* lo = v.inverse[k];
     const float* hi = v.inverse[k] + packet.count;
-    out->inverse_lo[k] = _mm256_set1_ps(*std::min_element(lo, hi));
-    out->inverse_hi[k] = _mm256_set1_ps(*std::max_element(lo, hi));
+    f.inverse_lo[k] = _mm256_set1_ps(*std::min_element(lo, hi));
+    f.inverse_hi[k] = _mm256_set1_ps(*std::max_element(lo, hi));
     out->o[k] = _mm256_load_ps(v.o[k]);
     out->d[k] = _mm256_load_ps(v.d[k]);
   }
@@ -129,65 +132,6 @@ bool Prepare(const SpherePacket& packet, PacketRays* out) {
   out->inverse_length = _mm256_load_ps(v.inverse_length);
   out->origin_magnitude = _mm256_load_ps(v.magnitude);
   return true;
-}
-
-// The frustum's slab test of the eight children of a node (lanes = children): their entry
-// distances in entries, and the mask of the children some ray may enter.
-[[gnu::always_inline]] inline int FrustumEntries(const Bvh8Node& node, const PacketRays& p,
-                                                 __m256 t_min, float t_max, float* entries) {
-  const auto distance = [&](int row, int k, bool nearest) {
-    const __m256 a = _mm256_sub_ps(_mm256_load_ps(node.bounds[row]), _mm256_set1_ps(p.origin[k]));
-    const __m256 lo = _mm256_mul_ps(a, p.inverse_lo[k]), hi = _mm256_mul_ps(a, p.inverse_hi[k]);
-    return nearest ? _mm256_min_ps(lo, hi) : _mm256_max_ps(lo, hi);
-  };
-  const __m256 x0 = distance(p.near_row[0], 0, true), x1 = distance(p.far_row[0], 0, false);
-  const __m256 y0 = distance(p.near_row[1], 1, true), y1 = distance(p.far_row[1], 1, false);
-  const __m256 z0 = distance(p.near_row[2], 2, true), z1 = distance(p.far_row[2], 2, false);
-  const __m256 entry = _mm256_max_ps(_mm256_max_ps(x0, y0), _mm256_max_ps(z0, t_min));
-  const __m256 exit =
-      _mm256_mul_ps(_mm256_min_ps(_mm256_min_ps(x1, y1), _mm256_min_ps(z1, _mm256_set1_ps(t_max))),
-                    _mm256_set1_ps(kSlabWiden));
-  _mm256_store_ps(entries, entry);
-  return _mm256_movemask_ps(_mm256_cmp_ps(entry, exit, _CMP_LE_OS)) & ((1 << node.count) - 1);
-}
-
-// The same for the four children of a 4-wide node.
-[[gnu::always_inline]] inline int FrustumEntries(const Bvh4Node& node, const PacketRays& p,
-                                                 __m256 t_min, float t_max, float* entries) {
-  const auto distance = [&](int row, int k, bool nearest) {
-    const __m128 a = _mm_sub_ps(_mm_load_ps(node.bounds[row]), _mm_set1_ps(p.origin[k]));
-    const __m128 lo = _mm_mul_ps(a, _mm256_castps256_ps128(p.inverse_lo[k]));
-    const __m128 hi = _mm_mul_ps(a, _mm256_castps256_ps128(p.inverse_hi[k]));
-    return nearest ? _mm_min_ps(lo, hi) : _mm_max_ps(lo, hi);
-  };
-  const __m128 x0 = distance(p.near_row[0], 0, true), x1 = distance(p.far_row[0], 0, false);
-  const __m128 y0 = distance(p.near_row[1], 1, true), y1 = distance(p.far_row[1], 1, false);
-  const __m128 z0 = distance(p.near_row[2], 2, true), z1 = distance(p.far_row[2], 2, false);
-  const __m128 entry =
-      _mm_max_ps(_mm_max_ps(x0, y0), _mm_max_ps(z0, _mm256_castps256_ps128(t_min)));
-  const __m128 exit = _mm_mul_ps(_mm_min_ps(_mm_min_ps(x1, y1), _mm_min_ps(z1, _mm_set1_ps(t_max))),
-                                 _mm_set1_ps(kSlabWiden));
-  _mm_store_ps(entries, entry);
-  return _mm_movemask_ps(_mm_cmple_ps(entry, exit)) & ((1 << node.count) - 1);
-}
-
-// The rays (lanes) whose own slab test passes the box of child `slot` of `parent` with their
-// own bounds: ChildEntries8's and ChildEntries's float operations, lane by lane.
-template <class Node>
-[[gnu::always_inline]] inline int RaysInBox(const Node& parent, int slot, const PacketRays& p,
-                                            __m256 t_min, __m256 t_max) {
-  const auto distance = [&](int row, int k) {
-    return _mm256_mul_ps(
-        _mm256_sub_ps(_mm256_set1_ps(parent.bounds[row][slot]), _mm256_set1_ps(p.origin[k])),
-        p.inverse[k]);
-  };
-  const __m256 x0 = distance(p.near_row[0], 0), x1 = distance(p.far_row[0], 0);
-  const __m256 y0 = distance(p.near_row[1], 1), y1 = distance(p.far_row[1], 1);
-  const __m256 z0 = distance(p.near_row[2], 2), z1 = distance(p.far_row[2], 2);
-  const __m256 entry = _mm256_max_ps(_mm256_max_ps(x0, y0), _mm256_max_ps(z0, t_min));
-  const __m256 exit = _mm256_mul_ps(_mm256_min_ps(_mm256_min_ps(x1, y1), _mm256_min_ps(z1, t_max)),
-                                    _mm256_set1_ps(kSlabWiden));
-  return _mm256_movemask_ps(_mm256_cmp_ps(entry, exit, _CMP_LE_OS));
 }
 
 [[gnu::always_inline]] inline __m256 Abs(__m256 v) {
@@ -233,13 +177,6 @@ template <class Node>
   return meets & _mm256_movemask_ps(mask);
 }
 
-[[gnu::always_inline]] inline float HorizontalMax(__m256 v) {
-  __m128 m = _mm_max_ps(_mm256_castps256_ps128(v), _mm256_extractf128_ps(v, 1));
-  m = _mm_max_ps(m, _mm_movehl_ps(m, m));
-  m = _mm_max_ss(m, _mm_shuffle_ps(m, m, 1));
-  return _mm_cvtss_f32(m);
-}
-
 // What the walk carries: the rays, each ray's float bound (-infinity past the count) and the
 // largest of them, the bound of the frustum.
 struct Walk {
@@ -252,6 +189,8 @@ struct Walk {
   alignas(32) float bound[kLanes];
   __m256 bounds;
   float packet_bound;
+
+  const Frustum& frustum() const { return rays.frustum; }
 
   // shapes::Intersect of the sphere in `lane` of the block for the rays in `mask`, without
   // its upper bound (Decide applies it): the same double operations in the same order, four
@@ -314,7 +253,7 @@ struct Walk {
   // Tests the block of the leaf child `slot` of `parent` for each ray that enters its box.
   template <class Node>
   [[gnu::always_inline]] void Leaf(const Node& parent, int slot, std::uint32_t block_index) {
-    const int entering = RaysInBox(parent, slot, rays, t_min, bounds) & valid;
+    const int entering = RaysInBox(parent, slot, rays.frustum, t_min, bounds) & valid;
     if (entering == 0) return;
     const SphereBlock& block = blocks[block_index];
     int candidates[leaf::kBlock];
@@ -339,72 +278,6 @@ struct Walk {
     packet_bound = HorizontalMax(bounds);
   }
 };
-
-struct Entry {
-  std::uint32_t child;
-  float t;  // the frustum's entry distance
-  std::uint32_t parent;
-  std::uint32_t slot;
-};
-
-template <class Node>
-[[gnu::always_inline]] inline void Prefetch(const Node* nodes, std::uint32_t child) {
-  if ((child & kBvh4Leaf) != 0) return;
-  const char* line = reinterpret_cast<const char*>(&nodes[child]);
-  for (std::size_t i = 0; i < sizeof(Node); i += 64) __builtin_prefetch(line + i);
-}
-
-// Of the children in `hits` (entries t), returns the nearest and pushes the others, farthest
-// first, as TraverseClosest8 orders them.
-template <class Node>
-[[gnu::always_inline]] inline Entry PushChildren(const Node* nodes, std::uint32_t current, int hits,
-                                                 const float* t, Entry* stack, int* size) {
-  const Node& node = nodes[current];
-  const auto entry = [&](int i) {
-    return Entry{node.child[i], t[i], current, static_cast<std::uint32_t>(i)};
-  };
-  if ((hits & (hits - 1)) == 0) return entry(__builtin_ctz(hits));
-  constexpr int kWidth = sizeof(Node::child) / sizeof(std::uint32_t);
-  int order[kWidth];
-  const int n = NearestFirst(hits, t, order);
-  for (int j = n - 1; j > 0; --j) {
-    stack[(*size)++] = entry(order[j]);
-    Prefetch(nodes, node.child[order[j]]);
-  }
-  return entry(order[0]);
-}
-
-// Nearest first for the frustum; a node waiting on the stack is dropped once its entry is past
-// every ray's bound.
-template <class Node>
-void WalkTree(const Node* nodes, Walk& walk) {
-  constexpr int kWidth = sizeof(Node::child) / sizeof(std::uint32_t);
-  Entry stack[(kWidth - 1) * kMaxDepth + 1];
-  int size = 0;
-  std::uint32_t current = 0;  // always an interior node
-  for (;;) {
-    alignas(32) float t[kWidth];
-    const int hits = FrustumEntries(nodes[current], walk.rays, walk.t_min, walk.packet_bound, t);
-    if (hits != 0) {
-      const Entry next = PushChildren(nodes, current, hits, t, stack, &size);
-      if ((next.child & kBvh4Leaf) == 0) {
-        current = next.child;
-        continue;
-      }
-      walk.Leaf(nodes[current], static_cast<int>(next.slot), next.child & ~kBvh4Leaf);
-    }
-    for (;;) {
-      if (size == 0) return;
-      const Entry entry = stack[--size];
-      if (!StillOpen(entry.t, walk.packet_bound)) continue;
-      if ((entry.child & kBvh4Leaf) == 0) {
-        current = entry.child;
-        break;
-      }
-      walk.Leaf(nodes[entry.parent], static_cast<int>(entry.slot), entry.child & ~kBvh4Leaf);
-    }
-  }
-}
 
 template <class Node>
 bool ClosestWith(const Node* nodes, const SphereBlock* blocks, const std::uint32_t* ids,

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "accel/leaf_tests.h"
+#include "accel/mesh_packet_avx2.h"
 #include "accel/rounding.h"
 #include "accel/wide_avx2.h"
 #include "shapes/triangle.h"
@@ -140,6 +141,22 @@ bool TriangleBvh::IntersectEight(const Ray& ray, double t_min, double t_max,
   const TriangleBlock8& block = blocks8_[slot.slot / kBlock8];
   const int lane = static_cast<int>(slot.slot % kBlock8);
   *hit = {slot.t, block.id[lane], slot.u, slot.v, Normal(block, lane)};
+  return true;
+}
+
+bool TriangleBvh::IntersectPacket(std::span<const Ray> rays, unsigned active, double t_min,
+                                  const double* t_max, TriangleHit* hits, unsigned* found) const {
+  if (blocks8_.empty() || rays.empty() || rays.size() > avx2::kPacketSize) return false;
+  avx2::TrianglePacket packet(rays.data(), static_cast<int>(rays.size()), active, t_min);
+  std::copy(t_max, t_max + rays.size(), packet.closest);
+  if (!avx2::ClosestTrianglePacket(nodes8_.data(), blocks8_.data(), packet)) return false;
+  *found = packet.found;
+  for (unsigned bits = packet.found; bits != 0; bits &= bits - 1) {
+    const int r = __builtin_ctz(bits);
+    const TriangleBlock8& block = blocks8_[packet.slot[r] / kBlock8];
+    const int lane = static_cast<int>(packet.slot[r] % kBlock8);
+    hits[r] = {packet.closest[r], block.id[lane], packet.u[r], packet.v[r], Normal(block, lane)};
+  }
   return true;
 }
 

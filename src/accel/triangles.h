@@ -3,6 +3,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <span>
 
 #include "accel/bvh.h"
 #include "geometry/ray.h"
@@ -51,6 +52,13 @@ class TriangleBvh {
 
   // The closest hit with t in (t_min, t_max), or false.
   bool Intersect(const Ray& ray, double t_min, double t_max, TriangleHit* hit) const;
+  // Intersect for the rays of `active` among up to 8 (more are an error), walked as one
+  // packet (mesh_packet_avx2.h): bit r of *found and hits[r] are Intersect(rays[r], t_min,
+  // t_max[r], &hits[r]), the same hits to the last bit. Returns false, having done nothing,
+  // where the tree is not the AVX2 one with 8-triangle leaves or the rays cannot be one frustum
+  // (their origins differ, or the signs of their directions).
+  bool IntersectPacket(std::span<const Ray> rays, unsigned active, double t_min,
+                       const double* t_max, TriangleHit* hits, unsigned* found) const;
   // Whether any triangle is hit with t in (t_min, t_max).
   bool Occluded(const Ray& ray, double t_min, double t_max) const;
   bool empty() const { return blocks_.empty() && blocks8_.empty(); }
