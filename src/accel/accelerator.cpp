@@ -180,6 +180,8 @@ void Accelerator::BuildGeneric(const BuildOptions& options) {
   generic_bvh_ = Bvh::Build(bounds, options);
   generic_.resize(refs.size());
   for (std::size_t i = 0; i < refs.size(); ++i) generic_[i] = refs[generic_bvh_.order[i]];
+  one_instance_ = generic_.size() == 1 && generic_[0].kind == ShapeKind::kInstance;
+  walks_ = !blocks_.empty() || (!generic_.empty() && !one_instance_);
 }
 
 std::size_t Accelerator::MemoryBytes() const {
@@ -258,10 +260,11 @@ void Accelerator::Complete(const Candidate& c, const Ray& ray, bool normal, Hit*
       hit->normal = shapes::CsgNormal(*parts_, c.csg, point);
       hit->material = shapes::CsgMaterial(*parts_, c.csg);
     } else if constexpr (std::is_same_v<T, shapes::Instance>) {
-      const Vec3 normal = shape.smooth ? meshes_[shape.mesh]->ShadingNormal(c.triangle, c.u, c.v)
-                                       : Normalize(c.normal);
-      hit->normal = shape.to_world.Direction(normal);
       hit->material = shape.material;
+      if (!normal) return;
+      const Vec3 local = shape.smooth ? meshes_[shape.mesh]->ShadingNormal(c.triangle, c.u, c.v)
+                                      : Normalize(c.normal);
+      hit->normal = shape.to_world.Direction(local);
     } else {
       hit->normal = shapes::NormalAt(shape, point);
       hit->material = shape.material;
@@ -315,7 +318,7 @@ bool Accelerator::IntersectSpheres(const Ray& ray, const TraversalRay& traversal
   return true;
 }
 
-bool Accelerator::IntersectOthers(const Ray& ray, const TraversalRay& traversal, double t_min,
+bool Accelerator::IntersectOthers(const Ray& ray, const TraversalRay* traversal, double t_min,
                                   double* closest_out, Candidate* best_out) const {
   double closest = *closest_out;
   Candidate& best = *best_out;
@@ -333,12 +336,17 @@ bool Accelerator::IntersectOthers(const Ray& ray, const TraversalRay& traversal,
   return found;
 }
 
-bool Accelerator::IntersectGeneric(const Ray& ray, const TraversalRay& traversal, double t_min,
+bool Accelerator::IntersectGeneric(const Ray& ray, const TraversalRay* traversal, double t_min,
                                    double* closest_out, Candidate* best) const {
   if (generic_.empty()) return false;
+  if (one_instance_) {
+    if (!IntersectLeaf(generic_[0], ray, t_min, *closest_out, best)) return false;
+    *closest_out = best->t;
+    return true;
+  }
   double closest = *closest_out;
   bool found = false;
-  TraverseClosest(generic_bvh_.nodes.data(), traversal, RoundDown(t_min), Bound(closest),
+  TraverseClosest(generic_bvh_.nodes.data(), *traversal, RoundDown(t_min), Bound(closest),
                   [&](std::uint32_t first, std::uint32_t count, float bound) {
                     for (std::uint32_t i = first; i < first + count; ++i) {
                       if (IntersectLeaf(generic_[i], ray, t_min, closest, best)) {
@@ -371,9 +379,13 @@ bool Accelerator::Intersect(const Ray& ray, double t_min, double t_max, Hit* hit
   // Unbounded shapes first: a floor hit bounds the walks below, which then skip what lies
   // beyond it.
   bool found = IntersectUnbounded(ray, t_min, &closest, &best);
-  const TraversalRay traversal = TraversalOf(ray);
-  found = IntersectSpheres(ray, traversal, t_min, &closest, &best) || found;
-  found = IntersectOthers(ray, traversal, t_min, &closest, &best) || found;
+  if (walks_) {
+    const TraversalRay traversal = TraversalOf(ray);
+    found = IntersectSpheres(ray, traversal, t_min, &closest, &best) || found;
+    found = IntersectOthers(ray, &traversal, t_min, &closest, &best) || found;
+  } else {
+    found = IntersectOthers(ray, nullptr, t_min, &closest, &best) || found;
+  }
   if (!found) return false;
   Complete(best, ray, normal, hit);
   return true;
@@ -414,30 +426,24 @@ bool Accelerator::PacketOthers(std::span<const Ray> rays, double t_min, double* 
     *found |= hit;
   }
   if (generic_.empty() || PacketInstance(rays, t_min, closest, best, found)) return true;
-  for (std::size_t r = 0; r < rays.size(); ++r)
-    if (IntersectGeneric(rays[r], TraversalOf(rays[r]), t_min, &closest[r], &best[r]))
-      *found |= 1u << r;
+  for (std::size_t r = 0; r < rays.size(); ++r) {
+    const TraversalRay traversal = TraversalOf(rays[r]);
+    if (IntersectGeneric(rays[r], &traversal, t_min, &closest[r], &best[r])) *found |= 1u << r;
+  }
   return true;
 }
 
 bool Accelerator::PacketInstance(std::span<const Ray> rays, double t_min, double* closest,
                                  Candidate* best, unsigned* found) const {
-  if (generic_.size() != 1 || generic_[0].kind != ShapeKind::kInstance) return false;
+  if (!one_instance_) return false;
+  // As IntersectGeneric: the instance's leaf test, in its frame.
   const shapes::Instance& instance = shapes_->instances[generic_[0].index];
-  // The rays that enter the generic BVH's one node (a leaf), as TraverseClosest tests it.
-  const float t_min_float = RoundDown(t_min);
-  unsigned entering = 0;
   Ray local[kPacket];
-  for (std::size_t r = 0; r < rays.size(); ++r) {
-    const float entry =
-        NodeEntry(generic_bvh_.nodes[0], TraversalOf(rays[r]), t_min_float, Bound(closest[r]));
-    if (entry != std::numeric_limits<float>::infinity()) entering |= 1u << r;
-    local[r] = instance.to_world.InverseRay(rays[r]);
-  }
+  for (std::size_t r = 0; r < rays.size(); ++r) local[r] = instance.to_world.InverseRay(rays[r]);
   TriangleHit hits[kPacket];
   unsigned hit = 0;
-  if (entering != 0 && !mesh_trees_[instance.mesh].IntersectPacket(
-                           std::span(local, rays.size()), entering, t_min, closest, hits, &hit))
+  if (!mesh_trees_[instance.mesh].IntersectPacket(std::span(local, rays.size()), ~0u, t_min,
+                                                  closest, hits, &hit))
     return false;
   for (unsigned bits = hit; bits != 0; bits &= bits - 1) {
     const int r = __builtin_ctz(bits);
@@ -482,7 +488,7 @@ unsigned Accelerator::IntersectPacket(std::span<const Ray> rays, double t_min, d
       const TraversalRay traversal = TraversalOf(rays[r]);
       if (!spheres && IntersectSpheres(rays[r], traversal, t_min, &closest[r], &best[r]))
         found |= 1u << r;
-      if (!others && IntersectOthers(rays[r], traversal, t_min, &closest[r], &best[r]))
+      if (!others && IntersectOthers(rays[r], &traversal, t_min, &closest[r], &best[r]))
         found |= 1u << r;
     }
     if ((found >> r & 1) == 0) continue;

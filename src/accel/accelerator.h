@@ -57,8 +57,9 @@ class Accelerator {
   Accelerator(Accelerator&&) = default;
   Accelerator& operator=(Accelerator&&) = default;
 
-  // The closest hit with t in (t_min, t_max), or false. With normal false, a sphere hit's
-  // normal is not computed (hit->normal is left as it was): for shading that does not use it.
+  // The closest hit with t in (t_min, t_max), or false. With normal false, a sphere's or a
+  // mesh instance's hit normal is not computed (hit->normal is left as it was): for shading
+  // that does not use it.
   bool Intersect(const Ray& ray, double t_min, double t_max, Hit* hit, bool normal = true) const;
   // Intersect for each of up to kPacket rays (more are an error): bit i of the result is
   // Intersect(rays[i], t_min, t_max, &hits[i], normal), the same hits to the last bit. Where
@@ -107,13 +108,16 @@ class Accelerator {
   bool IntersectUnbounded(const Ray& ray, double t_min, double* closest, Candidate* best) const;
   bool IntersectSpheres(const Ray& ray, const TraversalRay& traversal, double t_min,
                         double* closest, Candidate* best) const;
-  bool IntersectOthers(const Ray& ray, const TraversalRay& traversal, double t_min, double* closest,
+  // traversal: the ray's TraversalRay, or null where walks_ is false.
+  bool IntersectOthers(const Ray& ray, const TraversalRay* traversal, double t_min, double* closest,
                        Candidate* best) const;
   // The sphere walk of a packet (packet_avx2.cpp); false when it cannot be one packet.
   bool PacketSpheres(std::span<const Ray> rays, double t_min, double* closest, Candidate* best,
                      unsigned* found) const;
-  // The generic BVH's part of IntersectOthers.
-  bool IntersectGeneric(const Ray& ray, const TraversalRay& traversal, double t_min,
+  // The generic BVH's part of IntersectOthers: its walk, or where it holds one mesh instance,
+  // that instance's leaf test alone (the walk of a one-leaf tree is a box test of that leaf,
+  // conservative, which the mesh tree's own root test makes again).
+  bool IntersectGeneric(const Ray& ray, const TraversalRay* traversal, double t_min,
                         double* closest, Candidate* best) const;
   // IntersectOthers for a packet: the loose triangles walked as one packet, then the generic
   // BVH, as one packet through the mesh's tree where it is one mesh instance, else ray by ray;
@@ -129,6 +133,8 @@ class Accelerator {
   const shapes::CsgParts* parts_ = nullptr;
   SimdPath simd_ = SimdPath::kSse2;
   bool packets_ = false;
+  bool one_instance_ = false;  // the generic BVH holds one shape, a mesh instance
+  bool walks_ = false;         // a walk needs the ray's TraversalRay (spheres, generic BVH)
   LargeVector<Bvh4Node> sphere_nodes_;
   LargeVector<Bvh8Node> sphere_nodes8_;
   LargeVector<SphereBlock> blocks_;
