@@ -3,6 +3,7 @@
 //
 //   build/release/bench/simd_bench --benchmark_filter=Primary
 //   build/release/bench/simd_bench --benchmark_filter=Packets   (single rays against packets)
+//   build/release/bench/simd_bench --benchmark_filter=ShadowPackets   (the same for shadow rays)
 //
 // Args: shape count, path (0 = sse2, 1 = avx2). Primary: the 800x600 pixel-centre rays of an
 // 0.8 rad camera into a grid of spheres filling the view (embree_compare's scene), one thread;
@@ -182,6 +183,49 @@ void BM_Packets(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * kPacket);
 }
 BENCHMARK(BM_Packets)->ArgsProduct({{1000, 100000, 1000000}, {1, 16}, {0, 1}});
+
+// The shadow rays of the primary hits toward one light at infinity, as the renderer makes them
+// (each hit point moved off its sphere, the hits of a row in turn, 8 at a time), tested one by
+// one (Occluded) or as one packet (OccludedPacket) on the AVX2 path. Args: sphere count, mode
+// (0 = one by one, 1 = packets). items = rays.
+std::vector<Ray> ShadowRays(const accel::Accelerator& accelerator) {
+  const Vec3 to_light = Normalize({-0.5, 0.8, -0.4});
+  std::vector<Ray> rays;
+  for (const Ray& ray : PrimaryRays(800, 600)) {
+    accel::Hit hit;
+    if (!accelerator.Intersect(ray, 0, kNoHit, &hit) || Dot(hit.normal, to_light) <= 0) continue;
+    const Vec3 point = ray.At(hit.t);
+    rays.push_back({point + hit.normal * (1e-9 * std::max(1.0, Length(point))), to_light});
+  }
+  return rays;
+}
+
+void BM_ShadowPackets(benchmark::State& state) {
+  if (accel::DetectedSimd() != accel::SimdPath::kAvx2) {
+    state.SkipWithError("this processor has no AVX2");
+    return;
+  }
+  shapes::ShapeSet shape_set;
+  shape_set.spheres = SphereGrid(static_cast<int>(state.range(0)));
+  const accel::Accelerator accelerator(shape_set, {.threads = 2, .simd = accel::SimdPath::kAvx2});
+  const std::vector<Ray> rays = ShadowRays(accelerator);
+  const bool packets = state.range(1) == 1;
+  constexpr std::size_t kPacket = 8;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const std::span<const Ray> packet(&rays[i], kPacket);
+    if (packets) {
+      benchmark::DoNotOptimize(accelerator.OccludedPacket(packet, 0, kNoHit));
+    } else {
+      for (std::size_t r = 0; r < kPacket; ++r)
+        benchmark::DoNotOptimize(accelerator.Occluded(packet[r], 0, kNoHit));
+    }
+    i += kPacket;
+    if (i + kPacket > rays.size()) i = 0;
+  }
+  state.SetItemsProcessed(state.iterations() * kPacket);
+}
+BENCHMARK(BM_ShadowPackets)->ArgsProduct({{1000, 100000, 1000000}, {0, 1}});
 
 // A geodesic sphere of 20 n^2 triangles, one instance of it filling the view.
 struct IcosphereScene {

@@ -10,6 +10,7 @@
 #include "accel/leaf_tests.h"
 #include "accel/packet_avx2.h"
 #include "accel/rounding.h"
+#include "accel/shadow_avx2.h"
 #include "accel/wide_avx2.h"
 
 namespace lancer::accel {
@@ -136,6 +137,13 @@ void Accelerator::BuildSpheres(const BuildOptions& options) {
     }
     node.index = next++;
   }
+  double extents = 0;
+  for (const BvhNode& node : bvh.nodes) {
+    if (node.count == 0) continue;
+    extents +=
+        std::max({node.hi[0] - node.lo[0], node.hi[1] - node.lo[1], node.hi[2] - node.lo[2]});
+  }
+  leaf_extent_ = extents / static_cast<double>(leaves);
   if (simd_ == SimdPath::kAvx2) {
     sphere_nodes8_ = CollapseToBvh8(bvh.nodes);
   } else {
@@ -363,7 +371,7 @@ bool Accelerator::IntersectGeneric(const Ray& ray, const TraversalRay* traversal
 
 namespace {
 
-TraversalRay TraversalOf(const Ray& ray) {
+[[gnu::always_inline]] inline TraversalRay TraversalOf(const Ray& ray) {
   const double origin[3] = {ray.origin.x, ray.origin.y, ray.origin.z};
   const double direction[3] = {ray.direction.x, ray.direction.y, ray.direction.z};
   return TraversalRay(origin, direction);
@@ -498,8 +506,7 @@ unsigned Accelerator::IntersectPacket(std::span<const Ray> rays, double t_min, d
   return result;
 }
 
-bool Accelerator::Occluded(const Ray& ray, double t_min, double t_max) const {
-  if (shapes_ == nullptr) return false;
+bool Accelerator::OccludedUnbounded(const Ray& ray, double t_min, double t_max) const {
   for (const shapes::ShapeRef ref : unbounded_) {
     if (ref.kind == ShapeKind::kPlane) {
       if (shapes::Intersect(shapes_->planes[ref.index], ray, t_min, t_max) != kNoHit) return true;
@@ -507,30 +514,106 @@ bool Accelerator::Occluded(const Ray& ray, double t_min, double t_max) const {
     }
     if (OccludedLeaf(ref, ray, t_min, t_max)) return true;
   }
-  const double origin[3] = {ray.origin.x, ray.origin.y, ray.origin.z};
-  const double direction[3] = {ray.direction.x, ray.direction.y, ray.direction.z};
-  const TraversalRay traversal(origin, direction);
-  const float t_min_float = RoundDown(t_min), t_max_float = Bound(t_max);
-  if (!blocks_.empty()) {
-    const leaf::SphereAny spheres(blocks_.data(), ray, t_min, t_max);
-    const LeafHint hint = any_hint;
-    if (hint.tree == this && hint.block < blocks_.size() && spheres(hint.block)) return true;
-    if (simd_ == SimdPath::kAvx2
-            ? avx2::Any(sphere_nodes8_.data(), traversal, t_min_float, t_max_float, spheres)
-            : TraverseAny4(sphere_nodes_.data(), TraversalRay4(traversal), t_min_float, t_max_float,
-                           spheres)) {
-      any_hint = {this, spheres.hit_block};
-      return true;
-    }
-  }
+  return false;
+}
+
+bool Accelerator::OccludedOthers(const Ray& ray, const TraversalRay& traversal, double t_min,
+                                 double t_max) const {
   if (!triangles_.empty() && triangles_.Occluded(ray, t_min, t_max)) return true;
   return !generic_.empty() &&
-         TraverseAny(generic_bvh_.nodes.data(), traversal, t_min_float, t_max_float,
+         TraverseAny(generic_bvh_.nodes.data(), traversal, RoundDown(t_min), Bound(t_max),
                      [&](std::uint32_t first, std::uint32_t count) {
                        for (std::uint32_t i = first; i < first + count; ++i)
                          if (OccludedLeaf(generic_[i], ray, t_min, t_max)) return true;
                        return false;
                      });
+}
+
+bool Accelerator::OccludedSpheres(const Ray& ray, const TraversalRay& traversal, double t_min,
+                                  double t_max) const {
+  const float t_min_float = RoundDown(t_min), t_max_float = Bound(t_max);
+  const leaf::SphereAny spheres(blocks_.data(), ray, t_min, t_max);
+  const LeafHint hint = any_hint;
+  if (hint.tree == this && hint.block < blocks_.size() && spheres(hint.block)) return true;
+  if (simd_ == SimdPath::kAvx2
+          ? avx2::Any(sphere_nodes8_.data(), traversal, t_min_float, t_max_float, spheres)
+          : TraverseAny4(sphere_nodes_.data(), TraversalRay4(traversal), t_min_float, t_max_float,
+                         spheres)) {
+    any_hint = {this, spheres.hit_block};
+    return true;
+  }
+  return false;
+}
+
+bool Accelerator::Occluded(const Ray& ray, double t_min, double t_max) const {
+  if (shapes_ == nullptr) return false;
+  if (OccludedUnbounded(ray, t_min, t_max)) return true;
+  const TraversalRay traversal = TraversalOf(ray);
+  if (!blocks_.empty() && OccludedSpheres(ray, traversal, t_min, t_max)) return true;
+  return OccludedOthers(ray, traversal, t_min, t_max);
+}
+
+unsigned Accelerator::ShadowCluster(const Ray* rays, unsigned pending) const {
+  const Vec3& seed = rays[__builtin_ctz(pending)].origin;
+  unsigned cluster = 0;
+  for (unsigned rest = pending; rest != 0; rest &= rest - 1) {
+    const int r = __builtin_ctz(rest);
+    const Vec3 apart = rays[r].origin - seed;
+    if (std::max({std::abs(apart.x), std::abs(apart.y), std::abs(apart.z)}) <= leaf_extent_)
+      cluster |= 1u << r;
+  }
+  return cluster;
+}
+
+unsigned Accelerator::OccludedGroup(const Ray* rays, int n, double t_min, double t_max) const {
+  unsigned open = 0;
+  for (int r = 0; r < n; ++r)
+    if (!OccludedUnbounded(rays[r], t_min, t_max)) open |= 1u << r;
+  // Rays whose origins lie far apart make a wide beam that enters many nodes: each packet holds
+  // origins within a sphere leaf's size of each other; a ray alone walks alone.
+  for (unsigned pending = open; pending != 0;) {
+    const unsigned cluster = ShadowCluster(rays, pending);
+    pending &= ~cluster;
+    if ((cluster & (cluster - 1)) == 0) {
+      const int r = __builtin_ctz(cluster);
+      if (OccludedSpheres(rays[r], TraversalOf(rays[r]), t_min, t_max)) open &= ~cluster;
+      continue;
+    }
+    avx2::ShadowPacket packet(rays, n, t_min, t_max, cluster);
+    const LeafHint hint = any_hint;
+    packet.has_hint = hint.tree == this && hint.block < blocks_.size();
+    packet.hint = hint.block;
+    if (simd_ == SimdPath::kAvx2)
+      avx2::AnyPacket(sphere_nodes8_.data(), blocks_.data(), packet);
+    else
+      avx2::AnyPacket(sphere_nodes_.data(), blocks_.data(), packet);
+    if (packet.occluded_any) any_hint = {this, packet.hit_block};
+    open &= ~(cluster & ~packet.open);
+  }
+  unsigned occluded = ((1u << n) - 1) & ~open;
+  const bool others = !triangles_.empty() || !generic_.empty();
+  for (unsigned rest = others ? open : 0; rest != 0; rest &= rest - 1) {
+    const int r = __builtin_ctz(rest);
+    if (OccludedOthers(rays[r], TraversalOf(rays[r]), t_min, t_max)) occluded |= 1u << r;
+  }
+  return occluded;
+}
+
+unsigned Accelerator::OccludedPacket(std::span<const Ray> rays, double t_min, double t_max) const {
+  const int count = static_cast<int>(std::min<std::size_t>(rays.size(), kPacket));
+  unsigned occluded = 0;
+  if (shapes_ == nullptr) return occluded;
+  for (int first = 0; first < count; first += avx2::kShadowPacketSize) {
+    const int n = std::min(count - first, avx2::kShadowPacketSize);
+    const Ray* group = rays.data() + first;
+    if (!packets_ || blocks_.empty() || n < 2 || !avx2::ShadowRaysShareDirection(group, n)) {
+      for (int r = 0; r < n; ++r)
+        occluded |= static_cast<unsigned>(Occluded(group[r], t_min, t_max)) << (first + r);
+      continue;
+    }
+    occluded |= OccludedGroup(group, n, t_min, t_max) << first;
+  }
+  return occluded;
 }
 
 }  // namespace lancer::accel

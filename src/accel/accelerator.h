@@ -75,6 +75,11 @@ class Accelerator {
   bool packets() const { return packets_; }
   // Whether any shape is hit with t in (t_min, t_max).
   bool Occluded(const Ray& ray, double t_min, double t_max) const;
+  // Occluded for each of up to kPacket rays (more are an error): bit i of the result is
+  // Occluded(rays[i], t_min, t_max). Where packets() and the rays share their direction (the
+  // shadow rays of neighbouring points toward a light at infinity), the sphere tree is walked
+  // once for each eight of them.
+  unsigned OccludedPacket(std::span<const Ray> rays, double t_min, double t_max) const;
 
   // Bytes held by the BVHs and shape arrays (meshes' own arrays excluded).
   std::size_t MemoryBytes() const;
@@ -104,6 +109,17 @@ class Accelerator {
   // walk, which stops at the first triangle, every other shape as IntersectLeaf.
   bool OccludedLeaf(shapes::ShapeRef ref, const Ray& ray, double t_min, double t_max) const;
   void Complete(const Candidate& candidate, const Ray& ray, bool normal, Hit* hit) const;
+  // The parts of Occluded, in its order: planes and unbounded CSG nodes; triangles and the
+  // generic BVH (after the spheres).
+  bool OccludedUnbounded(const Ray& ray, double t_min, double t_max) const;
+  bool OccludedSpheres(const Ray& ray, const TraversalRay& traversal, double t_min,
+                       double t_max) const;
+  bool OccludedOthers(const Ray& ray, const TraversalRay& traversal, double t_min,
+                      double t_max) const;
+  // OccludedPacket for up to eight rays of one direction, their spheres walked in packets of
+  // near origins (ShadowCluster: the pending rays within leaf_extent_ of the first one).
+  unsigned OccludedGroup(const Ray* rays, int n, double t_min, double t_max) const;
+  unsigned ShadowCluster(const Ray* rays, unsigned pending) const;
   // The parts of Intersect, in its order; each lowers *closest and fills *best on a hit.
   bool IntersectUnbounded(const Ray& ray, double t_min, double* closest, Candidate* best) const;
   bool IntersectSpheres(const Ray& ray, const TraversalRay& traversal, double t_min,
@@ -138,6 +154,7 @@ class Accelerator {
   LargeVector<Bvh4Node> sphere_nodes_;
   LargeVector<Bvh8Node> sphere_nodes8_;
   LargeVector<SphereBlock> blocks_;
+  double leaf_extent_ = 0;                // the mean largest side of the sphere leaves' boxes
   LargeVector<std::uint32_t> block_ids_;  // 4 per block: indices of the input spheres
   TriangleBvh triangles_;                 // the loose triangles
   std::vector<const shapes::Mesh*> meshes_;

@@ -51,15 +51,90 @@ Vec3 Tracer::Trace(const Ray& ray, int depth, std::uint64_t* rays, double weight
   return Shade(ray, hit, depth, rays, weight);
 }
 
+[[gnu::always_inline]] inline bool Tracer::SeedPath(const scene::Material& material) const {
+  return surface_needed_ && directional_only_ && !has_transparent_ &&
+         material.pattern.kind == scene::PatternKind::kNone && !material.fresnel;
+}
+
+[[gnu::always_inline]] inline Tracer::SeedPoint Tracer::SeedPointOf(const Ray& ray,
+                                                                    const accel::Hit& hit) const {
+  SeedPoint p;
+  p.direction = Normalize(ray.direction);
+  const Vec3 point = ray.At(hit.t);
+  // Both sides of every surface are lit: use the normal on the viewer's side.
+  p.normal = Dot(hit.normal, p.direction) > 0 ? -hit.normal : hit.normal;
+  // Offset along the normal so that secondary rays cannot hit this surface again.
+  p.origin = point + p.normal * SurfaceOffset(ray.origin, point);
+  return p;
+}
+
+[[gnu::always_inline]] inline Vec3 Tracer::SeedFinish(const SeedPoint& p,
+                                                      const scene::Material& material, Vec3 colour,
+                                                      int depth, std::uint64_t* rays,
+                                                      double weight) const {
+  const double reflected_weight = weight * material.reflect;
+  if (depth > 0 && material.reflect > 0 && reflected_weight >= kBailout) {
+    const Vec3 mirror = p.direction - p.normal * (2 * Dot(p.direction, p.normal));
+    colour += Trace({p.origin, mirror}, depth - 1, rays, reflected_weight) * material.reflect;
+  }
+  return Saturate(colour);
+}
+
 void Tracer::TracePacket(std::span<const Ray> rays, int depth, std::uint64_t* rays_traced,
                          Vec3* colours) const {
   accel::Hit hits[accel::Accelerator::kPacket];
   const unsigned found = accelerator_.IntersectPacket(rays, 0, kNoHit, hits, surface_needed_);
   const std::size_t count = std::min<std::size_t>(rays.size(), accel::Accelerator::kPacket);
   *rays_traced += count;
-  for (std::size_t i = 0; i < count; ++i)
-    colours[i] = (found >> i & 1) != 0 ? Shade(rays[i], hits[i], depth, rays_traced, 1.0)
-                                       : scene_.background;
+  // The seed's surfaces (SeedPath) have their shadow rays traced together, per light.
+  unsigned seed = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    if ((found >> i & 1) == 0) {
+      colours[i] = scene_.background;
+    } else if (SeedPath(MaterialOf(hits[i]))) {
+      seed |= 1u << i;
+    } else {
+      colours[i] = Shade(rays[i], hits[i], depth, rays_traced, 1.0);
+    }
+  }
+  if (seed != 0) ShadeSeedPacket(rays, hits, seed, depth, rays_traced, colours);
+}
+
+void Tracer::ShadeSeedPacket(std::span<const Ray> rays, const accel::Hit* hits, unsigned seed,
+                             int depth, std::uint64_t* rays_traced, Vec3* colours) const {
+  constexpr int kPacket = accel::Accelerator::kPacket;
+  SeedPoint points[kPacket];
+  for (unsigned rest = seed; rest != 0; rest &= rest - 1) {
+    const int i = __builtin_ctz(rest);
+    points[i] = SeedPointOf(rays[i], hits[i]);
+    colours[i] = scene_.ambient * MaterialOf(hits[i]).color;
+  }
+  for (const scene::Light& light : scene_.lights) {
+    const Vec3 to_light = -light.direction;
+    Ray shadow[kPacket];
+    int of[kPacket];  // the ray of each shadow ray
+    int n = 0;
+    for (unsigned rest = seed; rest != 0; rest &= rest - 1) {
+      const int i = __builtin_ctz(rest);
+      // A light behind the surface is blocked by the surface itself.
+      if (Dot(points[i].normal, to_light) <= 0) continue;
+      shadow[n] = {points[i].origin, to_light};
+      of[n++] = i;
+    }
+    *rays_traced += static_cast<std::uint64_t>(n);
+    const unsigned occluded =
+        accelerator_.OccludedPacket(std::span<const Ray>(shadow, n), 0, kNoHit);
+    for (int s = 0; s < n; ++s) {
+      if ((occluded >> s & 1) != 0) continue;
+      const int i = of[s];
+      colours[i] += LightContribution(MaterialOf(hits[i]), points[i].normal, to_light,
+                                      -points[i].direction, light.intensity);
+    }
+  }
+  for (unsigned rest = seed; rest != 0; rest &= rest - 1) {
+    const int i = __builtin_ctz(rest);
+    colours[i] = SeedFinish(points[i], MaterialOf(hits[i]), colours[i], depth, rays_traced, 1.0);
+  }
 }
 
 Vec3 Tracer::Shade(const Ray& ray, const accel::Hit& hit, int depth, std::uint64_t* rays,
@@ -69,33 +144,19 @@ Vec3 Tracer::Shade(const Ray& ray, const accel::Hit& hit, int depth, std::uint64
   // path below computes then), and its normal is not needed.
   if (!surface_needed_) return Saturate(scene_.ambient * material.color);
   // The seed's surfaces keep the seed's path, unchanged: opaque, one colour, lights at infinity.
-  if (!directional_only_ || has_transparent_ ||
-      material.pattern.kind != scene::PatternKind::kNone || material.fresnel) {
-    return ShadeGeneral(ray, hit, material, depth, rays, weight);
-  }
-  const Vec3 direction = Normalize(ray.direction);
-  const Vec3 point = ray.At(hit.t);
-  // Both sides of every surface are lit: use the normal on the viewer's side.
-  const Vec3 normal = Dot(hit.normal, direction) > 0 ? -hit.normal : hit.normal;
-  const Vec3 to_eye = -direction;
-  // Offset along the normal so that secondary rays cannot hit this surface again.
-  const Vec3 origin = point + normal * SurfaceOffset(ray.origin, point);
-
+  if (!SeedPath(material)) return ShadeGeneral(ray, hit, material, depth, rays, weight);
+  const SeedPoint p = SeedPointOf(ray, hit);
+  const Vec3 to_eye = -p.direction;
   Vec3 colour = scene_.ambient * material.color;
   for (const scene::Light& light : scene_.lights) {
     const Vec3 to_light = -light.direction;
     // A light behind the surface is blocked by the surface itself.
-    if (Dot(normal, to_light) <= 0) continue;
+    if (Dot(p.normal, to_light) <= 0) continue;
     ++*rays;
-    if (accelerator_.Occluded({origin, to_light}, 0, kNoHit)) continue;
-    colour += LightContribution(material, normal, to_light, to_eye, light.intensity);
+    if (accelerator_.Occluded({p.origin, to_light}, 0, kNoHit)) continue;
+    colour += LightContribution(material, p.normal, to_light, to_eye, light.intensity);
   }
-  const double reflected_weight = weight * material.reflect;
-  if (depth > 0 && material.reflect > 0 && reflected_weight >= kBailout) {
-    const Vec3 mirror = direction - normal * (2 * Dot(direction, normal));
-    colour += Trace({origin, mirror}, depth - 1, rays, reflected_weight) * material.reflect;
-  }
-  return Saturate(colour);
+  return SeedFinish(p, material, colour, depth, rays, weight);
 }
 
 Vec3 Tracer::ShadeGeneral(const Ray& ray, const accel::Hit& hit, const scene::Material& material,

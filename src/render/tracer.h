@@ -47,6 +47,22 @@ class Tracer {
   // The colour of a ray's closest hit: everything Trace does after finding it.
   Vec3 Shade(const Ray& ray, const accel::Hit& hit, int depth, std::uint64_t* rays,
              double weight) const;
+  // Whether a surface of this material takes the seed's path: lights, all at infinity; no
+  // transparent material in the scene; one colour, no Fresnel.
+  bool SeedPath(const scene::Material& material) const;
+  // The seed's path in parts: the ray's unit direction, the normal on the viewer's side, and
+  // the point moved off the surface, where shadow and mirror rays start...
+  struct SeedPoint {
+    Vec3 direction, normal, origin;
+  };
+  SeedPoint SeedPointOf(const Ray& ray, const accel::Hit& hit) const;
+  // ... and, given the colour lit there, the mirror's share added and the sum clamped.
+  Vec3 SeedFinish(const SeedPoint& point, const scene::Material& material, Vec3 colour, int depth,
+                  std::uint64_t* rays, double weight) const;
+  // Shade for the rays of a packet in `seed` (all SeedPath), their shadow rays toward each
+  // light traced together (Accelerator::OccludedPacket): the same colours.
+  void ShadeSeedPacket(std::span<const Ray> rays, const accel::Hit* hits, unsigned seed, int depth,
+                       std::uint64_t* rays_traced, Vec3* colours) const;
   // Everything but the seed's opaque, plain, directionally lit surface: patterns, point, spot
   // and area lights, transparency, refraction, Fresnel.
   Vec3 ShadeGeneral(const Ray& ray, const accel::Hit& hit, const scene::Material& material,
