@@ -37,6 +37,9 @@
 #pragma GCC target("avx2")
 #endif
 
+#include "accel/packet_walk_avx2.h"
+#include "accel/sphere_lanes_avx2.h"
+
 namespace lancer::accel::avx2 {
 namespace {
 
@@ -146,49 +149,6 @@ template <class Node>
   return _mm256_movemask_ps(_mm256_cmp_ps(entry, exit, _CMP_LE_OS));
 }
 
-[[gnu::always_inline]] inline __m256 Abs(__m256 v) {
-  return _mm256_andnot_ps(_mm256_set1_ps(-0.0f), v);
-}
-
-// leaf::SphereCandidates for one sphere of a block and the packet's rays (lanes = rays): the
-// same float operations in the same order, so each lane is that ray's answer.
-[[gnu::always_inline]] inline int SphereCandidates(const SphereBlock& block, int lane,
-                                                   const BeamRays& ray, __m256 t_min,
-                                                   __m256 t_max) {
-  const __m256 x = _mm256_set1_ps(block.x[lane]), y = _mm256_set1_ps(block.y[lane]);
-  const __m256 z = _mm256_set1_ps(block.z[lane]), r = _mm256_set1_ps(block.radius[lane]);
-  const __m256 fx = _mm256_sub_ps(ray.o[0], x), fy = _mm256_sub_ps(ray.o[1], y);
-  const __m256 fz = _mm256_sub_ps(ray.o[2], z);
-  const __m256 b =
-      _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(fx, ray.d[0]), _mm256_mul_ps(fy, ray.d[1])),
-                    _mm256_mul_ps(fz, ray.d[2]));
-  const __m256 s = _mm256_mul_ps(b, ray.inverse_a);
-  const __m256 lx = _mm256_sub_ps(fx, _mm256_mul_ps(ray.d[0], s));
-  const __m256 ly = _mm256_sub_ps(fy, _mm256_mul_ps(ray.d[1], s));
-  const __m256 lz = _mm256_sub_ps(fz, _mm256_mul_ps(ray.d[2], s));
-  const __m256 ll = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(lx, lx), _mm256_mul_ps(ly, ly)),
-                                  _mm256_mul_ps(lz, lz));
-  const __m256 centre_magnitude = _mm256_max_ps(_mm256_max_ps(Abs(x), Abs(y)), Abs(z));
-  const __m256 widen = _mm256_add_ps(
-      _mm256_mul_ps(r, _mm256_set1_ps(1e-4f)),
-      _mm256_mul_ps(_mm256_add_ps(ray.origin_magnitude, centre_magnitude), _mm256_set1_ps(1e-5f)));
-  const __m256 wide_r = _mm256_add_ps(r, widen);
-  const __m256 discriminant = _mm256_sub_ps(_mm256_mul_ps(wide_r, wide_r), ll);
-  const __m256 zero = _mm256_setzero_ps();
-  const int meets = _mm256_movemask_ps(_mm256_cmp_ps(discriminant, zero, _CMP_GE_OS));
-  if (meets == 0) return 0;
-  const __m256 half_chord =
-      _mm256_sqrt_ps(_mm256_mul_ps(_mm256_max_ps(discriminant, zero), ray.inverse_a));
-  const __m256 slack = _mm256_add_ps(_mm256_mul_ps(widen, ray.inverse_length),
-                                     _mm256_mul_ps(Abs(s), _mm256_set1_ps(1e-5f)));
-  const __m256 t_centre = _mm256_sub_ps(zero, s);
-  const __m256 t_near = _mm256_sub_ps(_mm256_sub_ps(t_centre, half_chord), slack);
-  const __m256 t_far = _mm256_add_ps(_mm256_add_ps(t_centre, half_chord), slack);
-  const __m256 mask = _mm256_and_ps(_mm256_cmp_ps(t_far, t_min, _CMP_GE_OS),
-                                    _mm256_cmp_ps(t_near, t_max, _CMP_LE_OS));
-  return meets & _mm256_movemask_ps(mask);
-}
-
 // What the walk carries.
 struct Walk {
   BeamRays rays;
@@ -225,12 +185,6 @@ struct Walk {
   }
 };
 
-template <class Node>
-[[gnu::always_inline]] inline void Prefetch(const Node* nodes, std::uint32_t child) {
-  const char* line = reinterpret_cast<const char*>(&nodes[child]);
-  for (std::size_t i = 0; i < sizeof(Node); i += 64) __builtin_prefetch(line + i);
-}
-
 // Every child the beam enters: leaves tested at once, interior nodes stacked; ends when no ray
 // is open.
 template <class Node>
@@ -247,7 +201,7 @@ void WalkTree(const Node* nodes, Walk& walk) {
       const std::uint32_t child = node.child[slot];
       if ((child & kBvh4Leaf) == 0) {
         stack[size++] = child;
-        Prefetch(nodes, child);
+        PrefetchNode(nodes, child);
         continue;
       }
       walk.Leaf(node, slot, child & ~kBvh4Leaf);
