@@ -16,7 +16,9 @@
 # 6. prints the table, then 1 vs THREADS threads, render time at 10^6 over 10^3, the mesh
 #    scenes (a 10^6-triangle OBJ; 10^4 instances of a 10^5-triangle one against one copy: peak
 #    RSS), embree_compare (spheres: the BVH alone and the whole path of Render, ambient-only,
-#    against rtcIntersect1; then the 10^6-triangle mesh), simd_bench (the SSE2 and AVX2 walks)
+#    against rtcIntersect1; then the 10^6-triangle mesh, one ray at a time and the whole path;
+#    both again at 1 spp), simd_bench (the SSE2 and AVX2 walks; mesh rays one by one against
+#    packets)
 #    image_bench (PNG writing) and the front-end benchmark.
 #
 # Everything it writes is under $BUILD/e2e (the 10^6 scene is ~90 MB; never commit it). The
@@ -213,8 +215,8 @@ if [ -x "$BENCH/embree_compare" ]; then
   say "## embree_compare (primary rays, closest hit; the whole path at 16 spp)"
   "$BENCH/embree_compare" 2>&1 | tee -a "$WORK/bench.log"
   say ""
-  say "## embree_compare --spp 1 (the whole path on exactly Embree's rays: one per pixel centre)"
-  "$BENCH/embree_compare" --spheres-only --spp 1 2>&1 | tee -a "$WORK/bench.log"
+  say "## embree_compare --spp 1 (the whole path on exactly Embree's rays: one per pixel centre; spheres, then the mesh)"
+  "$BENCH/embree_compare" --spp 1 2>&1 | tee -a "$WORK/bench.log"
 else
   say "embree_compare is not built (Embree 3 not found: install libembree-dev)"
 fi
