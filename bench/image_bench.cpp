@@ -3,7 +3,7 @@
 // (zlib level 3, default strategy) in the same run. The frames are those of the end-to-end
 // comparison, 800x600: Annex A (smooth colours, large flat areas) and a grid of 1000 spheres
 // (noisy highlights and shadows), rendered once at start-up. Reports bytes/s of pixels and
-// the file size.
+// the file size. BM_EncodePng: the encoding alone on 1 thread against 2 (wall time).
 #include <benchmark/benchmark.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -15,6 +15,7 @@
 
 #include "lang/load_scene.h"
 #include "render/image_io.h"
+#include "render/png_writer.h"
 #include "render/renderer.h"
 
 namespace {
@@ -59,10 +60,14 @@ render::Image Frame(const std::string& text) {
   return render::Render(*result.scene, options, nullptr, {}, nullptr);
 }
 
+const render::Image& Frames(int which) {
+  static const render::Image frames[2] = {Frame(AnnexA()), Frame(GridScene())};
+  return frames[which];
+}
+
 // Args: 0 Annex A, 1 the grid; 0 the old compression, 1 the run-length one.
 void BM_WritePng(benchmark::State& state) {
-  static const render::Image frames[2] = {Frame(AnnexA()), Frame(GridScene())};
-  const render::Image& image = frames[state.range(0)];
+  const render::Image& image = Frames(static_cast<int>(state.range(0)));
   if (image.rgb.empty()) {
     state.SkipWithError("the scene does not load");
     return;
@@ -87,6 +92,29 @@ BENCHMARK(BM_WritePng)
     ->Args({1, 0})
     ->Args({1, 1})
     ->Unit(benchmark::kMillisecond);
+
+// Encoding alone (EncodePng, into memory), the rows deflated in 1 or 2 bands on as many
+// threads. Args: 0 Annex A, 1 the grid; threads.
+void BM_EncodePng(benchmark::State& state) {
+  const render::Image& image = Frames(static_cast<int>(state.range(0)));
+  if (image.rgb.empty()) {
+    state.SkipWithError("the scene does not load");
+    return;
+  }
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    const std::string png = render::EncodePng(image, {.threads = static_cast<int>(state.range(1))});
+    bytes = png.size();
+    benchmark::DoNotOptimize(png.data());
+  }
+  state.counters["file_KB"] = static_cast<double>(bytes) / 1024.0;
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * image.rgb.size()));
+}
+BENCHMARK(BM_EncodePng)
+    ->ArgNames({"scene", "threads"})
+    ->ArgsProduct({{0, 1}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 

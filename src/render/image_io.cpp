@@ -4,7 +4,6 @@
 #include <png.h>
 #include <sys/stat.h>
 #include <unistd.h>
-#include <zlib.h>
 
 #include <atomic>
 #include <cerrno>
@@ -12,6 +11,8 @@
 #include <cstring>
 #include <functional>
 #include <mutex>
+
+#include "render/png_writer.h"
 
 namespace lancer::render {
 namespace {
@@ -60,30 +61,10 @@ std::string Encode(std::FILE* file, Format format, const Image& image) {
       return std::strerror(errno);
     return "";
   }
-  // The classic API, so that no colour-space chunk is written: the bytes are the colours.
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
-  if (png == nullptr) return "out of memory";
-  png_infop info = png_create_info_struct(png);
-  if (info == nullptr || setjmp(png_jmpbuf(png))) {
-    png_destroy_write_struct(&png, &info);
-    return errno != 0 ? std::strerror(errno) : "libpng error";
-  }
-  png_init_io(png, file);
-  png_set_IHDR(png, info, static_cast<png_uint_32>(image.width),
-               static_cast<png_uint_32>(image.height), 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
-               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-  // Renders compress well with the 'up' filter alone, and the filtered rows then mostly with
-  // runs: zlib's run-length strategy writes them twice as fast as its level 3 (which was
-  // several times faster than the default), into files of about the same size (a sphere grid
-  // 2 % smaller, Annex A 6 % larger).
-  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
-  png_set_compression_level(png, g_testing.png_run_length ? 1 : 3);
-  png_set_compression_strategy(png, g_testing.png_run_length ? Z_RLE : Z_DEFAULT_STRATEGY);
-  png_write_info(png, info);
-  for (int j = 0; j < image.height; ++j)
-    png_write_row(png, image.rgb.data() + static_cast<std::size_t>(j) * image.width * 3);
-  png_write_end(png, nullptr);
-  png_destroy_write_struct(&png, &info);
+  if (image.width <= 0 || image.height <= 0) return "the image has no pixels";
+  const std::string png = EncodePng(image, {.run_length = g_testing.png_run_length});
+  if (png.empty()) return "zlib could not compress the image";
+  if (std::fwrite(png.data(), 1, png.size(), file) != png.size()) return std::strerror(errno);
   return "";
 }
 

@@ -8,9 +8,9 @@
 
 namespace lancer::render {
 
-// Writes PNG (libpng, 8-bit RGB, no colour-space chunk) or binary PPM (P6) chosen by the extension
-// of path (.png/.ppm, case-insensitive); any other extension is an error. Atomic: writes a
-// temporary file in the same folder, fsyncs, then renames over path; on any failure removes the
+// Writes PNG (EncodePng: 8-bit RGB, no colour-space chunk) or binary PPM (P6) chosen by the
+// extension of path (.png/.ppm, case-insensitive); any other extension is an error. Atomic: writes
+// a temporary file in the same folder, fsyncs, then renames over path; on any failure removes the
 // temporary and leaves an existing file at path untouched. Returns an error message ("cannot write
 // 'out.png': Permission denied") or std::nullopt. Calls from several threads are serialised.
 std::optional<std::string> WriteImage(const std::string& path, const Image& image);

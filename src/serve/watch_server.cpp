@@ -5,9 +5,9 @@
 #include <optional>
 
 #include "lang/source.h"
+#include "render/png_writer.h"
 #include "serve/analysis.h"
 #include "serve/file_watcher.h"
-#include "serve/png_encode.h"
 #include "serve/watch_page.h"
 
 namespace lancer::serve {
@@ -263,7 +263,7 @@ bool WatchServer::RenderStage(const scene::Scene& scene, bool preview, std::uint
   render::RenderStats stats;
   const render::Image image = render::Render(scene, options, &stats, progress, &cancel_);
   if (image.rgb.empty() || Stale(generation)) return false;
-  std::string png = EncodePng(image);
+  std::string png = render::EncodePng(image);
   Publish([&](json& state) {
     png_ = std::move(png);
     const std::uint64_t version =
