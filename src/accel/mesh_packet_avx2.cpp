@@ -61,12 +61,14 @@ struct TriangleWalk {
 
   const Frustum& frustum() const { return rays; }
 
-  // TriangleClosest8 (wide_avx2.cpp) for ray r and the block: the same prefilter, the same
-  // double test of each lane it passes, with the same limit, the same tie rule.
-  [[gnu::always_inline]] void Test(std::uint32_t block_index, const TriangleBlock8& block, int r) {
+  // TriangleClosest8 (wide_avx2.cpp) for ray r and the block (prepared for the rays' shared
+  // float origin): the same prefilter, the same double test of each lane it passes, with the
+  // same limit, the same tie rule.
+  [[gnu::always_inline]] void Test(std::uint32_t block_index, const TriangleBlock8& block,
+                                   const BlockOrigin8& prepared, int r) {
     TrianglePacket& p = *packet;
     const unsigned bit = 1u << r;
-    int lanes = TriangleCandidates8(block, block_ray[r], t_min_float, kInfinity);
+    int lanes = TriangleCandidates8(prepared, block_ray[r].d, t_min_float, kInfinity);
     while (lanes != 0) {
       const int lane = __builtin_ctz(lanes);
       lanes &= lanes - 1;
@@ -93,7 +95,10 @@ struct TriangleWalk {
     const int entering = RaysInBox(parent, slot, rays, t_min, bounds) & valid;
     if (entering == 0) return;
     const TriangleBlock8& block = blocks[block_index];
-    for (int c = entering; c != 0; c &= c - 1) Test(block_index, block, __builtin_ctz(c));
+    // What the prefilter computes of the block and the shared origin: once for the rays.
+    BlockOrigin8 prepared;
+    PrepareBlock8(block, block_ray[0].o, &prepared);
+    for (int c = entering; c != 0; c &= c - 1) Test(block_index, block, prepared, __builtin_ctz(c));
     bounds = _mm256_load_ps(bound);
     packet_bound = HorizontalMax(bounds);
   }
