@@ -78,6 +78,8 @@ target_compile_definitions(lancer_lang PRIVATE
   LANCER_STDLIB_FROM_BINARY="${lancer_stdlib_from_binary}")
 lancer_library(shapes lancer_geometry)
 lancer_library(accel lancer_shapes lancer_base)
+# AVX-512 brings FMA: no multiply-add may be fused in its walk, which must round as the others.
+set_source_files_properties(src/accel/packet_avx512.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 lancer_library(render lancer_accel lancer_scene lancer_base PNG::PNG ZLIB::ZLIB)
 lancer_library(serve lancer_lang lancer_render nlohmann_json::nlohmann_json)
 # The sanitizer presets compile at -O1, which halves their build; the ray-tracing kernels and

@@ -157,7 +157,7 @@ std::vector<Ray> SampleRays(int samples) {
 }
 
 void BM_Packets(benchmark::State& state) {
-  if (accel::DetectedSimd() != accel::SimdPath::kAvx2) {
+  if (accel::DetectedSimd() < accel::SimdPath::kAvx2) {
     state.SkipWithError("this processor has no AVX2");
     return;
   }
@@ -201,7 +201,7 @@ std::vector<Ray> ShadowRays(const accel::Accelerator& accelerator) {
 }
 
 void BM_ShadowPackets(benchmark::State& state) {
-  if (accel::DetectedSimd() != accel::SimdPath::kAvx2) {
+  if (accel::DetectedSimd() < accel::SimdPath::kAvx2) {
     state.SkipWithError("this processor has no AVX2");
     return;
   }
@@ -257,7 +257,7 @@ BENCHMARK(BM_Mesh)->ArgsProduct({{71, 224}, {0, 1}})->Unit(benchmark::kNanosecon
 // next 1024 primary rays through both, alternating which goes first, each timed on its own.
 // Counters: Mrays/s of each, and after / before. Arg: icosphere frequency n.
 void BM_MeshLeaves(benchmark::State& state) {
-  if (accel::DetectedSimd() != accel::SimdPath::kAvx2) {
+  if (accel::DetectedSimd() < accel::SimdPath::kAvx2) {
     state.SkipWithError("this processor has no AVX2");
     return;
   }
@@ -303,7 +303,7 @@ BENCHMARK(BM_MeshLeaves)->Arg(224)->Unit(benchmark::kMicrosecond)->MinTime(5);
 // first, each timed on its own. Counters: Mrays/s of each, and after / before. Arg: samples
 // per pixel (1: the 800x600 pixel centres; 16: the central 200x150 pixels' 4x4 samples).
 void BM_MeshPackets(benchmark::State& state) {
-  if (accel::DetectedSimd() != accel::SimdPath::kAvx2) {
+  if (accel::DetectedSimd() < accel::SimdPath::kAvx2) {
     state.SkipWithError("this processor has no AVX2");
     return;
   }

@@ -15,6 +15,8 @@
 #include <sstream>
 #include <thread>
 
+#include "accel/simd.h"
+
 namespace lancer {
 namespace {
 
@@ -537,9 +539,10 @@ TEST_F(Cli, StatsJsonIsTheLastLineOfStdout) {
   }
 }
 
-// LANCER_SIMD forces the BVH walks' instruction set (the SSE2 4-wide trees or the AVX2
-// 8-wide ones; this machine has both): the images are the same bytes on either path, for the
-// seed's Annex A and gallery scenes of spheres, CSG, boxes, glass and a mesh.
+// LANCER_SIMD forces the BVH walks' instruction set (the SSE2 4-wide trees, the AVX2 8-wide
+// ones, or those with the AVX-512 16-ray packets; this machine has all three, elsewhere avx512
+// falls back, as --stats reports): the images are the same bytes on every path, for the seed's
+// Annex A and gallery scenes of spheres, CSG, boxes, glass and a mesh.
 TEST_F(Cli, ImagesAreTheSameOnEverySimdPath) {
   const std::string examples = std::string(LANCER_SOURCE_DIR) + "/examples/";
   // vases at 320x240: a pixel there (252, 150) once differed, a mirror ray grazing the flat
@@ -552,9 +555,9 @@ TEST_F(Cli, ImagesAreTheSameOnEverySimdPath) {
   for (const auto& [name, width] : scenes) {
     SCOPED_TRACE(name);
     const std::string height = std::to_string(std::stoi(width) * 3 / 4);
-    std::string images[2];
+    std::string images[3];
     int path = 0;
-    for (const char* simd : {"sse2", "avx2"}) {
+    for (const char* simd : {"sse2", "avx2", "avx512"}) {
       const std::string out = (dir_ / (std::string(name) + "." + simd + ".png")).string();
       Options options;
       options.environment = {std::string("LANCER_SIMD=") + simd};
@@ -562,18 +565,22 @@ TEST_F(Cli, ImagesAreTheSameOnEverySimdPath) {
                                  "--height", height, "--spp", "4", "--stats=json", "--quiet"},
                                 options);
       ASSERT_EQ(run.exit_code, 0) << run.err;
-      EXPECT_NE(run.out.find(std::string("\"simd\":\"") + simd + "\""), std::string::npos)
+      const char* runs =
+          accel::SimdName(accel::ChooseSimd(accel::ParseSimd(simd), accel::DetectedSimd()));
+      EXPECT_NE(run.out.find(std::string("\"simd\":\"") + runs + "\""), std::string::npos)
           << run.out;
       images[path++] = Read(out);
     }
     ASSERT_GT(images[0].size(), 1000u);
     EXPECT_TRUE(images[0] == images[1]) << "the sse2 and avx2 images differ";
+    EXPECT_TRUE(images[0] == images[2]) << "the sse2 and avx512 images differ";
   }
 }
 
-// Primary rays are traced in packets of 8 where the AVX2 path runs (LANCER_PACKETS=off: one
-// by one): the images are the same bytes with packets, without them and on the SSE2 path (no
-// packets), for the seed's Annex A (a 4-wide tree), gallery scenes, and grids of spheres seen
+// Primary rays are traced in packets of 16 where the AVX-512 path runs (its sphere walk 16
+// rays at once), of 8 where the AVX2 one does (LANCER_PACKETS=off: one by one): the images are
+// the same bytes with packets of either width, without them and on the SSE2 path (no packets),
+// for the seed's Annex A (a 4-wide tree), gallery scenes, and grids of spheres seen
 // ambient-only, lit over a floor, through a lens, through a fisheye and from inside a glass sphere;
 // and meshes: one instance turned and scaled (its tree walked by packets) ambient-only and lit,
 // flat, with loose triangles in front (walked by packets too), and the gallery's vases (many
@@ -615,10 +622,10 @@ TEST_F(Cli, ImagesAreTheSameWithAndWithoutPackets) {
                 " color 200, 100, 50 end by 1.2 end by 0.3, 0.5, 0.1 end\n" + triangles)};
   for (const std::string& scene : scenes) {
     SCOPED_TRACE(scene);
-    std::string images[3];
+    std::string images[5];
     int variant = 0;
-    for (const char* environment :
-         {"LANCER_PACKETS=on", "LANCER_PACKETS=off", "LANCER_SIMD=sse2"}) {
+    for (const char* environment : {"LANCER_PACKETS=on", "LANCER_PACKETS=off", "LANCER_SIMD=sse2",
+                                    "LANCER_SIMD=avx2", "LANCER_SIMD=avx512"}) {
       const std::string out = (dir_ / ("image" + std::to_string(variant) + ".png")).string();
       Options options;
       options.environment = {environment};
@@ -631,6 +638,8 @@ TEST_F(Cli, ImagesAreTheSameWithAndWithoutPackets) {
     ASSERT_GT(images[0].size(), 1000u);
     EXPECT_TRUE(images[0] == images[1]) << "the images with and without packets differ";
     EXPECT_TRUE(images[0] == images[2]) << "the images with packets and on sse2 differ";
+    EXPECT_TRUE(images[0] == images[3]) << "the images with packets and on avx2 differ";
+    EXPECT_TRUE(images[0] == images[4]) << "the images with packets and on avx512 differ";
   }
 }
 

@@ -18,10 +18,12 @@ using lancer::kNoHit;
 
 using RandomScene = shapes::ShapeSet;
 
-// The walks this processor can run. This machine's (AVX2) runs both; elsewhere the AVX2
-// cases are said to be missing rather than passed.
+// The walks this processor can run. This machine's (AVX-512) runs all three; elsewhere the
+// AVX2 cases are said to be missing rather than passed (a processor with AVX2 and without
+// AVX-512 runs the AVX2 walks for kAvx512, which packet_avx512_test.cpp checks).
 std::vector<SimdPath> AvailablePaths() {
-  if (DetectedSimd() == SimdPath::kAvx2) return {SimdPath::kSse2, SimdPath::kAvx2};
+  if (DetectedSimd() >= SimdPath::kAvx2)
+    return {SimdPath::kSse2, SimdPath::kAvx2, SimdPath::kAvx512};
   ADD_FAILURE() << "this processor has no AVX2: the 8-wide walks are not tested";
   return {SimdPath::kSse2};
 }
@@ -332,7 +334,7 @@ TEST(Bvh4, EverySphereInExactlyOneLeafAndChildBoxesInsideParents) {
 }
 
 TEST(Bvh8, EverySphereInExactlyOneLeafAndChildBoxesInsideParents) {
-  ASSERT_EQ(DetectedSimd(), SimdPath::kAvx2) << "the 8-wide walks need AVX2";
+  ASSERT_GE(DetectedSimd(), SimdPath::kAvx2) << "the 8-wide walks need AVX2";
   for (int count : {1, 3, 4, 5, 17, 1000, 100000}) {
     SCOPED_TRACE(count);
     std::mt19937 rng(count);
@@ -439,11 +441,14 @@ TEST(Accelerator, LastLeafHintChangesNoAnswer) {
 }
 
 TEST(Simd, NamesRoundTrip) {
-  for (const SimdPath path : {SimdPath::kSse2, SimdPath::kAvx2})
+  for (const SimdPath path : {SimdPath::kSse2, SimdPath::kAvx2, SimdPath::kAvx512})
     EXPECT_EQ(ParseSimd(SimdName(path)), path);
-  EXPECT_EQ(ParseSimd("avx512"), std::nullopt);
+  EXPECT_EQ(ParseSimd("avx512f"), std::nullopt);
+  EXPECT_EQ(ParseSimd("AVX2"), std::nullopt);
   EXPECT_EQ(ParseSimd(""), std::nullopt);
+  EXPECT_EQ(std::string(SimdName(SimdPath::kSse2)), "sse2");
   EXPECT_EQ(std::string(SimdName(SimdPath::kAvx2)), "avx2");
+  EXPECT_EQ(std::string(SimdName(SimdPath::kAvx512)), "avx512");
 }
 
 // An accelerator asked for a path the processor has runs it; BuildOptions' default is the
@@ -460,10 +465,14 @@ TEST(Simd, AcceleratorsRunTheRequestedPath) {
   shape_set.spheres.resize(16, shape_set.spheres[0]);
   EXPECT_EQ(Accelerator(shape_set, {}).simd(), SimdForced() ? DefaultSimd() : SimdPath::kSse2);
   EXPECT_LE(DefaultSimd(), DetectedSimd());
-  const Accelerator wide(shape_set, {.simd = SimdPath::kAvx2});
-  EXPECT_EQ(wide.simd(), DetectedSimd());
-  EXPECT_EQ(wide.sphere_nodes().empty(), wide.simd() == SimdPath::kAvx2);
-  EXPECT_EQ(wide.sphere_nodes8().empty(), wide.simd() == SimdPath::kSse2);
+  for (const SimdPath asked : {SimdPath::kAvx2, SimdPath::kAvx512}) {
+    SCOPED_TRACE(SimdName(asked));
+    const Accelerator wide(shape_set, {.simd = asked});
+    EXPECT_EQ(wide.simd(), std::min(asked, DetectedSimd()));
+    // The AVX-512 path walks the AVX2 path's 8-wide tree.
+    EXPECT_EQ(wide.sphere_nodes().empty(), wide.simd() >= SimdPath::kAvx2);
+    EXPECT_EQ(wide.sphere_nodes8().empty(), wide.simd() == SimdPath::kSse2);
+  }
 }
 
 }  // namespace

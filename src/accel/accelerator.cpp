@@ -9,6 +9,7 @@
 
 #include "accel/leaf_tests.h"
 #include "accel/packet_avx2.h"
+#include "accel/packet_avx512.h"
 #include "accel/rounding.h"
 #include "accel/shadow_avx2.h"
 #include "accel/wide_avx2.h"
@@ -65,8 +66,9 @@ Accelerator::Accelerator(const shapes::ShapeSet& shapes, const shapes::CsgParts&
                          std::span<const std::shared_ptr<const shapes::Mesh>> meshes,
                          const BuildOptions& options)
     : shapes_(&shapes), parts_(&parts), simd_(SpherePath(options, shapes.spheres.size())) {
-  packets_ = options.packets && PacketsEnabled() && DetectedSimd() == SimdPath::kAvx2 &&
-             options.simd.value_or(DefaultSimd()) == SimdPath::kAvx2;
+  const SimdPath path = std::min(options.simd.value_or(DefaultSimd()), DetectedSimd());
+  packets_ = options.packets && PacketsEnabled() && path >= SimdPath::kAvx2;
+  packet16_ = packets_ && path == SimdPath::kAvx512;
   BuildSpheres(options);
   const auto& triangles = shapes.triangles;
   triangles_ = TriangleBvh(
@@ -144,7 +146,7 @@ void Accelerator::BuildSpheres(const BuildOptions& options) {
         std::max({node.hi[0] - node.lo[0], node.hi[1] - node.lo[1], node.hi[2] - node.lo[2]});
   }
   leaf_extent_ = extents / static_cast<double>(leaves);
-  if (simd_ == SimdPath::kAvx2) {
+  if (simd_ >= SimdPath::kAvx2) {
     sphere_nodes8_ = CollapseToBvh8(bvh.nodes);
   } else {
     sphere_nodes_ = CollapseToBvh4(bvh.nodes);
@@ -312,7 +314,7 @@ bool Accelerator::IntersectSpheres(const Ray& ray, const TraversalRay& traversal
   // Culling runs in float (widened); each candidate is decided in double.
   leaf::SphereClosest spheres(blocks_.data(), block_ids_.data(), ray, t_min, *closest);
   const float bound = Bound(*closest);
-  if (simd_ == SimdPath::kAvx2) {
+  if (simd_ >= SimdPath::kAvx2) {
     avx2::Closest(sphere_nodes8_.data(), traversal, RoundDown(t_min), bound, spheres);
   } else {
     TraverseClosest4(sphere_nodes_.data(), TraversalRay4(traversal), RoundDown(t_min), bound,
@@ -399,15 +401,27 @@ bool Accelerator::Intersect(const Ray& ray, double t_min, double t_max, Hit* hit
   return true;
 }
 
-bool Accelerator::PacketSpheres(std::span<const Ray> rays, double t_min, double* closest,
-                                Candidate* best, unsigned* found) const {
-  avx2::SpherePacket packet(rays.data(), static_cast<int>(rays.size()), t_min);
+namespace {
+
+// One packet's sphere walk (avx2:: up to 8 rays, avx512:: up to 16): false when it cannot be
+// one packet; else each ray's hit lowers closest[r] and fills best[r].
+template <class Packet, class Candidate>
+bool WalkPacket(const Accelerator& accelerator, std::span<const Ray> rays, double t_min,
+                double* closest, Candidate* best, unsigned* found) {
+  Packet packet(rays.data(), static_cast<int>(rays.size()), t_min);
   for (std::size_t r = 0; r < rays.size(); ++r) packet.closest[r] = closest[r];
-  const bool walked =
-      simd_ == SimdPath::kAvx2
-          ? avx2::ClosestPacket(sphere_nodes8_.data(), blocks_.data(), block_ids_.data(), packet)
-          : avx2::ClosestPacket(sphere_nodes_.data(), blocks_.data(), block_ids_.data(), packet);
-  if (!walked) return false;
+  const auto walk = [&](const auto* nodes) {
+    if constexpr (std::is_same_v<Packet, avx512::SpherePacket>) {
+      return avx512::ClosestPacket(nodes, accelerator.sphere_blocks().data(),
+                                   accelerator.sphere_block_ids().data(), packet);
+    } else {
+      return avx2::ClosestPacket(nodes, accelerator.sphere_blocks().data(),
+                                 accelerator.sphere_block_ids().data(), packet);
+    }
+  };
+  if (!(accelerator.simd() >= SimdPath::kAvx2 ? walk(accelerator.sphere_nodes8().data())
+                                              : walk(accelerator.sphere_nodes().data())))
+    return false;
   for (std::size_t r = 0; r < rays.size(); ++r) {
     if ((packet.found >> r & 1) == 0) continue;
     closest[r] = packet.closest[r];
@@ -419,8 +433,33 @@ bool Accelerator::PacketSpheres(std::span<const Ray> rays, double t_min, double*
   return true;
 }
 
+}  // namespace
+
+bool Accelerator::PacketSpheres(std::span<const Ray> rays, double t_min, double* closest,
+                                Candidate* best, unsigned* found) const {
+  return packet16_ ? WalkPacket<avx512::SpherePacket>(*this, rays, t_min, closest, best, found)
+                   : WalkPacket<avx2::SpherePacket>(*this, rays, t_min, closest, best, found);
+}
+
 bool Accelerator::PacketOthers(std::span<const Ray> rays, double t_min, double* closest,
                                Candidate* best, unsigned* found) const {
+  // The triangle packets are of 8 rays (mesh_packet_avx2.cpp): the AVX-512 path's 16 rays go
+  // 8 at a time, each 8 ray by ray where they cannot be one packet.
+  if (rays.size() > static_cast<std::size_t>(avx2::kPacketSize)) {
+    for (std::size_t first = 0; first < rays.size(); first += avx2::kPacketSize) {
+      const std::size_t n = std::min<std::size_t>(rays.size() - first, avx2::kPacketSize);
+      unsigned part = 0;
+      if (!PacketOthers(rays.subspan(first, n), t_min, closest + first, best + first, &part)) {
+        for (std::size_t r = first; r < first + n; ++r) {
+          const TraversalRay traversal = TraversalOf(rays[r]);
+          if (IntersectOthers(rays[r], &traversal, t_min, &closest[r], &best[r]))
+            part |= 1u << (r - first);
+        }
+      }
+      *found |= part << first;
+    }
+    return true;
+  }
   if (!triangles_.empty()) {
     TriangleHit hits[kPacket];
     unsigned hit = 0;
@@ -478,6 +517,13 @@ unsigned Accelerator::IntersectPacket(std::span<const Ray> rays, double t_min, d
       result |= static_cast<unsigned>(Intersect(rays[r], t_min, t_max, &hits[r], normal)) << r;
     return result;
   }
+  // The AVX2 path walks 8 rays at a time.
+  constexpr std::size_t kEight = avx2::kPacketSize;
+  if (!packet16_ && count > kEight)
+    return IntersectPacket(rays.first(kEight), t_min, t_max, hits, normal) |
+           IntersectPacket(rays.subspan(kEight, count - kEight), t_min, t_max, hits + kEight,
+                           normal)
+               << kEight;
   double closest[kPacket];
   Candidate best[kPacket];
   unsigned found = 0;
@@ -535,7 +581,7 @@ bool Accelerator::OccludedSpheres(const Ray& ray, const TraversalRay& traversal,
   const leaf::SphereAny spheres(blocks_.data(), ray, t_min, t_max);
   const LeafHint hint = any_hint;
   if (hint.tree == this && hint.block < blocks_.size() && spheres(hint.block)) return true;
-  if (simd_ == SimdPath::kAvx2
+  if (simd_ >= SimdPath::kAvx2
           ? avx2::Any(sphere_nodes8_.data(), traversal, t_min_float, t_max_float, spheres)
           : TraverseAny4(sphere_nodes_.data(), TraversalRay4(traversal), t_min_float, t_max_float,
                          spheres)) {
@@ -583,7 +629,7 @@ unsigned Accelerator::OccludedGroup(const Ray* rays, int n, double t_min, double
     const LeafHint hint = any_hint;
     packet.has_hint = hint.tree == this && hint.block < blocks_.size();
     packet.hint = hint.block;
-    if (simd_ == SimdPath::kAvx2)
+    if (simd_ >= SimdPath::kAvx2)
       avx2::AnyPacket(sphere_nodes8_.data(), blocks_.data(), packet);
     else
       avx2::AnyPacket(sphere_nodes_.data(), blocks_.data(), packet);

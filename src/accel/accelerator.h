@@ -66,13 +66,16 @@ class Accelerator {
   // packets() and the rays share their float origin and the signs of their directions (a
   // pinhole camera's primary rays), the sphere tree is walked once for the packet, and so are
   // the loose triangles' tree and, where the generic BVH holds one mesh instance, its mesh's
-  // (in the instance's frame, where the rays share their origin too).
+  // (in the instance's frame, where the rays share their origin too). The sphere packets are
+  // of all 16 rays on the AVX-512 path (packet_avx512.h), the rest 8 rays at a time.
   unsigned IntersectPacket(std::span<const Ray> rays, double t_min, double t_max, Hit* hits,
                            bool normal = true) const;
-  static constexpr int kPacket = 8;
-  // Whether IntersectPacket walks packets: BuildOptions::packets, the AVX2 path (the
+  static constexpr int kPacket = 16;
+  // Whether IntersectPacket walks packets: BuildOptions::packets, at least the AVX2 path (the
   // processor has it and the options or LANCER_SIMD do not ask for SSE2), PacketsEnabled().
   bool packets() const { return packets_; }
+  // Whether its sphere packets are of 16 rays: packets() on the AVX-512 path.
+  bool packets16() const { return packet16_; }
   // Whether any shape is hit with t in (t_min, t_max).
   bool Occluded(const Ray& ray, double t_min, double t_max) const;
   // Occluded for each of up to kPacket rays (more are an error): bit i of the result is
@@ -84,7 +87,7 @@ class Accelerator {
   // Bytes held by the BVHs and shape arrays (meshes' own arrays excluded).
   std::size_t MemoryBytes() const;
   // The walks this accelerator runs (BuildOptions::simd, or kSse2 where the processor lacks
-  // AVX2): kSse2 walks sphere_nodes(), kAvx2 sphere_nodes8().
+  // AVX2): kSse2 walks sphere_nodes(), kAvx2 and kAvx512 sphere_nodes8().
   SimdPath simd() const { return simd_; }
   // The path the sphere tree is built for: the one `options` asks for; else 4 wide for at
   // most kFourWideSpheres spheres (unless LANCER_SIMD forces a path), else DefaultSimd().
@@ -127,7 +130,8 @@ class Accelerator {
   // traversal: the ray's TraversalRay, or null where walks_ is false.
   bool IntersectOthers(const Ray& ray, const TraversalRay* traversal, double t_min, double* closest,
                        Candidate* best) const;
-  // The sphere walk of a packet (packet_avx2.cpp); false when it cannot be one packet.
+  // The sphere walk of a packet (packet_avx512.cpp where packets16(), else packet_avx2.cpp, up
+  // to 8 rays); false when it cannot be one packet.
   bool PacketSpheres(std::span<const Ray> rays, double t_min, double* closest, Candidate* best,
                      unsigned* found) const;
   // The generic BVH's part of IntersectOthers: its walk, or where it holds one mesh instance,
@@ -149,6 +153,7 @@ class Accelerator {
   const shapes::CsgParts* parts_ = nullptr;
   SimdPath simd_ = SimdPath::kSse2;
   bool packets_ = false;
+  bool packet16_ = false;
   bool one_instance_ = false;  // the generic BVH holds one shape, a mesh instance
   bool walks_ = false;         // a walk needs the ray's TraversalRay (spheres, generic BVH)
   LargeVector<Bvh4Node> sphere_nodes_;

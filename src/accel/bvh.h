@@ -43,8 +43,9 @@ struct BuildOptions {
   // Primitives one leaf test handles together (a SIMD block): the SAH costs a leaf of n
   // primitives as ceil(n / leaf_block) tests.
   int leaf_block = 1;
-  // The walks to build for: kAvx2 gives 8-wide trees (walked by wide_avx2.cpp), kSse2 4-wide
-  // ones. A path the processor lacks is never used (kAvx2 falls back to kSse2). Unset:
+  // The walks to build for: kAvx2 and kAvx512 give 8-wide trees (walked by wide_avx2.cpp),
+  // kSse2 4-wide ones. A path the processor lacks is never used (it falls back to the widest
+  // below it the processor has). Unset:
   // DefaultSimd(), except that a sphere tree too small to fill 8-wide nodes is built 4 wide
   // unless LANCER_SIMD forces a path (Accelerator::SpherePath).
   std::optional<SimdPath> simd = std::nullopt;

@@ -2,7 +2,7 @@
 
 // The triangle walk of a packet of up to eight rays over a TriangleBvh's AVX2 tree (8-wide
 // nodes, 8-triangle leaves), compiled for AVX2 (mesh_packet_avx2.cpp); call it only where
-// DetectedSimd() is kAvx2. The packet is culled node by node as one frustum, as the sphere
+// DetectedSimd() is at least kAvx2. The packet is culled node by node as one frustum, as the sphere
 // packets are (packet_avx2.h); at a leaf each ray that enters its box runs its own float
 // prefilter and double decision, as avx2::ClosestTriangle does, so the hits are that walk's.
 

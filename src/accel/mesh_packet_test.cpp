@@ -148,7 +148,7 @@ std::vector<Frame> Frames() {
 }
 
 void RequireAvx2() {
-  if (DetectedSimd() != SimdPath::kAvx2) GTEST_FAIL() << "this processor has no AVX2";
+  if (DetectedSimd() < SimdPath::kAvx2) GTEST_FAIL() << "this processor has no AVX2";
 }
 
 TEST(TriangleBvh, PacketHitsAreTheSingleRayHits) {

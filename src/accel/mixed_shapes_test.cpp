@@ -137,11 +137,12 @@ BruteHit BruteForce(const World& w, const Ray& ray) {
   return best;
 }
 
-// On both walks: the SSE2 4-wide trees and the AVX2 8-wide ones (spheres, triangles, meshes).
+// On every walk: the SSE2 4-wide trees and the AVX2 8-wide ones (spheres, triangles, meshes),
+// which the AVX-512 path walks too.
 TEST(Accelerator, MixedShapesAgreeWithBruteForce) {
-  ASSERT_EQ(DetectedSimd(), SimdPath::kAvx2) << "the 8-wide walks need AVX2";
+  ASSERT_EQ(DetectedSimd(), SimdPath::kAvx512) << "the AVX2 and AVX-512 walks need AVX-512";
   for (const int threads : {1, 2})
-    for (const SimdPath simd : {SimdPath::kSse2, SimdPath::kAvx2}) {
+    for (const SimdPath simd : {SimdPath::kSse2, SimdPath::kAvx2, SimdPath::kAvx512}) {
       SCOPED_TRACE(SimdName(simd));
       std::mt19937 rng(21 + threads);
       const World w = MakeWorld(rng, 150);

@@ -1,8 +1,8 @@
 #pragma once
 
 // The sphere walk of a packet of up to eight rays, compiled for AVX2 (packet_avx2.cpp); call it
-// only where DetectedSimd() is kAvx2. The packet is culled node by node as one frustum (one
-// slab test per node for all its rays), each leaf is tested for each ray with that ray's own
+// only where DetectedSimd() is at least kAvx2. The packet is culled node by node as one frustum
+// (one slab test per node for all its rays), each leaf is tested for each ray with that ray's own
 // slab test and bound, and each candidate is decided in double as leaf::SphereClosest does: the
 // hits are those of the single-ray walks.
 

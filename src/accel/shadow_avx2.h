@@ -2,8 +2,8 @@
 
 // The sphere any-hit walk of a packet of shadow rays toward one light at infinity: up to eight
 // rays with the same direction and t range and their own origins (the points of neighbouring
-// pixels), compiled for AVX2 (shadow_avx2.cpp); call it only where DetectedSimd() is kAvx2.
-// The packet is culled node by node as one beam (one slab test per node for all its rays),
+// pixels), compiled for AVX2 (shadow_avx2.cpp); call it only where DetectedSimd() is at least
+// kAvx2. The packet is culled node by node as one beam (one slab test per node for all its rays),
 // each leaf is tested for each ray with that ray's own slab test, float prefilter and double
 // decision: a ray is occluded exactly when the single-ray any-hit walk says so.
 

@@ -125,7 +125,7 @@ void ExpectPacketsAgree(const Accelerator& accelerator, const shapes::ShapeSet& 
 }
 
 TEST(Accelerator, ShadowPacketsAgreeWithSingleRaysOnTheEightWideTree) {
-  if (DetectedSimd() != SimdPath::kAvx2) GTEST_FAIL() << "this processor has no AVX2";
+  if (DetectedSimd() < SimdPath::kAvx2) GTEST_FAIL() << "this processor has no AVX2";
   std::mt19937 rng(31);
   const shapes::ShapeSet scene = ShadowScene(rng, 3000, true);
   const Accelerator accelerator(scene, {.simd = SimdPath::kAvx2});
@@ -134,7 +134,7 @@ TEST(Accelerator, ShadowPacketsAgreeWithSingleRaysOnTheEightWideTree) {
 }
 
 TEST(Accelerator, ShadowPacketsAgreeWithSingleRaysOnTheFourWideTree) {
-  if (DetectedSimd() != SimdPath::kAvx2) GTEST_FAIL() << "this processor has no AVX2";
+  if (DetectedSimd() < SimdPath::kAvx2) GTEST_FAIL() << "this processor has no AVX2";
   if (SimdForced()) GTEST_SKIP() << "LANCER_SIMD decides the tree";
   std::mt19937 rng(33);
   // 14 spheres in a smaller cube: a 4-wide tree, shadows often.
@@ -148,7 +148,7 @@ TEST(Accelerator, ShadowPacketsAgreeWithSingleRaysOnTheFourWideTree) {
 // The walk itself, spheres only: AnyPacket closes exactly the rays a sphere occludes, with and
 // without a hint block, and leaves closed rays closed.
 TEST(Accelerator, ShadowPacketWalkClosesExactlyTheOccludedRays) {
-  if (DetectedSimd() != SimdPath::kAvx2) GTEST_FAIL() << "this processor has no AVX2";
+  if (DetectedSimd() < SimdPath::kAvx2) GTEST_FAIL() << "this processor has no AVX2";
   std::mt19937 rng(35);
   const shapes::ShapeSet scene = ShadowScene(rng, 2000, false);
   const Accelerator accelerator(scene, {.simd = SimdPath::kAvx2});

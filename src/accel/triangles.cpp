@@ -80,7 +80,7 @@ TriangleBvh::TriangleBvh(std::size_t count, const std::function<void(std::size_t
   if (count == 0) return;
   // Leaves of one SIMD block: 4 triangles on the SSE2 path, 8 on the AVX2 one (unless asked
   // for 4).
-  const bool eight = simd_ == SimdPath::kAvx2 && options.avx2_triangle_leaf != kBlock;
+  const bool eight = simd_ >= SimdPath::kAvx2 && options.avx2_triangle_leaf != kBlock;
   const int width = eight ? kBlock8 : kBlock;
   BuildOptions leaf_options = options;
   leaf_options.max_leaf_size = width;
@@ -103,7 +103,7 @@ TriangleBvh::TriangleBvh(std::size_t count, const std::function<void(std::size_t
   } else {
     FillBlocks<kBlock>(bvh, corners, blocks_);
   }
-  if (simd_ == SimdPath::kAvx2) {
+  if (simd_ >= SimdPath::kAvx2) {
     nodes8_ = CollapseToBvh8(bvh.nodes);
   } else {
     nodes_ = CollapseToBvh4(bvh.nodes);
@@ -120,7 +120,7 @@ bool TriangleBvh::Intersect(const Ray& ray, double t_min, double t_max, Triangle
   if (blocks_.empty()) return false;
   leaf::TriangleClosest triangles(blocks_.data(), ray, t_min, t_max);
   const float bound = Bound(t_max);
-  if (simd_ == SimdPath::kAvx2) {
+  if (simd_ >= SimdPath::kAvx2) {
     avx2::Closest(nodes8_.data(), ray, triangles.t_min_float, bound, triangles);
   } else {
     TraverseClosest4(nodes_.data(), SlabRay4(Traversal(ray), ray), triangles.t_min_float, bound,
@@ -174,7 +174,7 @@ bool TriangleBvh::Occluded(const Ray& ray, double t_min, double t_max) const {
   const leaf::TriangleAny triangles(blocks_.data(), ray, t_min, t_max);
   if (hint.tree == this && hint.block < blocks_.size() && triangles(hint.block)) return true;
   const bool hit =
-      simd_ == SimdPath::kAvx2
+      simd_ >= SimdPath::kAvx2
           ? avx2::Any(nodes8_.data(), ray, triangles.t_min_float, triangles.t_max_float, triangles)
           : TraverseAny4(nodes_.data(), SlabRay4(Traversal(ray), ray), triangles.t_min_float,
                          triangles.t_max_float, triangles);

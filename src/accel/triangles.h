@@ -70,7 +70,7 @@ class TriangleBvh {
  private:
   bool IntersectEight(const Ray& ray, double t_min, double t_max, TriangleHit* hit) const;
 
-  // kAvx2: nodes8_ is the tree, else nodes_; its leaves are blocks8_ (8 wide, AVX2 only) or
+  // kAvx2 and up: nodes8_ is the tree, else nodes_; its leaves are blocks8_ (8 wide, AVX2 only) or
   // blocks_ (4 wide), the other one is empty.
   SimdPath simd_ = SimdPath::kSse2;
   LargeVector<Bvh4Node> nodes_;

@@ -83,7 +83,7 @@ struct Layout {
 
 std::vector<Layout> Layouts() {
   std::vector<Layout> layouts = {{"sse2", {.simd = SimdPath::kSse2}, 4}};
-  if (DetectedSimd() == SimdPath::kAvx2) {
+  if (DetectedSimd() >= SimdPath::kAvx2) {
     layouts.push_back({"avx2, 8-triangle leaves", {.simd = SimdPath::kAvx2}, 8});
     layouts.push_back(
         {"avx2, 4-triangle leaves", {.simd = SimdPath::kAvx2, .avx2_triangle_leaf = 4}, 4});
