@@ -184,6 +184,40 @@ void BM_Packets(benchmark::State& state) {
 }
 BENCHMARK(BM_Packets)->ArgsProduct({{1000, 100000, 1000000}, {1, 16}, {0, 1}});
 
+// The same primary rays, 16 at a time (Accelerator::kPacket), through the AVX2 path's 8-ray
+// packets (two per 16 rays) and the AVX-512 path's 16-ray ones, in the same run:
+//
+//   taskset -c 1 build/release/bench/simd_bench --benchmark_filter=PacketWidth
+//
+// Args: sphere count, samples per pixel (as BM_Packets: 1, a packet is 16 pixels of a row; 16,
+// one pixel's 4x4 samples), mode (0 = AVX2, 8-ray packets; 1 = AVX-512, 16-ray packets; 2 =
+// AVX-512, its kernel handed 8 rays at a time). items = rays.
+void BM_PacketWidth(benchmark::State& state) {
+  const int mode = static_cast<int>(state.range(2));
+  if (accel::DetectedSimd() < (mode == 0 ? accel::SimdPath::kAvx2 : accel::SimdPath::kAvx512)) {
+    state.SkipWithError("this processor lacks the path");
+    return;
+  }
+  shapes::ShapeSet shape_set;
+  shape_set.spheres = SphereGrid(static_cast<int>(state.range(0)));
+  const accel::SimdPath path = mode == 0 ? accel::SimdPath::kAvx2 : accel::SimdPath::kAvx512;
+  const accel::Accelerator accelerator(shape_set, {.threads = 2, .simd = path});
+  const std::vector<Ray> rays = SampleRays(static_cast<int>(state.range(1)));
+  constexpr std::size_t kPacket = accel::Accelerator::kPacket;
+  const std::size_t step = mode == 1 ? kPacket : kPacket / 2;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    accel::Hit hits[kPacket];
+    for (std::size_t first = 0; first < kPacket; first += step)
+      benchmark::DoNotOptimize(accelerator.IntersectPacket(
+          std::span<const Ray>(&rays[i + first], step), 0, kNoHit, hits + first));
+    i += kPacket;
+    if (i + kPacket > rays.size()) i = 0;
+  }
+  state.SetItemsProcessed(state.iterations() * kPacket);
+}
+BENCHMARK(BM_PacketWidth)->ArgsProduct({{1000, 100000, 1000000}, {1, 16}, {0, 1, 2}});
+
 // The shadow rays of the primary hits toward one light at infinity, as the renderer makes them
 // (each hit point moved off its sphere, the hits of a row in turn, 8 at a time), tested one by
 // one (Occluded) or as one packet (OccludedPacket) on the AVX2 path. Args: sphere count, mode
