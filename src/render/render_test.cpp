@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -283,6 +285,42 @@ scene::Scene BusyScene() {
   scene.lights = {{Normalize({-1, -2, 1}), {0.8, 0.8, 0.8}},
                   {Normalize({1, -1, 0.5}), {0.3, 0.3, 0.5}}};
   return scene;
+}
+
+// ColourByte is std::lround(255 c) of c clamped to [0,1], at every byte's centre, at every
+// half-way point and the doubles on either side of it, on a million spread values, and outside
+// [0,1]; NaN is 0.
+TEST(Renderer, ColourBytesRoundAsLroundDoes) {
+  const auto reference = [](double c) {
+    return static_cast<std::uint8_t>(std::lround(255 * std::clamp(c, 0.0, 1.0)));
+  };
+  std::vector<double> values = {0.0,
+                                1.0,
+                                -0.0,
+                                -1e-300,
+                                -5.0,
+                                1.0000001,
+                                7e300,
+                                std::numeric_limits<double>::infinity(),
+                                -std::numeric_limits<double>::infinity(),
+                                std::numeric_limits<double>::denorm_min()};
+  for (int k = 0; k <= 255; ++k) {
+    for (const double at : {k / 255.0, (k + 0.5) / 255.0}) {
+      values.push_back(at);
+      values.push_back(std::nextafter(at, 0.0));
+      values.push_back(std::nextafter(at, 2.0));
+    }
+    // The value whose product with 255 is exactly k + 0.5, where there is one.
+    double c = (k + 0.5) / 255;
+    for (int step = 0; step < 4 && 255 * c != k + 0.5; ++step)
+      c = std::nextafter(c, 255 * c < k + 0.5 ? 2.0 : 0.0);
+    values.push_back(c);
+  }
+  for (int i = 0; i < 1000000; ++i) values.push_back(i / 999999.0);
+  for (const double c : values) ASSERT_EQ(ColourByte(c), reference(c)) << c;
+  EXPECT_EQ(ColourByte(std::numeric_limits<double>::quiet_NaN()), 0);
+  EXPECT_EQ(ColourByte(0.5), 128);                 // 127.5 rounds up
+  EXPECT_EQ(ColourByte(254.4999 / 255), 254);
 }
 
 TEST(Renderer, ImageIsByteIdenticalForOneTwoAndThreeThreads) {

@@ -47,10 +47,6 @@ double EncodeSrgb(double linear) {
 
 namespace {
 
-std::uint8_t ToByte(double c) {
-  return static_cast<std::uint8_t>(std::lround(255 * std::clamp(c, 0.0, 1.0)));
-}
-
 // What every tile of one render reads.
 struct FrameContext {
   const Tracer& tracer;
@@ -102,9 +98,9 @@ void RenderRow(const FrameContext& frame, int j, int x0, int x1, std::uint8_t* o
     Vec3 sum = sums[i - x0] * (1.0 / frame.samples);
     if (frame.srgb) sum = {EncodeSrgb(sum.x), EncodeSrgb(sum.y), EncodeSrgb(sum.z)};
     std::uint8_t* pixel = &out[(i - x0) * 3];
-    pixel[0] = ToByte(sum.x);
-    pixel[1] = ToByte(sum.y);
-    pixel[2] = ToByte(sum.z);
+    pixel[0] = ColourByte(sum.x);
+    pixel[1] = ColourByte(sum.y);
+    pixel[2] = ColourByte(sum.z);
   }
 }
 

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <algorithm>
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -26,6 +27,16 @@ struct RenderOptions {
 
 // The sRGB encoding of a linear value in [0,1].
 double EncodeSrgb(double linear);
+
+// A colour channel as a byte: 255 c rounded to nearest, halves up (std::lround's answer), c
+// clamped to [0,1] first; NaN gives 0.
+inline std::uint8_t ColourByte(double c) {
+  const double v = 255 * std::clamp(c, 0.0, 1.0);
+  if (!(v >= 0)) return 0;
+  // v - whole is exact (v < 2^52), so this is lround without its library call.
+  const int whole = static_cast<int>(v);
+  return static_cast<std::uint8_t>(whole + (v - whole >= 0.5));
+}
 
 // 8-bit RGB pixels, row-major, top row first.
 struct Image {
