@@ -26,15 +26,10 @@
 #include "accel/bvh.h"
 #include "accel/leaf_tests.h"
 #include "accel/rounding.h"
+#include "accel/target.h"
 #include "accel/triangles.h"
 
-// GCC's pragma; clang (the fuzz build) spells it as an attribute applied to each function.
-#if defined(__clang__)
-#pragma clang attribute push(__attribute__((target("avx2"))), apply_to = function)
-#else
-#pragma GCC push_options
-#pragma GCC target("avx2")
-#endif
+LANCER_TARGET_BEGIN("avx2")
 
 #include "accel/packet_walk_avx2.h"
 #include "accel/triangle_leaf_avx2.h"
@@ -164,8 +159,4 @@ bool ClosestTrianglePacket(const Bvh8Node* nodes, const TriangleBlock8* blocks,
 
 }  // namespace lancer::accel::avx2
 
-#if defined(__clang__)
-#pragma clang attribute pop
-#else
-#pragma GCC pop_options
-#endif
+LANCER_TARGET_END

@@ -27,15 +27,10 @@
 #include "accel/bvh.h"
 #include "accel/leaf_tests.h"
 #include "accel/rounding.h"
+#include "accel/target.h"
 #include "shapes/sphere.h"
 
-// GCC's pragma; clang (the fuzz build) spells it as an attribute applied to each function.
-#if defined(__clang__)
-#pragma clang attribute push(__attribute__((target("avx2"))), apply_to = function)
-#else
-#pragma GCC push_options
-#pragma GCC target("avx2")
-#endif
+LANCER_TARGET_BEGIN("avx2")
 
 #include "accel/packet_walk_avx2.h"
 #include "accel/sphere_lanes_avx2.h"
@@ -247,8 +242,4 @@ void AnyPacket(const Bvh4Node* nodes, const SphereBlock* blocks, ShadowPacket& p
 
 }  // namespace lancer::accel::avx2
 
-#if defined(__clang__)
-#pragma clang attribute pop
-#else
-#pragma GCC pop_options
-#endif
+LANCER_TARGET_END
