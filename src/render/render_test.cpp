@@ -319,7 +319,7 @@ TEST(Renderer, ColourBytesRoundAsLroundDoes) {
   for (int i = 0; i < 1000000; ++i) values.push_back(i / 999999.0);
   for (const double c : values) ASSERT_EQ(ColourByte(c), reference(c)) << c;
   EXPECT_EQ(ColourByte(std::numeric_limits<double>::quiet_NaN()), 0);
-  EXPECT_EQ(ColourByte(0.5), 128);                 // 127.5 rounds up
+  EXPECT_EQ(ColourByte(0.5), 128);  // 127.5 rounds up
   EXPECT_EQ(ColourByte(254.4999 / 255), 254);
 }
 
