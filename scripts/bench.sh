@@ -18,7 +18,7 @@
 #    RSS), embree_compare (spheres: the BVH alone and the whole path of Render, ambient-only,
 #    against rtcIntersect1; then the 10^6-triangle mesh, one ray at a time and the whole path;
 #    both again at 1 spp), simd_bench (the SSE2 and AVX2 walks; mesh rays one by one against
-#    packets)
+#    packets; the AVX2 8-ray sphere packets against the AVX-512 16-ray ones)
 #    image_bench (PNG writing) and the front-end benchmark.
 #
 # Everything it writes is under $BUILD/e2e (the 10^6 scene is ~90 MB; never commit it). The
