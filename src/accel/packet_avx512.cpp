@@ -30,16 +30,10 @@
 #include "accel/bvh.h"
 #include "accel/leaf_tests.h"
 #include "accel/rounding.h"
+#include "accel/target.h"
 #include "shapes/sphere.h"
 
-// GCC's pragma; clang (the fuzz build) spells it as an attribute applied to each function.
-#if defined(__clang__)
-#pragma clang attribute push(__attribute__((target("avx512f,avx512bw,avx512dq,avx512vl"))), \
-                             apply_to = function)
-#else
-#pragma GCC push_options
-#pragma GCC target("avx512f,avx512bw,avx512dq,avx512vl")
-#endif
+LANCER_TARGET_BEGIN("avx512f,avx512bw,avx512dq,avx512vl")
 
 #include "accel/packet_walk_avx2.h"
 
@@ -353,11 +347,7 @@ bool ClosestPacket(const Bvh4Node* nodes, const SphereBlock* blocks, const std::
 
 }  // namespace lancer::accel::avx512
 
-#if defined(__clang__)
-#pragma clang attribute pop
-#else
-#pragma GCC pop_options
-#endif
+LANCER_TARGET_END
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic pop
 #endif
