@@ -3,6 +3,7 @@
 // the shapes' own intersection routines.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <memory>
 #include <random>
 #include <vector>
@@ -140,7 +141,8 @@ BruteHit BruteForce(const World& w, const Ray& ray) {
 // On every walk: the SSE2 4-wide trees and the AVX2 8-wide ones (spheres, triangles, meshes),
 // which the AVX-512 path walks too.
 TEST(Accelerator, MixedShapesAgreeWithBruteForce) {
-  ASSERT_EQ(DetectedSimd(), SimdPath::kAvx512) << "the AVX2 and AVX-512 walks need AVX-512";
+  // Without AVX-512 the kAvx512 case runs the AVX2 walks it falls back to.
+  ASSERT_GE(DetectedSimd(), SimdPath::kAvx2) << "the 8-wide walks need AVX2";
   for (const int threads : {1, 2})
     for (const SimdPath simd : {SimdPath::kSse2, SimdPath::kAvx2, SimdPath::kAvx512}) {
       SCOPED_TRACE(SimdName(simd));
@@ -148,7 +150,7 @@ TEST(Accelerator, MixedShapesAgreeWithBruteForce) {
       const World w = MakeWorld(rng, 150);
       const Accelerator accelerator(w.shapes, w.parts, w.meshes,
                                     {.max_leaf_size = 4, .threads = threads, .simd = simd});
-      ASSERT_EQ(accelerator.simd(), simd);
+      ASSERT_EQ(accelerator.simd(), std::min(simd, DetectedSimd()));
       int hits_by_kind[10] = {};
       for (int r = 0; r < 4000; ++r) {
         const Vec3 origin = FloatPoint(rng, 12);
