@@ -18,7 +18,8 @@
 #    RSS), embree_compare (spheres: the BVH alone and the whole path of Render, ambient-only,
 #    against rtcIntersect1; then the 10^6-triangle mesh, one ray at a time and the whole path;
 #    both again at 1 spp), simd_bench (the SSE2 and AVX2 walks; mesh rays one by one against
-#    packets; the AVX2 8-ray sphere packets against the AVX-512 16-ray ones)
+#    packets; the AVX2 8-ray sphere packets against the AVX-512 16-ray ones; shadow rays one by
+#    one against packets)
 #    image_bench (PNG writing) and the front-end benchmark.
 #
 # Everything it writes is under $BUILD/e2e (the 10^6 scene is ~90 MB; never commit it). The
@@ -222,11 +223,11 @@ else
 fi
 
 say ""
-say "## simd_bench (the BVH walks on each path, one thread: sse2 = /0, avx2 = /1; PacketWidth: avx2 8-ray packets = /0, avx512 16-ray = /1)"
-"$BENCH/simd_bench" --benchmark_min_time=0.5 --benchmark_filter='Primary|Mesh|PacketWidth' 2>&1 | grep -v '^\*\*\*' | tee -a "$WORK/bench.log"
+say "## simd_bench (the BVH walks on each path, one thread: sse2 = /0, avx2 = /1; PacketWidth: avx2 8-ray packets = /0, avx512 16-ray = /1; ShadowPackets: shadow rays one by one = /0, in packets = /1)"
+"$BENCH/simd_bench" --benchmark_min_time=0.5 --benchmark_filter='Primary|Mesh|PacketWidth|ShadowPackets' 2>&1 | grep -v '^\*\*\*' | tee -a "$WORK/bench.log"
 
 say ""
-say "## image_bench (writing an 800x600 PNG: the run-length compression, rle:1, against level 3, rle:0)"
+say "## image_bench (writing an 800x600 PNG: the run-length compression, rle:1, against level 3, rle:0; EncodePng on 1 thread against 2)"
 "$BENCH/image_bench" --benchmark_repetitions=3 --benchmark_report_aggregates_only=true 2>&1 | grep -v '^\*\*\*' | tee -a "$WORK/bench.log"
 
 say ""
