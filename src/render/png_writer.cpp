@@ -44,12 +44,10 @@ struct Band {
   bool ok = false;
 };
 
-void DeflateBand(const Image& image, const PngOptions& options, bool final_band, Band* band) {
+// Filters rows [first, last) into out (a filter byte, then each byte minus the one above it).
+void FilterRows(const Image& image, int first, int last, unsigned char* out) {
   const std::size_t row = static_cast<std::size_t>(image.width) * 3;
-  std::vector<unsigned char> filtered((row + 1) *
-                                      static_cast<std::size_t>(band->last - band->first));
-  unsigned char* out = filtered.data();
-  for (int j = band->first; j < band->last; ++j) {
+  for (int j = first; j < last; ++j) {
     const std::uint8_t* pixels = image.rgb.data() + row * static_cast<std::size_t>(j);
     *out++ = kFilterUp;
     if (j == 0) {
@@ -61,39 +59,58 @@ void DeflateBand(const Image& image, const PngOptions& options, bool final_band,
     }
     out += row;
   }
-  band->filtered_size = filtered.size();
-  band->adler = adler32_z(adler32(0, nullptr, 0), filtered.data(), filtered.size());
+}
+
+// Deflates what is in stream.next_in / avail_in with `flush`, into band->deflated from *out_at
+// on (growing it if ever it must); the last status.
+int DeflateInto(z_stream& stream, int flush, Band* band, std::size_t* out_at) {
+  std::vector<unsigned char>& deflated = band->deflated;
+  int status;
+  do {
+    if (*out_at == deflated.size()) deflated.resize(deflated.size() * 2 + 64);
+    stream.next_out = deflated.data() + *out_at;
+    stream.avail_out =
+        static_cast<uInt>(std::min<std::size_t>(deflated.size() - *out_at, 1u << 30));
+    const uInt room = stream.avail_out;
+    status = deflate(&stream, flush);
+    *out_at += room - stream.avail_out;
+    if (status == Z_STREAM_ERROR) return status;
+  } while (stream.avail_out == 0 || (flush == Z_FINISH && status != Z_STREAM_END));
+  return status;
+}
+
+// The band's rows filtered and deflated a slice of about 64 KiB at a time, so that the filtered
+// bytes are still in the cache when zlib reads them (filtering the whole band first made
+// encoding several times slower).
+void DeflateBand(const Image& image, const PngOptions& options, bool final_band, Band* band) {
+  const std::size_t row = static_cast<std::size_t>(image.width) * 3 + 1;
+  if (row > (std::size_t{1} << 30)) return;
+  const int slice_rows = static_cast<int>(std::max<std::size_t>(1, (std::size_t{64} << 10) / row));
+  std::vector<unsigned char> slice(row * static_cast<std::size_t>(slice_rows));
   z_stream stream{};
   const int level = options.run_length ? 1 : 3;
   const int strategy = options.run_length ? Z_RLE : Z_DEFAULT_STRATEGY;
   if (deflateInit2(&stream, level, Z_DEFLATED, -15, 8, strategy) != Z_OK) return;
+  band->filtered_size = row * static_cast<std::size_t>(band->last - band->first);
   // deflateBound covers a finished stream; a sync flush adds at most one empty stored block.
-  // zlib counts in 32 bits: the input goes in slices, the output grows if ever it must.
-  std::vector<unsigned char>& deflated = band->deflated;
-  deflated.resize(deflateBound(&stream, filtered.size()) + 16);
-  constexpr std::size_t kSlice = std::size_t{1} << 30;
-  std::size_t in_left = filtered.size(), out_at = 0;
-  stream.next_in = filtered.data();
+  band->deflated.resize(deflateBound(&stream, band->filtered_size) + 16);
+  band->adler = adler32(0, nullptr, 0);
+  std::size_t out_at = 0;
   int status = Z_OK;
-  do {
-    const auto in_now = static_cast<uInt>(std::min(in_left, kSlice));
-    stream.avail_in = in_now;
-    in_left -= in_now;
-    const int flush = in_left > 0 ? Z_NO_FLUSH : final_band ? Z_FINISH : Z_SYNC_FLUSH;
-    do {
-      if (out_at == deflated.size()) deflated.resize(deflated.size() * 2 + 64);
-      stream.next_out = deflated.data() + out_at;
-      stream.avail_out = static_cast<uInt>(std::min(deflated.size() - out_at, kSlice));
-      const uInt room = stream.avail_out;
-      status = deflate(&stream, flush);
-      out_at += room - stream.avail_out;
-      if (status == Z_STREAM_ERROR) break;
-    } while (stream.avail_out == 0 || (flush == Z_FINISH && status != Z_STREAM_END));
-  } while (in_left > 0 && status != Z_STREAM_ERROR);
+  for (int j = band->first; j < band->last && status != Z_STREAM_ERROR; j += slice_rows) {
+    const int end = std::min(band->last, j + slice_rows);
+    FilterRows(image, j, end, slice.data());
+    const std::size_t size = row * static_cast<std::size_t>(end - j);
+    band->adler = adler32_z(band->adler, slice.data(), size);
+    stream.next_in = slice.data();
+    stream.avail_in = static_cast<uInt>(size);
+    const int flush = end < band->last ? Z_NO_FLUSH : final_band ? Z_FINISH : Z_SYNC_FLUSH;
+    status = DeflateInto(stream, flush, band, &out_at);
+  }
   // A sync flush that filled the output exactly is told "no progress" by the call after.
   const bool flushed = status == Z_OK || status == Z_BUF_ERROR;
   band->ok = (final_band ? status == Z_STREAM_END : flushed) && stream.avail_in == 0;
-  deflated.resize(out_at);
+  band->deflated.resize(out_at);
   deflateEnd(&stream);
 }
 
