@@ -371,16 +371,6 @@ bool Accelerator::IntersectGeneric(const Ray& ray, const TraversalRay* traversal
   return found;
 }
 
-namespace {
-
-[[gnu::always_inline]] inline TraversalRay TraversalOf(const Ray& ray) {
-  const double origin[3] = {ray.origin.x, ray.origin.y, ray.origin.z};
-  const double direction[3] = {ray.direction.x, ray.direction.y, ray.direction.z};
-  return TraversalRay(origin, direction);
-}
-
-}  // namespace
-
 bool Accelerator::Intersect(const Ray& ray, double t_min, double t_max, Hit* hit,
                             bool normal) const {
   if (shapes_ == nullptr) return false;
@@ -390,7 +380,7 @@ bool Accelerator::Intersect(const Ray& ray, double t_min, double t_max, Hit* hit
   // beyond it.
   bool found = IntersectUnbounded(ray, t_min, &closest, &best);
   if (walks_) {
-    const TraversalRay traversal = TraversalOf(ray);
+    const TraversalRay traversal(ray);
     found = IntersectSpheres(ray, traversal, t_min, &closest, &best) || found;
     found = IntersectOthers(ray, &traversal, t_min, &closest, &best) || found;
   } else {
@@ -451,7 +441,7 @@ bool Accelerator::PacketOthers(std::span<const Ray> rays, double t_min, double* 
       unsigned part = 0;
       if (!PacketOthers(rays.subspan(first, n), t_min, closest + first, best + first, &part)) {
         for (std::size_t r = first; r < first + n; ++r) {
-          const TraversalRay traversal = TraversalOf(rays[r]);
+          const TraversalRay traversal(rays[r]);
           if (IntersectOthers(rays[r], &traversal, t_min, &closest[r], &best[r]))
             part |= 1u << (r - first);
         }
@@ -474,7 +464,7 @@ bool Accelerator::PacketOthers(std::span<const Ray> rays, double t_min, double* 
   }
   if (generic_.empty() || PacketInstance(rays, t_min, closest, best, found)) return true;
   for (std::size_t r = 0; r < rays.size(); ++r) {
-    const TraversalRay traversal = TraversalOf(rays[r]);
+    const TraversalRay traversal(rays[r]);
     if (IntersectGeneric(rays[r], &traversal, t_min, &closest[r], &best[r])) *found |= 1u << r;
   }
   return true;
@@ -539,7 +529,7 @@ unsigned Accelerator::IntersectPacket(std::span<const Ray> rays, double t_min, d
                       (spheres && PacketOthers(rays.first(count), t_min, closest, best, &found));
   for (std::size_t r = 0; r < count; ++r) {
     if (!spheres || !others) {
-      const TraversalRay traversal = TraversalOf(rays[r]);
+      const TraversalRay traversal(rays[r]);
       if (!spheres && IntersectSpheres(rays[r], traversal, t_min, &closest[r], &best[r]))
         found |= 1u << r;
       if (!others && IntersectOthers(rays[r], &traversal, t_min, &closest[r], &best[r]))
@@ -594,7 +584,7 @@ bool Accelerator::OccludedSpheres(const Ray& ray, const TraversalRay& traversal,
 bool Accelerator::Occluded(const Ray& ray, double t_min, double t_max) const {
   if (shapes_ == nullptr) return false;
   if (OccludedUnbounded(ray, t_min, t_max)) return true;
-  const TraversalRay traversal = TraversalOf(ray);
+  const TraversalRay traversal(ray);
   if (!blocks_.empty() && OccludedSpheres(ray, traversal, t_min, t_max)) return true;
   return OccludedOthers(ray, traversal, t_min, t_max);
 }
@@ -622,7 +612,7 @@ unsigned Accelerator::OccludedGroup(const Ray* rays, int n, double t_min, double
     pending &= ~cluster;
     if ((cluster & (cluster - 1)) == 0) {
       const int r = __builtin_ctz(cluster);
-      if (OccludedSpheres(rays[r], TraversalOf(rays[r]), t_min, t_max)) open &= ~cluster;
+      if (OccludedSpheres(rays[r], TraversalRay(rays[r]), t_min, t_max)) open &= ~cluster;
       continue;
     }
     avx2::ShadowPacket packet(rays, n, t_min, t_max, cluster);
@@ -640,7 +630,7 @@ unsigned Accelerator::OccludedGroup(const Ray* rays, int n, double t_min, double
   const bool others = !triangles_.empty() || !generic_.empty();
   for (unsigned rest = others ? open : 0; rest != 0; rest &= rest - 1) {
     const int r = __builtin_ctz(rest);
-    if (OccludedOthers(rays[r], TraversalOf(rays[r]), t_min, t_max)) occluded |= 1u << r;
+    if (OccludedOthers(rays[r], TraversalRay(rays[r]), t_min, t_max)) occluded |= 1u << r;
   }
   return occluded;
 }

@@ -86,16 +86,22 @@ struct TraversalRay {
   int far_offset[3];
 
   TraversalRay(const double origin_[3], const double direction[3]) {
-    for (int k = 0; k < 3; ++k) {
-      origin[k] = static_cast<float>(origin_[k]);
-      // A tiny stand-in for a zero component keeps (plane - origin) * inverse free of NaNs.
-      double d = direction[k];
-      if (std::abs(d) < 1e-30) d = std::copysign(1e-30, d);
-      inverse_direction[k] = static_cast<float>(1.0 / d);
-      const bool negative = d < 0;
-      near_offset[k] = (negative ? 16 : 0) + 4 * k;
-      far_offset[k] = (negative ? 0 : 16) + 4 * k;
-    }
+    for (int k = 0; k < 3; ++k) SetAxis(k, origin_[k], direction[k]);
+  }
+  explicit TraversalRay(const Ray& ray) {
+    for (int k = 0; k < 3; ++k) SetAxis(k, ray.origin[k], ray.direction[k]);
+  }
+
+ private:
+  void SetAxis(int k, double origin_k, double direction_k) {
+    origin[k] = static_cast<float>(origin_k);
+    // A tiny stand-in for a zero component keeps (plane - origin) * inverse free of NaNs.
+    double d = direction_k;
+    if (std::abs(d) < 1e-30) d = std::copysign(1e-30, d);
+    inverse_direction[k] = static_cast<float>(1.0 / d);
+    const bool negative = d < 0;
+    near_offset[k] = (negative ? 16 : 0) + 4 * k;
+    far_offset[k] = (negative ? 0 : 16) + 4 * k;
   }
 };
 

@@ -111,9 +111,7 @@ bool Prepare(const TrianglePacket& packet, TriangleWalk* walk) {
     const bool active = r < packet.count && (packet.active >> r & 1) != 0;
     const Ray& ray = active ? packet.rays[r] : lead;
     if (std::memcmp(&ray.origin, &lead.origin, sizeof(Vec3)) != 0) return false;
-    const double origin[3] = {ray.origin.x, ray.origin.y, ray.origin.z};
-    const double direction[3] = {ray.direction.x, ray.direction.y, ray.direction.z};
-    const TraversalRay traversal(origin, direction);
+    const TraversalRay traversal(ray);
     for (int k = 0; k < 3; ++k) {
       const bool ray_negative = traversal.near_offset[k] >= 16;
       if (r == 0) negative[k] = ray_negative;

@@ -63,14 +63,12 @@ void Prepare(const ShadowPacket& packet, BeamRays* out) {
     magnitude[r] =
         static_cast<float>(std::max({std::abs(origin.x), std::abs(origin.y), std::abs(origin.z)}));
   }
+  const TraversalRay traversal(packet.rays[0]);
   for (int k = 0; k < 3; ++k) {
-    // TraversalRay's stand-in for a zero component.
-    double component = direction[k];
-    if (std::abs(component) < 1e-30) component = std::copysign(1e-30, component);
-    const bool negative = component < 0;
+    const bool negative = traversal.near_offset[k] >= 16;
     out->near_row[k] = (negative ? 3 : 0) + k;
     out->far_row[k] = (negative ? 0 : 3) + k;
-    out->inverse[k] = _mm256_set1_ps(static_cast<float>(1.0 / component));
+    out->inverse[k] = _mm256_set1_ps(traversal.inverse_direction[k]);
     float lo = std::numeric_limits<float>::infinity(), hi = -lo;
     for (int r = 0; r < packet.count; ++r) {
       if ((packet.open >> r & 1) == 0) continue;

@@ -66,12 +66,6 @@ Vec3 Normal(const Block& block, int lane) {
   return Cross(corner(1) - a, corner(2) - a);
 }
 
-TraversalRay Traversal(const Ray& ray) {
-  const double origin[3] = {ray.origin.x, ray.origin.y, ray.origin.z};
-  const double direction[3] = {ray.direction.x, ray.direction.y, ray.direction.z};
-  return TraversalRay(origin, direction);
-}
-
 }  // namespace
 
 TriangleBvh::TriangleBvh(std::size_t count, const std::function<void(std::size_t, float*)>& corners,
@@ -123,7 +117,7 @@ bool TriangleBvh::Intersect(const Ray& ray, double t_min, double t_max, Triangle
   if (simd_ >= SimdPath::kAvx2) {
     avx2::Closest(nodes8_.data(), ray, triangles.t_min_float, bound, triangles);
   } else {
-    TraverseClosest4(nodes_.data(), SlabRay4(Traversal(ray), ray), triangles.t_min_float, bound,
+    TraverseClosest4(nodes_.data(), SlabRay4(TraversalRay(ray), ray), triangles.t_min_float, bound,
                      triangles);
   }
   if (!triangles.found) return false;
@@ -176,7 +170,7 @@ bool TriangleBvh::Occluded(const Ray& ray, double t_min, double t_max) const {
   const bool hit =
       simd_ >= SimdPath::kAvx2
           ? avx2::Any(nodes8_.data(), ray, triangles.t_min_float, triangles.t_max_float, triangles)
-          : TraverseAny4(nodes_.data(), SlabRay4(Traversal(ray), ray), triangles.t_min_float,
+          : TraverseAny4(nodes_.data(), SlabRay4(TraversalRay(ray), ray), triangles.t_min_float,
                          triangles.t_max_float, triangles);
   if (hit) any_hint = {this, triangles.hit_block};
   return hit;

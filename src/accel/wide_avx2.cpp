@@ -72,13 +72,11 @@ struct SlabRay8 {
   int far_row[3];
 
   explicit SlabRay8(const Ray& exact) {
-    const double origin[3] = {exact.origin.x, exact.origin.y, exact.origin.z};
-    const double direction[3] = {exact.direction.x, exact.direction.y, exact.direction.z};
-    const TraversalRay ray(origin, direction);
+    const TraversalRay ray(exact);
     for (int k = 0; k < 3; ++k) {
       const bool negative = ray.near_offset[k] >= 16;
       float near, far;
-      SlabOrigins(origin[k], negative, &near, &far);
+      SlabOrigins(exact.origin[k], negative, &near, &far);
       near_origin[k] = _mm256_set1_ps(near);
       far_origin[k] = _mm256_set1_ps(far);
       inverse_direction[k] = _mm256_set1_ps(ray.inverse_direction[k]);
