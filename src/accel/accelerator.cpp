@@ -249,7 +249,9 @@ void Accelerator::Complete(const Candidate& c, const Ray& ray, bool normal, Hit*
   hit->t = c.t;
   hit->kind = c.kind;
   hit->index = c.index;
+  hit->surface = kNoSurface;
   if (c.kind == ShapeKind::kSphere) {
+    hit->surface = c.index;
     hit->index = block_ids_[c.index];
     if (normal)
       hit->normal =
@@ -262,6 +264,7 @@ void Accelerator::Complete(const Candidate& c, const Ray& ray, bool normal, Hit*
     const shapes::Plane& plane = shapes_->planes[c.index];
     hit->normal = plane.normal;
     hit->material = plane.material;
+    hit->surface = c.index;
     return;
   }
   shapes::Visit(*shapes_, {c.kind, c.index}, [&](const auto& shape) {
@@ -282,11 +285,12 @@ void Accelerator::Complete(const Candidate& c, const Ray& ray, bool normal, Hit*
   });
 }
 
-bool Accelerator::IntersectUnbounded(const Ray& ray, double t_min, double* closest,
-                                     Candidate* best) const {
+bool Accelerator::IntersectUnbounded(const Ray& ray, double t_min, double* closest, Candidate* best,
+                                     std::uint32_t skip_plane) const {
   bool found = false;
   for (const shapes::ShapeRef ref : unbounded_) {
     if (ref.kind == ShapeKind::kPlane) {
+      if (ref.index == skip_plane) continue;
       // The seed's floors and walls: tested here, without the generic leaf's dispatch.
       const double t = shapes::Intersect(shapes_->planes[ref.index], ray, t_min, *closest);
       if (t < *closest) {
@@ -309,10 +313,11 @@ bool Accelerator::IntersectUnbounded(const Ray& ray, double t_min, double* close
 }
 
 bool Accelerator::IntersectSpheres(const Ray& ray, const TraversalRay& traversal, double t_min,
-                                   double* closest, Candidate* best) const {
+                                   double* closest, Candidate* best,
+                                   std::uint32_t skip_slot) const {
   if (blocks_.empty()) return false;
   // Culling runs in float (widened); each candidate is decided in double.
-  leaf::SphereClosest spheres(blocks_.data(), block_ids_.data(), ray, t_min, *closest);
+  leaf::SphereClosest spheres(blocks_.data(), block_ids_.data(), ray, t_min, *closest, skip_slot);
   const float bound = Bound(*closest);
   if (simd_ >= SimdPath::kAvx2) {
     avx2::Closest(sphere_nodes8_.data(), traversal, RoundDown(t_min), bound, spheres);
@@ -371,17 +376,19 @@ bool Accelerator::IntersectGeneric(const Ray& ray, const TraversalRay* traversal
   return found;
 }
 
-bool Accelerator::Intersect(const Ray& ray, double t_min, double t_max, Hit* hit,
-                            bool normal) const {
+bool Accelerator::Intersect(const Ray& ray, double t_min, double t_max, Hit* hit, bool normal,
+                            Leaving leaving) const {
   if (shapes_ == nullptr) return false;
   double closest = t_max;
   Candidate best;
+  const std::uint32_t skip_plane = leaving.kind == ShapeKind::kPlane ? leaving.surface : kNoSurface;
+  const std::uint32_t skip_slot = leaving.kind == ShapeKind::kSphere ? leaving.surface : kNoSurface;
   // Unbounded shapes first: a floor hit bounds the walks below, which then skip what lies
   // beyond it.
-  bool found = IntersectUnbounded(ray, t_min, &closest, &best);
+  bool found = IntersectUnbounded(ray, t_min, &closest, &best, skip_plane);
   if (walks_) {
     const TraversalRay traversal(ray);
-    found = IntersectSpheres(ray, traversal, t_min, &closest, &best) || found;
+    found = IntersectSpheres(ray, traversal, t_min, &closest, &best, skip_slot) || found;
     found = IntersectOthers(ray, &traversal, t_min, &closest, &best) || found;
   } else {
     found = IntersectOthers(ray, nullptr, t_min, &closest, &best) || found;
@@ -542,9 +549,11 @@ unsigned Accelerator::IntersectPacket(std::span<const Ray> rays, double t_min, d
   return result;
 }
 
-bool Accelerator::OccludedUnbounded(const Ray& ray, double t_min, double t_max) const {
+bool Accelerator::OccludedUnbounded(const Ray& ray, double t_min, double t_max,
+                                    std::uint32_t skip_plane) const {
   for (const shapes::ShapeRef ref : unbounded_) {
     if (ref.kind == ShapeKind::kPlane) {
+      if (ref.index == skip_plane) continue;
       if (shapes::Intersect(shapes_->planes[ref.index], ray, t_min, t_max) != kNoHit) return true;
       continue;
     }
@@ -566,9 +575,9 @@ bool Accelerator::OccludedOthers(const Ray& ray, const TraversalRay& traversal, 
 }
 
 bool Accelerator::OccludedSpheres(const Ray& ray, const TraversalRay& traversal, double t_min,
-                                  double t_max) const {
+                                  double t_max, std::uint32_t skip_slot) const {
   const float t_min_float = RoundDown(t_min), t_max_float = Bound(t_max);
-  const leaf::SphereAny spheres(blocks_.data(), ray, t_min, t_max);
+  const leaf::SphereAny spheres(blocks_.data(), ray, t_min, t_max, skip_slot);
   const LeafHint hint = any_hint;
   if (hint.tree == this && hint.block < blocks_.size() && spheres(hint.block)) return true;
   if (simd_ >= SimdPath::kAvx2
@@ -581,11 +590,16 @@ bool Accelerator::OccludedSpheres(const Ray& ray, const TraversalRay& traversal,
   return false;
 }
 
-bool Accelerator::Occluded(const Ray& ray, double t_min, double t_max) const {
+bool Accelerator::Occluded(const Ray& ray, double t_min, double t_max, Leaving leaving) const {
   if (shapes_ == nullptr) return false;
-  if (OccludedUnbounded(ray, t_min, t_max)) return true;
+  if (OccludedUnbounded(ray, t_min, t_max,
+                        leaving.kind == ShapeKind::kPlane ? leaving.surface : kNoSurface))
+    return true;
   const TraversalRay traversal(ray);
-  if (!blocks_.empty() && OccludedSpheres(ray, traversal, t_min, t_max)) return true;
+  if (!blocks_.empty() &&
+      OccludedSpheres(ray, traversal, t_min, t_max,
+                      leaving.kind == ShapeKind::kSphere ? leaving.surface : kNoSurface))
+    return true;
   return OccludedOthers(ray, traversal, t_min, t_max);
 }
 
@@ -601,10 +615,16 @@ unsigned Accelerator::ShadowCluster(const Ray* rays, unsigned pending) const {
   return cluster;
 }
 
-unsigned Accelerator::OccludedGroup(const Ray* rays, int n, double t_min, double t_max) const {
+unsigned Accelerator::OccludedGroup(const Ray* rays, const Leaving* leaving, int n, double t_min,
+                                    double t_max) const {
+  std::uint32_t skip_slots[avx2::kShadowPacketSize];
   unsigned open = 0;
-  for (int r = 0; r < n; ++r)
-    if (!OccludedUnbounded(rays[r], t_min, t_max)) open |= 1u << r;
+  for (int r = 0; r < n; ++r) {
+    const bool plane = leaving[r].kind == ShapeKind::kPlane;
+    skip_slots[r] = plane ? kNoSurface : leaving[r].surface;
+    if (!OccludedUnbounded(rays[r], t_min, t_max, plane ? leaving[r].surface : kNoSurface))
+      open |= 1u << r;
+  }
   // Rays whose origins lie far apart make a wide beam that enters many nodes: each packet holds
   // origins within a sphere leaf's size of each other; a ray alone walks alone.
   for (unsigned pending = open; pending != 0;) {
@@ -612,10 +632,12 @@ unsigned Accelerator::OccludedGroup(const Ray* rays, int n, double t_min, double
     pending &= ~cluster;
     if ((cluster & (cluster - 1)) == 0) {
       const int r = __builtin_ctz(cluster);
-      if (OccludedSpheres(rays[r], TraversalRay(rays[r]), t_min, t_max)) open &= ~cluster;
+      if (OccludedSpheres(rays[r], TraversalRay(rays[r]), t_min, t_max, skip_slots[r]))
+        open &= ~cluster;
       continue;
     }
     avx2::ShadowPacket packet(rays, n, t_min, t_max, cluster);
+    packet.skip_slots = skip_slots;
     const LeafHint hint = any_hint;
     packet.has_hint = hint.tree == this && hint.block < blocks_.size();
     packet.hint = hint.block;
@@ -635,19 +657,23 @@ unsigned Accelerator::OccludedGroup(const Ray* rays, int n, double t_min, double
   return occluded;
 }
 
-unsigned Accelerator::OccludedPacket(std::span<const Ray> rays, double t_min, double t_max) const {
+unsigned Accelerator::OccludedPacket(std::span<const Ray> rays, double t_min, double t_max,
+                                     const Leaving* leaving) const {
   const int count = static_cast<int>(std::min<std::size_t>(rays.size(), kPacket));
   unsigned occluded = 0;
   if (shapes_ == nullptr) return occluded;
+  Leaving none[kPacket];
+  if (leaving == nullptr) leaving = none;
   for (int first = 0; first < count; first += avx2::kShadowPacketSize) {
     const int n = std::min(count - first, avx2::kShadowPacketSize);
     const Ray* group = rays.data() + first;
     if (!packets_ || blocks_.empty() || n < 2 || !avx2::ShadowRaysShareDirection(group, n)) {
       for (int r = 0; r < n; ++r)
-        occluded |= static_cast<unsigned>(Occluded(group[r], t_min, t_max)) << (first + r);
+        occluded |= static_cast<unsigned>(Occluded(group[r], t_min, t_max, leaving[first + r]))
+                    << (first + r);
       continue;
     }
-    occluded |= OccludedGroup(group, n, t_min, t_max) << first;
+    occluded |= OccludedGroup(group, leaving + first, n, t_min, t_max) << first;
   }
   return occluded;
 }

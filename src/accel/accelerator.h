@@ -17,6 +17,8 @@ namespace lancer::accel {
 
 using shapes::ShapeKind;
 
+inline constexpr std::uint32_t kNoSurface = 0xffffffff;
+
 // The closest surface a ray meets.
 struct Hit {
   double t = kNoHit;
@@ -24,7 +26,29 @@ struct Hit {
   std::uint32_t material = 0;           // the material id of the surface hit
   ShapeKind kind = ShapeKind::kSphere;  // the top-level shape hit, in the ShapeSet given
   std::uint32_t index = 0;              // to the constructor: its position in that kind's vector
+  // Where the accelerator keeps a sphere (its block slot) or a plane (its index) hit, for
+  // Leaving; kNoSurface for the other kinds.
+  std::uint32_t surface = kNoSurface;
 };
+
+// The surface a secondary ray starts from, when the ray cannot meet it again: a plane, left
+// on either side, or a sphere left from its outer side (a ray leaving a convex solid outward
+// does not come back). The queries given one do not test that surface: its test could only
+// reject it, since the ray starts off the surface on the side it goes to (the tracer moves
+// the origin along the normal on that side), so every answer is the same. Leaving{} skips
+// nothing.
+struct Leaving {
+  ShapeKind kind = ShapeKind::kSphere;
+  std::uint32_t surface = kNoSurface;
+};
+
+// The Leaving of a ray that starts at `hit` and goes to the side of its outward normal
+// (outer_side) or to the other side; Leaving{} where the surface could be met again.
+inline Leaving LeavingSurface(const Hit& hit, bool outer_side) {
+  if (hit.kind == ShapeKind::kPlane || (hit.kind == ShapeKind::kSphere && outer_side))
+    return {hit.kind, hit.surface};
+  return {};
+}
 
 // A sphere rounded to float: what the accelerator stores and intersects.
 struct PackedSphere {
@@ -60,7 +84,9 @@ class Accelerator {
   // The closest hit with t in (t_min, t_max), or false. With normal false, a sphere's or a
   // mesh instance's hit normal is not computed (hit->normal is left as it was): for shading
   // that does not use it.
-  bool Intersect(const Ray& ray, double t_min, double t_max, Hit* hit, bool normal = true) const;
+  // `leaving`: the surface the ray starts from (Leaving), not tested.
+  bool Intersect(const Ray& ray, double t_min, double t_max, Hit* hit, bool normal = true,
+                 Leaving leaving = {}) const;
   // Intersect for each of up to kPacket rays (more are an error): bit i of the result is
   // Intersect(rays[i], t_min, t_max, &hits[i], normal), the same hits to the last bit. Where
   // packets() and the rays share their float origin and the signs of their directions (a
@@ -77,12 +103,13 @@ class Accelerator {
   // Whether its sphere packets are of 16 rays: packets() on the AVX-512 path.
   bool packets16() const { return packet16_; }
   // Whether any shape is hit with t in (t_min, t_max).
-  bool Occluded(const Ray& ray, double t_min, double t_max) const;
+  bool Occluded(const Ray& ray, double t_min, double t_max, Leaving leaving = {}) const;
   // Occluded for each of up to kPacket rays (more are an error): bit i of the result is
   // Occluded(rays[i], t_min, t_max). Where packets() and the rays share their direction (the
   // shadow rays of neighbouring points toward a light at infinity), the sphere tree is walked
-  // once for each eight of them.
-  unsigned OccludedPacket(std::span<const Ray> rays, double t_min, double t_max) const;
+  // once for each eight of them. leaving: null, or each ray's Leaving.
+  unsigned OccludedPacket(std::span<const Ray> rays, double t_min, double t_max,
+                          const Leaving* leaving = nullptr) const;
 
   // Bytes held by the BVHs and shape arrays (meshes' own arrays excluded).
   std::size_t MemoryBytes() const;
@@ -114,19 +141,24 @@ class Accelerator {
   void Complete(const Candidate& candidate, const Ray& ray, bool normal, Hit* hit) const;
   // The parts of Occluded, in its order: planes and unbounded CSG nodes; triangles and the
   // generic BVH (after the spheres).
-  bool OccludedUnbounded(const Ray& ray, double t_min, double t_max) const;
-  bool OccludedSpheres(const Ray& ray, const TraversalRay& traversal, double t_min,
-                       double t_max) const;
+  bool OccludedUnbounded(const Ray& ray, double t_min, double t_max,
+                         std::uint32_t skip_plane = kNoSurface) const;
+  bool OccludedSpheres(const Ray& ray, const TraversalRay& traversal, double t_min, double t_max,
+                       std::uint32_t skip_slot = kNoSurface) const;
   bool OccludedOthers(const Ray& ray, const TraversalRay& traversal, double t_min,
                       double t_max) const;
   // OccludedPacket for up to eight rays of one direction, their spheres walked in packets of
   // near origins (ShadowCluster: the pending rays within leaf_extent_ of the first one).
-  unsigned OccludedGroup(const Ray* rays, int n, double t_min, double t_max) const;
+  unsigned OccludedGroup(const Ray* rays, const Leaving* leaving, int n, double t_min,
+                         double t_max) const;
   unsigned ShadowCluster(const Ray* rays, unsigned pending) const;
   // The parts of Intersect, in its order; each lowers *closest and fills *best on a hit.
-  bool IntersectUnbounded(const Ray& ray, double t_min, double* closest, Candidate* best) const;
+  // skip_plane, skip_slot: the plane index, the sphere block slot not tested (Leaving).
+  bool IntersectUnbounded(const Ray& ray, double t_min, double* closest, Candidate* best,
+                          std::uint32_t skip_plane = kNoSurface) const;
   bool IntersectSpheres(const Ray& ray, const TraversalRay& traversal, double t_min,
-                        double* closest, Candidate* best) const;
+                        double* closest, Candidate* best,
+                        std::uint32_t skip_slot = kNoSurface) const;
   // traversal: the ray's TraversalRay, or null where walks_ is false.
   bool IntersectOthers(const Ray& ray, const TraversalRay* traversal, double t_min, double* closest,
                        Candidate* best) const;

@@ -108,6 +108,21 @@ struct SphereRay {
 // bound. `closest` starts as the caller's bound (a hit at exactly it is not taken: it belongs
 // to a shape tested before); slot is block * 4 + lane of the closest sphere when found. ids
 // are the input index of each slot.
+//
+// Both skip the sphere in block slot `skip` (Leaving), kNoSurface for none: its lane is taken
+// out of the candidates of its block.
+struct SkipSlot {
+  std::uint32_t block;
+  int keep;  // the lanes of `block` tested
+
+  explicit SkipSlot(std::uint32_t slot)
+      : block(slot == kNoSurface ? kNoSurface : slot / kBlock),
+        keep(slot == kNoSurface ? 0xf : 0xf & ~(1 << slot % kBlock)) {}
+  int Lanes(std::uint32_t block_index, int lanes) const {
+    return block_index == block ? lanes & keep : lanes;
+  }
+};
+
 struct SphereClosest {
   const SphereBlock* blocks;
   const std::uint32_t* ids;
@@ -118,20 +133,22 @@ struct SphereClosest {
   double closest;
   std::uint32_t slot = 0;
   bool found = false;
+  SkipSlot skip;
 
   SphereClosest(const SphereBlock* blocks_, const std::uint32_t* ids_, const Ray& ray_,
-                double t_min_, double t_max)
+                double t_min_, double t_max, std::uint32_t skip_slot = kNoSurface)
       : blocks(blocks_),
         ids(ids_),
         ray(&ray_),
         block_ray(ray_),
         t_min(t_min_),
         t_min_float(RoundDown(t_min_)),
-        closest(t_max) {}
+        closest(t_max),
+        skip(skip_slot) {}
 
   [[gnu::always_inline]] float operator()(std::uint32_t block_index, float bound) {
     const SphereBlock& block = blocks[block_index];
-    int lanes = SphereCandidates(block, block_ray, t_min_float, bound);
+    int lanes = skip.Lanes(block_index, SphereCandidates(block, block_ray, t_min_float, bound));
     while (lanes != 0) {
       const int lane = __builtin_ctz(lanes);
       lanes &= lanes - 1;
@@ -160,19 +177,23 @@ struct SphereAny {
   double t_min, t_max;
   float t_min_float, t_max_float;
   mutable std::uint32_t hit_block = 0;
+  SkipSlot skip;
 
-  SphereAny(const SphereBlock* blocks_, const Ray& ray_, double t_min_, double t_max_)
+  SphereAny(const SphereBlock* blocks_, const Ray& ray_, double t_min_, double t_max_,
+            std::uint32_t skip_slot = kNoSurface)
       : blocks(blocks_),
         ray(&ray_),
         block_ray(ray_),
         t_min(t_min_),
         t_max(t_max_),
         t_min_float(RoundDown(t_min_)),
-        t_max_float(Bound(t_max_)) {}
+        t_max_float(Bound(t_max_)),
+        skip(skip_slot) {}
 
   [[gnu::always_inline]] bool operator()(std::uint32_t block_index) const {
     const SphereBlock& block = blocks[block_index];
-    int lanes = SphereCandidates(block, block_ray, t_min_float, t_max_float);
+    int lanes =
+        skip.Lanes(block_index, SphereCandidates(block, block_ray, t_min_float, t_max_float));
     while (lanes != 0) {
       const int lane = __builtin_ctz(lanes);
       lanes &= lanes - 1;

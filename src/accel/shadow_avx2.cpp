@@ -159,8 +159,10 @@ struct Walk {
       int candidates = SphereCandidates(block, lane, rays, t_min, t_max) & rays_in;
       if (candidates == 0) continue;
       const shapes::Sphere sphere = leaf::BlockSphere(block, lane);
+      const std::uint32_t slot = block_index * leaf::kBlock + lane;
       for (; candidates != 0; candidates &= candidates - 1) {
         const int r = __builtin_ctz(candidates);
+        if (p.skip_slots != nullptr && p.skip_slots[r] == slot) continue;
         if (shapes::Intersect(sphere, p.rays[r], p.t_min, p.t_max) == kNoHit) continue;
         rays_in &= ~(1 << r);
         p.open &= ~(1u << r);

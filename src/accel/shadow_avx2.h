@@ -20,7 +20,8 @@ inline constexpr int kShadowPacketSize = 8;
 // The state of a packet's any-hit walk. In: the rays (1..kShadowPacketSize, one direction:
 // the same doubles), their t range, the rays to answer (`open`) and a block to test first.
 // Out: `open` without the rays some sphere occludes; `hit_block`, the last block that
-// occluded one (when any did).
+// occluded one (when any did). skip_slots: null, or the block slot of each ray's Leaving
+// sphere (kNoSurface for none), not tested for that ray.
 struct ShadowPacket {
   ShadowPacket(const Ray* rays_, int count_, double t_min_, double t_max_, unsigned open_)
       : rays(rays_), count(count_), t_min(t_min_), t_max(t_max_), open(open_) {}
@@ -31,6 +32,7 @@ struct ShadowPacket {
   unsigned open;
   std::uint32_t hint = 0;
   bool has_hint = false;
+  const std::uint32_t* skip_slots = nullptr;
   std::uint32_t hit_block = 0;
   bool occluded_any = false;
 };

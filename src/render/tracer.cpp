@@ -44,10 +44,12 @@ const scene::Material& Tracer::MaterialOf(const accel::Hit& hit) const {
   return id < scene_.materials.size() ? scene_.materials[id] : default_material_;
 }
 
-Vec3 Tracer::Trace(const Ray& ray, int depth, std::uint64_t* rays, double weight) const {
+Vec3 Tracer::Trace(const Ray& ray, int depth, std::uint64_t* rays, double weight,
+                   accel::Leaving leaving) const {
   ++*rays;
   accel::Hit hit;
-  if (!accelerator_.Intersect(ray, 0, kNoHit, &hit, surface_needed_)) return scene_.background;
+  if (!accelerator_.Intersect(ray, 0, kNoHit, &hit, surface_needed_, leaving))
+    return scene_.background;
   return Shade(ray, hit, depth, rays, weight);
 }
 
@@ -62,7 +64,9 @@ Vec3 Tracer::Trace(const Ray& ray, int depth, std::uint64_t* rays, double weight
   p.direction = Normalize(ray.direction);
   const Vec3 point = ray.At(hit.t);
   // Both sides of every surface are lit: use the normal on the viewer's side.
-  p.normal = Dot(hit.normal, p.direction) > 0 ? -hit.normal : hit.normal;
+  const bool inner_side = Dot(hit.normal, p.direction) > 0;
+  p.normal = inner_side ? -hit.normal : hit.normal;
+  p.leaving = accel::LeavingSurface(hit, !inner_side);
   // Offset along the normal so that secondary rays cannot hit this surface again.
   p.origin = point + p.normal * SurfaceOffset(ray.origin, point);
   return p;
@@ -75,7 +79,8 @@ Vec3 Tracer::Trace(const Ray& ray, int depth, std::uint64_t* rays, double weight
   const double reflected_weight = weight * material.reflect;
   if (depth > 0 && material.reflect > 0 && reflected_weight >= kBailout) {
     const Vec3 mirror = p.direction - p.normal * (2 * Dot(p.direction, p.normal));
-    colour += Trace({p.origin, mirror}, depth - 1, rays, reflected_weight) * material.reflect;
+    colour +=
+        Trace({p.origin, mirror}, depth - 1, rays, reflected_weight, p.leaving) * material.reflect;
   }
   return Saturate(colour);
 }
@@ -112,6 +117,7 @@ void Tracer::ShadeSeedPacket(std::span<const Ray> rays, const accel::Hit* hits, 
   for (const scene::Light& light : scene_.lights) {
     const Vec3 to_light = -light.direction;
     Ray shadow[kPacket];
+    accel::Leaving leaving[kPacket];
     int of[kPacket];  // the ray of each shadow ray
     int n = 0;
     for (unsigned rest = seed; rest != 0; rest &= rest - 1) {
@@ -119,11 +125,12 @@ void Tracer::ShadeSeedPacket(std::span<const Ray> rays, const accel::Hit* hits, 
       // A light behind the surface is blocked by the surface itself.
       if (Dot(points[i].normal, to_light) <= 0) continue;
       shadow[n] = {points[i].origin, to_light};
+      leaving[n] = points[i].leaving;
       of[n++] = i;
     }
     *rays_traced += static_cast<std::uint64_t>(n);
     const unsigned occluded =
-        accelerator_.OccludedPacket(std::span<const Ray>(shadow, n), 0, kNoHit);
+        accelerator_.OccludedPacket(std::span<const Ray>(shadow, n), 0, kNoHit, leaving);
     for (int s = 0; s < n; ++s) {
       if ((occluded >> s & 1) != 0) continue;
       const int i = of[s];
@@ -153,7 +160,7 @@ Vec3 Tracer::Shade(const Ray& ray, const accel::Hit& hit, int depth, std::uint64
     // A light behind the surface is blocked by the surface itself.
     if (Dot(p.normal, to_light) <= 0) continue;
     ++*rays;
-    if (accelerator_.Occluded({p.origin, to_light}, 0, kNoHit)) continue;
+    if (accelerator_.Occluded({p.origin, to_light}, 0, kNoHit, p.leaving)) continue;
     colour += LightContribution(material, p.normal, to_light, to_eye, light.intensity);
   }
   return SeedFinish(p, material, colour, depth, rays, weight);

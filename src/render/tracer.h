@@ -29,8 +29,10 @@ class Tracer {
   // the mirror and transmission weights on its way): a bounce whose weight falls below
   // kBailout, which could not change the pixel by a whole level, is not traced (POV-Ray's
   // adc_bailout, 1/255). A ray that hits nothing sees the scene's background.
-  // Adds the rays it traces to *rays.
-  Vec3 Trace(const Ray& ray, int depth, std::uint64_t* rays, double weight = 1.0) const;
+  // Adds the rays it traces to *rays. `leaving`: the surface the ray starts from, when it
+  // cannot meet it again (accel::Leaving), which its query then does not test.
+  Vec3 Trace(const Ray& ray, int depth, std::uint64_t* rays, double weight = 1.0,
+             accel::Leaving leaving = {}) const;
 
   // Trace for each of up to accel::Accelerator::kPacket primary rays (weight 1), their
   // closest hits found together (Accelerator::IntersectPacket): colours[i] is
@@ -51,9 +53,11 @@ class Tracer {
   // transparent material in the scene; one colour, no Fresnel.
   bool SeedPath(const scene::Material& material) const;
   // The seed's path in parts: the ray's unit direction, the normal on the viewer's side, and
-  // the point moved off the surface, where shadow and mirror rays start...
+  // the point moved off the surface, where shadow and mirror rays start (both go to the side
+  // of that normal, so they leave the surface)...
   struct SeedPoint {
     Vec3 direction, normal, origin;
+    accel::Leaving leaving;
   };
   SeedPoint SeedPointOf(const Ray& ray, const accel::Hit& hit) const;
   // ... and, given the colour lit there, the mirror's share added and the sum clamped.
