@@ -16,6 +16,10 @@ option(LANCER_MPI "Distribute renders over MPI ranks when Open MPI is found" ON)
 set(LANCER_SANITIZE "" CACHE STRING "Sanitizers to build with: address,undefined or thread")
 
 add_compile_options(-Wall -Wextra)
+# No maths function reports through errno here (nothing reads it after one): a square root
+# is then one instruction, without the branch to the library call that would set errno for a
+# negative argument. Every result is the same IEEE value.
+add_compile_options(-fno-math-errno)
 # GCC 12 at -O3 reports false -Wrestrict positives inside std::string (GCC bug 105329).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   add_compile_options(-Wno-restrict)

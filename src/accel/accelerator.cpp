@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <optional>
 #include <type_traits>
 
 #include "accel/leaf_tests.h"
@@ -36,14 +37,16 @@ thread_local LeafHint any_hint;
 }  // namespace
 
 // What the walks remember of the closest hit until its normal and material are looked up.
+// Made for every ray: the fields of the rarer kinds are set only by those (no ~100 bytes
+// cleared per ray).
 struct Accelerator::Candidate {
   double t = kNoHit;
   ShapeKind kind = ShapeKind::kSphere;
   std::uint32_t index = 0;  // the top-level shape (spheres: the block slot)
-  std::uint32_t triangle = 0;
-  double u = 0, v = 0;
-  Vec3 normal;  // triangles: the geometric normal, unnormalised
-  shapes::CsgHit csg;
+  std::uint32_t triangle;   // mesh instances: the triangle, where on it (u, v), its
+  double u, v;              // geometric normal (unnormalised)
+  Vec3 normal;
+  std::optional<shapes::CsgHit> csg;  // CSG nodes
 };
 
 PackedSphere Pack(const shapes::Sphere& sphere) {
@@ -192,6 +195,7 @@ void Accelerator::BuildGeneric(const BuildOptions& options) {
   for (std::size_t i = 0; i < refs.size(); ++i) generic_[i] = refs[generic_bvh_.order[i]];
   one_instance_ = generic_.size() == 1 && generic_[0].kind == ShapeKind::kInstance;
   walks_ = !blocks_.empty() || (!generic_.empty() && !one_instance_);
+  others_ = !triangles_.empty() || !generic_.empty();
 }
 
 std::size_t Accelerator::MemoryBytes() const {
@@ -270,8 +274,8 @@ void Accelerator::Complete(const Candidate& c, const Ray& ray, bool normal, Hit*
   shapes::Visit(*shapes_, {c.kind, c.index}, [&](const auto& shape) {
     using T = std::decay_t<decltype(shape)>;
     if constexpr (std::is_same_v<T, shapes::Csg>) {
-      hit->normal = shapes::CsgNormal(*parts_, c.csg, point);
-      hit->material = shapes::CsgMaterial(*parts_, c.csg);
+      hit->normal = shapes::CsgNormal(*parts_, *c.csg, point);
+      hit->material = shapes::CsgMaterial(*parts_, *c.csg);
     } else if constexpr (std::is_same_v<T, shapes::Instance>) {
       hit->material = shape.material;
       if (!normal) return;
@@ -283,6 +287,16 @@ void Accelerator::Complete(const Candidate& c, const Ray& ray, bool normal, Hit*
       hit->material = shape.material;
     }
   });
+}
+
+bool Accelerator::IntersectUnboundedLeaf(shapes::ShapeRef ref, const Ray& ray, double t_min,
+                                         double t_max, Candidate* candidate) const {
+  return IntersectLeaf(ref, ray, t_min, t_max, candidate);
+}
+
+bool Accelerator::OccludedUnboundedLeaf(shapes::ShapeRef ref, const Ray& ray, double t_min,
+                                        double t_max) const {
+  return OccludedLeaf(ref, ray, t_min, t_max);
 }
 
 bool Accelerator::IntersectUnbounded(const Ray& ray, double t_min, double* closest, Candidate* best,
@@ -303,8 +317,9 @@ bool Accelerator::IntersectUnbounded(const Ray& ray, double t_min, double* close
       continue;
     }
     // IntersectLeaf writes only on a hit, which is closer: straight into best (a Candidate
-    // made and copied per shape was two memsets and a copy of ~100 bytes per ray).
-    if (IntersectLeaf(ref, ray, t_min, *closest, best)) {
+    // made and copied per shape was two memsets and a copy of ~100 bytes per ray). Out of
+    // line, so that the planes' loop does not set up its call for every ray.
+    if (IntersectUnboundedLeaf(ref, ray, t_min, *closest, best)) {
       *closest = best->t;
       found = true;
     }
@@ -317,19 +332,22 @@ bool Accelerator::IntersectSpheres(const Ray& ray, const TraversalRay& traversal
                                    std::uint32_t skip_slot) const {
   if (blocks_.empty()) return false;
   // Culling runs in float (widened); each candidate is decided in double.
-  leaf::SphereClosest spheres(blocks_.data(), block_ids_.data(), ray, t_min, *closest, skip_slot);
-  const float bound = Bound(*closest);
+  avx2::SphereSlotHit hit;
   if (simd_ >= SimdPath::kAvx2) {
-    avx2::Closest(sphere_nodes8_.data(), traversal, RoundDown(t_min), bound, spheres);
+    if (!avx2::ClosestSphere(sphere_nodes8_.data(), blocks_.data(), block_ids_.data(), ray,
+                             traversal, t_min, *closest, skip_slot, &hit))
+      return false;
   } else {
-    TraverseClosest4(sphere_nodes_.data(), TraversalRay4(traversal), RoundDown(t_min), bound,
-                     spheres);
+    leaf::SphereClosest spheres(blocks_.data(), block_ids_.data(), ray, t_min, *closest, skip_slot);
+    TraverseClosest4(sphere_nodes_.data(), TraversalRay4(traversal), spheres.t_min_float,
+                     Bound(*closest), spheres);
+    if (!spheres.found) return false;
+    hit = {spheres.closest, spheres.slot};
   }
-  if (!spheres.found) return false;
-  *closest = spheres.closest;
-  best->t = spheres.closest;
+  *closest = hit.t;
+  best->t = hit.t;
   best->kind = ShapeKind::kSphere;
-  best->index = spheres.slot;
+  best->index = hit.slot;
   return true;
 }
 
@@ -389,8 +407,8 @@ bool Accelerator::Intersect(const Ray& ray, double t_min, double t_max, Hit* hit
   if (walks_) {
     const TraversalRay traversal(ray);
     found = IntersectSpheres(ray, traversal, t_min, &closest, &best, skip_slot) || found;
-    found = IntersectOthers(ray, &traversal, t_min, &closest, &best) || found;
-  } else {
+    if (others_) found = IntersectOthers(ray, &traversal, t_min, &closest, &best) || found;
+  } else if (others_) {
     found = IntersectOthers(ray, nullptr, t_min, &closest, &best) || found;
   }
   if (!found) return false;
@@ -557,7 +575,7 @@ bool Accelerator::OccludedUnbounded(const Ray& ray, double t_min, double t_max,
       if (shapes::Intersect(shapes_->planes[ref.index], ray, t_min, t_max) != kNoHit) return true;
       continue;
     }
-    if (OccludedLeaf(ref, ray, t_min, t_max)) return true;
+    if (OccludedUnboundedLeaf(ref, ray, t_min, t_max)) return true;
   }
   return false;
 }

@@ -138,6 +138,11 @@ class Accelerator {
   // Whether the shape is hit with t in (t_min, t_max): a mesh instance by its tree's any-hit
   // walk, which stops at the first triangle, every other shape as IntersectLeaf.
   bool OccludedLeaf(shapes::ShapeRef ref, const Ray& ray, double t_min, double t_max) const;
+  // The two for an unbounded shape other than a plane, never inlined.
+  [[gnu::noinline]] bool IntersectUnboundedLeaf(shapes::ShapeRef ref, const Ray& ray, double t_min,
+                                                double t_max, Candidate* candidate) const;
+  [[gnu::noinline]] bool OccludedUnboundedLeaf(shapes::ShapeRef ref, const Ray& ray, double t_min,
+                                               double t_max) const;
   void Complete(const Candidate& candidate, const Ray& ray, bool normal, Hit* hit) const;
   // The parts of Occluded, in its order: planes and unbounded CSG nodes; triangles and the
   // generic BVH (after the spheres).
@@ -188,6 +193,7 @@ class Accelerator {
   bool packet16_ = false;
   bool one_instance_ = false;  // the generic BVH holds one shape, a mesh instance
   bool walks_ = false;         // a walk needs the ray's TraversalRay (spheres, generic BVH)
+  bool others_ = false;        // loose triangles or a generic BVH
   LargeVector<Bvh4Node> sphere_nodes_;
   LargeVector<Bvh8Node> sphere_nodes8_;
   LargeVector<SphereBlock> blocks_;

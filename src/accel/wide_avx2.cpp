@@ -295,9 +295,14 @@ struct TriangleAny8 {
 
 }  // namespace
 
-void Closest(const Bvh8Node* nodes, const TraversalRay& ray, float t_min, float t_max,
-             leaf::SphereClosest& leaf) {
-  ClosestWith(nodes, TraversalRay8(ray), t_min, t_max, leaf);
+bool ClosestSphere(const Bvh8Node* nodes, const SphereBlock* blocks, const std::uint32_t* ids,
+                   const Ray& ray, const TraversalRay& traversal, double t_min, double t_max,
+                   std::uint32_t skip_slot, SphereSlotHit* hit) {
+  leaf::SphereClosest leaf(blocks, ids, ray, t_min, t_max, skip_slot);
+  TraverseClosest8(nodes, TraversalRay8(traversal), leaf.t_min_float, Bound(t_max), leaf);
+  if (!leaf.found) return false;
+  *hit = {leaf.closest, leaf.slot};
+  return true;
 }
 
 void Closest(const Bvh8Node* nodes, const Ray& ray, float t_min, float t_max,

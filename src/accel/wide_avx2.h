@@ -11,9 +11,16 @@
 
 namespace lancer::accel::avx2 {
 
-// Closest hit in (t_min, t_max) (float bounds, rounded outward by the caller).
-void Closest(const Bvh8Node* nodes, const TraversalRay& ray, float t_min, float t_max,
-             leaf::SphereClosest& leaf);
+// The closest sphere hit with t in (t_min, t_max) but the one in block slot skip_slot (or
+// none: kNoSurface), as leaf::SphereClosest finds it; false when there is none. The leaf test
+// is made here, where the walk keeps it in registers.
+struct SphereSlotHit {
+  double t = kNoHit;
+  std::uint32_t slot = 0;  // block * 4 + lane
+};
+bool ClosestSphere(const Bvh8Node* nodes, const SphereBlock* blocks, const std::uint32_t* ids,
+                   const Ray& ray, const TraversalRay& traversal, double t_min, double t_max,
+                   std::uint32_t skip_slot, SphereSlotHit* hit);
 // The triangle walks take the double ray: their slab tests measure from SlabOrigins (bvh.h).
 void Closest(const Bvh8Node* nodes, const Ray& ray, float t_min, float t_max,
              leaf::TriangleClosest& leaf);
