@@ -4,9 +4,12 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstring>
+#include <utility>
 #include <vector>
 
 #include "base/parallel.h"
+#include "render/deflate.h"
 
 namespace lancer::render {
 namespace {
@@ -17,21 +20,46 @@ constexpr int kFilterUp = 2;
 constexpr int kMinBandRows = 32;
 constexpr std::size_t kMaxChunk = std::size_t{1} << 20;
 
-void PutUint32(std::string* out, std::uint32_t v) {
-  const char bytes[4] = {static_cast<char>(v >> 24), static_cast<char>(v >> 16),
-                         static_cast<char>(v >> 8), static_cast<char>(v)};
-  out->append(bytes, 4);
+// Big-endian, as PNG numbers are.
+unsigned char* PutUint32(unsigned char* out, std::uint32_t v) {
+  for (int i = 0; i < 4; ++i) *out++ = static_cast<unsigned char>(v >> (24 - 8 * i));
+  return out;
 }
 
-// A chunk: its length, type, data and the CRC-32 of type and data.
-void PutChunk(std::string* out, const char (&type)[5], const unsigned char* data,
-              std::size_t size) {
-  PutUint32(out, static_cast<std::uint32_t>(size));
-  out->append(type, 4);
-  out->append(reinterpret_cast<const char*>(data), size);
-  uLong crc = crc32(0, reinterpret_cast<const Bytef*>(type), 4);
-  if (size > 0) crc = crc32_z(crc, data, size);
-  PutUint32(out, static_cast<std::uint32_t>(crc));
+// The pieces of the zlib stream, in order, and where the next chunk's data starts in them.
+struct StreamPieces {
+  std::vector<std::pair<const unsigned char*, std::size_t>> pieces;
+  std::size_t piece = 0, offset = 0;
+
+  // Copies the next `size` bytes to out, adding them to *crc.
+  unsigned char* Take(std::size_t size, unsigned char* out, uLong* crc) {
+    while (size > 0) {
+      const auto& [data, length] = pieces[piece];
+      const std::size_t n = std::min(size, length - offset);
+      std::memcpy(out, data + offset, n);
+      *crc = crc32_z(*crc, out, n);
+      out += n;
+      size -= n;
+      offset += n;
+      if (offset == length) {
+        ++piece;
+        offset = 0;
+      }
+    }
+    return out;
+  }
+};
+
+// A chunk whose data the pieces give (or none): its length, type, data and the CRC-32 of type
+// and data, written at out; returns the end.
+unsigned char* PutChunk(unsigned char* out, const char (&type)[5], StreamPieces* data,
+                        std::size_t size) {
+  out = PutUint32(out, static_cast<std::uint32_t>(size));
+  std::memcpy(out, type, 4);
+  uLong crc = crc32(0, out, 4);
+  out += 4;
+  if (size > 0) out = data->Take(size, out, &crc);
+  return PutUint32(out, static_cast<std::uint32_t>(crc));
 }
 
 // One band of rows [first, last): filtered, deflated as raw deflate blocks ending on a byte
@@ -79,18 +107,48 @@ int DeflateInto(z_stream& stream, int flush, Band* band, std::size_t* out_at) {
   return status;
 }
 
-// The band's rows filtered and deflated a slice of about 64 KiB at a time, so that the filtered
-// bytes are still in the cache when zlib reads them (filtering the whole band first made
-// encoding several times slower).
+// Rows per slice: about 64 KiB of filtered bytes, so that they are still in the cache when the
+// encoder reads them (filtering the whole band first made encoding several times slower).
+int SliceRows(std::size_t row) {
+  return static_cast<int>(std::max<std::size_t>(1, (std::size_t{64} << 10) / row));
+}
+
+// The band as one RunLengthDeflater block: its symbols counted slice by slice, then encoded
+// slice by slice (the rows filtered again: cheaper than keeping the band's filtered bytes).
+void RunLengthBand(const Image& image, bool final_band, Band* band) {
+  const std::size_t row = static_cast<std::size_t>(image.width) * 3 + 1;
+  const int slice_rows = SliceRows(row);
+  std::vector<unsigned char> slice(row * static_cast<std::size_t>(slice_rows));
+  band->filtered_size = row * static_cast<std::size_t>(band->last - band->first);
+  band->adler = adler32(0, nullptr, 0);
+  RunLengthDeflater deflater;
+  for (int pass = 0; pass < 2; ++pass) {
+    if (pass == 1) deflater.Begin(final_band, &band->deflated);
+    for (int j = band->first; j < band->last; j += slice_rows) {
+      const int end = std::min(band->last, j + slice_rows);
+      FilterRows(image, j, end, slice.data());
+      const std::size_t size = row * static_cast<std::size_t>(end - j);
+      if (pass == 0) {
+        band->adler = adler32_z(band->adler, slice.data(), size);
+        deflater.Count(slice.data(), size);
+      } else {
+        deflater.Encode(slice.data(), size);
+      }
+    }
+  }
+  deflater.Finish();
+  band->ok = true;
+}
+
+// The band deflated by zlib (level 3), a slice at a time.
 void DeflateBand(const Image& image, const PngOptions& options, bool final_band, Band* band) {
   const std::size_t row = static_cast<std::size_t>(image.width) * 3 + 1;
   if (row > (std::size_t{1} << 30)) return;
-  const int slice_rows = static_cast<int>(std::max<std::size_t>(1, (std::size_t{64} << 10) / row));
+  if (options.run_length) return RunLengthBand(image, final_band, band);
+  const int slice_rows = SliceRows(row);
   std::vector<unsigned char> slice(row * static_cast<std::size_t>(slice_rows));
   z_stream stream{};
-  const int level = options.run_length ? 1 : 3;
-  const int strategy = options.run_length ? Z_RLE : Z_DEFAULT_STRATEGY;
-  if (deflateInit2(&stream, level, Z_DEFLATED, -15, 8, strategy) != Z_OK) return;
+  if (deflateInit2(&stream, 3, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY) != Z_OK) return;
   band->filtered_size = row * static_cast<std::size_t>(band->last - band->first);
   // deflateBound covers a finished stream; a sync flush adds at most one empty stored block.
   band->deflated.resize(deflateBound(&stream, band->filtered_size) + 16);
@@ -128,33 +186,40 @@ std::string EncodePng(const Image& image, const PngOptions& options) {
   RunOnThreads(bands, [&](int b) { DeflateBand(image, options, b == bands - 1, &parts[b]); });
 
   // The zlib stream: a header (deflate, 32 KiB window; 0x7801 is a multiple of 31), the bands,
-  // the Adler-32 of the whole.
-  std::string stream = {'\x78', '\x01'};
+  // the Adler-32 of the whole; copied once, into the file's IDAT chunks.
+  static constexpr unsigned char kZlibHeader[2] = {0x78, 0x01};
+  StreamPieces stream;
+  stream.pieces.emplace_back(kZlibHeader, 2);
+  std::size_t stream_size = 2 + 4;
   uLong adler = adler32(0, nullptr, 0);
   for (const Band& band : parts) {
     if (!band.ok) return {};
-    stream.append(reinterpret_cast<const char*>(band.deflated.data()), band.deflated.size());
+    stream.pieces.emplace_back(band.deflated.data(), band.deflated.size());
+    stream_size += band.deflated.size();
     adler = adler32_combine(adler, band.adler, static_cast<z_off_t>(band.filtered_size));
   }
-  PutUint32(&stream, static_cast<std::uint32_t>(adler));
+  unsigned char trailer[4];
+  PutUint32(trailer, static_cast<std::uint32_t>(adler));
+  stream.pieces.emplace_back(trailer, 4);
 
-  std::string png = "\x89PNG\r\n\x1a\n";
   unsigned char header[13];
-  const auto put = [&](int at, std::uint32_t v) {
-    for (int i = 0; i < 4; ++i) header[at + i] = static_cast<unsigned char>(v >> (24 - 8 * i));
-  };
-  put(0, static_cast<std::uint32_t>(image.width));
-  put(4, static_cast<std::uint32_t>(image.height));
+  PutUint32(header, static_cast<std::uint32_t>(image.width));
+  PutUint32(header + 4, static_cast<std::uint32_t>(image.height));
   header[8] = 8;   // bits per channel
   header[9] = 2;   // RGB
   header[10] = 0;  // deflate
   header[11] = 0;  // adaptive filtering (a filter type per row)
   header[12] = 0;  // not interlaced
-  PutChunk(&png, "IHDR", header, sizeof header);
-  const auto* data = reinterpret_cast<const unsigned char*>(stream.data());
-  for (std::size_t at = 0; at < stream.size(); at += kMaxChunk)
-    PutChunk(&png, "IDAT", data + at, std::min(kMaxChunk, stream.size() - at));
-  PutChunk(&png, "IEND", nullptr, 0);
+  StreamPieces ihdr;
+  ihdr.pieces.emplace_back(header, sizeof header);
+  const std::size_t chunks = (stream_size + kMaxChunk - 1) / kMaxChunk;
+  std::string png(8 + (12 + sizeof header) + 12 * chunks + stream_size + 12, '\0');
+  auto* out = reinterpret_cast<unsigned char*>(png.data());
+  std::memcpy(out, "\x89PNG\r\n\x1a\n", 8);
+  out = PutChunk(out + 8, "IHDR", &ihdr, sizeof header);
+  for (std::size_t at = 0; at < stream_size; at += kMaxChunk)
+    out = PutChunk(out, "IDAT", &stream, std::min(kMaxChunk, stream_size - at));
+  PutChunk(out, "IEND", nullptr, 0);
   return png;
 }
 

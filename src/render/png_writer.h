@@ -9,15 +9,16 @@ namespace lancer::render {
 struct PngOptions {
   // Threads that deflate the rows, each its own band of them; 0: HardwareThreads().
   int threads = 0;
-  // zlib's run-length strategy at level 1 (the default: twice as fast as level 3 on renders,
-  // into files of about the same size); false: level 3 and zlib's default strategy.
+  // The default: Lancer's run-length deflate (deflate.h: runs of one byte and each band's own
+  // Huffman codes, as zlib's Z_RLE strategy, several times faster than zlib); false: zlib at
+  // level 3, with its default strategy.
   bool run_length = true;
 };
 
 // The PNG file of an image, 8-bit RGB, with no colour-space chunk (the bytes are the colours).
 // Every row is filtered 'up' (its difference from the row above), and the filtered rows are
 // deflated in bands, one band per thread: each band is a run of whole deflate blocks ending on
-// a byte (zlib's sync flush), so the bands joined in order, behind one zlib header and before
+// a byte (a sync flush), so the bands joined in order, behind one zlib header and before
 // the Adler-32 of all the rows (adler32_combine), are one zlib stream, in IDAT chunks of at
 // most 1 MiB. Any PNG decoder reads it; the pixels do not depend on the thread count. An image
 // of zero pixels has no PNG: the answer is then empty.

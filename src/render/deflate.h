@@ -1,0 +1,60 @@
+#pragma once
+
+// A deflate encoder (RFC 1951) for the PNG writer, of one kind of block: Huffman codes made for
+// the data (a dynamic block), and as its only matches the runs of one byte value (distance 1),
+// the matches zlib's Z_RLE strategy finds. Filtered image rows are mostly such runs and
+// literals; zlib spends its time on the Huffman coding of each symbol, which here is a table
+// lookup and a shift into a 64-bit word, several times faster for files of the same size.
+//
+// Two passes over the same bytes, given in the same slices: Count sees every slice, then
+// Encode sees them again, in the same order (a run never spans two slices, so both passes
+// make the same symbols).
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace lancer::render {
+
+class RunLengthDeflater {
+ public:
+  // Pass 1: the symbols of a slice counted.
+  void Count(const std::uint8_t* data, std::size_t size);
+  // Between the passes: the codes made from the counts, the block's header written to `out`
+  // (appended). A final block ends the stream; any other ends with an empty stored block, so
+  // that it stops on a byte boundary and another deflate stream's blocks may follow (zlib's
+  // sync flush).
+  void Begin(bool final_block, std::vector<std::uint8_t>* out);
+  // Pass 2: a slice's symbols appended.
+  void Encode(const std::uint8_t* data, std::size_t size);
+  // Ends the block (and, for a non-final one, adds the empty stored block).
+  void Finish();
+
+  static constexpr int kLiteralLengthCodes = 286;
+
+ private:
+  struct BitWriter;
+  template <class Emit>
+  static void Symbols(const std::uint8_t* data, std::size_t size, Emit& emit);
+  void PutBits(std::uint64_t bits, int count);
+  void Reserve(std::size_t bytes);
+
+  std::uint32_t frequency_[kLiteralLengthCodes] = {};
+  std::uint16_t code_[kLiteralLengthCodes] = {};  // bit-reversed, as deflate sends them
+  std::uint8_t length_[kLiteralLengthCodes] = {};
+  std::uint32_t literal_bits_[256] = {};  // for Encode: code | length << 16
+  std::uint32_t run_bits_[259] = {};      // code, extra bits, distance | bit count << 24
+  std::size_t largest_slice_ = 0;
+  bool final_ = false;
+  std::vector<std::uint8_t>* out_ = nullptr;
+  std::size_t at_ = 0;  // the end of what is written in *out_
+  std::uint64_t bit_buffer_ = 0;
+  int bit_count_ = 0;
+};
+
+// Huffman code lengths of at most `limit` bits for symbols of these frequencies (0: unused,
+// length 0), the tree full (Kraft sum 1) when two or more symbols are used; one used symbol
+// gets length 1. Exposed for the tests.
+void HuffmanLengths(const std::uint32_t* frequency, int symbols, int limit, std::uint8_t* length);
+
+}  // namespace lancer::render
