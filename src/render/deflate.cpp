@@ -196,7 +196,7 @@ void RunLengthDeflater::PutBits(std::uint64_t bits, int count) {
   bit_count_ = writer.count;
 }
 
-void RunLengthDeflater::Begin(bool final_block, std::vector<std::uint8_t>* out) {
+void RunLengthDeflater::Begin(bool final_block, ByteBuffer* out) {
   final_ = final_block;
   out_ = out;
   at_ = out->size();

@@ -12,9 +12,34 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
+#include <utility>
 #include <vector>
 
 namespace lancer::render {
+
+// An allocator whose resize leaves new bytes as they are: an output buffer sized once for what
+// will be written is not first cleared (on a fresh allocation, clearing is a page fault per
+// 4 KiB before the writes make the same faults).
+template <class T>
+struct UninitializedAllocator : std::allocator<T> {
+  template <class U>
+  struct rebind {
+    using other = UninitializedAllocator<U>;
+  };
+  UninitializedAllocator() = default;
+  template <class U>
+  UninitializedAllocator(const UninitializedAllocator<U>&) {}
+  template <class U>
+  void construct(U* p) {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+using ByteBuffer = std::vector<std::uint8_t, UninitializedAllocator<std::uint8_t>>;
 
 class RunLengthDeflater {
  public:
@@ -24,7 +49,7 @@ class RunLengthDeflater {
   // (appended). A final block ends the stream; any other ends with an empty stored block, so
   // that it stops on a byte boundary and another deflate stream's blocks may follow (zlib's
   // sync flush).
-  void Begin(bool final_block, std::vector<std::uint8_t>* out);
+  void Begin(bool final_block, ByteBuffer* out);
   // Pass 2: a slice's symbols appended.
   void Encode(const std::uint8_t* data, std::size_t size);
   // Ends the block (and, for a non-final one, adds the empty stored block).
@@ -46,7 +71,7 @@ class RunLengthDeflater {
   std::uint32_t run_bits_[259] = {};      // code, extra bits, distance | bit count << 24
   std::size_t largest_slice_ = 0;
   bool final_ = false;
-  std::vector<std::uint8_t>* out_ = nullptr;
+  ByteBuffer* out_ = nullptr;
   std::size_t at_ = 0;  // the end of what is written in *out_
   std::uint64_t bit_buffer_ = 0;
   int bit_count_ = 0;

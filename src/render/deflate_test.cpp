@@ -14,7 +14,7 @@ namespace {
 
 // Inflates raw deflate data (no zlib header) with zlib; false when zlib finds it invalid or it
 // does not end with a final block.
-bool Inflate(const std::vector<std::uint8_t>& deflated, std::vector<std::uint8_t>* out) {
+bool Inflate(const ByteBuffer& deflated, std::vector<std::uint8_t>* out) {
   z_stream stream{};
   if (inflateInit2(&stream, -15) != Z_OK) return false;
   out->assign(1 << 16, 0);
@@ -38,7 +38,7 @@ bool Inflate(const std::vector<std::uint8_t>& deflated, std::vector<std::uint8_t
 
 // Both passes over `data` cut into slices of `slice` bytes, appended to *out.
 void Deflate(const std::vector<std::uint8_t>& data, std::size_t slice, bool final_block,
-             std::vector<std::uint8_t>* out) {
+             ByteBuffer* out) {
   RunLengthDeflater deflater;
   for (std::size_t at = 0; at < data.size(); at += slice)
     deflater.Count(data.data() + at, std::min(slice, data.size() - at));
@@ -85,7 +85,8 @@ TEST(RunLengthDeflate, ZlibInflatesItBackToTheBytes) {
   for (const auto& data : inputs) {
     for (const std::size_t slice : {std::size_t{1} << 20, std::size_t{1000}, std::size_t{7}}) {
       SCOPED_TRACE(::testing::Message() << data.size() << " bytes, slices of " << slice);
-      std::vector<std::uint8_t> deflated, inflated;
+      ByteBuffer deflated;
+      std::vector<std::uint8_t> inflated;
       Deflate(data, slice, true, &deflated);
       ASSERT_TRUE(Inflate(deflated, &inflated));
       EXPECT_TRUE(inflated == data);
@@ -100,7 +101,7 @@ TEST(RunLengthDeflate, ZlibInflatesItBackToTheBytes) {
 TEST(RunLengthDeflate, BlocksMadeApartJoinIntoOneStream) {
   const std::vector<std::uint8_t> first = Noise(20000, 5, 5), second = Runs(),
                                   third = Noise(999, 6, 256);
-  std::vector<std::uint8_t> deflated;
+  ByteBuffer deflated;
   Deflate(first, 4096, false, &deflated);
   const std::size_t first_size = deflated.size();
   // The empty stored block: 3 header bits padded to the byte, then LEN 0, NLEN 0xffff.
@@ -115,7 +116,7 @@ TEST(RunLengthDeflate, BlocksMadeApartJoinIntoOneStream) {
   ASSERT_TRUE(Inflate(deflated, &inflated));
   EXPECT_TRUE(inflated == expected);
   // The first block alone is no whole stream: it has no final block.
-  std::vector<std::uint8_t> alone(deflated.begin(), deflated.begin() + first_size);
+  ByteBuffer alone(deflated.begin(), deflated.begin() + first_size);
   EXPECT_FALSE(Inflate(alone, &inflated));
 }
 
@@ -142,12 +143,12 @@ TEST(RunLengthDeflate, AsSmallAsZlibsRunLengthStrategy) {
                                                          Noise(80000, 8, 17), Noise(80000, 9, 256),
                                                          std::vector<std::uint8_t>(1 << 20, 9)};
   for (const auto& data : inputs) {
-    std::vector<std::uint8_t> deflated;
+    ByteBuffer deflated;
     Deflate(data, 1 << 16, true, &deflated);
     const std::size_t zlib = ZlibRunLengthSize(data);
     EXPECT_LT(deflated.size(), zlib * 103 / 100 + 300) << data.size() << " bytes";
   }
-  std::vector<std::uint8_t> deflated;
+  ByteBuffer deflated;
   Deflate(std::vector<std::uint8_t>(1 << 20, 9), 1 << 16, true, &deflated);
   EXPECT_LT(deflated.size(), 2000u);
 }

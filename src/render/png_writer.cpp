@@ -66,7 +66,7 @@ unsigned char* PutChunk(unsigned char* out, const char (&type)[5], StreamPieces*
 // (or, for the last band, with the final block), and the Adler-32 of the filtered bytes.
 struct Band {
   int first = 0, last = 0;
-  std::vector<unsigned char> deflated;
+  ByteBuffer deflated;
   uLong adler = 0;
   std::size_t filtered_size = 0;
   bool ok = false;
@@ -92,7 +92,7 @@ void FilterRows(const Image& image, int first, int last, unsigned char* out) {
 // Deflates what is in stream.next_in / avail_in with `flush`, into band->deflated from *out_at
 // on (growing it if ever it must); the last status.
 int DeflateInto(z_stream& stream, int flush, Band* band, std::size_t* out_at) {
-  std::vector<unsigned char>& deflated = band->deflated;
+  ByteBuffer& deflated = band->deflated;
   int status;
   do {
     if (*out_at == deflated.size()) deflated.resize(deflated.size() * 2 + 64);
