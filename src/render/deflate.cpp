@@ -176,11 +176,24 @@ void RunLengthDeflater::Count(const std::uint8_t* data, std::size_t size) {
   struct Counter {
     std::uint32_t* frequency;
     const std::array<LengthCode, kMaxRun + 1>& lengths;
-    void Literal(std::uint8_t value) { ++frequency[value]; }
-    void Run(std::size_t length) { ++frequency[257 + lengths[length].index]; }
+    std::size_t symbols = 0;
+    void Literal(std::uint8_t value) {
+      ++frequency[value];
+      ++symbols;
+    }
+    void Run(std::size_t length) {
+      ++frequency[257 + lengths[length].index];
+      ++symbols;
+    }
   };
-  Counter counter{frequency_, LengthCodes()};
+  // A new block at a slice's start once the last one holds kBlockSymbols: codes that follow
+  // the image's regions (zlib ends its blocks at 16 K symbols too).
+  if (blocks_.empty() || blocks_.back().symbols >= kBlockSymbols) blocks_.emplace_back();
+  Block& block = blocks_.back();
+  Counter counter{block.frequency, LengthCodes()};
   Symbols(data, size, counter);
+  block.symbols += counter.symbols;
+  ++block.slices;
   largest_slice_ = std::max(largest_slice_, size);
 }
 
@@ -196,97 +209,119 @@ void RunLengthDeflater::PutBits(std::uint64_t bits, int count) {
   bit_count_ = writer.count;
 }
 
-void RunLengthDeflater::Begin(bool final_block, ByteBuffer* out) {
-  final_ = final_block;
-  out_ = out;
-  at_ = out->size();
-  frequency_[kEndOfBlock] = 1;
-  // zlib's inflate takes a code of one symbol for literals and lengths, but not for code
-  // lengths: both get a second symbol (when there is no data, or no variety of lengths).
-  if (std::count(frequency_, frequency_ + kLiteralLengthCodes, 0u) == kLiteralLengthCodes - 1)
-    frequency_[0] = 1;
-  HuffmanLengths(frequency_, kLiteralLengthCodes, kMaxBits, length_);
-  CanonicalCodes(length_, kLiteralLengthCodes, code_);
-  for (int v = 0; v < 256; ++v) literal_bits_[v] = code_[v] | std::uint32_t{length_[v]} << 16;
-  for (std::size_t length = 3; length <= kMaxRun; ++length) {
-    const LengthCode c = LengthCodes()[length];
-    const int symbol = 257 + c.index;
-    // The length code, its extra bits, then distance code 0 (one 0 bit): at most 21 bits.
-    const int bits = length_[symbol];
-    run_bits_[length] = (code_[symbol] | std::uint32_t{c.extra_value} << bits) |
-                        std::uint32_t(bits + kLengthExtra[c.index] + 1) << 24;
-  }
-  int literal_codes = kLiteralLengthCodes;
-  while (literal_codes > 257 && length_[literal_codes - 1] == 0) --literal_codes;
-  // One distance code, distance 1, of one bit (RFC 1951, 3.2.7), then the lengths of both
-  // alphabets as one sequence of code-length symbols: 16 repeats the last length 3-6 times,
-  // 17 and 18 give 3-10 and 11-138 zeros.
-  std::vector<std::uint8_t> lengths(length_, length_ + literal_codes);
-  lengths.push_back(1);
+// The header of a dynamic block (RFC 1951, 3.2.7) for these literal/length code lengths: one
+// distance code, distance 1, of one bit, then the lengths of both alphabets as one sequence of
+// code-length symbols (16 repeats the last length 3-6 times, 17 and 18 give 3-10 and 11-138
+// zeros), themselves Huffman-coded.
+struct RunLengthDeflater::Header {
   struct Symbol {
     std::uint8_t code, extra_bits, extra;
   };
+  int literal_codes = kLiteralLengthCodes, header_codes = kCodeLengthCodes;
   std::vector<Symbol> sequence;
-  for (std::size_t i = 0; i < lengths.size();) {
-    std::size_t run = 1;
-    while (i + run < lengths.size() && lengths[i + run] == lengths[i]) ++run;
+  std::uint8_t code_length_length[kCodeLengthCodes];
+  std::uint16_t code_length_code[kCodeLengthCodes];
+  static constexpr int kOrder[kCodeLengthCodes] = {16, 17, 18, 0, 8,  7, 9,  6, 10, 5,
+                                                   11, 4,  12, 3, 13, 2, 14, 1, 15};
+
+  explicit Header(const std::uint8_t* length) {
+    while (literal_codes > 257 && length[literal_codes - 1] == 0) --literal_codes;
+    std::vector<std::uint8_t> lengths(length, length + literal_codes);
+    lengths.push_back(1);
+    for (std::size_t i = 0; i < lengths.size();) {
+      std::size_t run = 1;
+      while (i + run < lengths.size() && lengths[i + run] == lengths[i]) ++run;
+      Add(lengths[i], run);
+      i += run;
+    }
+    std::uint32_t frequency[kCodeLengthCodes] = {};
+    for (const Symbol& s : sequence) ++frequency[s.code];
+    // zlib's inflate takes no code of one symbol for code lengths: a second one.
+    if (std::count(frequency, frequency + kCodeLengthCodes, 0u) == kCodeLengthCodes - 1)
+      ++frequency[frequency[0] == 0 ? 0 : 1];
+    HuffmanLengths(frequency, kCodeLengthCodes, kMaxCodeLengthBits, code_length_length);
+    CanonicalCodes(code_length_length, kCodeLengthCodes, code_length_code);
+    while (header_codes > 4 && code_length_length[kOrder[header_codes - 1]] == 0) --header_codes;
+  }
+
+  // `run` lengths of `value`.
+  void Add(std::uint8_t value, std::size_t run) {
     std::size_t left = run;
-    if (lengths[i] == 0) {
-      while (left >= 11) {
-        const std::size_t n = std::min<std::size_t>(left, 138);
-        sequence.push_back({18, 7, static_cast<std::uint8_t>(n - 11)});
-        left -= n;
-      }
+    if (value == 0) {
+      for (; left >= 11; left -= std::min<std::size_t>(left, 138))
+        sequence.push_back(
+            {18, 7, static_cast<std::uint8_t>(std::min<std::size_t>(left, 138) - 11)});
       if (left >= 3) {
         sequence.push_back({17, 3, static_cast<std::uint8_t>(left - 3)});
         left = 0;
       }
     } else {
-      sequence.push_back({lengths[i], 0, 0});
-      --left;
-      while (left >= 3) {
-        const std::size_t n = std::min<std::size_t>(left, 6);
-        sequence.push_back({16, 2, static_cast<std::uint8_t>(n - 3)});
-        left -= n;
-      }
+      sequence.push_back({value, 0, 0});
+      for (--left; left >= 3; left -= std::min<std::size_t>(left, 6))
+        sequence.push_back({16, 2, static_cast<std::uint8_t>(std::min<std::size_t>(left, 6) - 3)});
     }
-    for (; left > 0; --left) sequence.push_back({lengths[i], 0, 0});
-    i += run;
+    for (; left > 0; --left) sequence.push_back({value, 0, 0});
   }
-  std::uint32_t code_length_frequency[kCodeLengthCodes] = {};
-  for (const Symbol& s : sequence) ++code_length_frequency[s.code];
-  if (std::count(code_length_frequency, code_length_frequency + kCodeLengthCodes, 0u) ==
-      kCodeLengthCodes - 1)
-    ++code_length_frequency[code_length_frequency[0] == 0 ? 0 : 1];
-  std::uint8_t code_length_length[kCodeLengthCodes];
-  std::uint16_t code_length_code[kCodeLengthCodes];
-  HuffmanLengths(code_length_frequency, kCodeLengthCodes, kMaxCodeLengthBits, code_length_length);
-  CanonicalCodes(code_length_length, kCodeLengthCodes, code_length_code);
-  static constexpr int kOrder[kCodeLengthCodes] = {16, 17, 18, 0, 8,  7, 9,  6, 10, 5,
-                                                   11, 4,  12, 3, 13, 2, 14, 1, 15};
-  int header_codes = kCodeLengthCodes;
-  while (header_codes > 4 && code_length_length[kOrder[header_codes - 1]] == 0) --header_codes;
 
-  // The block's size is known from the counts: one allocation, with room for Encode's
-  // allowance of a slice (two bytes a byte) past it.
-  std::uint64_t bits = length_[kEndOfBlock];
-  for (int v = 0; v < 256; ++v) bits += std::uint64_t{frequency_[v]} * length_[v];
-  for (int i = 0; i < 29; ++i)
-    bits += std::uint64_t{frequency_[257 + i]} * (length_[257 + i] + kLengthExtra[i] + 1);
-  Reserve(64 + 3 * kCodeLengthCodes + 3 * sequence.size() + bits / 8 + 2 * largest_slice_ + 32);
+  std::uint64_t Bits() const {
+    std::uint64_t bits = 3 + 5 + 5 + 4 + 3 * static_cast<std::uint64_t>(header_codes);
+    for (const Symbol& s : sequence) bits += code_length_length[s.code] + s.extra_bits;
+    return bits;
+  }
+};
+
+void RunLengthDeflater::Begin(bool final_block, ByteBuffer* out) {
+  final_ = final_block;
+  out_ = out;
+  at_ = out->size();
+  if (blocks_.empty()) blocks_.emplace_back();  // no data: one block of an end code alone
+  // Every block's codes from its counts, and so the size of it all: one allocation, with
+  // room for Encode's allowance of a slice (two bytes a byte) past it.
+  std::uint64_t bits = 0;
+  for (Block& block : blocks_) {
+    std::uint32_t* frequency = block.frequency;
+    frequency[kEndOfBlock] = 1;
+    // zlib's inflate takes a code of one symbol for literals and lengths, but a second one
+    // keeps every code complete.
+    if (std::count(frequency, frequency + kLiteralLengthCodes, 0u) == kLiteralLengthCodes - 1)
+      frequency[0] = 1;
+    HuffmanLengths(frequency, kLiteralLengthCodes, kMaxBits, block.length);
+    bits += Header(block.length).Bits() + block.length[kEndOfBlock];
+    for (int v = 0; v < 256; ++v) bits += std::uint64_t{frequency[v]} * block.length[v];
+    for (int i = 0; i < 29; ++i)
+      bits += std::uint64_t{frequency[257 + i]} * (block.length[257 + i] + kLengthExtra[i] + 1);
+  }
+  Reserve(bits / 8 + 2 * largest_slice_ + 64);
+}
+
+void RunLengthDeflater::StartBlock(const Block& block, bool final_block) {
+  CanonicalCodes(block.length, kLiteralLengthCodes, code_);
+  for (int v = 0; v < 256; ++v) literal_bits_[v] = code_[v] | std::uint32_t{block.length[v]} << 16;
+  for (std::size_t length = 3; length <= kMaxRun; ++length) {
+    const LengthCode c = LengthCodes()[length];
+    const int symbol = 257 + c.index;
+    // The length code, its extra bits, then distance code 0 (one 0 bit): at most 21 bits.
+    const int bits = block.length[symbol];
+    run_bits_[length] = (code_[symbol] | std::uint32_t{c.extra_value} << bits) |
+                        std::uint32_t(bits + kLengthExtra[c.index] + 1) << 24;
+  }
+  const Header header(block.length);
+  Reserve(header.Bits() / 8 + 16);
   PutBits(final_block ? 1 : 0, 1);
   PutBits(2, 2);  // dynamic Huffman codes
-  PutBits(static_cast<std::uint64_t>(literal_codes - 257), 5);
+  PutBits(static_cast<std::uint64_t>(header.literal_codes - 257), 5);
   PutBits(0, 5);  // one distance code
-  PutBits(static_cast<std::uint64_t>(header_codes - 4), 4);
-  for (int i = 0; i < header_codes; ++i) PutBits(code_length_length[kOrder[i]], 3);
-  for (const Symbol& s : sequence) {
-    PutBits(code_length_code[s.code], code_length_length[s.code]);
+  PutBits(static_cast<std::uint64_t>(header.header_codes - 4), 4);
+  for (int i = 0; i < header.header_codes; ++i)
+    PutBits(header.code_length_length[Header::kOrder[i]], 3);
+  for (const Header::Symbol& s : header.sequence) {
+    PutBits(header.code_length_code[s.code], header.code_length_length[s.code]);
     if (s.extra_bits > 0) PutBits(s.extra, s.extra_bits);
   }
 }
 
 void RunLengthDeflater::Encode(const std::uint8_t* data, std::size_t size) {
+  if (slice_in_block_ == 0) StartBlock(blocks_[block_], final_ && block_ + 1 == blocks_.size());
   // A byte is at most one literal of 15 bits: under two bytes of output (and the writer stores
   // 8 bytes at a time).
   Reserve(2 * size + 16);
@@ -308,11 +343,22 @@ void RunLengthDeflater::Encode(const std::uint8_t* data, std::size_t size) {
   at_ = static_cast<std::size_t>(encoder.writer.at - out_->data());
   bit_buffer_ = encoder.writer.buffer;
   bit_count_ = encoder.writer.count;
+  if (++slice_in_block_ == blocks_[block_].slices) EndBlock();
+}
+
+void RunLengthDeflater::EndBlock() {
+  Reserve(16);
+  PutBits(code_[kEndOfBlock], blocks_[block_].length[kEndOfBlock]);
+  ++block_;
+  slice_in_block_ = 0;
 }
 
 void RunLengthDeflater::Finish() {
+  if (block_ < blocks_.size()) {  // no slice at all: the one block, empty
+    StartBlock(blocks_[block_], final_);
+    EndBlock();
+  }
   Reserve(32);
-  PutBits(code_[kEndOfBlock], length_[kEndOfBlock]);
   if (!final_) PutBits(0, 3);  // an empty stored block: its header, then LEN 0, NLEN 0xffff
   if (bit_count_ > 0) {
     (*out_)[at_++] = static_cast<std::uint8_t>(bit_buffer_);  // the last bits, padded

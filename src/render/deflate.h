@@ -43,32 +43,44 @@ using ByteBuffer = std::vector<std::uint8_t, UninitializedAllocator<std::uint8_t
 
 class RunLengthDeflater {
  public:
-  // Pass 1: the symbols of a slice counted.
+  // Pass 1: the symbols of a slice counted (a block ends after the slice that brings it to
+  // 16 K symbols: each block has codes of its own, which follow the image's regions).
   void Count(const std::uint8_t* data, std::size_t size);
-  // Between the passes: the codes made from the counts, the block's header written to `out`
-  // (appended). A final block ends the stream; any other ends with an empty stored block, so
-  // that it stops on a byte boundary and another deflate stream's blocks may follow (zlib's
-  // sync flush).
+  // Between the passes: the codes made from the counts, and room made in `out` (appended to).
+  // With final_block the last block ends the stream; else the blocks end with an empty stored
+  // block, so that they stop on a byte boundary and another deflate stream's blocks may follow
+  // (zlib's sync flush).
   void Begin(bool final_block, ByteBuffer* out);
-  // Pass 2: a slice's symbols appended.
+  // Pass 2: a slice's symbols appended (after its block's header, at a block's first slice).
   void Encode(const std::uint8_t* data, std::size_t size);
-  // Ends the block (and, for a non-final one, adds the empty stored block).
+  // Ends the last block (and, unless final, adds the empty stored block).
   void Finish();
 
   static constexpr int kLiteralLengthCodes = 286;
 
  private:
+  // A block: its counts, code lengths and how many slices it covers.
+  struct Block {
+    std::uint32_t frequency[kLiteralLengthCodes] = {};
+    std::uint8_t length[kLiteralLengthCodes] = {};
+    std::size_t symbols = 0, slices = 0;
+  };
+  static constexpr std::size_t kBlockSymbols = 16384;
   struct BitWriter;
+  struct Header;
   template <class Emit>
   static void Symbols(const std::uint8_t* data, std::size_t size, Emit& emit);
   void PutBits(std::uint64_t bits, int count);
   void Reserve(std::size_t bytes);
+  // A block's header, and its codes made ready for Encode; its end code.
+  void StartBlock(const Block& block, bool final_block);
+  void EndBlock();
 
-  std::uint32_t frequency_[kLiteralLengthCodes] = {};
-  std::uint16_t code_[kLiteralLengthCodes] = {};  // bit-reversed, as deflate sends them
-  std::uint8_t length_[kLiteralLengthCodes] = {};
-  std::uint32_t literal_bits_[256] = {};  // for Encode: code | length << 16
-  std::uint32_t run_bits_[259] = {};      // code, extra bits, distance | bit count << 24
+  std::vector<Block> blocks_;
+  std::size_t block_ = 0, slice_in_block_ = 0;    // where Encode is
+  std::uint16_t code_[kLiteralLengthCodes] = {};  // the block's, bit-reversed as deflate sends them
+  std::uint32_t literal_bits_[256] = {};          // for Encode: code | length << 16
+  std::uint32_t run_bits_[259] = {};              // code, extra bits, distance | bit count << 24
   std::size_t largest_slice_ = 0;
   bool final_ = false;
   ByteBuffer* out_ = nullptr;
