@@ -9,9 +9,9 @@ namespace lancer::render {
 struct PngOptions {
   // Threads that deflate the rows, each its own band of them; 0: HardwareThreads().
   int threads = 0;
-  // The default: Lancer's run-length deflate (deflate.h: runs of one byte and each band's own
-  // Huffman codes, as zlib's Z_RLE strategy, several times faster than zlib); false: zlib at
-  // level 3, with its default strategy.
+  // The default: Lancer's run-length deflate (deflate.h: the matches of zlib's Z_RLE strategy,
+  // runs of one byte, and Huffman codes per block of 16 K symbols; 3-4x faster than zlib's
+  // Z_RLE, in files of about its size); false: zlib at level 3, its default strategy.
   bool run_length = true;
 };
 
