@@ -10,27 +10,15 @@
 
 #include "accel/accelerator.h"
 #include "accel/bvh.h"
+#include "accel/sphere_packet.h"
 #include "geometry/ray.h"
 
 namespace lancer::accel::avx2 {
 
 inline constexpr int kPacketSize = 8;
 
-// The state of a packet's sphere walk. In: the rays, t_min, and for each ray its closest
-// distance so far (its t_max: a hit at exactly it is not taken). Out: for each ray whose bit
-// of `found` is set, the closest sphere below that, as leaf::SphereClosest gives it (its
-// distance and slot, block * 4 + lane; ties to the lower input index).
-struct SpherePacket {
-  SpherePacket(const Ray* rays_, int count_, double t_min_)
-      : rays(rays_), count(count_), t_min(t_min_) {}
-
-  const Ray* rays;
-  int count;  // 1..kPacketSize
-  double t_min;
-  double closest[kPacketSize] = {};
-  std::uint32_t slot[kPacketSize] = {};
-  unsigned found = 0;
-};
+// The state of a packet's sphere walk (sphere_packet.h) of up to eight rays.
+using SpherePacket = SpherePacketOf<kPacketSize>;
 
 // Walks the 8-wide or 4-wide sphere tree for the packet. Returns false, having done nothing,
 // when the rays cannot be one frustum: their float origins differ, or the signs of their

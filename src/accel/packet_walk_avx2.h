@@ -12,6 +12,8 @@
 // directions bound every ray's value). At a leaf each ray then runs its own slab test on the
 // leaf's box (RaysInBox), the same float operations as the single-ray walks with its own bound.
 
+#include "accel/lanes_avx2.h"
+
 namespace lancer::accel::avx2 {
 namespace {
 
@@ -72,33 +74,33 @@ struct Frustum {
   return _mm_movemask_ps(_mm_cmple_ps(entry, exit)) & ((1 << node.count) - 1);
 }
 
-// The rays (lanes) whose own slab test passes the box of child `slot` of `parent` with their
-// own bounds: ChildEntries8's and ChildEntries's float operations, lane by lane.
+// The rays (lanes of L: Lanes8, lanes_avx2.h, or Lanes16) whose own slab test passes the box of
+// child `slot` of `parent` with their own bounds: ChildEntries8's and ChildEntries's float
+// operations, lane by lane, with each ray's reciprocal direction in `inverse`.
+template <class L, class Node>
+[[gnu::always_inline]] inline int RaysInBox(const Node& parent, int slot, const Frustum& p,
+                                            const typename L::Float* inverse,
+                                            typename L::Float t_min, typename L::Float t_max) {
+  using Float = typename L::Float;
+  const auto distance = [&](int row, float origin, int k) {
+    return (L::Floats(parent.bounds[row][slot]) - L::Floats(origin)) * inverse[k];
+  };
+  const Float x0 = distance(p.near_row[0], p.near_origin[0], 0);
+  const Float x1 = distance(p.far_row[0], p.far_origin[0], 0);
+  const Float y0 = distance(p.near_row[1], p.near_origin[1], 1);
+  const Float y1 = distance(p.far_row[1], p.far_origin[1], 1);
+  const Float z0 = distance(p.near_row[2], p.near_origin[2], 2);
+  const Float z1 = distance(p.far_row[2], p.far_origin[2], 2);
+  const Float entry = L::Max(L::Max(x0, y0), L::Max(z0, t_min));
+  const Float exit = L::Min(L::Min(x1, y1), L::Min(z1, t_max)) * L::Floats(kSlabWiden);
+  return L::AtMost(entry, exit);
+}
+
+// The same for eight rays, with the frustum's reciprocal directions.
 template <class Node>
 [[gnu::always_inline]] inline int RaysInBox(const Node& parent, int slot, const Frustum& p,
                                             __m256 t_min, __m256 t_max) {
-  const auto distance = [&](int row, float origin, int k) {
-    return _mm256_mul_ps(
-        _mm256_sub_ps(_mm256_set1_ps(parent.bounds[row][slot]), _mm256_set1_ps(origin)),
-        p.inverse[k]);
-  };
-  const __m256 x0 = distance(p.near_row[0], p.near_origin[0], 0);
-  const __m256 x1 = distance(p.far_row[0], p.far_origin[0], 0);
-  const __m256 y0 = distance(p.near_row[1], p.near_origin[1], 1);
-  const __m256 y1 = distance(p.far_row[1], p.far_origin[1], 1);
-  const __m256 z0 = distance(p.near_row[2], p.near_origin[2], 2);
-  const __m256 z1 = distance(p.far_row[2], p.far_origin[2], 2);
-  const __m256 entry = _mm256_max_ps(_mm256_max_ps(x0, y0), _mm256_max_ps(z0, t_min));
-  const __m256 exit = _mm256_mul_ps(_mm256_min_ps(_mm256_min_ps(x1, y1), _mm256_min_ps(z1, t_max)),
-                                    _mm256_set1_ps(kSlabWiden));
-  return _mm256_movemask_ps(_mm256_cmp_ps(entry, exit, _CMP_LE_OS));
-}
-
-[[gnu::always_inline]] inline float HorizontalMax(__m256 v) {
-  __m128 m = _mm_max_ps(_mm256_castps256_ps128(v), _mm256_extractf128_ps(v, 1));
-  m = _mm_max_ps(m, _mm_movehl_ps(m, m));
-  m = _mm_max_ss(m, _mm_shuffle_ps(m, m, 1));
-  return _mm_cvtss_f32(m);
+  return RaysInBox<Lanes8>(parent, slot, p, p.inverse, t_min, t_max);
 }
 
 struct PacketEntry {

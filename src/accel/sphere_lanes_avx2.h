@@ -1,57 +1,47 @@
 #pragma once
 
-// The float prefilter of the sphere leaves for eight rays at once (lanes = rays), shared by the
-// camera-ray packets (packet_avx2.cpp) and the shadow-ray packets (shadow_avx2.cpp). Include it
-// after the AVX2 target switch, after <immintrin.h> and accel/accelerator.h: its functions are
-// compiled for AVX2 in each file that includes it, and sit in an unnamed namespace so that no
-// copy of them is shared with a file compiled for another instruction set.
+// The float prefilter of the sphere leaves for a packet's rays at once (lanes = rays), shared by
+// the camera-ray packets (packet_spheres_avx2.h: 8 and 16 rays) and the shadow-ray packets
+// (shadow_avx2.cpp). Include it after the AVX2 (or AVX-512) target switch, after <immintrin.h>
+// and accel/accelerator.h: its functions are compiled for that instruction set in each file that
+// includes it, and sit in an unnamed namespace so that no copy of them is shared with a file
+// compiled for another.
+
+#include "accel/lanes_avx2.h"
 
 namespace lancer::accel::avx2 {
 namespace {
 
-[[gnu::always_inline]] inline __m256 Abs(__m256 v) {
-  return _mm256_andnot_ps(_mm256_set1_ps(-0.0f), v);
-}
-
-// leaf::SphereCandidates for one sphere of the block and eight rays (lanes = rays): the same
-// float operations in the same order, so each lane is that ray's answer. Rays: leaf::SphereRay's
-// values of each ray, lane by lane (members o[3], d[3], inverse_a, inverse_length,
-// origin_magnitude, each an __m256).
-template <class Rays>
+// leaf::SphereCandidates for one sphere of the block and the rays in the lanes of L (Lanes8,
+// lanes_avx2.h, or Lanes16): the same float operations in the same order, so each lane is that
+// ray's answer. Rays: leaf::SphereRay's values of each ray, lane by lane (members o[3], d[3],
+// inverse_a, inverse_length, origin_magnitude, each an L::Float).
+template <class L = Lanes8, class Rays>
 [[gnu::always_inline]] inline int SphereCandidates(const SphereBlock& block, int lane,
-                                                   const Rays& ray, __m256 t_min, __m256 t_max) {
-  const __m256 x = _mm256_set1_ps(block.x[lane]), y = _mm256_set1_ps(block.y[lane]);
-  const __m256 z = _mm256_set1_ps(block.z[lane]), r = _mm256_set1_ps(block.radius[lane]);
-  const __m256 fx = _mm256_sub_ps(ray.o[0], x), fy = _mm256_sub_ps(ray.o[1], y);
-  const __m256 fz = _mm256_sub_ps(ray.o[2], z);
-  const __m256 b =
-      _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(fx, ray.d[0]), _mm256_mul_ps(fy, ray.d[1])),
-                    _mm256_mul_ps(fz, ray.d[2]));
-  const __m256 s = _mm256_mul_ps(b, ray.inverse_a);
-  const __m256 lx = _mm256_sub_ps(fx, _mm256_mul_ps(ray.d[0], s));
-  const __m256 ly = _mm256_sub_ps(fy, _mm256_mul_ps(ray.d[1], s));
-  const __m256 lz = _mm256_sub_ps(fz, _mm256_mul_ps(ray.d[2], s));
-  const __m256 ll = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(lx, lx), _mm256_mul_ps(ly, ly)),
-                                  _mm256_mul_ps(lz, lz));
-  const __m256 centre_magnitude = _mm256_max_ps(_mm256_max_ps(Abs(x), Abs(y)), Abs(z));
-  const __m256 widen = _mm256_add_ps(
-      _mm256_mul_ps(r, _mm256_set1_ps(1e-4f)),
-      _mm256_mul_ps(_mm256_add_ps(ray.origin_magnitude, centre_magnitude), _mm256_set1_ps(1e-5f)));
-  const __m256 wide_r = _mm256_add_ps(r, widen);
-  const __m256 discriminant = _mm256_sub_ps(_mm256_mul_ps(wide_r, wide_r), ll);
-  const __m256 zero = _mm256_setzero_ps();
-  const int meets = _mm256_movemask_ps(_mm256_cmp_ps(discriminant, zero, _CMP_GE_OS));
+                                                   const Rays& ray, typename L::Float t_min,
+                                                   typename L::Float t_max) {
+  using Float = typename L::Float;
+  const Float x = L::Floats(block.x[lane]), y = L::Floats(block.y[lane]);
+  const Float z = L::Floats(block.z[lane]), r = L::Floats(block.radius[lane]);
+  const Float fx = ray.o[0] - x, fy = ray.o[1] - y, fz = ray.o[2] - z;
+  const Float b = fx * ray.d[0] + fy * ray.d[1] + fz * ray.d[2];
+  const Float s = b * ray.inverse_a;
+  const Float lx = fx - ray.d[0] * s, ly = fy - ray.d[1] * s, lz = fz - ray.d[2] * s;
+  const Float ll = lx * lx + ly * ly + lz * lz;
+  const Float centre_magnitude = L::Max(L::Max(L::Abs(x), L::Abs(y)), L::Abs(z));
+  const Float widen =
+      r * L::Floats(1e-4f) + (ray.origin_magnitude + centre_magnitude) * L::Floats(1e-5f);
+  const Float wide_r = r + widen;
+  const Float discriminant = wide_r * wide_r - ll;
+  const Float zero = L::Floats(0.0f);
+  const int meets = L::AtLeast(discriminant, zero);
   if (meets == 0) return 0;
-  const __m256 half_chord =
-      _mm256_sqrt_ps(_mm256_mul_ps(_mm256_max_ps(discriminant, zero), ray.inverse_a));
-  const __m256 slack = _mm256_add_ps(_mm256_mul_ps(widen, ray.inverse_length),
-                                     _mm256_mul_ps(Abs(s), _mm256_set1_ps(1e-5f)));
-  const __m256 t_centre = _mm256_sub_ps(zero, s);
-  const __m256 t_near = _mm256_sub_ps(_mm256_sub_ps(t_centre, half_chord), slack);
-  const __m256 t_far = _mm256_add_ps(_mm256_add_ps(t_centre, half_chord), slack);
-  const __m256 mask = _mm256_and_ps(_mm256_cmp_ps(t_far, t_min, _CMP_GE_OS),
-                                    _mm256_cmp_ps(t_near, t_max, _CMP_LE_OS));
-  return meets & _mm256_movemask_ps(mask);
+  const Float half_chord = L::Sqrt(L::Max(discriminant, zero) * ray.inverse_a);
+  const Float slack = widen * ray.inverse_length + L::Abs(s) * L::Floats(1e-5f);
+  const Float t_centre = zero - s;
+  const Float t_near = t_centre - half_chord - slack;
+  const Float t_far = t_centre + half_chord + slack;
+  return meets & L::AtLeast(t_far, t_min) & L::AtMost(t_near, t_max);
 }
 
 }  // namespace
