@@ -30,7 +30,7 @@ namespace {
 template <class L>
 struct PacketRays {
   using Float = typename L::Float;
-  static constexpr int kLanes = L::kFloats;
+  static constexpr int kLanes = L::kFloats, kAlign = sizeof(Float);
   // The node test's: every ray's float origin (they are the same), the rows of the node bounds,
   // the smallest and largest reciprocal direction (its `inverse`, of 8 lanes, is unused).
   Frustum frustum;
@@ -39,20 +39,19 @@ struct PacketRays {
   Float o[3], d[3], inverse_a, inverse_length, origin_magnitude;
   // What shapes::Intersect computes with in double: the origin, each direction and its a.
   Vec3 double_origin;
-  alignas(sizeof(typename L::Double)) double direction[3][kLanes];
-  alignas(sizeof(typename L::Double)) double a[kLanes];
+  alignas(kAlign) double direction[3][kLanes];
+  alignas(kAlign) double a[kLanes];
 };
 
 // What Prepare computes of the rays in double, each rounded to float as TraversalRay and
 // leaf::SphereRay round it (division and square root are correctly rounded on every path).
 template <class L>
 struct RayValues {
-  static constexpr int kLanes = L::kFloats;
-  alignas(sizeof(typename L::Float)) float inverse[3][kLanes], o[3][kLanes], d[3][kLanes];
-  alignas(sizeof(typename L::Float)) float inverse_a[kLanes], inverse_length[kLanes];
-  alignas(sizeof(typename L::Float)) float magnitude[kLanes];
-  int negative[3] = {0, 0, 0};                            // bit r: ray r's component is negative
-  alignas(sizeof(typename L::Double)) double a[kLanes];  // Dot(d, d)
+  static constexpr int kLanes = L::kFloats, kAlign = sizeof(typename L::Float);
+  alignas(kAlign) float inverse[3][kLanes], o[3][kLanes], d[3][kLanes];
+  alignas(kAlign) float inverse_a[kLanes], inverse_length[kLanes], magnitude[kLanes];
+  int negative[3] = {0, 0, 0};       // bit r: ray r's component is negative
+  alignas(kAlign) double a[kLanes];  // Dot(d, d)
 };
 
 // RayValues of the L::kDoubles rays from `first` on.
@@ -237,8 +236,9 @@ struct Walk {
 // of packet_avx512.cpp are AVX-512 code of lancer::accel::avx512, where
 // baseline_has_no_avx_test.sh looks for the AVX-512 walk.
 template <class L, class Node>
-[[gnu::always_inline]] inline bool ClosestWith(const Node* nodes, const SphereBlock* blocks, const std::uint32_t* ids,
-                 SpherePacketOf<L::kFloats>& packet) {
+[[gnu::always_inline]] inline bool ClosestWith(const Node* nodes, const SphereBlock* blocks,
+                                               const std::uint32_t* ids,
+                                               SpherePacketOf<L::kFloats>& packet) {
   constexpr int kLanes = L::kFloats;
   Walk<L> walk;
   if (packet.count < 1 || packet.count > kLanes || !Prepare(packet, &walk.rays)) return false;
