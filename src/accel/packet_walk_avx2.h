@@ -1,10 +1,11 @@
 #pragma once
 
-// The frustum walk of a packet of up to eight rays, shared by the sphere packets
-// (packet_avx2.cpp) and the triangle packets (mesh_packet_avx2.cpp). Include it after the AVX2
-// target switch, after <immintrin.h>, accel/bvh.h and accel/rounding.h: its functions are
-// compiled for AVX2 in each file that includes it, and sit in an unnamed namespace so that no
-// copy of them is shared with a file compiled for another instruction set.
+// The frustum walk of a packet of rays over the 8-wide or 4-wide tree, shared by the sphere
+// packets (packet_spheres_avx2.h: 8 and 16 rays) and the triangle packets (mesh_packet_avx2.cpp:
+// 8). Include it after the AVX2 (or AVX-512) target switch, after <immintrin.h>, accel/bvh.h and
+// accel/rounding.h: its functions are compiled for that instruction set in each file that
+// includes it, and sit in an unnamed namespace so that no copy of them is shared with a file
+// compiled for another.
 //
 // Why the walk keeps every node a ray's own walk keeps: a node is culled for the whole packet
 // by a frustum test whose entry and exit are the smallest and largest of the rays' own float
