@@ -4,13 +4,24 @@
 #include <cmath>
 
 namespace lancer::render {
+namespace {
+
+// ks (r.v)^phong: without the library's pow where r.v is 0 and the exponent positive, whose
+// power is +0 (about half the lit points see no highlight).
+double Highlight(const scene::Material& material, double r_dot_v) {
+  if (!(material.ks > 0)) return 0;
+  if (r_dot_v == 0 && material.phong > 0) return material.ks * 0.0;
+  return material.ks * std::pow(r_dot_v, material.phong);
+}
+
+}  // namespace
 
 Vec3 LightContribution(const scene::Material& material, const Vec3& normal, const Vec3& to_light,
                        const Vec3& to_eye, const Vec3& intensity) {
   const double n_dot_l = Dot(normal, to_light);
   const Vec3 mirrored = normal * (2 * n_dot_l) - to_light;
   const double r_dot_v = std::max(0.0, Dot(mirrored, to_eye));
-  const double highlight = material.ks > 0 ? material.ks * std::pow(r_dot_v, material.phong) : 0;
+  const double highlight = Highlight(material, r_dot_v);
   const Vec3 diffuse = material.color * (material.kd * std::max(0.0, n_dot_l));
   return intensity * (diffuse + Vec3{highlight, highlight, highlight});
 }
@@ -21,7 +32,7 @@ Vec3 LightContribution(const scene::Material& material, const Vec3& colour, doub
   const double n_dot_l = Dot(normal, to_light);
   const Vec3 mirrored = normal * (2 * n_dot_l) - to_light;
   const double r_dot_v = std::max(0.0, Dot(mirrored, to_eye));
-  const double highlight = material.ks > 0 ? material.ks * std::pow(r_dot_v, material.phong) : 0;
+  const double highlight = Highlight(material, r_dot_v);
   const Vec3 diffuse = colour * (material.kd * std::max(0.0, n_dot_l) * opacity);
   return intensity * (diffuse + Vec3{highlight, highlight, highlight});
 }

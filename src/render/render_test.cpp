@@ -128,6 +128,20 @@ TEST(Shading, NoHighlightWhenTheMirrorDirectionFacesAway) {
                 {0, 0, 0});
 }
 
+// An exponent of 0 makes (R.V)^0 = 1 wherever the point is lit, facing away too: the whole ks
+// (the shortcut past pow where R.V is 0 is taken only for positive exponents).
+TEST(Shading, PhongExponentZeroIsTheWholeHighlightEverywhere) {
+  scene::Material material;
+  material.kd = 0;
+  material.ks = 0.25;
+  material.phong = 0;
+  const double s = std::sqrt(0.5);
+  ExpectVecNear(LightContribution(material, {0, 0, -1}, {-s, 0, -s}, {-s, 0, -s}, {1, 1, 1}),
+                {0.25, 0.25, 0.25});
+  ExpectVecNear(LightContribution(material, {0, 0, -1}, {s, 0, -s}, {0, 0, -1}, {1, 1, 1}),
+                {0.25, 0.25, 0.25});
+}
+
 // One sphere straight ahead, lit from behind the camera.
 scene::Scene OneSphere(double ks = 0, double reflect = 0) {
   scene::Scene scene;

@@ -8,24 +8,12 @@
 namespace lancer::render {
 namespace {
 
-double MaxAbs(const Vec3& v) { return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)}); }
-
 accel::Accelerator BuildAccelerator(const scene::Scene& scene, int threads) {
   return accel::Accelerator(scene, scene.csg_parts, scene.meshes,
                             {.max_leaf_size = 4, .threads = threads});
 }
 
 }  // namespace
-
-Vec3 Saturate(const Vec3& c) {
-  return {std::clamp(c.x, 0.0, 1.0), std::clamp(c.y, 0.0, 1.0), std::clamp(c.z, 0.0, 1.0)};
-}
-
-double SurfaceOffset(const Vec3& origin, const Vec3& point) {
-  // Double rounding of a hit point is ~1e-16 of these magnitudes; 1e-9 leaves a wide margin
-  // and stays far below anything visible (5e-6 at the coordinates ~5000 of Annex A).
-  return 1e-9 * std::max({MaxAbs(origin), MaxAbs(point), 1e-3});
-}
 
 Tracer::Tracer(const scene::Scene& scene, int build_threads)
     : scene_(scene), accelerator_(BuildAccelerator(scene, build_threads)) {

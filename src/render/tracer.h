@@ -1,5 +1,7 @@
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -11,11 +13,20 @@
 namespace lancer::render {
 
 // Component-wise clamp to [0,1].
-Vec3 Saturate(const Vec3& colour);
+inline Vec3 Saturate(const Vec3& c) {
+  return {std::clamp(c.x, 0.0, 1.0), std::clamp(c.y, 0.0, 1.0), std::clamp(c.z, 0.0, 1.0)};
+}
 
 // How far to move a ray's origin off the surface at `point`, reached from `origin`, so that
-// it cannot hit that surface again: relative to the magnitudes involved.
-double SurfaceOffset(const Vec3& origin, const Vec3& point);
+// it cannot hit that surface again: relative to the magnitudes involved. Double rounding of a
+// hit point is ~1e-16 of these magnitudes; 1e-9 leaves a wide margin and stays far below
+// anything visible (5e-6 at the coordinates ~5000 of Annex A). Inline: it is on every
+// secondary ray's path.
+inline double SurfaceOffset(const Vec3& origin, const Vec3& point) {
+  const double o = std::max({std::abs(origin.x), std::abs(origin.y), std::abs(origin.z)});
+  const double p = std::max({std::abs(point.x), std::abs(point.y), std::abs(point.z)});
+  return 1e-9 * std::max({o, p, 1e-3});
+}
 
 // Whitted-style tracing of one scene: shadows (hard, soft from area lights, tinted through
 // transparent shapes), mirror reflection, refraction.
