@@ -9,6 +9,7 @@
 
 #include "accel/accelerator.h"
 #include "accel/bvh.h"
+#include "accel/test_support.h"
 #include "geometry/rotation.h"
 
 namespace lancer::accel {
@@ -18,22 +19,8 @@ using lancer::kNoHit;
 
 using RandomScene = shapes::ShapeSet;
 
-// The walks this processor can run. This machine's (AVX-512) runs all three; elsewhere the
-// AVX2 cases are said to be missing rather than passed (a processor with AVX2 and without
-// AVX-512 runs the AVX2 walks for kAvx512, which packet_avx512_test.cpp checks).
-std::vector<SimdPath> AvailablePaths() {
-  if (DetectedSimd() >= SimdPath::kAvx2)
-    return {SimdPath::kSse2, SimdPath::kAvx2, SimdPath::kAvx512};
-  ADD_FAILURE() << "this processor has no AVX2: the 8-wide walks are not tested";
-  return {SimdPath::kSse2};
-}
-
-// Values exactly representable in float, so that the accelerator's stored spheres equal these.
-// Out of line, as in mixed_shapes_test.cpp: inlined at -O2 (the tsan preset), GCC 12 gave
-// spheres whose hits differed from the accelerator's in the last bits.
-[[gnu::noinline]] double FloatValue(std::mt19937& rng, double lo, double hi) {
-  return static_cast<float>(std::uniform_real_distribution<double>(lo, hi)(rng));
-}
+using test_support::AvailablePaths;
+using test_support::FloatValue;
 
 RandomScene MakeScene(std::mt19937& rng, int spheres, int boxes, int planes, double extent) {
   RandomScene scene;

@@ -8,22 +8,15 @@
 #include <vector>
 
 #include "accel/accelerator.h"
+#include "accel/test_support.h"
 
 namespace lancer::accel {
 namespace {
 
 using lancer::kNoHit;
 
-std::vector<SimdPath> AvailablePaths() {
-  if (DetectedSimd() >= SimdPath::kAvx2)
-    return {SimdPath::kSse2, SimdPath::kAvx2, SimdPath::kAvx512};
-  ADD_FAILURE() << "this processor has no AVX2: the 8-wide walks are not tested";
-  return {SimdPath::kSse2};
-}
-
-[[gnu::noinline]] double FloatValue(std::mt19937& rng, double lo, double hi) {
-  return static_cast<float>(std::uniform_real_distribution<double>(lo, hi)(rng));
-}
+using test_support::AvailablePaths;
+using test_support::FloatValue;
 
 // Spheres packed closely enough that a ray leaving one meets others, two floors, and boxes
 // (which are never skipped).
