@@ -65,7 +65,7 @@ const render::Image& Frames(int which) {
   return frames[which];
 }
 
-// Args: 0 Annex A, 1 the grid; 0 the old compression, 1 the run-length one.
+// Args: 0 Annex A, 1 the grid; 0 zlib at level 3, 1 Lancer's run-length deflate (the default).
 void BM_WritePng(benchmark::State& state) {
   const render::Image& image = Frames(static_cast<int>(state.range(0)));
   if (image.rgb.empty()) {
