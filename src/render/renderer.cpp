@@ -57,15 +57,20 @@ struct FrameContext {
   Vec3 background;
 };
 
-// Pixels x0 .. x1-1 of row j (at most one tile wide) into out (RGB). The samples of the row,
-// a pixel's in order and then the next pixel's, are traced in packets of consecutive samples
-// (Tracer::TracePacket); each pixel's colours are summed in sample order, as one by one.
-void RenderRow(const FrameContext& frame, int j, int x0, int x1, std::uint8_t* out,
-               std::uint64_t* rays) {
+// The pixels of one tile, [x0, x1) x [y0, y1) (at most kTileSize square), into the image rows
+// at out (RGB, `stride` bytes from a row to the next). Its samples are traced in packets of
+// consecutive samples (Tracer::TracePacket) taken block by block, kBlock x kBlock pixels at a
+// time (a square of pixels makes a narrower frustum than a row, and its shadow rays start
+// closer together), a pixel's samples in order and then the next pixel's; each pixel's
+// colours are summed in sample order, as one by one.
+constexpr int kBlock = 4;
+
+void RenderTile(const FrameContext& frame, int x0, int y0, int x1, int y1, std::uint8_t* out,
+                std::size_t stride, std::uint64_t* rays) {
   constexpr int kPacket = accel::Accelerator::kPacket;
-  Vec3 sums[kTileSize];
+  Vec3 sums[kTileSize * kTileSize];
   Ray packet[kPacket];
-  int pixel_of[kPacket];  // each pending sample's pixel, from x0
+  int pixel_of[kPacket];  // each pending sample's pixel in the tile
   bool traced[kPacket];   // false: the camera sees no scene there (the background)
   int pending = 0, packet_size = 0;
   const auto flush = [&] {
@@ -77,30 +82,40 @@ void RenderRow(const FrameContext& frame, int j, int x0, int x1, std::uint8_t* o
       sums[pixel_of[e]] += traced[e] ? colours[next++] : frame.background;
     pending = packet_size = 0;
   };
-  for (int i = x0; i < x1; ++i) {
-    sums[i - x0] = Vec3{};
-    for (int s = 0; s < frame.samples; ++s) {
-      const double u = frame.offsets[2 * s], v = frame.offsets[2 * s + 1];
-      double lens_u = 0.5, lens_v = 0.5;
-      if (frame.lens) {
-        lens_u = HashToUnit(i, j, s, 0);
-        lens_v = HashToUnit(i, j, s, 1);
+  for (int by = y0; by < y1; by += kBlock) {
+    for (int bx = x0; bx < x1; bx += kBlock) {
+      for (int j = by; j < std::min(by + kBlock, y1); ++j) {
+        for (int i = bx; i < std::min(bx + kBlock, x1); ++i) {
+          const int pixel = (j - y0) * kTileSize + (i - x0);
+          sums[pixel] = Vec3{};
+          for (int s = 0; s < frame.samples; ++s) {
+            const double u = frame.offsets[2 * s], v = frame.offsets[2 * s + 1];
+            double lens_u = 0.5, lens_v = 0.5;
+            if (frame.lens) {
+              lens_u = HashToUnit(i, j, s, 0);
+              lens_v = HashToUnit(i, j, s, 1);
+            }
+            traced[pending] = CameraRay(frame.camera, frame.width, frame.height, i + u, j + v,
+                                        lens_u, lens_v, &packet[packet_size]);
+            packet_size += traced[pending];
+            pixel_of[pending++] = pixel;
+            if (pending == kPacket) flush();
+          }
+        }
       }
-      traced[pending] = CameraRay(frame.camera, frame.width, frame.height, i + u, j + v, lens_u,
-                                  lens_v, &packet[packet_size]);
-      packet_size += traced[pending];
-      pixel_of[pending++] = i - x0;
-      if (pending == kPacket) flush();
     }
   }
   flush();
-  for (int i = x0; i < x1; ++i) {
-    Vec3 sum = sums[i - x0] * (1.0 / frame.samples);
-    if (frame.srgb) sum = {EncodeSrgb(sum.x), EncodeSrgb(sum.y), EncodeSrgb(sum.z)};
-    std::uint8_t* pixel = &out[(i - x0) * 3];
-    pixel[0] = ColourByte(sum.x);
-    pixel[1] = ColourByte(sum.y);
-    pixel[2] = ColourByte(sum.z);
+  for (int j = y0; j < y1; ++j) {
+    std::uint8_t* row = out + static_cast<std::size_t>(j - y0) * stride;
+    for (int i = x0; i < x1; ++i) {
+      Vec3 sum = sums[(j - y0) * kTileSize + (i - x0)] * (1.0 / frame.samples);
+      if (frame.srgb) sum = {EncodeSrgb(sum.x), EncodeSrgb(sum.y), EncodeSrgb(sum.z)};
+      std::uint8_t* pixel = &row[(i - x0) * 3];
+      pixel[0] = ColourByte(sum.x);
+      pixel[1] = ColourByte(sum.y);
+      pixel[2] = ColourByte(sum.z);
+    }
   }
 }
 
@@ -151,11 +166,10 @@ std::uint64_t FrameRenderer::RenderRect(const PixelRect& rect, std::uint8_t* rgb
       const int x0 = rect.x0 + tile % tiles_x * kTileSize;
       const int y0 = rect.y0 + tile / tiles_x * kTileSize;
       const int x1 = std::min(x0 + kTileSize, rect.x1), y1 = std::min(y0 + kTileSize, rect.y1);
-      for (int j = y0; j < y1; ++j) {
-        RenderRow(context, j, x0, x1,
-                  &rgb[(static_cast<std::size_t>(j - rect.y0) * rect.width() + (x0 - rect.x0)) * 3],
-                  &rays);
-      }
+      const std::size_t stride = static_cast<std::size_t>(rect.width()) * 3;
+      RenderTile(context, x0, y0, x1, y1,
+                 &rgb[static_cast<std::size_t>(y0 - rect.y0) * stride + (x0 - rect.x0) * 3], stride,
+                 &rays);
       reporter.TileDone();
     }
     total_rays.fetch_add(rays);
