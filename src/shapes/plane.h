@@ -26,11 +26,16 @@ inline constexpr double kParallelCosine = 1e-12;
 // to the plane, which never crosses it or lies in it and sees it edge-on).
 inline double Intersect(const Plane& plane, const Ray& ray, double t_min, double t_max) {
   const double denominator = Dot(plane.normal, ray.direction);
-  if (denominator > -kParallelCosine * Length(ray.direction) &&
-      denominator < kParallelCosine * Length(ray.direction)) {
+  const double numerator = plane.shift - Dot(plane.normal, ray.origin);
+  // A ray going away from the plane, or starting on it, crosses it at t <= 0 (the quotient of
+  // opposite signs, or of a zero numerator): none above a t_min >= 0, the answer below
+  // without its square root and division (half the rays that pass a floor).
+  if (t_min >= 0 && ((numerator <= 0 && denominator > 0) || (numerator >= 0 && denominator < 0)))
     return kNoHit;
-  }
-  const double t = (plane.shift - Dot(plane.normal, ray.origin)) / denominator;
+  const double length = Length(ray.direction);
+  if (denominator > -kParallelCosine * length && denominator < kParallelCosine * length)
+    return kNoHit;
+  const double t = numerator / denominator;
   return t > t_min && t < t_max ? t : kNoHit;
 }
 

@@ -104,6 +104,20 @@ TEST(Plane, PlaneBehindTheRayIsMissed) {
   EXPECT_EQ(Intersect(plane, {{0, 0, 0}, {0, 1, 0}}, 0, kNoHit), kNoHit);
 }
 
+// Behind the origin, or at it, for t_min 0; but a negative t_min lets the crossing behind the
+// origin count (the early answer for rays going away is only for t_min >= 0).
+TEST(Plane, CrossingsAtOrBehindTheOriginCountOnlyAboveTMin) {
+  const Plane floor{{0, 1, 0}, -2};
+  EXPECT_EQ(Intersect(floor, {{0, 0, 0}, {0, 1, 0}}, 0, kNoHit), kNoHit);    // going up
+  EXPECT_EQ(Intersect(floor, {{0, -4, 0}, {0, -1, 0}}, 0, kNoHit), kNoHit);  // going down, below
+  EXPECT_EQ(Intersect(floor, {{3, -2, 0}, {0, 1, 0}}, 0, kNoHit), kNoHit);   // starting on it
+  EXPECT_EQ(Intersect(floor, {{3, -2, 0}, {0, -1, 0}}, 0, kNoHit), kNoHit);
+  EXPECT_DOUBLE_EQ(Intersect(floor, {{0, 0, 0}, {0, 1, 0}}, -5, kNoHit), -2);
+  EXPECT_DOUBLE_EQ(Intersect(floor, {{0, -4, 0}, {0, -1, 0}}, -5, kNoHit), -2);
+  EXPECT_EQ(Intersect(floor, {{0, 0, 0}, {0, 1, 0}}, -1, kNoHit), kNoHit);    // -2 below t_min
+  EXPECT_DOUBLE_EQ(Intersect(floor, {{0, -4, 0}, {0, 1, 0}}, 0, kNoHit), 2);  // from below, up
+}
+
 TEST(Plane, GrazingRayFarAwayStillHits) {
   const Plane plane{{0, 1, 0}, -1};
   const double t = Intersect(plane, {{0, 0, 0}, Normalize({0, -1e-6, 1})}, 0, kNoHit);
