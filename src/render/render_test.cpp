@@ -117,11 +117,17 @@ TEST(Shading, LightContributionIsDiffusePlusPhongHighlight) {
   ExpectVecNear(c, {0.6 * s + 0.015625, 0.3 * s + 0.015625, (0.15 * s + 0.015625) * 0.5});
 }
 
-TEST(Shading, NoHighlightWhenTheMirrorDirectionFacesAway) {
+// A material that only shines: no diffuse term.
+scene::Material Shiny(double ks, double phong) {
   scene::Material material;
   material.kd = 0;
-  material.ks = 1;
-  material.phong = 3;
+  material.ks = ks;
+  material.phong = phong;
+  return material;
+}
+
+TEST(Shading, NoHighlightWhenTheMirrorDirectionFacesAway) {
+  const scene::Material material = Shiny(1, 3);
   const double s = std::sqrt(0.5);
   // The mirror of L, R = (s, 0, -s), is perpendicular to V = (-s, 0, -s).
   ExpectVecNear(LightContribution(material, {0, 0, -1}, {-s, 0, -s}, {-s, 0, -s}, {1, 1, 1}),
@@ -131,10 +137,7 @@ TEST(Shading, NoHighlightWhenTheMirrorDirectionFacesAway) {
 // An exponent of 0 makes (R.V)^0 = 1 wherever the point is lit, facing away too: the whole ks
 // (the shortcut past pow where R.V is 0 is taken only for positive exponents).
 TEST(Shading, PhongExponentZeroIsTheWholeHighlightEverywhere) {
-  scene::Material material;
-  material.kd = 0;
-  material.ks = 0.25;
-  material.phong = 0;
+  const scene::Material material = Shiny(0.25, 0);
   const double s = std::sqrt(0.5);
   ExpectVecNear(LightContribution(material, {0, 0, -1}, {-s, 0, -s}, {-s, 0, -s}, {1, 1, 1}),
                 {0.25, 0.25, 0.25});
