@@ -4,6 +4,7 @@
 //   build/release/bench/simd_bench --benchmark_filter=Primary
 //   build/release/bench/simd_bench --benchmark_filter=Packets   (single rays against packets)
 //   build/release/bench/simd_bench --benchmark_filter=ShadowPackets   (the same for shadow rays)
+//   build/release/bench/simd_bench --benchmark_filter=MirrorRays   (mirror rays, with Leaving)
 //
 // Args: shape count, path (0 = sse2, 1 = avx2). Primary: the 800x600 pixel-centre rays of an
 // 0.8 rad camera into a grid of spheres filling the view (embree_compare's scene), one thread;
@@ -260,6 +261,52 @@ void BM_ShadowPackets(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * kPacket);
 }
 BENCHMARK(BM_ShadowPackets)->ArgsProduct({{1000, 100000, 1000000}, {0, 1}});
+
+// The mirror rays of the primary hits on the grid (a floor under it), from the hit points
+// moved off the surface as the tracer moves them, each with its Leaving (accel::Leaving).
+struct MirrorRay {
+  Ray ray;
+  accel::Leaving leaving;
+};
+std::vector<MirrorRay> MirrorRays(const accel::Accelerator& accelerator) {
+  std::vector<MirrorRay> rays;
+  for (const Ray& ray : PrimaryRays(800, 600)) {
+    accel::Hit hit;
+    if (!accelerator.Intersect(ray, 0, kNoHit, &hit)) continue;
+    const Vec3 direction = Normalize(ray.direction), point = ray.At(hit.t);
+    const bool inner = Dot(hit.normal, direction) > 0;
+    const Vec3 normal = inner ? -hit.normal : hit.normal;
+    rays.push_back({{point + normal * (1e-9 * std::max(1.0, Length(point))),
+                     direction - normal * (2 * Dot(direction, normal))},
+                    accel::LeavingSurface(hit, !inner)});
+  }
+  return rays;
+}
+
+// Mirror rays one by one, their own surface tested (0) or skipped (1, Leaving), on the AVX2
+// path; items = rays. The answers are the same (leaving_test.cpp).
+void BM_MirrorRays(benchmark::State& state) {
+  if (accel::DetectedSimd() < accel::SimdPath::kAvx2) {
+    state.SkipWithError("this processor has no AVX2");
+    return;
+  }
+  shapes::ShapeSet shape_set;
+  shape_set.spheres = SphereGrid(static_cast<int>(state.range(0)));
+  shape_set.planes.push_back({{0, 1, 0}, -0.6 * std::cbrt(static_cast<double>(state.range(0)))});
+  const accel::Accelerator accelerator(shape_set, {.threads = 2, .simd = accel::SimdPath::kAvx2});
+  const std::vector<MirrorRay> rays = MirrorRays(accelerator);
+  const bool leaving = state.range(1) == 1;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    accel::Hit hit;
+    const MirrorRay& r = rays[i];
+    benchmark::DoNotOptimize(accelerator.Intersect(r.ray, 0, kNoHit, &hit, true,
+                                                   leaving ? r.leaving : accel::Leaving{}));
+    if (++i == rays.size()) i = 0;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_MirrorRays)->ArgsProduct({{1000, 100000}, {0, 1}});
 
 // A geodesic sphere of 20 n^2 triangles, one instance of it filling the view.
 struct IcosphereScene {
