@@ -399,14 +399,12 @@ bool Accelerator::Intersect(const Ray& ray, double t_min, double t_max, Hit* hit
   if (shapes_ == nullptr) return false;
   double closest = t_max;
   Candidate best;
-  const std::uint32_t skip_plane = leaving.kind == ShapeKind::kPlane ? leaving.surface : kNoSurface;
-  const std::uint32_t skip_slot = leaving.kind == ShapeKind::kSphere ? leaving.surface : kNoSurface;
   // Unbounded shapes first: a floor hit bounds the walks below, which then skip what lies
   // beyond it.
-  bool found = IntersectUnbounded(ray, t_min, &closest, &best, skip_plane);
+  bool found = IntersectUnbounded(ray, t_min, &closest, &best, leaving.Plane());
   if (walks_) {
     const TraversalRay traversal(ray);
-    found = IntersectSpheres(ray, traversal, t_min, &closest, &best, skip_slot) || found;
+    found = IntersectSpheres(ray, traversal, t_min, &closest, &best, leaving.SphereSlot()) || found;
     if (others_) found = IntersectOthers(ray, &traversal, t_min, &closest, &best) || found;
   } else if (others_) {
     found = IntersectOthers(ray, nullptr, t_min, &closest, &best) || found;
@@ -610,13 +608,9 @@ bool Accelerator::OccludedSpheres(const Ray& ray, const TraversalRay& traversal,
 
 bool Accelerator::Occluded(const Ray& ray, double t_min, double t_max, Leaving leaving) const {
   if (shapes_ == nullptr) return false;
-  if (OccludedUnbounded(ray, t_min, t_max,
-                        leaving.kind == ShapeKind::kPlane ? leaving.surface : kNoSurface))
-    return true;
+  if (OccludedUnbounded(ray, t_min, t_max, leaving.Plane())) return true;
   const TraversalRay traversal(ray);
-  if (!blocks_.empty() &&
-      OccludedSpheres(ray, traversal, t_min, t_max,
-                      leaving.kind == ShapeKind::kSphere ? leaving.surface : kNoSurface))
+  if (!blocks_.empty() && OccludedSpheres(ray, traversal, t_min, t_max, leaving.SphereSlot()))
     return true;
   return OccludedOthers(ray, traversal, t_min, t_max);
 }
@@ -638,10 +632,8 @@ unsigned Accelerator::OccludedGroup(const Ray* rays, const Leaving* leaving, int
   std::uint32_t skip_slots[avx2::kShadowPacketSize];
   unsigned open = 0;
   for (int r = 0; r < n; ++r) {
-    const bool plane = leaving[r].kind == ShapeKind::kPlane;
-    skip_slots[r] = plane ? kNoSurface : leaving[r].surface;
-    if (!OccludedUnbounded(rays[r], t_min, t_max, plane ? leaving[r].surface : kNoSurface))
-      open |= 1u << r;
+    skip_slots[r] = leaving[r].SphereSlot();
+    if (!OccludedUnbounded(rays[r], t_min, t_max, leaving[r].Plane())) open |= 1u << r;
   }
   // Rays whose origins lie far apart make a wide beam that enters many nodes: each packet holds
   // origins within a sphere leaf's size of each other; a ray alone walks alone.
@@ -667,8 +659,7 @@ unsigned Accelerator::OccludedGroup(const Ray* rays, const Leaving* leaving, int
     open &= ~(cluster & ~packet.open);
   }
   unsigned occluded = ((1u << n) - 1) & ~open;
-  const bool others = !triangles_.empty() || !generic_.empty();
-  for (unsigned rest = others ? open : 0; rest != 0; rest &= rest - 1) {
+  for (unsigned rest = others_ ? open : 0; rest != 0; rest &= rest - 1) {
     const int r = __builtin_ctz(rest);
     if (OccludedOthers(rays[r], TraversalRay(rays[r]), t_min, t_max)) occluded |= 1u << r;
   }

@@ -40,6 +40,10 @@ struct Hit {
 struct Leaving {
   ShapeKind kind = ShapeKind::kSphere;
   std::uint32_t surface = kNoSurface;
+
+  // The plane index, the sphere block slot not to test (kNoSurface for none).
+  std::uint32_t Plane() const { return kind == ShapeKind::kPlane ? surface : kNoSurface; }
+  std::uint32_t SphereSlot() const { return kind == ShapeKind::kSphere ? surface : kNoSurface; }
 };
 
 // The Leaving of a ray that starts at `hit` and goes to the side of its outward normal

@@ -113,8 +113,8 @@ int SliceRows(std::size_t row) {
   return static_cast<int>(std::max<std::size_t>(1, (std::size_t{64} << 10) / row));
 }
 
-// The band as one RunLengthDeflater block: its symbols counted slice by slice, then encoded
-// slice by slice (the rows filtered again: cheaper than keeping the band's filtered bytes).
+// The band as RunLengthDeflater blocks: its symbols counted slice by slice, then encoded slice
+// by slice (the rows filtered again: cheaper than keeping the band's filtered bytes).
 void RunLengthBand(const Image& image, bool final_band, Band* band) {
   const std::size_t row = static_cast<std::size_t>(image.width) * 3 + 1;
   const int slice_rows = SliceRows(row);
