@@ -30,6 +30,7 @@
 #include "accel/accelerator.h"
 #include "mesh/icosphere.h"
 #include "render/camera.h"
+#include "render/tracer.h"
 #include "shapes/mesh.h"
 
 namespace {
@@ -43,6 +44,13 @@ accel::SimdPath PathOf(const benchmark::State& state) {
 // Refuses to time a path the processor lacks (it would time the other one under its name).
 bool Runnable(benchmark::State& state) {
   if (PathOf(state) <= accel::DetectedSimd()) return true;
+  state.SkipWithError("this processor has no AVX2");
+  return false;
+}
+
+// The same for the benchmarks that run the AVX2 path whatever their arguments.
+bool HasAvx2(benchmark::State& state) {
+  if (accel::DetectedSimd() >= accel::SimdPath::kAvx2) return true;
   state.SkipWithError("this processor has no AVX2");
   return false;
 }
@@ -158,10 +166,7 @@ std::vector<Ray> SampleRays(int samples) {
 }
 
 void BM_Packets(benchmark::State& state) {
-  if (accel::DetectedSimd() < accel::SimdPath::kAvx2) {
-    state.SkipWithError("this processor has no AVX2");
-    return;
-  }
+  if (!HasAvx2(state)) return;
   shapes::ShapeSet shape_set;
   shape_set.spheres = SphereGrid(static_cast<int>(state.range(0)));
   const accel::Accelerator accelerator(shape_set, {.threads = 2, .simd = accel::SimdPath::kAvx2});
@@ -236,10 +241,7 @@ std::vector<Ray> ShadowRays(const accel::Accelerator& accelerator) {
 }
 
 void BM_ShadowPackets(benchmark::State& state) {
-  if (accel::DetectedSimd() < accel::SimdPath::kAvx2) {
-    state.SkipWithError("this processor has no AVX2");
-    return;
-  }
+  if (!HasAvx2(state)) return;
   shapes::ShapeSet shape_set;
   shape_set.spheres = SphereGrid(static_cast<int>(state.range(0)));
   const accel::Accelerator accelerator(shape_set, {.threads = 2, .simd = accel::SimdPath::kAvx2});
@@ -276,7 +278,7 @@ std::vector<MirrorRay> MirrorRays(const accel::Accelerator& accelerator) {
     const Vec3 direction = Normalize(ray.direction), point = ray.At(hit.t);
     const bool inner = Dot(hit.normal, direction) > 0;
     const Vec3 normal = inner ? -hit.normal : hit.normal;
-    rays.push_back({{point + normal * (1e-9 * std::max(1.0, Length(point))),
+    rays.push_back({{point + normal * render::SurfaceOffset(ray.origin, point),
                      direction - normal * (2 * Dot(direction, normal))},
                     accel::LeavingSurface(hit, !inner)});
   }
@@ -286,10 +288,7 @@ std::vector<MirrorRay> MirrorRays(const accel::Accelerator& accelerator) {
 // Mirror rays one by one, their own surface tested (0) or skipped (1, Leaving), on the AVX2
 // path; items = rays. The answers are the same (leaving_test.cpp).
 void BM_MirrorRays(benchmark::State& state) {
-  if (accel::DetectedSimd() < accel::SimdPath::kAvx2) {
-    state.SkipWithError("this processor has no AVX2");
-    return;
-  }
+  if (!HasAvx2(state)) return;
   shapes::ShapeSet shape_set;
   shape_set.spheres = SphereGrid(static_cast<int>(state.range(0)));
   shape_set.planes.push_back({{0, 1, 0}, -0.6 * std::cbrt(static_cast<double>(state.range(0)))});
@@ -338,10 +337,7 @@ BENCHMARK(BM_Mesh)->ArgsProduct({{71, 224}, {0, 1}})->Unit(benchmark::kNanosecon
 // next 1024 primary rays through both, alternating which goes first, each timed on its own.
 // Counters: Mrays/s of each, and after / before. Arg: icosphere frequency n.
 void BM_MeshLeaves(benchmark::State& state) {
-  if (accel::DetectedSimd() < accel::SimdPath::kAvx2) {
-    state.SkipWithError("this processor has no AVX2");
-    return;
-  }
+  if (!HasAvx2(state)) return;
   const IcosphereScene scene(static_cast<int>(state.range(0)));
   const accel::BuildOptions four{
       .threads = 2, .simd = accel::SimdPath::kAvx2, .avx2_triangle_leaf = 4};
@@ -384,10 +380,7 @@ BENCHMARK(BM_MeshLeaves)->Arg(224)->Unit(benchmark::kMicrosecond)->MinTime(5);
 // first, each timed on its own. Counters: Mrays/s of each, and after / before. Arg: samples
 // per pixel (1: the 800x600 pixel centres; 16: the central 200x150 pixels' 4x4 samples).
 void BM_MeshPackets(benchmark::State& state) {
-  if (accel::DetectedSimd() < accel::SimdPath::kAvx2) {
-    state.SkipWithError("this processor has no AVX2");
-    return;
-  }
+  if (!HasAvx2(state)) return;
   const IcosphereScene scene(224);
   const accel::Accelerator accelerator(scene.shape_set, shapes::CsgParts{}, scene.meshes,
                                        {.threads = 2, .simd = accel::SimdPath::kAvx2});
