@@ -11,15 +11,13 @@
 #include "accel/accelerator.h"
 #include "accel/packet_avx2.h"
 #include "accel/packet_avx512.h"
+#include "accel/test_support.h"
 #include "geometry/rotation.h"
 
 namespace lancer::accel {
 namespace {
 
-// Values exactly representable in float (out of line: see accel_test.cpp's FloatValue).
-[[gnu::noinline]] double FloatValue(std::mt19937& rng, double lo, double hi) {
-  return static_cast<float>(std::uniform_real_distribution<double>(lo, hi)(rng));
-}
+using test_support::FloatValue;
 
 Vec3 FloatPoint(std::mt19937& rng, double extent) {
   return {FloatValue(rng, -extent, extent), FloatValue(rng, -extent, extent),
