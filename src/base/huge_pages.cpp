@@ -12,7 +12,7 @@ constexpr std::size_t kHugePage = std::size_t{2} << 20;
 }  // namespace
 
 void* AllocateLarge(std::size_t bytes) {
-  if (bytes < kHugePage) {
+  if (bytes < kHugePagesFrom) {
     // Small blocks come from malloc; 64-byte alignment keeps SIMD blocks on cache lines.
     void* p = std::aligned_alloc(64, (bytes + 63) / 64 * 64);
     if (p == nullptr) throw std::bad_alloc();

@@ -7,24 +7,29 @@
 
 namespace lancer {
 
-// Allocates large blocks (>= 2 MiB) 2 MiB-aligned and asks the kernel for transparent huge
-// pages (madvise), which the default "madvise" THP mode otherwise never gives. For arrays of
+// Allocates blocks of kHugePagesFrom bytes or more in whole 2 MiB pages, 2 MiB-aligned, and
+// asks the kernel for transparent huge pages (madvise), which the default "madvise" THP mode
+// otherwise never gives; smaller blocks come from malloc, 64-byte aligned. For arrays of
 // millions of elements this cuts page faults (and TLB misses when walking them) ~500-fold.
+// A first touch costs the same per page whatever its size: ~9 us for 4 KiB and ~0.15 ms for
+// 2 MiB on the 2-core VM of docs/performance.md, so a huge page pays from ~70 KiB on. From
+// 1 MiB the rounding at most doubles a block (a 1.4 MB frame: 1 fault instead of 352).
+inline constexpr std::size_t kHugePagesFrom = std::size_t{1} << 20;
 void* AllocateLarge(std::size_t bytes);
 void FreeLarge(void* pointer);
 // Asks for transparent huge pages over the whole 2 MiB pages inside [data, data + bytes) (an
 // array reserved before it is filled, such as a std::vector's): nothing for a smaller range.
 void AdviseHugePages(void* data, std::size_t bytes);
 
-// Makes room for one more item at the end of `items`. Past a few MiB it grows twice as large
-// into a block given huge pages before the items are copied in: a vector filled one item at
-// a time to millions then faults 2 MiB at a time rather than 4 KiB (10^6 spheres: 20,000
-// page faults otherwise, most of the system time of a 'for' loop putting them).
+// Makes room for one more item at the end of `items`. From kHugePagesFrom it grows twice as
+// large into a block given huge pages before the items are copied in: a vector filled one
+// item at a time to millions then faults 2 MiB at a time rather than 4 KiB (10^6 spheres:
+// 20,000 page faults otherwise, most of the system time of a 'for' loop putting them).
 template <class T>
 void ReserveOneMore(std::vector<T>& items) {
   if (items.size() < items.capacity()) return;
   const std::size_t capacity = items.capacity() < 16 ? 16 : items.capacity() * 2;
-  if (capacity * sizeof(T) < (std::size_t{4} << 20)) {
+  if (capacity * sizeof(T) < kHugePagesFrom) {
     items.reserve(capacity);
     return;
   }

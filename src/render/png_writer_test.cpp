@@ -4,15 +4,17 @@
 #include <png.h>
 #include <zlib.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace lancer::render {
 namespace {
 
 Image Pixels(int width, int height, std::uint32_t seed, bool noisy) {
-  Image image{width, height, std::vector<std::uint8_t>(std::size_t(width) * height * 3)};
+  Image image{width, height, LargeVector<std::uint8_t>(std::size_t(width) * height * 3)};
   std::uint32_t state = seed;
   for (std::size_t k = 0; k < image.rgb.size(); ++k) {
     state = state * 1664525u + 1013904223u;  // a linear congruential generator
@@ -62,12 +64,12 @@ std::string UpFiltered(const Image& image) {
 }
 
 // Decodes with libpng, from memory.
-std::vector<std::uint8_t> DecodeWithLibpng(const std::string& png, int* width, int* height) {
+LargeVector<std::uint8_t> DecodeWithLibpng(const std::string& png, int* width, int* height) {
   png_image decoder{};
   decoder.version = PNG_IMAGE_VERSION;
   if (!png_image_begin_read_from_memory(&decoder, png.data(), png.size())) return {};
   decoder.format = PNG_FORMAT_RGB;
-  std::vector<std::uint8_t> rgb(PNG_IMAGE_SIZE(decoder));
+  LargeVector<std::uint8_t> rgb(PNG_IMAGE_SIZE(decoder));
   if (!png_image_finish_read(&decoder, nullptr, rgb.data(), 0, nullptr)) return {};
   *width = static_cast<int>(decoder.width);
   *height = static_cast<int>(decoder.height);
@@ -140,6 +142,51 @@ TEST(PngWriter, LongStreamsAreSplitIntoChunks) {
 TEST(PngWriter, AnImageOfNoPixelsHasNoPng) {
   EXPECT_EQ(EncodePng(Image{0, 5, {}}), "");
   EXPECT_EQ(EncodePng(Image{5, 0, {}}), "");
+  int calls = 0;
+  const PngSink count = [&](const unsigned char*, std::size_t) { return ++calls, true; };
+  EXPECT_FALSE(WritePng(Image{0, 5, {}}, {}, count));
+  EXPECT_FALSE(WritePng(Image{5, 0, {}}, {}, count));
+  EXPECT_EQ(calls, 0);
+}
+
+// WritePng hands over the same bytes as EncodePng, in pieces: the framing, and each band's
+// deflated bytes from where they lie (so at least one piece per band and chunk).
+TEST(PngWriter, WrittenInPiecesTheFileIsEncodePngs) {
+  for (const auto& [width, height, threads] :
+       {std::tuple{1, 1, 1}, {17, 33, 3}, {800, 600, 2}, {800, 600, 1}}) {
+    for (const bool noisy : {false, true}) {
+      SCOPED_TRACE(::testing::Message()
+                   << width << "x" << height << " noisy " << noisy << " threads " << threads);
+      const Image image = Pixels(width, height, 11u * width + height, noisy);
+      std::string joined;
+      std::vector<std::size_t> pieces;
+      EXPECT_TRUE(
+          WritePng(image, {.threads = threads}, [&](const unsigned char* data, std::size_t size) {
+            joined.append(reinterpret_cast<const char*>(data), size);
+            pieces.push_back(size);
+            return true;
+          }));
+      const std::string png = EncodePng(image, {.threads = threads});
+      EXPECT_EQ(joined, png);
+      int idat = 0;
+      for (const Chunk& chunk : Chunks(png)) idat += chunk.type == "IDAT";
+      // The signature; IHDR's head, data and CRC; per IDAT its head and CRC around the
+      // zlib header, the bands and the Adler-32 it spans; IEND's head and CRC.
+      const int bands = std::clamp(height / 32, 1, threads);
+      EXPECT_GE(pieces.size(), std::size_t(1 + 3 + 2 * idat + 2 + bands + 2));
+    }
+  }
+}
+
+// A sink that says stop is not called again, and the answer is false.
+TEST(PngWriter, ASinkThatStopsEndsTheWriting) {
+  const Image image = Pixels(800, 600, 5, true);
+  for (int stop_at = 1; stop_at <= 12; ++stop_at) {
+    int calls = 0;
+    EXPECT_FALSE(WritePng(image, {.threads = 2},
+                          [&](const unsigned char*, std::size_t) { return ++calls < stop_at; }));
+    EXPECT_EQ(calls, stop_at);
+  }
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <memory>
 #include <vector>
 
+#include "base/huge_pages.h"
 #include "scene/scene.h"
 
 namespace lancer::render {
@@ -38,10 +39,11 @@ inline std::uint8_t ColourByte(double c) {
   return static_cast<std::uint8_t>(whole + (v - whole >= 0.5));
 }
 
-// 8-bit RGB pixels, row-major, top row first.
+// 8-bit RGB pixels, row-major, top row first. An 800x600 frame (1.4 MB) is one huge page
+// (base/huge_pages.h) rather than 352 first touches of 4 KiB pages.
 struct Image {
   int width = 0, height = 0;
-  std::vector<std::uint8_t> rgb;
+  LargeVector<std::uint8_t> rgb;
 };
 
 struct RenderStats {
