@@ -62,9 +62,14 @@ std::string Encode(std::FILE* file, Format format, const Image& image) {
     return "";
   }
   if (image.width <= 0 || image.height <= 0) return "the image has no pixels";
-  const std::string png = EncodePng(image, {.run_length = g_testing.png_run_length});
-  if (png.empty()) return "zlib could not compress the image";
-  if (std::fwrite(png.data(), 1, png.size(), file) != png.size()) return std::strerror(errno);
+  bool written = true;
+  const bool encoded = WritePng(image, {.run_length = g_testing.png_run_length},
+                                [&](const unsigned char* data, std::size_t size) {
+                                  written = std::fwrite(data, 1, size, file) == size;
+                                  return written;
+                                });
+  if (!written) return std::strerror(errno);
+  if (!encoded) return "zlib could not compress the image";
   return "";
 }
 

@@ -31,14 +31,13 @@ struct StreamPieces {
   std::vector<std::pair<const unsigned char*, std::size_t>> pieces;
   std::size_t piece = 0, offset = 0;
 
-  // Copies the next `size` bytes to out, adding them to *crc.
-  unsigned char* Take(std::size_t size, unsigned char* out, uLong* crc) {
+  // Hands the next `size` bytes to the sink, where they are, adding them to *crc.
+  bool Send(std::size_t size, const PngSink& sink, uLong* crc) {
     while (size > 0) {
       const auto& [data, length] = pieces[piece];
       const std::size_t n = std::min(size, length - offset);
-      std::memcpy(out, data + offset, n);
-      *crc = crc32_z(*crc, out, n);
-      out += n;
+      *crc = crc32_z(*crc, data + offset, n);
+      if (!sink(data + offset, n)) return false;
       size -= n;
       offset += n;
       if (offset == length) {
@@ -46,20 +45,22 @@ struct StreamPieces {
         offset = 0;
       }
     }
-    return out;
+    return true;
   }
 };
 
-// A chunk whose data the pieces give (or none): its length, type, data and the CRC-32 of type
-// and data, written at out; returns the end.
-unsigned char* PutChunk(unsigned char* out, const char (&type)[5], StreamPieces* data,
-                        std::size_t size) {
-  out = PutUint32(out, static_cast<std::uint32_t>(size));
-  std::memcpy(out, type, 4);
-  uLong crc = crc32(0, out, 4);
-  out += 4;
-  if (size > 0) out = data->Take(size, out, &crc);
-  return PutUint32(out, static_cast<std::uint32_t>(crc));
+// A chunk whose data the pieces give (or none): its length and type, its data and the CRC-32
+// of type and data, handed to the sink.
+bool SendChunk(const char (&type)[5], StreamPieces* data, std::size_t size, const PngSink& sink) {
+  unsigned char head[8];
+  PutUint32(head, static_cast<std::uint32_t>(size));
+  std::memcpy(head + 4, type, 4);
+  uLong crc = crc32(0, head + 4, 4);
+  if (!sink(head, sizeof head)) return false;
+  if (size > 0 && !data->Send(size, sink, &crc)) return false;
+  unsigned char tail[4];
+  PutUint32(tail, static_cast<std::uint32_t>(crc));
+  return sink(tail, sizeof tail);
 }
 
 // One band of rows [first, last): filtered, deflated as raw deflate blocks ending on a byte
@@ -172,54 +173,86 @@ void DeflateBand(const Image& image, const PngOptions& options, bool final_band,
   deflateEnd(&stream);
 }
 
+// The file of an image: its rows deflated in bands, and the pieces the file is written from.
+class EncodedPng {
+ public:
+  EncodedPng(const Image& image, const PngOptions& options) {
+    if (image.width <= 0 || image.height <= 0) return;
+    const int threads = options.threads > 0 ? options.threads : HardwareThreads();
+    const int bands = std::clamp(image.height / kMinBandRows, 1, threads);
+    parts_.resize(static_cast<std::size_t>(bands));
+    for (int b = 0; b < bands; ++b) {
+      parts_[b].first = static_cast<int>(static_cast<long long>(image.height) * b / bands);
+      parts_[b].last = static_cast<int>(static_cast<long long>(image.height) * (b + 1) / bands);
+    }
+    RunOnThreads(bands, [&](int b) { DeflateBand(image, options, b == bands - 1, &parts_[b]); });
+
+    // The zlib stream: a header (deflate, 32 KiB window; 0x7801 is a multiple of 31), the
+    // bands, the Adler-32 of the whole.
+    static constexpr unsigned char kZlibHeader[2] = {0x78, 0x01};
+    stream_.pieces.emplace_back(kZlibHeader, 2);
+    stream_size_ = 2 + 4;
+    uLong adler = adler32(0, nullptr, 0);
+    for (const Band& band : parts_) {
+      if (!band.ok) return;
+      stream_.pieces.emplace_back(band.deflated.data(), band.deflated.size());
+      stream_size_ += band.deflated.size();
+      adler = adler32_combine(adler, band.adler, static_cast<z_off_t>(band.filtered_size));
+    }
+    PutUint32(trailer_, static_cast<std::uint32_t>(adler));
+    stream_.pieces.emplace_back(trailer_, 4);
+
+    PutUint32(header_, static_cast<std::uint32_t>(image.width));
+    PutUint32(header_ + 4, static_cast<std::uint32_t>(image.height));
+    header_[8] = 8;   // bits per channel
+    header_[9] = 2;   // RGB
+    header_[10] = 0;  // deflate
+    header_[11] = 0;  // adaptive filtering (a filter type per row)
+    header_[12] = 0;  // not interlaced
+    ok_ = true;
+  }
+
+  bool ok() const { return ok_; }
+  std::size_t chunks() const { return (stream_size_ + kMaxChunk - 1) / kMaxChunk; }
+  std::size_t size() const { return 8 + (12 + sizeof header_) + 12 * chunks() + stream_size_ + 12; }
+
+  // The signature, IHDR, the stream in IDAT chunks of at most kMaxChunk, IEND.
+  bool Send(const PngSink& sink) {
+    static constexpr unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    if (!sink(kSignature, sizeof kSignature)) return false;
+    StreamPieces ihdr;
+    ihdr.pieces.emplace_back(header_, sizeof header_);
+    if (!SendChunk("IHDR", &ihdr, sizeof header_, sink)) return false;
+    for (std::size_t at = 0; at < stream_size_; at += kMaxChunk)
+      if (!SendChunk("IDAT", &stream_, std::min(kMaxChunk, stream_size_ - at), sink)) return false;
+    return SendChunk("IEND", nullptr, 0, sink);
+  }
+
+ private:
+  std::vector<Band> parts_;
+  StreamPieces stream_;
+  std::size_t stream_size_ = 0;
+  unsigned char trailer_[4] = {};
+  unsigned char header_[13] = {};
+  bool ok_ = false;
+};
+
 }  // namespace
 
+bool WritePng(const Image& image, const PngOptions& options, const PngSink& sink) {
+  EncodedPng png(image, options);
+  return png.ok() && png.Send(sink);
+}
+
 std::string EncodePng(const Image& image, const PngOptions& options) {
-  if (image.width <= 0 || image.height <= 0) return {};
-  const int threads = options.threads > 0 ? options.threads : HardwareThreads();
-  const int bands = std::clamp(image.height / kMinBandRows, 1, threads);
-  std::vector<Band> parts(static_cast<std::size_t>(bands));
-  for (int b = 0; b < bands; ++b) {
-    parts[b].first = static_cast<int>(static_cast<long long>(image.height) * b / bands);
-    parts[b].last = static_cast<int>(static_cast<long long>(image.height) * (b + 1) / bands);
-  }
-  RunOnThreads(bands, [&](int b) { DeflateBand(image, options, b == bands - 1, &parts[b]); });
-
-  // The zlib stream: a header (deflate, 32 KiB window; 0x7801 is a multiple of 31), the bands,
-  // the Adler-32 of the whole; copied once, into the file's IDAT chunks.
-  static constexpr unsigned char kZlibHeader[2] = {0x78, 0x01};
-  StreamPieces stream;
-  stream.pieces.emplace_back(kZlibHeader, 2);
-  std::size_t stream_size = 2 + 4;
-  uLong adler = adler32(0, nullptr, 0);
-  for (const Band& band : parts) {
-    if (!band.ok) return {};
-    stream.pieces.emplace_back(band.deflated.data(), band.deflated.size());
-    stream_size += band.deflated.size();
-    adler = adler32_combine(adler, band.adler, static_cast<z_off_t>(band.filtered_size));
-  }
-  unsigned char trailer[4];
-  PutUint32(trailer, static_cast<std::uint32_t>(adler));
-  stream.pieces.emplace_back(trailer, 4);
-
-  unsigned char header[13];
-  PutUint32(header, static_cast<std::uint32_t>(image.width));
-  PutUint32(header + 4, static_cast<std::uint32_t>(image.height));
-  header[8] = 8;   // bits per channel
-  header[9] = 2;   // RGB
-  header[10] = 0;  // deflate
-  header[11] = 0;  // adaptive filtering (a filter type per row)
-  header[12] = 0;  // not interlaced
-  StreamPieces ihdr;
-  ihdr.pieces.emplace_back(header, sizeof header);
-  const std::size_t chunks = (stream_size + kMaxChunk - 1) / kMaxChunk;
-  std::string png(8 + (12 + sizeof header) + 12 * chunks + stream_size + 12, '\0');
-  auto* out = reinterpret_cast<unsigned char*>(png.data());
-  std::memcpy(out, "\x89PNG\r\n\x1a\n", 8);
-  out = PutChunk(out + 8, "IHDR", &ihdr, sizeof header);
-  for (std::size_t at = 0; at < stream_size; at += kMaxChunk)
-    out = PutChunk(out, "IDAT", &stream, std::min(kMaxChunk, stream_size - at));
-  PutChunk(out, "IEND", nullptr, 0);
+  EncodedPng encoded(image, options);
+  if (!encoded.ok()) return {};
+  std::string png;
+  png.reserve(encoded.size());
+  encoded.Send([&png](const unsigned char* data, std::size_t size) {
+    png.append(reinterpret_cast<const char*>(data), size);
+    return true;
+  });
   return png;
 }
 

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <cstddef>
+#include <functional>
 #include <string>
 
 #include "render/renderer.h"
@@ -23,5 +25,14 @@ struct PngOptions {
 // most 1 MiB. Any PNG decoder reads it; the pixels do not depend on the thread count. An image
 // of zero pixels has no PNG: the answer is then empty.
 std::string EncodePng(const Image& image, const PngOptions& options = {});
+
+// Takes the bytes of a PNG file in order, a piece at a time; false stops the writing.
+using PngSink = std::function<bool(const unsigned char* data, std::size_t size)>;
+
+// EncodePng's file handed to `sink` in pieces: the chunks' framing, and the deflated bands
+// where they are, not first joined into one buffer (a file to write: no copy of it, nor the
+// first touches of its pages). False if the image has no pixels, or the rows could not be
+// compressed, or the sink said stop.
+bool WritePng(const Image& image, const PngOptions& options, const PngSink& sink);
 
 }  // namespace lancer::render
