@@ -36,11 +36,11 @@ asan: test-deps
 	cmake --build build/asan -j $(JOBS)
 	ctest --test-dir build/asan -j $(JOBS) --output-on-failure
 
-# The renderer's tests under ThreadSanitizer (CMake preset "tsan").
+# The renderer's tests, and the loader's reading ahead, under ThreadSanitizer (CMake preset "tsan").
 tsan: test-deps
 	cmake --preset tsan
-	cmake --build build/tsan -j $(JOBS) --target render_test accel_test
-	ctest --test-dir build/tsan -j $(JOBS) --output-on-failure -R '^(Renderer|Tracer|Camera|Bvh|Accelerator|Sampling|Shading|PngWriter)\.'
+	cmake --build build/tsan -j $(JOBS) --target render_test accel_test lang_test
+	ctest --test-dir build/tsan -j $(JOBS) --output-on-failure -R '^(Renderer|Tracer|Camera|Bvh|Accelerator|Sampling|Shading|PngWriter|FlatPut)\.'
 
 # Each libFuzzer target for FUZZ_SECONDS (CMake preset "fuzz", clang).
 FUZZ_SECONDS ?= 60

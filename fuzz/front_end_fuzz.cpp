@@ -47,6 +47,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
        lancer::scene::DumpScene(*slow.scene) != lancer::scene::DumpScene(*result.scene))) {
     __builtin_trap();
   }
+  // Nor does reading the blocks ahead on a second thread, in chunks of a few lines.
+  lancer::lang::LoadOptions ahead;
+  ahead.threads = 2;
+  ahead.scan_ahead_from = 0;
+  ahead.scan_ahead_chunk = static_cast<std::uint32_t>(size % 97 + 1);
+  const lancer::lang::LoadResult read_ahead = lancer::lang::LoadScene(source, limits, ahead);
+  if (lancer::lang::RenderText(source, read_ahead.diagnostics, /*color=*/true) != text ||
+      read_ahead.scene.has_value() != result.scene.has_value() ||
+      (result.scene &&
+       lancer::scene::DumpScene(*read_ahead.scene) != lancer::scene::DumpScene(*result.scene))) {
+    __builtin_trap();
+  }
   std::string json;
   bool first = true;
   lancer::lang::AppendJson(source, result.diagnostics, json, first);

@@ -33,7 +33,7 @@ constexpr const char* kRenderUsage =
     "                         in the current folder; stdin.png for '-'); written atomically\n"
     "  --width W, --height H  image size in pixels (default 800x600)\n"
     "  --spp N                samples per pixel, stratified (default 4)\n"
-    "  --threads N            worker threads (default: all hardware threads)\n"
+    "  --threads N            threads that load, build and render (default: all hardware)\n"
     "  --depth N              mirror and refraction bounces after the primary ray (default 5;\n"
     "                         0: none)\n"
     "  --gamma linear|srgb    pixel encoding: linear, round(255 c) (default, as the seed), or\n"
@@ -271,6 +271,7 @@ int RenderCommand(const std::vector<std::string>& argument_list) {
       spp = arguments.Integer("--spp", value, kAnyInteger, kAnyIntegerMax);
     } else if (arguments.Option("--threads", &value)) {
       options.threads = static_cast<int>(arguments.Integer("--threads", value, 1, 1024));
+      front_end.load.threads = options.threads;
     } else if (arguments.Option("--depth", &value)) {
       options.depth = static_cast<int>(arguments.Integer("--depth", value, 0, 100));
     } else if (arguments.Option("--gamma", &value)) {

@@ -6,6 +6,7 @@
 #include "lang/parser.h"
 #include "lang/properties.h"
 #include "lang/scan.h"
+#include "lang/scan_ahead.h"
 
 namespace lancer::lang {
 namespace {
@@ -160,8 +161,13 @@ bool ReadValues(const char*& cursor, ObjectKind kind, const PropertySpec& spec,
   return true;
 }
 
-// The 'put' and the block keyword of the statement after `from` (after blanks), as the lexer
-// would read them: false when anything else comes.
+}  // namespace
+
+FlatPut::FlatPut() {
+  // ~0 is a NaN, which no literal reads as.
+  std::memset(accepted, 0xFF, sizeof accepted);
+}
+
 bool ReadPutKeyword(std::string_view text, std::uint32_t from, std::size_t max_length, Span& put,
                     Span& keyword, TokenKind& kind) {
   const char* const data = text.data();
@@ -179,13 +185,6 @@ bool ReadPutKeyword(std::string_view text, std::uint32_t from, std::size_t max_l
   put = {at(put_begin), at(put_begin) + 3};
   keyword = {at(keyword_begin), at(p)};
   return true;
-}
-
-}  // namespace
-
-FlatPut::FlatPut() {
-  // ~0 is a NaN, which no literal reads as.
-  std::memset(accepted, 0xFF, sizeof accepted);
 }
 
 bool FlatPutKind(TokenKind keyword, ObjectKind& kind) {
@@ -281,8 +280,12 @@ bool Parser::NextFlatPut(FlatPut& put) {
   // value's expression and its '-').
   ObjectKind kind;
   if (panic_ || abandoned_ || !Check(TokenKind::kPut) || !open_blocks_.empty() ||
-      closing_for_ != kNoBlock || limits_.max_nesting < 4 || !FlatPutKind(next_.kind, kind) ||
-      !ScanFlatPut(text_, next_.span.end - base_, kind, interner_, limits_, put)) {
+      closing_for_ != kNoBlock || limits_.max_nesting < 4 || !FlatPutKind(next_.kind, kind)) {
+    return false;
+  }
+  const std::uint32_t from = next_.span.end - base_;
+  if (ahead_ != nullptr ? !ahead_->Take(from, kind, put)
+                        : !ScanFlatPut(text_, from, kind, interner_, limits_, put)) {
     return false;
   }
   put.statement = {current_.span.begin, base_ + put.end};
@@ -302,6 +305,8 @@ bool Parser::NextFlatPut(FlatPut& put) {
     lexer_.Seek(keyword.end);
     return true;
   }
+  // The lexer reads names into the interner: the thread reading ahead must have stopped.
+  if (ahead_ != nullptr) ahead_->Park();
   lexer_.Seek(put.end);
   current_ = lexer_.Next();
   next_ = lexer_.Next();

@@ -50,4 +50,9 @@ bool FlatPutKind(TokenKind keyword, ObjectKind& kind);
 bool ScanFlatPut(std::string_view text, std::uint32_t from, ObjectKind kind,
                  const Interner& interner, const Limits& limits, FlatPut& out);
 
+// The 'put' and the block keyword of the statement after `from` (after blanks), as the lexer
+// would read them: false when anything else comes.
+bool ReadPutKeyword(std::string_view text, std::uint32_t from, std::size_t max_length, Span& put,
+                    Span& keyword, TokenKind& kind);
+
 }  // namespace lancer::lang

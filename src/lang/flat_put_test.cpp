@@ -14,25 +14,38 @@
 #include <vector>
 
 #include "lang/load_scene.h"
+#include "lang/scan_ahead.h"
 #include "scene/dump.h"
 
 namespace lancer::lang {
 namespace {
 
-// The diagnostics as printed, then the dump of the scene (or that there is none).
-std::string Outcome(const std::string& text, const Limits& limits, bool fast) {
+// The diagnostics as printed, then the dump of the scene (or that there is none). With
+// `ahead_chunk` > 0, a second thread reads the blocks ahead in chunks of that many bytes
+// (lang/scan_ahead.h), whatever the file's size.
+std::string Outcome(const std::string& text, const Limits& limits, bool fast,
+                    std::uint32_t ahead_chunk = 0) {
   const SourceFile source("flat.scn", text);
   LoadOptions options;
   options.find_standard_library = false;
   options.flat_fast_path = fast;
+  options.threads = ahead_chunk > 0 ? 2 : 1;
+  options.scan_ahead_from = 0;
+  options.scan_ahead_chunk = ahead_chunk;
   const LoadResult result = LoadScene(source, limits, options);
   std::string outcome = RenderText(result.files, result.diagnostics, /*color=*/false);
   outcome += result.scene ? scene::DumpScene(*result.scene) : "(no scene)\n";
   return outcome;
 }
 
+// The general path's outcome, from the fast path too, read ahead or not: chunks of one line
+// (a boundary at every line that starts with 'put'), of a few lines, of many.
 void ExpectSameOutcome(const std::string& text, const Limits& limits = {}) {
-  EXPECT_EQ(Outcome(text, limits, true), Outcome(text, limits, false)) << text;
+  const std::string general = Outcome(text, limits, false);
+  EXPECT_EQ(Outcome(text, limits, true), general) << text;
+  for (const std::uint32_t chunk : {1u, 100u, 700u})
+    EXPECT_EQ(Outcome(text, limits, true, chunk), general) << "chunks of " << chunk << ":\n"
+                                                           << text;
 }
 
 // Whether ScanFlatPut takes `statement` ("put KEYWORD …").
@@ -284,6 +297,102 @@ TEST(FlatPut, RandomStatementsGiveWhatTheGeneralPathGives) {
   // Both paths are exercised: the fast one on a good share of the statements.
   EXPECT_GT(taken, 300);
   EXPECT_LT(taken, 2700);
+}
+
+// A long file of grid lines, with in between what ends a run of literal blocks or looks like
+// the start of one and is not (a 'put' line in a procedure, a comment, a block of
+// expressions, a broken line, a line of two blocks, an 'include' of nothing): read ahead in
+// chunks of every size, the scene and the diagnostics are the general path's.
+TEST(FlatPut, ReadAheadChunksGiveWhatTheGeneralPathGives) {
+  std::mt19937 random(20261217);
+  const std::vector<std::string> interruptions = {
+      "proc p(flottant x)\nput sphere center x,0,5 radius 1 end\nput sphere center 1,1,5 "
+      "radius 1 end\nend\np(2)\n",
+      "# put sphere center 1,2,3 radius 1 end\n",
+      "put sphere center 1+1,0,5 radius 1 end\n",
+      "let r = 0.5\nput sphere center 0,0,5 radius r end\n",
+      "put sphere center 1,2,3 radius 0 end\n",
+      "put sphere center 1,2,5 radius 1 end put sphere center 2,2,5 radius 1 end\n",
+      "put sphere center 1,2,5 radius 1 end\n  put sphere center 2,2,5 radius 1 end\n",
+      "put mesh file \"none.obj\" end\n",
+      "if 1 < 2 then\nput sphere center 3,3,5 radius 1 end\nend\n",
+      "put sphere center 1,2,5 radius 1\nend\n",
+  };
+  for (int file = 0; file < 12; ++file) {
+    std::string text = kPrelude;
+    const int lines = 200 + file * 40;
+    for (int i = 0; i < lines; ++i) {
+      if (std::uniform_int_distribution<int>(0, 29)(random) == 0) {
+        text += interruptions[random() % interruptions.size()];
+        continue;
+      }
+      text += "put sphere center " + std::to_string(i % 17) + "," + std::to_string(i / 17) +
+              ",9.5 radius 0.35 kd 0.8 ks 0.3 phong 20 color " + std::to_string(random() % 256) +
+              ",80,60 end\n";
+    }
+    if (file % 3 == 0) text += "put sphere center 1,2,5 radius 1 end";  // no last newline
+    ExpectSameOutcome(text);
+  }
+}
+
+// The thread starts, stops and starts again within one file, and a reader that is dropped
+// in the middle of a chunk stops it cleanly.
+TEST(FlatPut, ReadAheadStopsAndRestarts) {
+  std::string text = kPrelude;
+  for (int run = 0; run < 30; ++run) {
+    for (int i = 0; i < 40; ++i)
+      text += "put sphere center " + std::to_string(i) + ",0,5 radius 1 end\n";
+    text += "let x" + std::to_string(run) + " = 1\n";
+  }
+  ExpectSameOutcome(text);
+  Limits objects;
+  objects.max_objects = 500;  // a limit in the middle of a run
+  ExpectSameOutcome(text, objects);
+  // Dropped after one block: the destructor stops the thread in the middle of its chunks.
+  const Interner interner;
+  const Limits limits;
+  {
+    ScanAhead ahead(text, interner, limits, 64);
+    FlatPut put;
+    const auto at = static_cast<std::uint32_t>(text.find("put sphere") + 10);
+    ASSERT_TRUE(ahead.Take(at, ObjectKind::kSphere, put));
+    EXPECT_EQ(put.count, 2u);
+    EXPECT_EQ(put.properties[0].values[2], 5);
+  }
+}
+
+// Taken one after the other as the parser takes them, the blocks of a grid file come two
+// thirds from the thread (when the parser waits for it), each with the values of its line;
+// and all of them, with the right values, whether the thread keeps up or not.
+TEST(FlatPut, TheThreadReadsTwoChunksOfThree) {
+  std::string text;
+  const int lines = 3000;
+  for (int i = 0; i < lines; ++i)
+    text += "put sphere center " + std::to_string(i) + ",1,5 radius 0.5 end\n";
+  const Interner interner;
+  const Limits limits;
+  for (const ScanAhead::Mode mode : {ScanAhead::Mode::kWaitForThread, ScanAhead::Mode::kAdaptive}) {
+    ScanAhead ahead(text, interner, limits, 4096, mode);
+    FlatPut put;
+    std::uint32_t from = 10;  // past the first 'put sphere'
+    for (int i = 0; i < lines; ++i) {
+      ASSERT_TRUE(ahead.Take(from, ObjectKind::kSphere, put)) << i;
+      ASSERT_EQ(put.count, 2u);
+      ASSERT_EQ(put.properties[0].values[0], i);
+      ASSERT_EQ(put.properties[1].values[0], 0.5);
+      Span put_word, keyword;
+      TokenKind kind;
+      if (i + 1 < lines) {
+        ASSERT_TRUE(
+            ReadPutKeyword(text, put.end, limits.max_identifier_length, put_word, keyword, kind));
+        from = keyword.end;
+      }
+    }
+    if (mode == ScanAhead::Mode::kWaitForThread) {
+      EXPECT_GT(ahead.taken_from_thread(), lines * 6u / 10);
+      EXPECT_LT(ahead.taken_from_thread(), lines * 3u / 4);
+    }
+  }
 }
 
 }  // namespace

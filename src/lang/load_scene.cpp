@@ -6,11 +6,13 @@
 #include "base/arena.h"
 #include "base/big_stack.h"
 #include "base/huge_pages.h"
+#include "base/parallel.h"
 #include "lang/checker.h"
 #include "lang/flat_put.h"
 #include "lang/includes.h"
 #include "lang/interpreter.h"
 #include "lang/parser.h"
+#include "lang/scan_ahead.h"
 
 namespace lancer::lang {
 namespace {
@@ -160,6 +162,13 @@ class Loader {
 void Loader::LoadFile(const SourceFile& source, std::uint32_t base) {
   Parser parser(source.text(), interner_, sink_, limits_, base);
   parser.SetArena(&scratch_);
+  const int threads = options_.threads > 0 ? options_.threads : HardwareThreads();
+  std::unique_ptr<ScanAhead> ahead;
+  if (options_.flat_fast_path && threads > 1 && source.text().size() >= options_.scan_ahead_from) {
+    ahead = std::make_unique<ScanAhead>(source.text(), interner_, limits_,
+                                        std::max<std::uint32_t>(options_.scan_ahead_chunk, 1));
+    parser.SetScanAhead(ahead.get());
+  }
   TopLevel item;
   FlatPut flat;
   for (;;) {

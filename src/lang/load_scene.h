@@ -1,5 +1,7 @@
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -27,6 +29,13 @@ struct LoadOptions {
   // Top-level 'put's of literal blocks go straight into the scene (lang/flat_put.h); off,
   // every statement is parsed, checked and run (the tests and benchmarks compare the two).
   bool flat_fast_path = true;
+  // Threads of the load: from 2, a second reads literal 'put' blocks ahead of the parser
+  // (lang/scan_ahead.h), in chunks of about scan_ahead_chunk bytes, in files of at least
+  // scan_ahead_from bytes (below ~10 MB starting the thread costs more than it saves, on the
+  // 2-core machine of docs/performance.md). 0: HardwareThreads().
+  int threads = 0;
+  std::size_t scan_ahead_from = std::size_t{16} << 20;
+  std::uint32_t scan_ahead_chunk = 48 << 10;
 };
 
 struct LoadResult {

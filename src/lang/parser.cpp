@@ -4,6 +4,7 @@
 
 #include "base/big_stack.h"
 #include "lang/properties.h"
+#include "lang/scan_ahead.h"
 
 namespace lancer::lang {
 namespace {
@@ -372,6 +373,8 @@ List<T> Parser::PopList(std::vector<T>& stack, std::size_t mark) {
 }
 
 bool Parser::Next(TopLevel& item) {
+  // Lexing changes the interner, which the thread reading ahead must not be reading then.
+  if (ahead_ != nullptr) ahead_->Park();
   item = {};
   while (!Check(TokenKind::kEof)) {
     RespellStatementKeyword(/*in_block=*/false, /*allow_else=*/false);

@@ -13,7 +13,8 @@
 
 namespace lancer::lang {
 
-struct FlatPut;  // lang/flat_put.h
+struct FlatPut;   // lang/flat_put.h
+class ScanAhead;  // lang/scan_ahead.h
 
 // The type a type name ('flottant', 'float', 'vecteur', …) names; false for any other name.
 bool TypeFromName(Symbol name, Type& type);
@@ -41,6 +42,8 @@ class Parser {
   // `put` and moves past it, as Next would without a diagnostic. False, and nothing read,
   // otherwise (flat_put.cpp).
   bool NextFlatPut(FlatPut& put);
+  // NextFlatPut's blocks read by `ahead` (null: none), on its thread.
+  void SetScanAhead(ScanAhead* ahead) { ahead_ = ahead; }
 
  private:
   // Token stream.
@@ -159,6 +162,7 @@ class Parser {
     return text_.substr(span.begin - base_, span.end - span.begin);
   }
   Arena* arena_ = nullptr;
+  ScanAhead* ahead_ = nullptr;
   Token current_;
   Token next_;
   std::uint32_t previous_end_ = 0;
