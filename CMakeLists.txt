@@ -80,7 +80,7 @@ file(RELATIVE_PATH lancer_stdlib_from_binary "${CMAKE_INSTALL_FULL_BINDIR}"
 target_compile_definitions(lancer_lang PRIVATE
   LANCER_STDLIB_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/stdlib"
   LANCER_STDLIB_FROM_BINARY="${lancer_stdlib_from_binary}")
-lancer_library(shapes lancer_geometry)
+lancer_library(shapes lancer_geometry lancer_base)
 lancer_library(accel lancer_shapes lancer_base)
 # AVX-512 brings FMA: no multiply-add may be fused in its walk, which must round as the others.
 set_source_files_properties(src/accel/packet_avx512.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

@@ -25,11 +25,11 @@ std::vector<Ray> RandomRays(int count, double spread, unsigned seed) {
 }
 
 // Random rays from the origin into a cube of random spheres in front of it.
-std::vector<shapes::Sphere> RandomSpheres(int count, unsigned seed) {
+LargeVector<shapes::Sphere> RandomSpheres(int count, unsigned seed) {
   std::mt19937 rng(seed);
   const double extent = std::cbrt(static_cast<double>(count));
   std::uniform_real_distribution<double> u(-extent, extent);
-  std::vector<shapes::Sphere> spheres;
+  LargeVector<shapes::Sphere> spheres;
   spheres.reserve(count);
   for (int i = 0; i < count; ++i) spheres.push_back({{u(rng), u(rng), 2 * extent + u(rng)}, 0.25});
   return spheres;
@@ -87,9 +87,9 @@ BENCHMARK(BM_BuildSpheres)
 
 // Args: sphere count. One thread, rays from the origin through the cloud of spheres.
 void BM_ClosestHit(benchmark::State& state) {
-  const std::vector<shapes::Sphere> spheres = RandomSpheres(static_cast<int>(state.range(0)), 5);
+  const LargeVector<shapes::Sphere> spheres = RandomSpheres(static_cast<int>(state.range(0)), 5);
   shapes::ShapeSet shape_set;
-  shape_set.spheres = spheres;
+  shape_set.spheres.assign(spheres.begin(), spheres.end());
   const accel::Accelerator accelerator(shape_set, {});
   const std::vector<Ray> rays = RandomRays(1 << 16, 0.45, 6);
   std::size_t i = 0;
@@ -102,9 +102,9 @@ void BM_ClosestHit(benchmark::State& state) {
 BENCHMARK(BM_ClosestHit)->Arg(1000)->Arg(100000)->Arg(1000000);
 
 void BM_AnyHit(benchmark::State& state) {
-  const std::vector<shapes::Sphere> spheres = RandomSpheres(static_cast<int>(state.range(0)), 5);
+  const LargeVector<shapes::Sphere> spheres = RandomSpheres(static_cast<int>(state.range(0)), 5);
   shapes::ShapeSet shape_set;
-  shape_set.spheres = spheres;
+  shape_set.spheres.assign(spheres.begin(), spheres.end());
   const accel::Accelerator accelerator(shape_set, {});
   const std::vector<Ray> rays = RandomRays(1 << 16, 0.45, 6);
   std::size_t i = 0;

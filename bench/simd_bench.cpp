@@ -65,9 +65,9 @@ std::vector<Ray> PrimaryRays(int width, int height) {
   return rays;
 }
 
-std::vector<shapes::Sphere> SphereGrid(int count) {
+LargeVector<shapes::Sphere> SphereGrid(int count) {
   const int side = static_cast<int>(std::ceil(std::cbrt(static_cast<double>(count)) - 1e-9));
-  std::vector<shapes::Sphere> spheres;
+  LargeVector<shapes::Sphere> spheres;
   const double z0 = 1.2 * side;
   for (int k = 0; k < side && static_cast<int>(spheres.size()) < count; ++k)
     for (int j = 0; j < side && static_cast<int>(spheres.size()) < count; ++j)
@@ -97,11 +97,11 @@ void BM_Primary(benchmark::State& state) {
 }
 BENCHMARK(BM_Primary)->ArgsProduct({{1000, 100000, 1000000}, {0, 1}});
 
-std::vector<shapes::Sphere> RandomSpheres(int count, unsigned seed) {
+LargeVector<shapes::Sphere> RandomSpheres(int count, unsigned seed) {
   std::mt19937 rng(seed);
   const double extent = std::cbrt(static_cast<double>(count));
   std::uniform_real_distribution<double> u(-extent, extent);
-  std::vector<shapes::Sphere> spheres;
+  LargeVector<shapes::Sphere> spheres;
   for (int i = 0; i < count; ++i) spheres.push_back({{u(rng), u(rng), 2 * extent + u(rng)}, 0.25});
   return spheres;
 }

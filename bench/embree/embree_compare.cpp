@@ -184,7 +184,7 @@ void CompareSpheres(const std::vector<Ray>& rays, int passes, int spp) {
     for (int threads : {1, 2}) {
       Stopwatch lancer_build;
       lancer::shapes::ShapeSet shape_set;
-      shape_set.spheres = spheres;
+      shape_set.spheres.assign(spheres.begin(), spheres.end());
       const Accelerator accelerator(shape_set, {.max_leaf_size = 4, .threads = threads});
       const double lancer_build_seconds = lancer_build.Seconds();
 
@@ -246,7 +246,7 @@ void CompareSpheres(const std::vector<Ray>& rays, int passes, int spp) {
       std::size_t mismatches = 0;
       for (std::size_t r = 0; r < rays.size(); ++r) mismatches += lancer_hits[r] != embree_hits[r];
       lancer::scene::Scene whole;
-      whole.spheres = spheres;
+      whole.spheres.assign(spheres.begin(), spheres.end());
       const double whole_mrays = WholePathMrays(std::move(whole), threads, passes, spp);
       std::printf("%9d %7d %11.3fs %11.3fs %12.2f %12.2f %7.2f %9zu %12.2f %13.2f\n", count,
                   threads, lancer_build_seconds, embree_build_seconds, lancer_mrays, embree_mrays,

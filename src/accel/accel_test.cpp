@@ -147,7 +147,7 @@ TEST(Accelerator, IdenticalSpheresStillBuildAndHit) {
   std::vector<shapes::Sphere> spheres(1000, shapes::Sphere{{0, 0, 5}, 1});
   spheres[500].center = {0, 0, 4.5};
   shapes::ShapeSet shape_set;
-  shape_set.spheres = spheres;
+  shape_set.spheres.assign(spheres.begin(), spheres.end());
   const Accelerator accelerator(shape_set, {});
   Hit hit;
   ASSERT_TRUE(accelerator.Intersect({{0, 0, 0}, {0, 0, 1}}, 0, kNoHit, &hit));
@@ -158,7 +158,7 @@ TEST(Accelerator, IdenticalSpheresStillBuildAndHit) {
 TEST(Accelerator, ReturnsOutwardNormal) {
   const std::vector<shapes::Sphere> spheres = {{{0, 0, 5}, 1}};
   shapes::ShapeSet shape_set;
-  shape_set.spheres = spheres;
+  shape_set.spheres.assign(spheres.begin(), spheres.end());
   const Accelerator accelerator(shape_set, {});
   Hit hit;
   ASSERT_TRUE(accelerator.Intersect({{0, 0, 0}, {0, 0, 1}}, 0, kNoHit, &hit));
@@ -225,7 +225,7 @@ void ExpectWellFormedWideBvh(const std::vector<shapes::Sphere>& spheres, int lea
   constexpr std::uint32_t kWidth = sizeof(Node::child) / sizeof(Node::child[0]);
   constexpr bool kEight = kWidth == 8;
   shapes::ShapeSet shape_set;
-  shape_set.spheres = spheres;
+  shape_set.spheres.assign(spheres.begin(), spheres.end());
   const Accelerator accelerator(shape_set, {.max_leaf_size = leaf_size,
                                             .threads = threads,
                                             .simd = kEight ? SimdPath::kAvx2 : SimdPath::kSse2});

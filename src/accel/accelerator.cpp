@@ -105,7 +105,7 @@ Accelerator::Accelerator(const shapes::ShapeSet& shapes, const shapes::CsgParts&
 }
 
 void Accelerator::BuildSpheres(const BuildOptions& options) {
-  const std::vector<shapes::Sphere>& spheres = shapes_->spheres;
+  const LargeVector<shapes::Sphere>& spheres = shapes_->spheres;
   if (spheres.empty()) return;
   Bvh bvh;
   {

@@ -1,7 +1,6 @@
 #pragma once
 
 #include <cstddef>
-#include <iterator>
 #include <new>
 #include <vector>
 
@@ -17,29 +16,6 @@ namespace lancer {
 inline constexpr std::size_t kHugePagesFrom = std::size_t{1} << 20;
 void* AllocateLarge(std::size_t bytes);
 void FreeLarge(void* pointer);
-// Asks for transparent huge pages over the whole 2 MiB pages inside [data, data + bytes) (an
-// array reserved before it is filled, such as a std::vector's): nothing for a smaller range.
-void AdviseHugePages(void* data, std::size_t bytes);
-
-// Makes room for one more item at the end of `items`. From kHugePagesFrom it grows twice as
-// large into a block given huge pages before the items are copied in: a vector filled one
-// item at a time to millions then faults 2 MiB at a time rather than 4 KiB (10^6 spheres:
-// 20,000 page faults otherwise, most of the system time of a 'for' loop putting them).
-template <class T>
-void ReserveOneMore(std::vector<T>& items) {
-  if (items.size() < items.capacity()) return;
-  const std::size_t capacity = items.capacity() < 16 ? 16 : items.capacity() * 2;
-  if (capacity * sizeof(T) < kHugePagesFrom) {
-    items.reserve(capacity);
-    return;
-  }
-  std::vector<T> grown;
-  grown.reserve(capacity);
-  AdviseHugePages(grown.data(), capacity * sizeof(T));
-  grown.insert(grown.end(), std::make_move_iterator(items.begin()),
-               std::make_move_iterator(items.end()));
-  items.swap(grown);
-}
 
 template <class T>
 struct HugePageAllocator {

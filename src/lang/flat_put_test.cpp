@@ -395,5 +395,62 @@ TEST(FlatPut, TheThreadReadsTwoChunksOfThree) {
   }
 }
 
+// Resident pages of the process (/proc/self/statm).
+long ResidentPages() {
+  std::ifstream statm("/proc/self/statm");
+  long size = 0, resident = 0;
+  statm >> size >> resident;
+  return resident;
+}
+
+// A read file's pages before an offset leave the process's memory, and the text reads the
+// same afterwards.
+TEST(FlatPut, ReadTextLeavesMemoryBehindTheReader) {
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() / ("release_" + std::to_string(::getpid()) + ".scn");
+  std::string text;
+  for (int i = 0; text.size() < (std::size_t{8} << 20); ++i)
+    text += "put sphere center " + std::to_string(i) + ",0,5 radius 1 end\n";
+  std::ofstream(path) << text;
+  std::optional<SourceFile> source;
+  std::string error;
+  ASSERT_TRUE(SourceFile::Read(path.string(), Limits{}.max_file_bytes, source, error)) << error;
+  ASSERT_EQ(source->text(), text);  // mapped, and every page touched
+  const long before = ResidentPages();
+  source->ReleaseBefore(static_cast<std::uint32_t>(text.size() / 2));
+  const long released = before - ResidentPages();
+  const long half = static_cast<long>(text.size() / 2 / ::sysconf(_SC_PAGESIZE));
+  EXPECT_GT(released, half * 9 / 10);
+  EXPECT_LE(released, half + 1);
+  EXPECT_EQ(source->text(), text);
+  std::filesystem::remove(path);
+}
+
+// A 12 MB file whose first line is wrong: the text of that line is read again for the
+// diagnostic, after the loader gave its pages back. Outcome as the general path's.
+TEST(FlatPut, DiagnosticsQuoteTextTheLoaderGaveBack) {
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() / ("quote_" + std::to_string(::getpid()) + ".scn");
+  std::string text = std::string(kPrelude) + "put sphere center 1,2,5 radius 0 end\n";
+  for (int i = 0; text.size() < (std::size_t{12} << 20); ++i)
+    text += "put sphere center " + std::to_string(i % 1000) + ",0,5 radius 1 end\n";
+  text += "put sphere center 1,2,5 radius -1 end\n";
+  std::ofstream(path) << text;
+  std::string outcomes[2];
+  for (int fast = 0; fast < 2; ++fast) {
+    std::optional<SourceFile> source;
+    std::string error;
+    ASSERT_TRUE(SourceFile::Read(path.string(), Limits{}.max_file_bytes, source, error)) << error;
+    LoadOptions options;
+    options.find_standard_library = false;
+    options.flat_fast_path = fast == 1;
+    const LoadResult result = LoadScene(*source, Limits{}, options);
+    outcomes[fast] = RenderText(result.files, result.diagnostics, /*color=*/false);
+  }
+  EXPECT_NE(outcomes[1].find("radius 0"), std::string::npos) << outcomes[1];
+  EXPECT_EQ(outcomes[1], outcomes[0]);
+  std::filesystem::remove(path);
+}
+
 }  // namespace
 }  // namespace lancer::lang

@@ -359,7 +359,6 @@ void Interpreter::Put(const Object& object, Span span) {
     // The common case, without PlaceObject's dispatch (as it places a sphere).
     scene::Sphere placed = *sphere;
     placed.material = Intern(object.material);
-    ReserveOneMore(scene_.spheres);
     scene_.spheres.push_back(placed);
     return;
   }

@@ -53,10 +53,9 @@ class Loader {
         checker_(interner_, sink_),
         interpreter_(interner_, limits, scene_) {
     // A flat file cannot put more than one sphere per ~64 bytes; reserving that much address
-    // space spares the copies of a growing vector, and costs no memory until it is used.
+    // space spares the copies of a growing vector, and costs no memory until it is used. In
+    // huge pages (a LargeVector): 10^6 spheres are 40 MB, 10,000 page faults in 4 KiB pages.
     scene_.spheres.reserve(std::min<std::size_t>(source.text().size() / 64, limits.max_objects));
-    // Filled in huge pages: 10^6 spheres are 40 MB, 10,000 page faults in 4 KiB pages.
-    AdviseHugePages(scene_.spheres.data(), scene_.spheres.capacity() * sizeof(scene::Sphere));
     interpreter_.set_scene_file(source.name());
     checker_.SetFunctionEvaluator([this](const CallExpr& call, Value& result) {
       return interpreter_.EvaluateConstantCall(call, result);
@@ -171,6 +170,8 @@ void Loader::LoadFile(const SourceFile& source, std::uint32_t base) {
   }
   TopLevel item;
   FlatPut flat;
+  constexpr std::uint32_t kReleaseStep = 4 << 20;
+  std::uint32_t released_to = 0;
   for (;;) {
     const std::size_t errors_before = sink_.error_count();
     // Only where HandleItem would run the statement at once (nothing waits).
@@ -178,6 +179,11 @@ void Loader::LoadFile(const SourceFile& source, std::uint32_t base) {
         parser.NextFlatPut(flat)) {
       // As HandleItem: a statement whose last tokens' lexing reported an error does not run.
       if (sink_.error_count() == errors_before) RunFlatPut(flat);
+      // The text read so far leaves memory a few MiB at a time (10^6 lines: 84 MiB).
+      if (flat.end >= released_to + kReleaseStep) {
+        released_to = flat.end - kReleaseStep / 2;
+        source.ReleaseBefore(released_to);
+      }
       continue;
     }
     if (!parser.Next(item)) break;

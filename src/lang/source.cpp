@@ -29,6 +29,7 @@ SourceFile::SourceFile(SourceFile&& other) noexcept
       text_(mapping_ ? other.text_ : std::string_view(owned_)),
       size_(other.size_),
       size_known_(other.size_known_),
+      released_(other.released_),
       line_starts_(std::move(other.line_starts_)) {
   other.mapping_ = nullptr;
   other.text_ = {};
@@ -89,6 +90,16 @@ bool SourceFile::ReadDescriptor(int fd, const std::string& name, std::size_t max
     }
   }
   return ReadStream(fd, name, max_bytes, out, error);
+}
+
+void SourceFile::ReleaseBefore(std::uint32_t offset) const {
+  if (mapping_ == nullptr) return;
+  const std::size_t page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
+  const std::size_t end = std::min<std::size_t>(offset, text_.size()) / page * page;
+  if (end <= released_) return;
+  // A private mapping of a file that is never written: its pages come back unchanged.
+  ::madvise(static_cast<char*>(mapping_) + released_, end - released_, MADV_DONTNEED);
+  released_ = end;
 }
 
 bool SourceFile::ReadStream(int fd, const std::string& name, std::size_t max_bytes,

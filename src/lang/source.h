@@ -61,6 +61,10 @@ class SourceFile {
   LineColumn Locate(std::uint32_t offset) const;
   // The text of a 1-based line, without its line break.
   std::string_view Line(int line) const;
+  // Gives back to the kernel the mapped pages before `offset` (a read file's): the text stays
+  // readable, its pages read again from the page cache if ever needed (a diagnostic's line),
+  // so that a long file read front to back does not stay in the process's memory as a whole.
+  void ReleaseBefore(std::uint32_t offset) const;
 
  private:
   void IndexLines() const;
@@ -76,6 +80,7 @@ class SourceFile {
   std::string_view text_;
   std::uint64_t size_ = 0;
   bool size_known_ = true;
+  mutable std::size_t released_ = 0;  // ReleaseBefore's pages, from the start
   mutable std::vector<std::uint32_t> line_starts_;
   // The last position located: diagnostics come in order, so columns are counted onward
   // from it rather than from the start of the line (a long line with many errors).

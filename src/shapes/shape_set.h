@@ -6,6 +6,7 @@
 #include <memory>
 #include <vector>
 
+#include "base/huge_pages.h"
 #include "geometry/bounds.h"
 #include "geometry/similarity.h"
 #include "shapes/box.h"
@@ -62,7 +63,8 @@ struct Instance {
 
 // Shapes by kind, each with its material id: what the scene stores and the accelerator indexes.
 struct ShapeSet {
-  std::vector<Sphere> spheres;
+  // Huge pages from 1 MiB (base/huge_pages.h): a scene of 10^5 spheres is put one by one.
+  LargeVector<Sphere> spheres;
   std::vector<Plane> planes;
   std::vector<Box> boxes;
   std::vector<Cylinder> cylinders;
