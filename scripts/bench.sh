@@ -10,7 +10,8 @@
 #    hand translation bench/e2e/annex-a.pov);
 # 4. renders each with both, WIDTHxHEIGHT, THREADS threads, 1 sample per pixel (POV-Ray: -A,
 #    File_Gamma=1.0), the same reflection depth (POV-Ray: max_trace_level DEPTH + 1), RUNS
-#    times each, alternating; wall clock and peak RSS of each whole command by /usr/bin/time;
+#    times each, alternating; wall clock (to the microsecond) and peak RSS of each whole
+#    command (bench/e2e/run_timed);
 #    the median of the runs is reported;
 # 5. compares the images pixel by pixel (bench/e2e/image_compare, tolerance ±4 levels);
 # 6. prints the table, then 1 vs THREADS threads, render time at 10^6 over 10^3, the mesh
@@ -52,13 +53,13 @@ if ! command -v povray >/dev/null 2>&1; then
     exit 1
   fi
 fi
-for tool in /usr/bin/time jq; do
-  command -v "$tool" >/dev/null 2>&1 || { echo "error: '$tool' is needed (Debian: time, jq)" >&2; exit 1; }
+for tool in jq bc; do
+  command -v "$tool" >/dev/null 2>&1 || { echo "error: '$tool' is needed (Debian: jq, bc)" >&2; exit 1; }
 done
 
 # --- 2. Release build ------------------------------------------------------------------------
 cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build "$BUILD" --target lancer grid_scene image_compare frontend_bench icosphere_obj simd_bench image_bench >/dev/null
+cmake --build "$BUILD" --target lancer grid_scene image_compare run_timed frontend_bench icosphere_obj simd_bench image_bench >/dev/null
 # embree_compare exists only when Embree 3 was found.
 cmake --build "$BUILD" --target embree_compare >/dev/null 2>&1 || true
 LANCER=$BUILD/lancer
@@ -77,26 +78,38 @@ for n in 1000 100000 1000000; do
   "$BENCH/grid_scene" "$n" "$WORK/grid-$n"
 done
 SCENES=(annex-a grid-1000 grid-100000 grid-1000000)
+# The scene files (~100 MB) written back to disk now, not while the renders run: Lancer syncs
+# its image before it returns, and that sync would wait for them.
+sync
 
 median() { sort -g | awk '{v[NR] = $1} END {print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2}'; }
 
+# The wall clock of a command to the microsecond and its peak RSS in KiB (bench/e2e/run_timed:
+# fork, exec, wait4; /usr/bin/time rounds the wall to 10 ms, a twentieth of a 0.2 s render):
+# sets $timed to "wall rss_kb".
+timed() {
+  "$BENCH/run_timed" "$WORK/time.txt" "$@"
+  timed=$(cat "$WORK/time.txt")
+}
+
 # lancer_run SCENE THREADS TAG: one timed render; appends "wall rss_kb json" to $WORK/TAG.runs.
 lancer_run() {
-  local scene=$1 threads=$2 tag=$3 json
-  json=$(/usr/bin/time -f '%e %M' -o "$WORK/time.txt" \
-    "$LANCER" render "$WORK/$scene.scn" -o "$WORK/$scene.lancer.png" --width "$WIDTH" \
-    --height "$HEIGHT" --spp 1 --threads "$threads" --depth "$DEPTH" --stats=json --quiet | tail -n 1)
-  echo "$(cat "$WORK/time.txt") $json" >>"$WORK/$tag.runs"
-  log "lancer $scene threads=$threads: $(cat "$WORK/time.txt") $json"
+  local scene=$1 threads=$2 tag=$3
+  timed "$LANCER" render "$WORK/$scene.scn" -o "$WORK/$scene.lancer.png" --width "$WIDTH" \
+    --height "$HEIGHT" --spp 1 --threads "$threads" --depth "$DEPTH" --stats=json --quiet \
+    >"$WORK/stats.json"
+  local json
+  json=$(tail -n 1 "$WORK/stats.json")
+  echo "$timed $json" >>"$WORK/$tag.runs"
+  log "lancer $scene threads=$threads: $timed $json"
 }
 
 pov_run() {
   local scene=$1
-  /usr/bin/time -f '%e %M' -o "$WORK/time.txt" \
-    povray "+I$WORK/$scene.pov" "+O$WORK/$scene.pov.png" +FN "+W$WIDTH" "+H$HEIGHT" -A \
+  timed povray "+I$WORK/$scene.pov" "+O$WORK/$scene.pov.png" +FN "+W$WIDTH" "+H$HEIGHT" -A \
     "+WT$THREADS" -D File_Gamma=1.0 "Declare=Depth=$DEPTH" >"$WORK/$scene.povray.log" 2>&1
-  echo "$(cat "$WORK/time.txt")" >>"$WORK/$scene.pov.runs"
-  log "povray $scene: $(cat "$WORK/time.txt")"
+  echo "$timed" >>"$WORK/$scene.pov.runs"
+  log "povray $scene: $timed"
 }
 
 # field FILE COLUMN|JSONKEY: the median of a column (1 wall, 2 rss KB) or of a --stats key.
@@ -139,7 +152,7 @@ for scene in "${SCENES[@]}"; do
     "$(field "$WORK/$scene.lancer.runs" build_seconds)" "$(field "$WORK/$scene.lancer.runs" render_seconds)" \
     "$(field "$WORK/$scene.lancer.runs" write_seconds)")
   read -r _ _ _ identical _ _ within _ worst _ one <"$WORK/$scene.compare"
-  say "$(printf '| %s | %.2f s | %.2f s | %.1fx | %.0f MiB | %.0f MiB | %s | %s | %s | %s | %s |' \
+  say "$(printf '| %s | %.3f s | %.3f s | %.1fx | %.0f MiB | %.0f MiB | %s | %s | %s | %s | %s |' \
     "$scene" "$pw" "$lw" "$(echo "$pw / $lw" | bc -l)" "$(echo "$pm / 1024" | bc -l)" \
     "$(echo "$lm / 1024" | bc -l)" "$phases" "$within" "$identical" "$one" "$worst")"
 done
