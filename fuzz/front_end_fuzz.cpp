@@ -36,29 +36,26 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const lancer::lang::LoadResult result = lancer::lang::LoadScene(source, limits);
   // Printing is part of the contract too: every span must be printable.
   const std::string text = lancer::lang::RenderText(source, result.diagnostics, /*color=*/true);
-  // The fast path for literal 'put' blocks (lang/flat_put.h) changes nothing: without it,
-  // the same diagnostics and the same scene.
+  // Another way of loading gives the same diagnostics and the same scene, or it traps.
+  const auto expect_same = [&](const lancer::lang::LoadOptions& options) {
+    const lancer::lang::LoadResult other = lancer::lang::LoadScene(source, limits, options);
+    if (lancer::lang::RenderText(source, other.diagnostics, /*color=*/true) != text ||
+        other.scene.has_value() != result.scene.has_value() ||
+        (result.scene &&
+         lancer::scene::DumpScene(*other.scene) != lancer::scene::DumpScene(*result.scene))) {
+      __builtin_trap();
+    }
+  };
+  // Without the fast path for literal 'put' blocks (lang/flat_put.h).
   lancer::lang::LoadOptions general;
   general.flat_fast_path = false;
-  const lancer::lang::LoadResult slow = lancer::lang::LoadScene(source, limits, general);
-  if (lancer::lang::RenderText(source, slow.diagnostics, /*color=*/true) != text ||
-      slow.scene.has_value() != result.scene.has_value() ||
-      (result.scene &&
-       lancer::scene::DumpScene(*slow.scene) != lancer::scene::DumpScene(*result.scene))) {
-    __builtin_trap();
-  }
-  // Nor does reading the blocks ahead on a second thread, in chunks of a few lines.
+  expect_same(general);
+  // Reading the blocks ahead on a second thread, in chunks of a few lines.
   lancer::lang::LoadOptions ahead;
   ahead.threads = 2;
   ahead.scan_ahead_from = 0;
   ahead.scan_ahead_chunk = static_cast<std::uint32_t>(size % 97 + 1);
-  const lancer::lang::LoadResult read_ahead = lancer::lang::LoadScene(source, limits, ahead);
-  if (lancer::lang::RenderText(source, read_ahead.diagnostics, /*color=*/true) != text ||
-      read_ahead.scene.has_value() != result.scene.has_value() ||
-      (result.scene &&
-       lancer::scene::DumpScene(*read_ahead.scene) != lancer::scene::DumpScene(*result.scene))) {
-    __builtin_trap();
-  }
+  expect_same(ahead);
   std::string json;
   bool first = true;
   lancer::lang::AppendJson(source, result.diagnostics, json, first);

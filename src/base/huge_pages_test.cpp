@@ -59,6 +59,12 @@ TEST(HugePages, AFrameIsFirstTouchedInAFewFaults) {
     std::cout << "transparent huge pages are off on this kernel: fault count not checked\n";
     return;
   }
+#if defined(__SANITIZE_ADDRESS__)
+  // AddressSanitizer's allocator places the block, and its shadow (a byte per 8) is touched
+  // in 4 KiB pages along with it: the count is the sanitizer's, not the allocator's.
+  std::cout << "built with AddressSanitizer: fault count not checked\n";
+  return;
+#endif
   const long before = MinorFaults();
   frame.resize(800 * 600 * 3, 1);
   const long faults = MinorFaults() - before;
