@@ -14,9 +14,6 @@ constexpr std::uint32_t kSearchBytes = 16 << 10;
 constexpr int kAhead = 3;
 constexpr int kPending = -2;  // Stretch::chunk of a chunk whose end is not known yet
 
-// Waits until `value` is no longer `old`: spinning first, for up to ~2 ms (yielding the core
-// after the first few microseconds), since a wake-up from sleep takes ~0.5 ms on a virtual
-// machine while the other side is most often a few blocks from done; then asleep.
 // Whether `value` stopped being `old` within ~20 us (a chunk takes ~100 us to read).
 template <class T>
 bool SpinWhile(const std::atomic<T>& value, T old) {
@@ -27,6 +24,9 @@ bool SpinWhile(const std::atomic<T>& value, T old) {
   return value.load(std::memory_order_acquire) != old;
 }
 
+// Waits until `value` is no longer `old`: spinning first, for up to ~2 ms, since a wake-up
+// from sleep takes ~0.5 ms on a virtual machine while the other side is most often a few
+// blocks from done; then asleep.
 template <class T>
 void WaitWhile(const std::atomic<T>& value, T old) {
   using Clock = std::chrono::steady_clock;

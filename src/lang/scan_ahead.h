@@ -103,7 +103,6 @@ class ScanAhead {
   std::uint64_t taken_from_thread_ = 0;
   alignas(64) std::atomic<std::uint64_t> queued_{0};  // chunks given, as the thread sees it
   std::atomic<bool> stop_{false};
-  std::atomic<bool> busy_{false};  // the thread is reading a chunk
   std::atomic<bool> quit_{false};
   std::thread thread_;
 };
