@@ -141,24 +141,42 @@ Split ChooseSplit(PrimRef* refs, std::size_t count, const RangeInfo& info, int d
         hi = _mm_max_ps(hi, h);
       }
     };
-    BinBox bins[3][kBins];
-    std::uint32_t counts[3][kBins];
-    for (int k = 0; k < 3; ++k)
-      for (int b = 0; b < bin_count; ++b) {
-        bins[k][b] = {Box4().lo, Box4().hi};
-        counts[k][b] = 0;
-      }
-    for (std::size_t i = 0; i < count; ++i) {
+    // Two sets of bins, for even and odd primitives: neighbours in the array are often
+    // neighbours in space, and with one set each update of a bin would wait on the store of
+    // the last one (store forwarding); the sets are merged before the sweep.
+    BinBox bins[2][3][kBins];
+    std::uint32_t counts[2][3][kBins];
+    const int sets = count >= 64 ? 2 : 1;
+    for (int s = 0; s < sets; ++s)
+      for (int k = 0; k < 3; ++k)
+        for (int b = 0; b < bin_count; ++b) {
+          bins[s][k][b] = {Box4().lo, Box4().hi};
+          counts[s][k][b] = 0;
+        }
+    const auto add = [&](int s, const PrimRef& ref) {
       alignas(16) std::int32_t b[4];
-      _mm_store_si128(reinterpret_cast<__m128i*>(b), binner.Bins(refs[i].Centroid()));
-      const __m128 lo = refs[i].lo, hi = refs[i].hi;
-      bins[0][b[0]].Grow(lo, hi);
-      bins[1][b[1]].Grow(lo, hi);
-      bins[2][b[2]].Grow(lo, hi);
-      ++counts[0][b[0]];
-      ++counts[1][b[1]];
-      ++counts[2][b[2]];
+      _mm_store_si128(reinterpret_cast<__m128i*>(b), binner.Bins(ref.Centroid()));
+      const __m128 lo = ref.lo, hi = ref.hi;
+      bins[s][0][b[0]].Grow(lo, hi);
+      bins[s][1][b[1]].Grow(lo, hi);
+      bins[s][2][b[2]].Grow(lo, hi);
+      ++counts[s][0][b[0]];
+      ++counts[s][1][b[1]];
+      ++counts[s][2][b[2]];
+    };
+    std::size_t i = 0;
+    if (sets == 2) {
+      for (; i + 1 < count; i += 2) {
+        add(0, refs[i]);
+        add(1, refs[i + 1]);
+      }
+      for (int k = 0; k < 3; ++k)
+        for (int b = 0; b < bin_count; ++b) {
+          bins[0][k][b].Grow(bins[1][k][b].lo, bins[1][k][b].hi);
+          counts[0][k][b] += counts[1][k][b];
+        }
     }
+    for (; i < count; ++i) add(0, refs[i]);
     float best_cost = std::numeric_limits<float>::infinity();
     int best_axis = -1, best_bin = 0;
     for (int k = 0; k < 3; ++k) {
@@ -168,15 +186,15 @@ Split ChooseSplit(PrimRef* refs, std::size_t count, const RangeInfo& info, int d
       Box4 right_bounds;
       std::uint32_t right_count = 0;
       for (int b = bin_count - 1; b > 0; --b) {
-        right_bounds.Grow(bins[k][b].lo, bins[k][b].hi);
-        right_count += counts[k][b];
+        right_bounds.Grow(bins[0][k][b].lo, bins[0][k][b].hi);
+        right_count += counts[0][k][b];
         right_cost[b] = right_bounds.HalfArea() * tests(right_count);
       }
       Box4 left_bounds;
       std::uint32_t left_count = 0;
       for (int b = 0; b < bin_count - 1; ++b) {
-        left_bounds.Grow(bins[k][b].lo, bins[k][b].hi);
-        left_count += counts[k][b];
+        left_bounds.Grow(bins[0][k][b].lo, bins[0][k][b].hi);
+        left_count += counts[0][k][b];
         if (left_count == 0 || left_count == count) continue;
         const float cost = left_bounds.HalfArea() * tests(left_count) + right_cost[b + 1];
         if (cost < best_cost) {
@@ -192,29 +210,39 @@ Split ChooseSplit(PrimRef* refs, std::size_t count, const RangeInfo& info, int d
       const float split_cost = kTraversalCost + (area > 0 ? best_cost / area : leaf_cost);
       if (count <= static_cast<std::size_t>(max_leaf_size) && split_cost >= leaf_cost) return split;
       const int k = best_axis;
-      auto goes_left = [&](const PrimRef& ref) {
-        alignas(16) std::int32_t b[4];
-        _mm_store_si128(reinterpret_cast<__m128i*>(b), binner.Bins(ref.Centroid()));
-        return b[k] <= best_bin;
+      // A primitive goes left when its bin along k is at most best_bin: one compare of the
+      // bins (lane k of the mask), and the children's centroid bounds in registers.
+      const __m128i best = _mm_set1_epi32(best_bin);
+      const int lane = 1 << k;
+      auto goes_left = [&](__m128 centroid) {
+        return (_mm_movemask_ps(_mm_castsi128_ps(_mm_cmpgt_epi32(binner.Bins(centroid), best))) &
+                lane) == 0;
       };
       // Hoare partition that also gathers the children's centroid bounds.
+      Box4 left_centroids, right_centroids;
       std::size_t left = 0, right = count;
       for (;;) {
-        while (left < right && goes_left(refs[left])) {
-          split.left.centroids.Grow(refs[left].Centroid());
+        while (left < right) {
+          const __m128 c = refs[left].Centroid();
+          if (!goes_left(c)) break;
+          left_centroids.Grow(c);
           ++left;
         }
-        while (left < right && !goes_left(refs[right - 1])) {
+        while (left < right) {
+          const __m128 c = refs[right - 1].Centroid();
+          if (goes_left(c)) break;
+          right_centroids.Grow(c);
           --right;
-          split.right.centroids.Grow(refs[right].Centroid());
         }
         if (left >= right) break;
         std::swap(refs[left], refs[right - 1]);
       }
+      split.left.centroids = left_centroids;
+      split.right.centroids = right_centroids;
       split.middle = left;
       split.axis = k;
       for (int b = 0; b < bin_count; ++b)
-        (b <= best_bin ? split.left : split.right).bounds.Grow(bins[k][b].lo, bins[k][b].hi);
+        (b <= best_bin ? split.left : split.right).bounds.Grow(bins[0][k][b].lo, bins[0][k][b].hi);
       return split;
     }
   }
