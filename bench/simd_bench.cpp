@@ -5,6 +5,8 @@
 //   build/release/bench/simd_bench --benchmark_filter=Packets   (single rays against packets)
 //   build/release/bench/simd_bench --benchmark_filter=ShadowPackets   (the same for shadow rays)
 //   build/release/bench/simd_bench --benchmark_filter=MirrorRays   (mirror rays, with Leaving)
+//   build/release/bench/simd_bench --benchmark_filter=ShadowRays   (the tree walk, or the grid of
+//                                                                   a prepared direction)
 //
 // Args: shape count, path (0 = sse2, 1 = avx2). Primary: the 800x600 pixel-centre rays of an
 // 0.8 rad camera into a grid of spheres filling the view (embree_compare's scene), one thread;
@@ -28,6 +30,7 @@
 #include <vector>
 
 #include "accel/accelerator.h"
+#include "accel/parallel_shadows.h"
 #include "mesh/icosphere.h"
 #include "render/camera.h"
 #include "render/tracer.h"
@@ -306,6 +309,65 @@ void BM_MirrorRays(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_MirrorRays)->ArgsProduct({{1000, 100000}, {0, 1}});
+
+// The shadow rays toward a light at infinity from the surfaces that the primary rays and
+// their mirror rays hit (the tracer's rays: moved off the surface, each with its Leaving).
+constexpr Vec3 kToLight{0.45, 0.8, -0.4};
+std::vector<MirrorRay> SecondaryShadowRays(const accel::Accelerator& accelerator) {
+  std::vector<MirrorRay> rays;
+  const auto add = [&](const Ray& ray, const accel::Hit& hit) {
+    const Vec3 point = ray.At(hit.t);
+    const bool inner = Dot(hit.normal, ray.direction) > 0;
+    const Vec3 normal = inner ? -hit.normal : hit.normal;
+    if (Dot(normal, kToLight) <= 0) return;
+    rays.push_back({{point + normal * render::SurfaceOffset(ray.origin, point), kToLight},
+                    accel::LeavingSurface(hit, !inner)});
+  };
+  for (const Ray& ray : PrimaryRays(800, 600)) {
+    accel::Hit hit;
+    if (accelerator.Intersect(ray, 0, kNoHit, &hit)) add(ray, hit);
+  }
+  for (const MirrorRay& mirror : MirrorRays(accelerator)) {
+    accel::Hit hit;
+    if (accelerator.Intersect(mirror.ray, 0, kNoHit, &hit, true, mirror.leaving))
+      add(mirror.ray, hit);
+  }
+  return rays;
+}
+
+// Those shadow rays one by one, through the sphere tree's any-hit walk (0) or the grid of
+// the prepared direction (1, ParallelShadows), on the AVX2 path; items = rays. The answers
+// are the same (parallel_shadows_test.cpp).
+void BM_ShadowRays(benchmark::State& state) {
+  if (!HasAvx2(state)) return;
+  shapes::ShapeSet shape_set;
+  shape_set.spheres = SphereGrid(static_cast<int>(state.range(0)));
+  shape_set.planes.push_back({{0, 1, 0}, -0.6 * std::cbrt(static_cast<double>(state.range(0)))});
+  accel::Accelerator accelerator(shape_set, {.threads = 2, .simd = accel::SimdPath::kAvx2});
+  const std::vector<MirrorRay> rays = SecondaryShadowRays(accelerator);
+  if (state.range(1) == 1) accelerator.PrepareDirection(kToLight);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const MirrorRay& r = rays[i];
+    benchmark::DoNotOptimize(accelerator.Occluded(r.ray, 0, kNoHit, r.leaving));
+    if (++i == rays.size()) i = 0;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_ShadowRays)->ArgsProduct({{1000, 100000}, {0, 1}});
+
+// Preparing a direction: the grid of the spheres across it; items = spheres.
+void BM_PrepareDirection(benchmark::State& state) {
+  shapes::ShapeSet shape_set;
+  shape_set.spheres = SphereGrid(static_cast<int>(state.range(0)));
+  const accel::Accelerator accelerator(shape_set, {.threads = 2});
+  for (auto _ : state) {
+    const accel::ParallelShadows grid(accelerator.sphere_blocks(), kToLight);
+    benchmark::DoNotOptimize(grid.entries());
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+BENCHMARK(BM_PrepareDirection)->Arg(1000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
 
 // A geodesic sphere of 20 n^2 triangles, one instance of it filling the view.
 struct IcosphereScene {

@@ -205,6 +205,7 @@ std::size_t Accelerator::MemoryBytes() const {
       triangles_.MemoryBytes() + generic_bvh_.MemoryBytes() +
       (generic_.size() + unbounded_.size()) * sizeof(shapes::ShapeRef);
   for (const TriangleBvh& tree : mesh_trees_) bytes += tree.MemoryBytes();
+  for (const ParallelShadows& grid : parallel_) bytes += grid.MemoryBytes();
   return bytes;
 }
 
@@ -609,11 +610,37 @@ bool Accelerator::OccludedSpheres(const Ray& ray, const TraversalRay& traversal,
 bool Accelerator::Occluded(const Ray& ray, double t_min, double t_max, Leaving leaving) const {
   if (shapes_ == nullptr) return false;
   if (OccludedUnbounded(ray, t_min, t_max, leaving.Plane())) return true;
-  const TraversalRay traversal(ray);
-  if (!blocks_.empty() && OccludedSpheres(ray, traversal, t_min, t_max, leaving.SphereSlot()))
-    return true;
-  return OccludedOthers(ray, traversal, t_min, t_max);
+  const int parallel =
+      blocks_.empty() ? 0 : ParallelOccluded(ray, t_min, t_max, leaving.SphereSlot());
+  if (parallel > 0) return true;
+  if (parallel < 0 || others_) {
+    const TraversalRay traversal(ray);
+    if (parallel < 0 && OccludedSpheres(ray, traversal, t_min, t_max, leaving.SphereSlot()))
+      return true;
+    return OccludedOthers(ray, traversal, t_min, t_max);
+  }
+  return false;
 }
+
+int Accelerator::ParallelOccluded(const Ray& ray, double t_min, double t_max,
+                                  std::uint32_t skip_slot) const {
+  if (!(t_min >= 0)) return -1;
+  for (const ParallelShadows& grid : parallel_)
+    if (grid.direction() == ray.direction) return grid.Occluded(ray, t_min, t_max, skip_slot);
+  return -1;
+}
+
+void Accelerator::PrepareDirection(const Vec3& direction) {
+  if (blocks_.empty() || !std::isfinite(direction.x) || !std::isfinite(direction.y) ||
+      !std::isfinite(direction.z) || Dot(direction, direction) == 0)
+    return;
+  for (const ParallelShadows& grid : parallel_)
+    if (grid.direction() == direction) return;
+  ParallelShadows grid(blocks_, direction);
+  if (!grid.empty()) parallel_.push_back(std::move(grid));
+}
+
+std::size_t Accelerator::prepared_directions() const { return parallel_.size(); }
 
 unsigned Accelerator::ShadowCluster(const Ray* rays, unsigned pending) const {
   const Vec3& seed = rays[__builtin_ctz(pending)].origin;

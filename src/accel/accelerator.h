@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "accel/bvh.h"
+#include "accel/parallel_shadows.h"
+#include "accel/sphere_block.h"
 #include "accel/triangles.h"
 #include "geometry/ray.h"
 #include "geometry/vec3.h"
@@ -53,17 +55,6 @@ inline Leaving LeavingSurface(const Hit& hit, bool outer_side) {
     return {hit.kind, hit.surface};
   return {};
 }
-
-// A sphere rounded to float: what the accelerator stores and intersects.
-struct PackedSphere {
-  float x, y, z, radius;
-};
-
-// The spheres of one BVH leaf (up to 4) in SoA layout, one cache line, tested together with
-// SSE. Unused lanes hold NaN, which no test accepts.
-struct alignas(64) SphereBlock {
-  float x[4], y[4], z[4], radius[4];
-};
 
 // All the shapes of a scene, ready for ray queries. The kinds with a fast path have their own
 // tree: spheres in 4-wide SSE blocks, triangles in 4-wide blocks too (TriangleBvh); every
@@ -114,6 +105,12 @@ class Accelerator {
   // once for each eight of them. leaving: null, or each ray's Leaving.
   unsigned OccludedPacket(std::span<const Ray> rays, double t_min, double t_max,
                           const Leaving* leaving = nullptr) const;
+  // Prepares Occluded for the rays of exactly this direction (the shadow rays toward a light
+  // at infinity): their spheres are then found in a grid across it (ParallelShadows), not by
+  // a walk of the sphere tree; the answers are the same. Not while queries run.
+  void PrepareDirection(const Vec3& direction);
+  // The directions prepared, with a grid (a grid is not kept where it would not pay).
+  std::size_t prepared_directions() const;
 
   // Bytes held by the BVHs and shape arrays (meshes' own arrays excluded).
   std::size_t MemoryBytes() const;
@@ -156,6 +153,9 @@ class Accelerator {
                        std::uint32_t skip_slot = kNoSurface) const;
   bool OccludedOthers(const Ray& ray, const TraversalRay& traversal, double t_min,
                       double t_max) const;
+  // A prepared direction's answer for the spheres (ParallelShadows::Occluded), or -1 where
+  // no grid can say.
+  int ParallelOccluded(const Ray& ray, double t_min, double t_max, std::uint32_t skip_slot) const;
   // OccludedPacket for up to eight rays of one direction, their spheres walked in packets of
   // near origins (ShadowCluster: the pending rays within leaf_extent_ of the first one).
   unsigned OccludedGroup(const Ray* rays, const Leaving* leaving, int n, double t_min,
@@ -209,6 +209,7 @@ class Accelerator {
   Bvh generic_bvh_;
   std::vector<shapes::ShapeRef> generic_;    // leaf order
   std::vector<shapes::ShapeRef> unbounded_;  // planes, unbounded CSG nodes
+  std::vector<ParallelShadows> parallel_;    // PrepareDirection's grids
 };
 
 // The sphere rounded to float, as the accelerator stores it (radius made non-negative).

@@ -414,6 +414,41 @@ TEST(Renderer, ProgressRisesToOneAtMostAHundredTimes) {
   EXPECT_EQ(reports.back(), 1.0);
 }
 
+// The shadow rays toward the lights at infinity go through a grid across each light
+// (accel::ParallelShadows) or through the sphere tree: the same images, to the byte, on a
+// lattice of mirror spheres that shadow each other, over a floor, with two such lights and a
+// point light (whose rays keep the tree).
+TEST(Renderer, ShadowGridsGiveTheImagesOfTheTreeWalk) {
+  scene::Scene scene = BusyScene();
+  scene.spheres.clear();
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j)
+      for (int k = 0; k < 6; ++k)
+        scene.spheres.push_back(
+            {{-2.5 + i, -1 + 0.8 * j, 7.0 + k}, 0.42, static_cast<std::uint32_t>((i + j + k) % 2)});
+  scene::Light point;
+  point.kind = scene::LightKind::kPoint;
+  point.position = {3, 6, 2};
+  point.intensity = {0.3, 0.3, 0.3};
+  scene.lights.push_back(point);
+  const Tracer tracer(scene, 1);
+  EXPECT_EQ(tracer.accelerator().prepared_directions(), 2u);
+  EXPECT_EQ(Tracer(scene, 1, /*shadow_grid=*/false).accelerator().prepared_directions(), 0u);
+  RenderOptions options{
+      .width = 160, .height = 120, .samples_per_pixel = 1, .threads = 2, .depth = 3};
+  const Image grid = Render(scene, options, nullptr, {}, nullptr);
+  options.shadow_grid = false;
+  const Image walked = Render(scene, options, nullptr, {}, nullptr);
+  ASSERT_EQ(grid.rgb.size(), walked.rgb.size());
+  EXPECT_EQ(grid.rgb, walked.rgb);
+  // Not a scene without shadows: removing the lights at infinity changes most pixels.
+  scene.lights.erase(scene.lights.begin(), scene.lights.begin() + 2);
+  const Image unlit = Render(scene, options, nullptr, {}, nullptr);
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < unlit.rgb.size(); ++i) differ += unlit.rgb[i] != grid.rgb[i];
+  EXPECT_GT(differ, grid.rgb.size() / 4);
+}
+
 TEST(Renderer, CancelledRenderReturnsAnEmptyImage) {
   std::atomic<bool> cancel{false};
   const Image image = Render(

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <mutex>
+#include <string_view>
 
 #include "base/parallel.h"
 #include "base/timer.h"
@@ -11,6 +13,15 @@
 
 namespace lancer::render {
 namespace {
+
+// LANCER_SHADOW_GRID=off turns RenderOptions::shadow_grid off (asked once per process).
+bool ShadowGridEnabled() {
+  static const bool enabled = [] {
+    const char* value = std::getenv("LANCER_SHADOW_GRID");
+    return value == nullptr || std::string_view(value) != "off";
+  }();
+  return enabled;
+}
 
 constexpr int kTileSize = 16;
 
@@ -129,7 +140,8 @@ FrameRenderer::FrameRenderer(const scene::Scene& scene, const RenderOptions& opt
   options_.samples_per_pixel = std::max(options.samples_per_pixel, 1);
   options_.depth = std::max(options.depth, 0);
   Stopwatch build_watch;
-  tracer_ = std::make_unique<const Tracer>(scene, options_.threads);
+  tracer_ = std::make_unique<const Tracer>(scene, options_.threads,
+                                           options_.shadow_grid && ShadowGridEnabled());
   build_seconds_ = build_watch.Seconds();
 }
 

@@ -24,6 +24,10 @@ struct RenderOptions {
   // File_Gamma=1.0), or the sRGB transfer function for viewing (12.92 c up to 0.0031308,
   // then 1.055 c^(1/2.4) - 0.055), applied to the pixel's average.
   enum class Encoding : std::uint8_t { kLinear, kSrgb } encoding = Encoding::kLinear;
+  // Whether the shadow rays toward each light at infinity find their spheres in a grid across
+  // the light's direction (accel::ParallelShadows) rather than by walking the sphere tree
+  // (also off with LANCER_SHADOW_GRID=off); the images are the same either way.
+  bool shadow_grid = true;
 };
 
 // The sRGB encoding of a linear value in [0,1].

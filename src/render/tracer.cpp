@@ -15,10 +15,14 @@ accel::Accelerator BuildAccelerator(const scene::Scene& scene, int threads) {
 
 }  // namespace
 
-Tracer::Tracer(const scene::Scene& scene, int build_threads)
+Tracer::Tracer(const scene::Scene& scene, int build_threads, bool shadow_grid)
     : scene_(scene), accelerator_(BuildAccelerator(scene, build_threads)) {
-  for (const scene::Light& light : scene.lights)
+  for (const scene::Light& light : scene.lights) {
     directional_only_ = directional_only_ && light.kind == scene::LightKind::kDirectional;
+    // The shadow rays toward a light at infinity all go its way: one grid across it.
+    if (shadow_grid && light.kind == scene::LightKind::kDirectional)
+      accelerator_.PrepareDirection(-light.direction);
+  }
   surface_needed_ = !scene.lights.empty();
   for (const scene::Material& material : scene.materials) {
     has_transparent_ = has_transparent_ || material.transparency > 0;

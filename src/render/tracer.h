@@ -33,7 +33,9 @@ inline double SurfaceOffset(const Vec3& origin, const Vec3& point) {
 class Tracer {
  public:
   // Builds the accelerator over the scene's shapes.
-  Tracer(const scene::Scene& scene, int build_threads);
+  // shadow_grid: whether to prepare the accelerator for each light at infinity's shadow rays
+  // (Accelerator::PrepareDirection).
+  Tracer(const scene::Scene& scene, int build_threads, bool shadow_grid = true);
 
   // The colour (clamped to [0,1]) seen along the ray, following up to `depth` reflection and
   // refraction bounces. `weight` is the share of the pixel this ray stands for (the product of
