@@ -643,6 +643,44 @@ TEST_F(Cli, ImagesAreTheSameWithAndWithoutPackets) {
   }
 }
 
+// The shadow rays toward the lights at infinity find their spheres in a grid across each
+// light (LANCER_SHADOW_GRID=off: the sphere tree's walk): the same images, to the byte, for
+// the gallery's scenes with such lights, and a lattice of mirror spheres over a floor, lit
+// from two directions (one of them along an axis) and from a point.
+TEST_F(Cli, ImagesAreTheSameWithAndWithoutShadowGrids) {
+  const std::string examples = std::string(LANCER_SOURCE_DIR) + "/examples/";
+  const std::string lattice =
+      "camera angle 0.8 end\n"
+      "put light rotation -0.6, 0, 0.4 intensity 0.6 end\n"
+      "put light rotation 0, 0, 0 intensity 0.3 end\n"
+      "put light position 3, 8, 2 intensity 0.3 end\n"
+      "put plane shift -4 reflect 0.3 end\n"
+      "for i = 0 to 9\n for j = 0 to 9\n  for k = 0 to 9\n"
+      "   put sphere center i - 4.5, j - 4.5, 12 + k radius 0.42 reflect 0.4\n"
+      "    color 200, 100 + 10 * k, 50 end\n"
+      "  end\n end\nend\n";
+  const std::string scenes[] = {examples + "annex-a.scn", examples + "sphereflake.scn",
+                                examples + "mirrors.scn", examples + "orrery.scn",
+                                examples + "chess.scn", Write("lattice.scn", lattice)};
+  for (const std::string& scene : scenes) {
+    SCOPED_TRACE(scene);
+    std::string images[2];
+    int variant = 0;
+    for (const char* environment : {"LANCER_SHADOW_GRID=on", "LANCER_SHADOW_GRID=off"}) {
+      const std::string out = (dir_ / ("image" + std::to_string(variant) + ".png")).string();
+      Options options;
+      options.environment = {environment};
+      const Result run = Lancer({"render", scene, "-o", out, "--width", "200", "--height", "150",
+                                 "--spp", "1", "--quiet"},
+                                options);
+      ASSERT_EQ(run.exit_code, 0) << run.err;
+      images[variant++] = Read(out);
+    }
+    ASSERT_GT(images[0].size(), 1000u);
+    EXPECT_TRUE(images[0] == images[1]) << "the images with and without shadow grids differ";
+  }
+}
+
 TEST_F(Cli, ImagesAreTheSameWhateverTheThreads) {
   const std::string one = (dir_ / "one.ppm").string(), three = (dir_ / "three.ppm").string();
   EXPECT_EQ(
