@@ -661,7 +661,7 @@ TEST_F(Cli, ImagesAreTheSameWithAndWithoutShadowGrids) {
       "  end\n end\nend\n";
   const std::string scenes[] = {examples + "annex-a.scn", examples + "sphereflake.scn",
                                 examples + "mirrors.scn", examples + "orrery.scn",
-                                examples + "chess.scn", Write("lattice.scn", lattice)};
+                                examples + "chess.scn",   Write("lattice.scn", lattice)};
   for (const std::string& scene : scenes) {
     SCOPED_TRACE(scene);
     std::string images[2];
