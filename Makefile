@@ -40,7 +40,7 @@ asan: test-deps
 tsan: test-deps
 	cmake --preset tsan
 	cmake --build build/tsan -j $(JOBS) --target render_test accel_test lang_test
-	ctest --test-dir build/tsan -j $(JOBS) --output-on-failure -R '^(Renderer|Tracer|Camera|Bvh|Accelerator|Sampling|Shading|PngWriter|FlatPut)\.'
+	ctest --test-dir build/tsan -j $(JOBS) --output-on-failure -R '^(Renderer|Tracer|Camera|Bvh|Accelerator|Sampling|Shading|PngWriter|FlatPut|ParallelShadows)\.'
 
 # Each libFuzzer target for FUZZ_SECONDS (CMake preset "fuzz", clang).
 FUZZ_SECONDS ?= 60

@@ -360,9 +360,8 @@ BENCHMARK(BM_ShadowRays)->ArgsProduct({{1000, 100000}, {0, 1}});
 void BM_PrepareDirection(benchmark::State& state) {
   shapes::ShapeSet shape_set;
   shape_set.spheres = SphereGrid(static_cast<int>(state.range(0)));
-  const accel::Accelerator accelerator(shape_set, {.threads = 2});
   for (auto _ : state) {
-    const accel::ParallelShadows grid(accelerator.sphere_blocks(), kToLight);
+    const accel::ParallelShadows grid(shape_set.spheres, kToLight);
     benchmark::DoNotOptimize(grid.entries());
   }
   state.SetItemsProcessed(state.iterations() * state.range(0));

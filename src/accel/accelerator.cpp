@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <optional>
+#include <thread>
 #include <type_traits>
 
 #include "accel/leaf_tests.h"
@@ -14,6 +15,7 @@
 #include "accel/rounding.h"
 #include "accel/shadow_avx2.h"
 #include "accel/wide_avx2.h"
+#include "base/parallel.h"
 
 namespace lancer::accel {
 namespace {
@@ -72,7 +74,25 @@ Accelerator::Accelerator(const shapes::ShapeSet& shapes, const shapes::CsgParts&
   const SimdPath path = std::min(options.simd.value_or(DefaultSimd()), DetectedSimd());
   packets_ = options.packets && PacketsEnabled() && path >= SimdPath::kAvx2;
   packet16_ = packets_ && path == SimdPath::kAvx512;
+  // The grids of the shadow directions read the spheres alone: on a thread of their own
+  // beside the sphere tree's build where that pays (a thread costs ~0.2 ms to start).
+  std::vector<ParallelShadows> grids(options.shadow_directions.size());
+  const auto build_grids = [&] {
+    for (std::size_t i = 0; i < grids.size(); ++i)
+      if (Preparable(options.shadow_directions[i]))
+        grids[i] = ParallelShadows(shapes.spheres, options.shadow_directions[i]);
+  };
+  std::thread grid_thread;
+  const int threads = options.threads > 0 ? options.threads : HardwareThreads();
+  if (!grids.empty() && threads > 1 && shapes.spheres.size() >= kGridThreadFrom)
+    grid_thread = std::thread(build_grids);
   BuildSpheres(options);
+  if (grid_thread.joinable()) {
+    grid_thread.join();
+  } else {
+    build_grids();
+  }
+  for (std::size_t i = 0; i < grids.size(); ++i) Keep(std::move(grids[i]));
   const auto& triangles = shapes.triangles;
   triangles_ = TriangleBvh(
       triangles.size(),
@@ -626,18 +646,29 @@ int Accelerator::ParallelOccluded(const Ray& ray, double t_min, double t_max,
                                   std::uint32_t skip_slot) const {
   if (!(t_min >= 0)) return -1;
   for (const ParallelShadows& grid : parallel_)
-    if (grid.direction() == ray.direction) return grid.Occluded(ray, t_min, t_max, skip_slot);
+    if (grid.direction() == ray.direction)
+      return grid.Occluded(ray, t_min, t_max,
+                           skip_slot == kNoSurface ? kNoSurface : block_ids_[skip_slot]);
   return -1;
 }
 
+bool Accelerator::Preparable(const Vec3& direction) const {
+  return !shapes_->spheres.empty() && std::isfinite(direction.x) && std::isfinite(direction.y) &&
+         std::isfinite(direction.z) && Dot(direction, direction) > 0;
+}
+
+void Accelerator::Keep(ParallelShadows grid) {
+  if (grid.empty()) return;
+  for (const ParallelShadows& kept : parallel_)
+    if (kept.direction() == grid.direction()) return;
+  parallel_.push_back(std::move(grid));
+}
+
 void Accelerator::PrepareDirection(const Vec3& direction) {
-  if (blocks_.empty() || !std::isfinite(direction.x) || !std::isfinite(direction.y) ||
-      !std::isfinite(direction.z) || Dot(direction, direction) == 0)
-    return;
+  if (shapes_ == nullptr || !Preparable(direction)) return;
   for (const ParallelShadows& grid : parallel_)
     if (grid.direction() == direction) return;
-  ParallelShadows grid(blocks_, direction);
-  if (!grid.empty()) parallel_.push_back(std::move(grid));
+  Keep(ParallelShadows(shapes_->spheres, direction));
 }
 
 std::size_t Accelerator::prepared_directions() const { return parallel_.size(); }

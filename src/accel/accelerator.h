@@ -109,8 +109,12 @@ class Accelerator {
   // at infinity): their spheres are then found in a grid across it (ParallelShadows), not by
   // a walk of the sphere tree; the answers are the same. Not while queries run.
   void PrepareDirection(const Vec3& direction);
-  // The directions prepared, with a grid (a grid is not kept where it would not pay).
+  // The directions prepared, with a grid (a grid is not kept where it would not pay); those
+  // of BuildOptions::shadow_directions too.
   std::size_t prepared_directions() const;
+  // From this many spheres (and more than one build thread), BuildOptions::shadow_directions'
+  // grids are built on a thread of their own beside the sphere tree.
+  static constexpr std::size_t kGridThreadFrom = 4096;
 
   // Bytes held by the BVHs and shape arrays (meshes' own arrays excluded).
   std::size_t MemoryBytes() const;
@@ -156,6 +160,10 @@ class Accelerator {
   // A prepared direction's answer for the spheres (ParallelShadows::Occluded), or -1 where
   // no grid can say.
   int ParallelOccluded(const Ray& ray, double t_min, double t_max, std::uint32_t skip_slot) const;
+  // Whether a grid can be made for the direction (spheres, a finite non-zero direction); a
+  // grid kept unless empty or its direction's is already.
+  bool Preparable(const Vec3& direction) const;
+  void Keep(ParallelShadows grid);
   // OccludedPacket for up to eight rays of one direction, their spheres walked in packets of
   // near origins (ShadowCluster: the pending rays within leaf_extent_ of the first one).
   unsigned OccludedGroup(const Ray* rays, const Leaving* leaving, int n, double t_min,

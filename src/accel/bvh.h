@@ -16,6 +16,7 @@
 #include "base/huge_pages.h"
 #include "geometry/aabb.h"
 #include "geometry/ray.h"
+#include "geometry/vec3.h"
 
 namespace lancer::accel {
 
@@ -57,6 +58,9 @@ struct BuildOptions {
   // (TriangleBlock, tested 4 wide: the layout before the 8-wide leaves, kept so that
   // benchmarks and tests can set the two side by side). The SSE2 tree always has 4.
   int avx2_triangle_leaf = 8;
+  // Accelerator: the directions to prepare (Accelerator::PrepareDirection), their grids built
+  // beside the sphere tree where there are many spheres and more than one thread.
+  std::vector<Vec3> shadow_directions = {};
 };
 
 // A bounding volume hierarchy built with the binned surface area heuristic.

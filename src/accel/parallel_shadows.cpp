@@ -8,8 +8,6 @@
 namespace lancer::accel {
 namespace {
 
-constexpr int kLanes = 4;  // SphereBlock's
-
 // The margin, relative to the scene's size (its largest coordinate). The tests below and the
 // exact test round to ~1e-16 of the coordinates they handle; 1e-7 is a billion times that,
 // and a ten-millionth of the scene in width adds next to no candidates.
@@ -25,7 +23,7 @@ constexpr std::size_t kInsertionSort = 32;
 
 }  // namespace
 
-ParallelShadows::ParallelShadows(std::span<const SphereBlock> blocks, const Vec3& direction)
+ParallelShadows::ParallelShadows(std::span<const shapes::Sphere> spheres, const Vec3& direction)
     : direction_(direction), unit_(Normalize(direction)) {
   // A basis across the direction: the axis least along it, made orthogonal.
   const double ax = std::abs(unit_.x), ay = std::abs(unit_.y), az = std::abs(unit_.z);
@@ -34,16 +32,16 @@ ParallelShadows::ParallelShadows(std::span<const SphereBlock> blocks, const Vec3
   u_ = Normalize(Cross(unit_, axis));
   v_ = Cross(unit_, u_);
 
-  // Each pass visits the spheres in slot order; `visit(slot, centre, radius)`.
+  // Each pass visits the spheres in order, rounded to float as the accelerator stores them
+  // (accel::Pack): `visit(index, centre, radius)`.
   const auto each_sphere = [&](const auto& visit) {
-    for (std::size_t b = 0; b < blocks.size(); ++b)
-      for (int lane = 0; lane < kLanes; ++lane) {
-        const SphereBlock& block = blocks[b];
-        if (std::isnan(block.radius[lane])) continue;
-        visit(static_cast<std::uint32_t>(b * kLanes + lane),
-              Vec3{block.x[lane], block.y[lane], block.z[lane]},
-              static_cast<double>(block.radius[lane]));
-      }
+    for (std::size_t i = 0; i < spheres.size(); ++i) {
+      const shapes::Sphere& s = spheres[i];
+      visit(static_cast<std::uint32_t>(i),
+            Vec3{static_cast<float>(s.center.x), static_cast<float>(s.center.y),
+                 static_cast<float>(s.center.z)},
+            static_cast<double>(static_cast<float>(std::abs(s.radius))));
+    }
   };
   std::size_t n = 0;
   double extent = 0, radii = 0;
@@ -126,17 +124,17 @@ ParallelShadows::ParallelShadows(std::span<const SphereBlock> blocks, const Vec3
   {
     // Each cell's next free place; first_ itself is kept.
     LargeVector<std::uint32_t> next(first_.begin(), first_.end() - 1);
-    each_sphere([&](std::uint32_t slot, const Vec3& c, double r) {
+    each_sphere([&](std::uint32_t id, const Vec3& c, double r) {
       const Entry entry{static_cast<float>(c.x),
                         static_cast<float>(c.y),
                         static_cast<float>(c.z),
                         static_cast<float>(r),
-                        slot,
+                        id,
                         static_cast<float>(Dot(c, unit_) + r)};
       cells_of(c, r, [&](std::size_t i) { entries_[next[i]++] = entry; });
     });
   }
-  // Farthest along the direction first (by key; then by slot, as placed).
+  // Farthest along the direction first (by key; then by index, as placed).
   const auto farther = [](const Entry& a, const Entry& b) { return a.key > b.key; };
   for (std::size_t i = 0; i < cell_count; ++i) {
     Entry* begin = entries_.data() + first_[i];
@@ -155,7 +153,7 @@ ParallelShadows::ParallelShadows(std::span<const SphereBlock> blocks, const Vec3
 }
 
 int ParallelShadows::Occluded(const Ray& ray, double t_min, double t_max,
-                              std::uint32_t skip_slot) const {
+                              std::uint32_t skip) const {
   const Vec3& o = ray.origin;
   if (!(std::max({std::abs(o.x), std::abs(o.y), std::abs(o.z)}) <= max_origin_)) return -1;
   // The 2 x 2 cells nearest to where the line crosses the plane.
@@ -179,7 +177,7 @@ int ParallelShadows::Occluded(const Ray& ray, double t_min, double t_max,
         const double reach = e->radius + margin_;
         // The line passes farther from the centre than its radius (l: from the line to it).
         const Vec3 l = f - unit_ * along;
-        if (Dot(l, l) > reach * reach || e->slot == skip_slot) continue;
+        if (Dot(l, l) > reach * reach || e->id == skip) continue;
         const shapes::Sphere sphere{{e->x, e->y, e->z}, e->radius};
         if (shapes::Intersect(sphere, ray, t_min, t_max) != kNoHit) return 1;
       }

@@ -4,10 +4,10 @@
 #include <cstdint>
 #include <span>
 
-#include "accel/sphere_block.h"
 #include "base/huge_pages.h"
 #include "geometry/ray.h"
 #include "geometry/vec3.h"
+#include "shapes/sphere.h"
 
 namespace lancer::accel {
 
@@ -20,15 +20,16 @@ namespace lancer::accel {
 // in the 2 x 2 cells nearest to where it crosses the plane; each cell's spheres are listed
 // from the farthest along the direction to the nearest, so that a ray stops at the first one
 // wholly behind its origin. Each sphere left is tested exactly (shapes::Intersect on the
-// float sphere, as the tree walks do): the answer is the one a walk of the sphere tree gives.
+// sphere rounded to float, as the accelerator stores and the tree walks test it): the answer
+// is the one a walk of the sphere tree gives.
 class ParallelShadows {
  public:
   ParallelShadows() = default;
-  // For the spheres of `blocks` (NaN lanes are empty; slot = block * 4 + lane) and a finite,
-  // non-zero direction. empty() where the grid would take more than kMaxBytes or list the
-  // spheres more than kEntriesPerSphere times each and a thousand more (a few spheres far
-  // larger than the rest).
-  ParallelShadows(std::span<const SphereBlock> blocks, const Vec3& direction);
+  // For `spheres` as the accelerator stores them (each rounded to float: Pack) and a finite,
+  // non-zero direction; it reads nothing else, so that it can be built beside the sphere tree.
+  // empty() where the grid would take more than kMaxBytes or list the spheres more than
+  // kEntriesPerSphere times each and a thousand more (a few spheres far larger than the rest).
+  ParallelShadows(std::span<const shapes::Sphere> spheres, const Vec3& direction);
 
   static constexpr std::size_t kMaxBytes = std::size_t{16} << 20;
   static constexpr std::size_t kEntriesPerSphere = 4;
@@ -37,21 +38,21 @@ class ParallelShadows {
   // The direction it answers for: a ray of exactly this direction.
   const Vec3& direction() const { return direction_; }
 
-  // Whether a sphere other than the one in skip_slot meets `ray` (ray.direction ==
+  // Whether a sphere other than spheres[skip] meets `ray` (ray.direction ==
   // direction(), t_min >= 0) with t in (t_min, t_max): 1 or 0; -1 where it cannot say, for an
   // origin so far from the spheres that the margin would not cover the rounding.
-  int Occluded(const Ray& ray, double t_min, double t_max, std::uint32_t skip_slot) const;
+  int Occluded(const Ray& ray, double t_min, double t_max, std::uint32_t skip) const;
 
   std::size_t MemoryBytes() const;
   std::size_t cells() const { return static_cast<std::size_t>(columns_) * rows_; }
   std::size_t entries() const { return entries_.size(); }
 
  private:
-  // A sphere as the blocks hold it, its slot, and its key: the centre's distance along the
+  // A sphere rounded to float, its index, and its key: the centre's distance along the
   // direction (from the plane through 0) plus its radius, rounded to float.
   struct Entry {
     float x, y, z, radius;
-    std::uint32_t slot;
+    std::uint32_t id;
     float key;
   };
 

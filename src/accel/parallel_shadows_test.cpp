@@ -198,7 +198,7 @@ TEST(ParallelShadows, OtherDirectionsAndFarOriginsAreAnsweredByTheTree) {
     const Ray ray{{FloatValue(rng, -7, 7), FloatValue(rng, -7, 7), FloatValue(rng, -7, 7)}, nearby};
     ASSERT_EQ(prepared.Occluded(ray, 0, kNoHit), BruteForce(scene, ray, 0, kNoHit));
   }
-  const ParallelShadows grid(prepared.sphere_blocks(), direction);
+  const ParallelShadows grid(scene.spheres, direction);
   ASSERT_FALSE(grid.empty());
   const Ray far{{1e9, 0, 0}, direction};
   EXPECT_EQ(grid.Occluded(far, 0, kNoHit, kNoSurface), -1);
@@ -218,8 +218,7 @@ TEST(ParallelShadows, ListsSpheresOnceAndGivesUpOnAFewHugeOnes) {
   for (int i = 0; i < 10; ++i)
     for (int j = 0; j < 10; ++j)
       for (int k = 0; k < 10; ++k) lattice.spheres.push_back({{1.0 * i, 1.0 * j, 1.0 * k}, 0.25});
-  const Accelerator accelerator(lattice, {.threads = 1});
-  const ParallelShadows grid(accelerator.sphere_blocks(), Normalize({0.45, 0.8, -0.4}));
+  const ParallelShadows grid(lattice.spheres, Normalize({0.45, 0.8, -0.4}));
   EXPECT_EQ(grid.entries(), 1000u);
   EXPECT_LE(grid.cells(), 2 * 1000u + 64);
 
@@ -243,6 +242,34 @@ TEST(ParallelShadows, ListsSpheresOnceAndGivesUpOnAFewHugeOnes) {
   none.PrepareDirection({INFINITY, 0, 1});
   none.PrepareDirection({NAN, 1, 0});
   EXPECT_EQ(none.prepared_directions(), 0u);
+}
+
+// BuildOptions::shadow_directions: the grids made with the accelerator, on a thread of their
+// own beside the sphere tree from kGridThreadFrom spheres (and more than one thread), inline
+// below; the same answers as preparing them afterwards, duplicates and non-directions left out.
+TEST(ParallelShadows, GridsBuiltWithTheTreeAnswerAsTheExactTests) {
+  for (const int count : {300, static_cast<int>(Accelerator::kGridThreadFrom) + 900}) {
+    SCOPED_TRACE(count);
+    std::mt19937 rng(17);
+    const shapes::ShapeSet scene = Cloud(rng, count, 12);
+    const Vec3 first = Normalize({0.45, 0.8, -0.4}), second{0, 1, 0};
+    for (const int threads : {1, 2}) {
+      const Accelerator built(
+          scene, {.threads = threads,
+                  .shadow_directions = {first, second, first, {0, 0, 0}, {NAN, 1, 0}}});
+      EXPECT_EQ(built.prepared_directions(), 2u);
+      const Accelerator walked(scene, {.threads = threads});
+      for (const Vec3& direction : {first, second}) {
+        int occluded = 0;
+        for (const ShadowRay& r : ShadowRays(rng, walked, direction, 12, 300)) {
+          const bool expected = BruteForce(scene, r.ray, 0, kNoHit, r.sphere);
+          ASSERT_EQ(built.Occluded(r.ray, 0, kNoHit, r.leaving), expected);
+          occluded += expected;
+        }
+        EXPECT_GT(occluded, 30);
+      }
+    }
+  }
 }
 
 }  // namespace

@@ -8,21 +8,23 @@
 namespace lancer::render {
 namespace {
 
-accel::Accelerator BuildAccelerator(const scene::Scene& scene, int threads) {
-  return accel::Accelerator(scene, scene.csg_parts, scene.meshes,
-                            {.max_leaf_size = 4, .threads = threads});
+// The shadow rays toward each light at infinity all go its way: with shadow_grid, one grid
+// across each such direction (Accelerator::PrepareDirection).
+accel::Accelerator BuildAccelerator(const scene::Scene& scene, int threads, bool shadow_grid) {
+  accel::BuildOptions options{.max_leaf_size = 4, .threads = threads};
+  if (shadow_grid)
+    for (const scene::Light& light : scene.lights)
+      if (light.kind == scene::LightKind::kDirectional)
+        options.shadow_directions.push_back(-light.direction);
+  return accel::Accelerator(scene, scene.csg_parts, scene.meshes, options);
 }
 
 }  // namespace
 
 Tracer::Tracer(const scene::Scene& scene, int build_threads, bool shadow_grid)
-    : scene_(scene), accelerator_(BuildAccelerator(scene, build_threads)) {
-  for (const scene::Light& light : scene.lights) {
+    : scene_(scene), accelerator_(BuildAccelerator(scene, build_threads, shadow_grid)) {
+  for (const scene::Light& light : scene.lights)
     directional_only_ = directional_only_ && light.kind == scene::LightKind::kDirectional;
-    // The shadow rays toward a light at infinity all go its way: one grid across it.
-    if (shadow_grid && light.kind == scene::LightKind::kDirectional)
-      accelerator_.PrepareDirection(-light.direction);
-  }
   surface_needed_ = !scene.lights.empty();
   for (const scene::Material& material : scene.materials) {
     has_transparent_ = has_transparent_ || material.transparency > 0;
