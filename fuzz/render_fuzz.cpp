@@ -1,6 +1,8 @@
 // Fuzzes the front end and the renderer together: whatever scene comes out of a fuzzed file
 // is rendered at a tiny size, so that odd but valid scenes (huge, tiny, degenerate shapes,
-// coincident planes, lights at grazing angles) cannot crash the renderer.
+// coincident planes, lights at grazing angles) cannot crash the renderer. Each is rendered a
+// second time with its shadow rays toward lights at infinity walking the sphere tree instead
+// of the grids across the lights (RenderOptions::shadow_grid): the images must be the same.
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -24,5 +26,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const lancer::render::Image image =
       lancer::render::Render(*result.scene, options, nullptr, {}, nullptr);
   if (image.rgb.size() != static_cast<std::size_t>(8 * 6 * 3)) __builtin_trap();
+  options.shadow_grid = false;
+  const lancer::render::Image walked =
+      lancer::render::Render(*result.scene, options, nullptr, {}, nullptr);
+  if (walked.rgb != image.rgb) __builtin_trap();
   return 0;
 }

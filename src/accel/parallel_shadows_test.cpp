@@ -244,6 +244,53 @@ TEST(ParallelShadows, ListsSpheresOnceAndGivesUpOnAFewHugeOnes) {
   EXPECT_EQ(none.prepared_directions(), 0u);
 }
 
+// Scenes of other scales: small spheres far from the origin, with one sphere much farther
+// (the margin grows with the scene's size, so the cut stays conservative), and a tiny scene.
+TEST(ParallelShadows, ScenesFarAndTinyAnswerAsTheExactTests) {
+  std::mt19937 rng(18);
+  for (const double scale : {1e-4, 1.0, 3e5}) {
+    SCOPED_TRACE(scale);
+    shapes::ShapeSet scene;
+    const Vec3 offset{7e5 * scale, -2e5 * scale, 1e5 * scale};
+    for (int i = 0; i < 400; ++i)
+      scene.spheres.push_back({{FloatValue(rng, -5 * scale, 5 * scale) + offset.x,
+                                FloatValue(rng, -5 * scale, 5 * scale) + offset.y,
+                                FloatValue(rng, -5 * scale, 5 * scale) + offset.z},
+                               FloatValue(rng, 0.1 * scale, 0.9 * scale)});
+    for (shapes::Sphere& s : scene.spheres)
+      s.center = {static_cast<float>(s.center.x), static_cast<float>(s.center.y),
+                  static_cast<float>(s.center.z)};
+    scene.spheres.push_back({{1e9 * scale, 0, 0}, 1e-3 * scale});
+    const Vec3 direction = Normalize({0.45, 0.8, -0.4});
+    const Accelerator walked(scene, {.threads = 1});
+    Accelerator prepared(scene, {.threads = 1});
+    prepared.PrepareDirection(direction);
+    ASSERT_EQ(prepared.prepared_directions(), 1u);
+    int occluded = 0, checked = 0;
+    for (int i = 0; i < 3000 && checked < 400; ++i) {
+      const Vec3 from =
+          offset + Vec3{FloatValue(rng, -15, 15), FloatValue(rng, -15, 15), -40} * scale;
+      const Vec3 at =
+          offset +
+          Vec3{FloatValue(rng, -5, 5), FloatValue(rng, -5, 5), FloatValue(rng, -5, 5)} * scale;
+      Hit hit;
+      if (!walked.Intersect({from, at - from}, 0, kNoHit, &hit)) continue;
+      const Vec3 point = Ray{from, at - from}.At(hit.t);
+      const double magnitude =
+          std::max({std::abs(point.x), std::abs(point.y), std::abs(point.z), 1.0});
+      const Ray ray{point + hit.normal * (1e-9 * magnitude), direction};
+      const Leaving leaving = LeavingSurface(hit, true);
+      const bool expected = BruteForce(scene, ray, 0, kNoHit, hit.index);
+      ASSERT_EQ(prepared.Occluded(ray, 0, kNoHit, leaving), expected) << i;
+      ASSERT_EQ(walked.Occluded(ray, 0, kNoHit, leaving), expected) << i;
+      occluded += expected;
+      ++checked;
+    }
+    EXPECT_EQ(checked, 400);
+    EXPECT_GT(occluded, 40);
+  }
+}
+
 // BuildOptions::shadow_directions: the grids made with the accelerator, on a thread of their
 // own beside the sphere tree from kGridThreadFrom spheres (and more than one thread), inline
 // below; the same answers as preparing them afterwards, duplicates and non-directions left out.
