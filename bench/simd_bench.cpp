@@ -354,7 +354,7 @@ void BM_ShadowRays(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_ShadowRays)->ArgsProduct({{1000, 100000}, {0, 1}});
+BENCHMARK(BM_ShadowRays)->ArgsProduct({{1000, 100000, 1000000}, {0, 1}});
 
 // Preparing a direction: the grid of the spheres across it; items = spheres.
 void BM_PrepareDirection(benchmark::State& state) {

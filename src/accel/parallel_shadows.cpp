@@ -24,7 +24,7 @@ constexpr std::size_t kInsertionSort = 32;
 }  // namespace
 
 ParallelShadows::ParallelShadows(std::span<const shapes::Sphere> spheres, const Vec3& direction)
-    : direction_(direction), unit_(Normalize(direction)) {
+    : spheres_(spheres), direction_(direction), unit_(Normalize(direction)) {
   // A basis across the direction: the axis least along it, made orthogonal.
   const double ax = std::abs(unit_.x), ay = std::abs(unit_.y), az = std::abs(unit_.z);
   const Vec3 axis =
@@ -55,6 +55,9 @@ ParallelShadows::ParallelShadows(std::span<const shapes::Sphere> spheres, const 
   // The keys are floats: rounded by up to 2^-24 of 2.8 extents (1.7e-7 of one), less than
   // two margins; the slack is four.
   slack_ = 4 * margin_;
+  // The entries' places on the plane are floats too (the same rounding); the cut by distance
+  // from the line takes eight margins more than the radius.
+  plane_margin_ = 8 * margin_;
   max_origin_ = kOriginReach * extent;
   // A sphere's reach on the plane: its radius and two margins, one for the exact test's
   // rounding, one for the cells'.
@@ -112,8 +115,9 @@ ParallelShadows::ParallelShadows(std::span<const shapes::Sphere> spheres, const 
       ++first_[i + 1];
       ++total;
     });
-    fits = total <= kEntriesPerSphere * n + kSpareEntries &&
-           total * sizeof(Entry) + cell_count * sizeof(std::uint32_t) <= kMaxBytes;
+    fits =
+        total <= kEntriesPerSphere * n + kSpareEntries &&
+        total * sizeof(Entry) + cell_count * (sizeof(std::uint32_t) + sizeof(float)) <= kMaxBytes;
   });
   if (!fits) {
     first_ = {};
@@ -121,17 +125,20 @@ ParallelShadows::ParallelShadows(std::span<const shapes::Sphere> spheres, const 
   }
   for (std::size_t i = 0; i < cell_count; ++i) first_[i + 1] += first_[i];
   entries_.resize(total);
+  reach_.assign(cell_count, 0);
   {
     // Each cell's next free place; first_ itself is kept.
     LargeVector<std::uint32_t> next(first_.begin(), first_.end() - 1);
     each_sphere([&](std::uint32_t id, const Vec3& c, double r) {
-      const Entry entry{static_cast<float>(c.x),
-                        static_cast<float>(c.y),
-                        static_cast<float>(c.z),
-                        static_cast<float>(r),
-                        id,
-                        static_cast<float>(Dot(c, unit_) + r)};
-      cells_of(c, r, [&](std::size_t i) { entries_[next[i]++] = entry; });
+      const double u = Dot(c, u_), v = Dot(c, v_);
+      const Entry entry{static_cast<float>(u), static_cast<float>(v),
+                        static_cast<float>(Dot(c, unit_) + r), id};
+      // Rounded up past the float's rounding (a relative 2^-24).
+      const float reach = static_cast<float>((r + plane_margin_) * (1 + 1e-6));
+      cells_of(c, r, [&](std::size_t i) {
+        entries_[next[i]++] = entry;
+        reach_[i] = std::max(reach_[i], reach);
+      });
     });
   }
   // Farthest along the direction first (by key; then by index, as placed).
@@ -166,19 +173,23 @@ int ParallelShadows::Occluded(const Ray& ray, double t_min, double t_max,
   // The spheres whose key is below this are wholly behind the origin, and so are all after
   // the first of them in a cell.
   const double behind = Dot(o, unit_) - slack_;
+  const double ou = Dot(o, u_), ov = Dot(o, v_);
   for (int j = j_lo; j <= j_hi; ++j) {
     for (int i = i_lo; i <= i_hi; ++i) {
       const std::size_t cell = static_cast<std::size_t>(j) * columns_ + i;
+      // The line passes farther from a centre than this (the cell's largest radius, with
+      // the margins): it misses that sphere.
+      const double reach = reach_[cell];
+      const double reach2 = reach * reach;
       const Entry* end = entries_.data() + first_[cell + 1];
       for (const Entry* e = entries_.data() + first_[cell]; e != end; ++e) {
         if (static_cast<double>(e->key) < behind) break;
-        const Vec3 f = Vec3{e->x, e->y, e->z} - o;
-        const double along = Dot(f, unit_);  // the centre's distance along the line
-        const double reach = e->radius + margin_;
-        // The line passes farther from the centre than its radius (l: from the line to it).
-        const Vec3 l = f - unit_ * along;
-        if (Dot(l, l) > reach * reach || e->id == skip) continue;
-        const shapes::Sphere sphere{{e->x, e->y, e->z}, e->radius};
+        const double du = e->u - ou, dv = e->v - ov;
+        if (du * du + dv * dv > reach2 || e->id == skip) continue;
+        const shapes::Sphere& s = spheres_[e->id];
+        const shapes::Sphere sphere{{static_cast<float>(s.center.x), static_cast<float>(s.center.y),
+                                     static_cast<float>(s.center.z)},
+                                    static_cast<float>(std::abs(s.radius))};
         if (shapes::Intersect(sphere, ray, t_min, t_max) != kNoHit) return 1;
       }
     }
@@ -187,7 +198,8 @@ int ParallelShadows::Occluded(const Ray& ray, double t_min, double t_max,
 }
 
 std::size_t ParallelShadows::MemoryBytes() const {
-  return first_.capacity() * sizeof(std::uint32_t) + entries_.capacity() * sizeof(Entry);
+  return first_.capacity() * sizeof(std::uint32_t) + reach_.capacity() * sizeof(float) +
+         entries_.capacity() * sizeof(Entry);
 }
 
 }  // namespace lancer::accel

@@ -26,12 +26,13 @@ class ParallelShadows {
  public:
   ParallelShadows() = default;
   // For `spheres` as the accelerator stores them (each rounded to float: Pack) and a finite,
-  // non-zero direction; it reads nothing else, so that it can be built beside the sphere tree.
+  // non-zero direction; it reads nothing else, so that it can be built beside the sphere tree,
+  // and reads the spheres it tests from `spheres`, which must outlive it.
   // empty() where the grid would take more than kMaxBytes or list the spheres more than
   // kEntriesPerSphere times each and a thousand more (a few spheres far larger than the rest).
   ParallelShadows(std::span<const shapes::Sphere> spheres, const Vec3& direction);
 
-  static constexpr std::size_t kMaxBytes = std::size_t{16} << 20;
+  static constexpr std::size_t kMaxBytes = std::size_t{20} << 20;
   static constexpr std::size_t kEntriesPerSphere = 4;
 
   bool empty() const { return entries_.empty(); }
@@ -48,23 +49,26 @@ class ParallelShadows {
   std::size_t entries() const { return entries_.size(); }
 
  private:
-  // A sphere rounded to float, its index, and its key: the centre's distance along the
-  // direction (from the plane through 0) plus its radius, rounded to float.
+  // A sphere's centre on the plane (u, v), its key (the centre's distance along the
+  // direction from the plane through 0, plus its radius), each rounded to float, and its index.
   struct Entry {
-    float x, y, z, radius;
+    float u, v, key;
     std::uint32_t id;
-    float key;
   };
+
+  std::span<const shapes::Sphere> spheres_;
 
   Vec3 direction_;
   Vec3 unit_;   // direction_ normalised
   Vec3 u_, v_;  // the plane across it
   double u0_ = 0, v0_ = 0, inverse_cell_ = 0;
   int columns_ = 0, rows_ = 0;
-  double margin_ = 0;      // added to each radius: far above the rounding of the tests
-  double slack_ = 0;       // the keys' rounding, and a margin
-  double max_origin_ = 0;  // origins farther than this (largest coordinate) are not answered
+  double margin_ = 0;        // added to each radius: far above the rounding of the tests
+  double slack_ = 0;         // the keys' rounding, and a margin
+  double plane_margin_ = 0;  // the entries' places' rounding, and margins
+  double max_origin_ = 0;    // origins farther than this (largest coordinate) are not answered
   LargeVector<std::uint32_t> first_;  // cells + 1: where each cell's entries begin
+  LargeVector<float> reach_;          // each cell's largest radius, with the margins
   LargeVector<Entry> entries_;
 };
 
