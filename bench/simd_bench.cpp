@@ -288,13 +288,19 @@ std::vector<MirrorRay> MirrorRays(const accel::Accelerator& accelerator) {
   return rays;
 }
 
+// SphereGrid(count) over a floor.
+shapes::ShapeSet GridOverAFloor(int count) {
+  shapes::ShapeSet shape_set;
+  shape_set.spheres = SphereGrid(count);
+  shape_set.planes.push_back({{0, 1, 0}, -0.6 * std::cbrt(static_cast<double>(count))});
+  return shape_set;
+}
+
 // Mirror rays one by one, their own surface tested (0) or skipped (1, Leaving), on the AVX2
 // path; items = rays. The answers are the same (leaving_test.cpp).
 void BM_MirrorRays(benchmark::State& state) {
   if (!HasAvx2(state)) return;
-  shapes::ShapeSet shape_set;
-  shape_set.spheres = SphereGrid(static_cast<int>(state.range(0)));
-  shape_set.planes.push_back({{0, 1, 0}, -0.6 * std::cbrt(static_cast<double>(state.range(0)))});
+  const shapes::ShapeSet shape_set = GridOverAFloor(static_cast<int>(state.range(0)));
   const accel::Accelerator accelerator(shape_set, {.threads = 2, .simd = accel::SimdPath::kAvx2});
   const std::vector<MirrorRay> rays = MirrorRays(accelerator);
   const bool leaving = state.range(1) == 1;
@@ -340,9 +346,7 @@ std::vector<MirrorRay> SecondaryShadowRays(const accel::Accelerator& accelerator
 // are the same (parallel_shadows_test.cpp).
 void BM_ShadowRays(benchmark::State& state) {
   if (!HasAvx2(state)) return;
-  shapes::ShapeSet shape_set;
-  shape_set.spheres = SphereGrid(static_cast<int>(state.range(0)));
-  shape_set.planes.push_back({{0, 1, 0}, -0.6 * std::cbrt(static_cast<double>(state.range(0)))});
+  const shapes::ShapeSet shape_set = GridOverAFloor(static_cast<int>(state.range(0)));
   accel::Accelerator accelerator(shape_set, {.threads = 2, .simd = accel::SimdPath::kAvx2});
   const std::vector<MirrorRay> rays = SecondaryShadowRays(accelerator);
   if (state.range(1) == 1) accelerator.PrepareDirection(kToLight);

@@ -157,6 +157,24 @@ class Cli : public ::testing::Test {
     buffer << in.rdbuf();
     return buffer.str();
   }
+  // The image `scene` renders to with `arguments` (size, samples), once with each environment
+  // variable given; an empty image where a render fails (the test fails too).
+  std::vector<std::string> RenderEach(const std::string& scene,
+                                      const std::vector<std::string>& environments,
+                                      const std::vector<std::string>& arguments) {
+    std::vector<std::string> images;
+    for (const std::string& environment : environments) {
+      const std::string out = (dir_ / ("image" + std::to_string(images.size()) + ".png")).string();
+      std::vector<std::string> command = {"render", scene, "-o", out, "--quiet"};
+      command.insert(command.end(), arguments.begin(), arguments.end());
+      Options options;
+      options.environment = {environment};
+      const Result run = Lancer(command, options);
+      EXPECT_EQ(run.exit_code, 0) << environment << ": " << run.err;
+      images.push_back(run.exit_code == 0 ? Read(out) : std::string());
+    }
+    return images;
+  }
   std::vector<std::string> Files() {
     std::vector<std::string> names;
     for (const auto& entry : fs::directory_iterator(dir_))
@@ -622,19 +640,11 @@ TEST_F(Cli, ImagesAreTheSameWithAndWithoutPackets) {
                 " color 200, 100, 50 end by 1.2 end by 0.3, 0.5, 0.1 end\n" + triangles)};
   for (const std::string& scene : scenes) {
     SCOPED_TRACE(scene);
-    std::string images[5];
-    int variant = 0;
-    for (const char* environment : {"LANCER_PACKETS=on", "LANCER_PACKETS=off", "LANCER_SIMD=sse2",
-                                    "LANCER_SIMD=avx2", "LANCER_SIMD=avx512"}) {
-      const std::string out = (dir_ / ("image" + std::to_string(variant) + ".png")).string();
-      Options options;
-      options.environment = {environment};
-      const Result run = Lancer({"render", scene, "-o", out, "--width", "160", "--height", "120",
-                                 "--spp", "4", "--quiet"},
-                                options);
-      ASSERT_EQ(run.exit_code, 0) << run.err;
-      images[variant++] = Read(out);
-    }
+    const std::vector<std::string> images =
+        RenderEach(scene,
+                   {"LANCER_PACKETS=on", "LANCER_PACKETS=off", "LANCER_SIMD=sse2",
+                    "LANCER_SIMD=avx2", "LANCER_SIMD=avx512"},
+                   {"--width", "160", "--height", "120", "--spp", "4"});
     ASSERT_GT(images[0].size(), 1000u);
     EXPECT_TRUE(images[0] == images[1]) << "the images with and without packets differ";
     EXPECT_TRUE(images[0] == images[2]) << "the images with packets and on sse2 differ";
@@ -664,18 +674,9 @@ TEST_F(Cli, ImagesAreTheSameWithAndWithoutShadowGrids) {
                                 examples + "chess.scn",   Write("lattice.scn", lattice)};
   for (const std::string& scene : scenes) {
     SCOPED_TRACE(scene);
-    std::string images[2];
-    int variant = 0;
-    for (const char* environment : {"LANCER_SHADOW_GRID=on", "LANCER_SHADOW_GRID=off"}) {
-      const std::string out = (dir_ / ("image" + std::to_string(variant) + ".png")).string();
-      Options options;
-      options.environment = {environment};
-      const Result run = Lancer({"render", scene, "-o", out, "--width", "200", "--height", "150",
-                                 "--spp", "1", "--quiet"},
-                                options);
-      ASSERT_EQ(run.exit_code, 0) << run.err;
-      images[variant++] = Read(out);
-    }
+    const std::vector<std::string> images =
+        RenderEach(scene, {"LANCER_SHADOW_GRID=on", "LANCER_SHADOW_GRID=off"},
+                   {"--width", "200", "--height", "150", "--spp", "1"});
     ASSERT_GT(images[0].size(), 1000u);
     EXPECT_TRUE(images[0] == images[1]) << "the images with and without shadow grids differ";
   }
