@@ -51,11 +51,6 @@ struct Accelerator::Candidate {
   std::optional<shapes::CsgHit> csg;  // CSG nodes
 };
 
-PackedSphere Pack(const shapes::Sphere& sphere) {
-  return {static_cast<float>(sphere.center.x), static_cast<float>(sphere.center.y),
-          static_cast<float>(sphere.center.z), static_cast<float>(std::abs(sphere.radius))};
-}
-
 Accelerator::Accelerator(const shapes::ShapeSet& shapes, const BuildOptions& options)
     : Accelerator(shapes, kNoParts, {}, options) {}
 
@@ -76,11 +71,14 @@ Accelerator::Accelerator(const shapes::ShapeSet& shapes, const shapes::CsgParts&
   packet16_ = packets_ && path == SimdPath::kAvx512;
   // The grids of the shadow directions read the spheres alone: on a thread of their own
   // beside the sphere tree's build where that pays (a thread costs ~0.2 ms to start).
-  std::vector<ParallelShadows> grids(options.shadow_directions.size());
+  // A direction given twice is built once.
+  const std::vector<Vec3>& directions = options.shadow_directions;
+  std::vector<ParallelShadows> grids(directions.size());
   const auto build_grids = [&] {
     for (std::size_t i = 0; i < grids.size(); ++i)
-      if (Preparable(options.shadow_directions[i]))
-        grids[i] = ParallelShadows(shapes.spheres, options.shadow_directions[i]);
+      if (Preparable(directions[i]) && std::find(directions.begin(), directions.begin() + i,
+                                                 directions[i]) == directions.begin() + i)
+        grids[i] = ParallelShadows(shapes.spheres, directions[i]);
   };
   std::thread grid_thread;
   const int threads = options.threads > 0 ? options.threads : HardwareThreads();
@@ -642,14 +640,18 @@ bool Accelerator::Occluded(const Ray& ray, double t_min, double t_max, Leaving l
   return false;
 }
 
+const ParallelShadows* Accelerator::GridFor(const Vec3& direction) const {
+  for (const ParallelShadows& grid : parallel_)
+    if (grid.direction() == direction) return &grid;
+  return nullptr;
+}
+
 int Accelerator::ParallelOccluded(const Ray& ray, double t_min, double t_max,
                                   std::uint32_t skip_slot) const {
-  if (!(t_min >= 0)) return -1;
-  for (const ParallelShadows& grid : parallel_)
-    if (grid.direction() == ray.direction)
-      return grid.Occluded(ray, t_min, t_max,
-                           skip_slot == kNoSurface ? kNoSurface : block_ids_[skip_slot]);
-  return -1;
+  const ParallelShadows* grid = t_min >= 0 ? GridFor(ray.direction) : nullptr;
+  if (grid == nullptr) return -1;
+  return grid->Occluded(ray, t_min, t_max,
+                        skip_slot == kNoSurface ? kNoSurface : block_ids_[skip_slot]);
 }
 
 bool Accelerator::Preparable(const Vec3& direction) const {
@@ -658,17 +660,12 @@ bool Accelerator::Preparable(const Vec3& direction) const {
 }
 
 void Accelerator::Keep(ParallelShadows grid) {
-  if (grid.empty()) return;
-  for (const ParallelShadows& kept : parallel_)
-    if (kept.direction() == grid.direction()) return;
-  parallel_.push_back(std::move(grid));
+  if (!grid.empty()) parallel_.push_back(std::move(grid));
 }
 
 void Accelerator::PrepareDirection(const Vec3& direction) {
-  if (shapes_ == nullptr || !Preparable(direction)) return;
-  for (const ParallelShadows& grid : parallel_)
-    if (grid.direction() == direction) return;
-  Keep(ParallelShadows(shapes_->spheres, direction));
+  if (shapes_ != nullptr && Preparable(direction) && GridFor(direction) == nullptr)
+    Keep(ParallelShadows(shapes_->spheres, direction));
 }
 
 std::size_t Accelerator::prepared_directions() const { return parallel_.size(); }

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -160,8 +161,10 @@ class Accelerator {
   // A prepared direction's answer for the spheres (ParallelShadows::Occluded), or -1 where
   // no grid can say.
   int ParallelOccluded(const Ray& ray, double t_min, double t_max, std::uint32_t skip_slot) const;
+  // The grid of exactly this direction, or null.
+  const ParallelShadows* GridFor(const Vec3& direction) const;
   // Whether a grid can be made for the direction (spheres, a finite non-zero direction); a
-  // grid kept unless empty or its direction's is already.
+  // grid kept unless empty (each direction is built once).
   bool Preparable(const Vec3& direction) const;
   void Keep(ParallelShadows grid);
   // OccludedPacket for up to eight rays of one direction, their spheres walked in packets of
@@ -217,11 +220,14 @@ class Accelerator {
   Bvh generic_bvh_;
   std::vector<shapes::ShapeRef> generic_;    // leaf order
   std::vector<shapes::ShapeRef> unbounded_;  // planes, unbounded CSG nodes
-  std::vector<ParallelShadows> parallel_;    // PrepareDirection's grids
+  std::vector<ParallelShadows> parallel_;    // the shadow directions' grids
 };
 
 // The sphere rounded to float, as the accelerator stores it (radius made non-negative).
-PackedSphere Pack(const shapes::Sphere& sphere);
+inline PackedSphere Pack(const shapes::Sphere& sphere) {
+  return {static_cast<float>(sphere.center.x), static_cast<float>(sphere.center.y),
+          static_cast<float>(sphere.center.z), static_cast<float>(std::abs(sphere.radius))};
+}
 inline shapes::Sphere Unpack(const PackedSphere& s) { return {{s.x, s.y, s.z}, s.radius}; }
 
 }  // namespace lancer::accel

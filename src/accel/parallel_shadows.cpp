@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "accel/accelerator.h"
 #include "shapes/sphere.h"
 
 namespace lancer::accel {
@@ -32,15 +33,12 @@ ParallelShadows::ParallelShadows(std::span<const shapes::Sphere> spheres, const 
   u_ = Normalize(Cross(unit_, axis));
   v_ = Cross(unit_, u_);
 
-  // Each pass visits the spheres in order, rounded to float as the accelerator stores them
-  // (accel::Pack): `visit(index, centre, radius)`.
+  // Each pass visits the spheres in order, rounded to float as the accelerator stores them:
+  // `visit(index, centre, radius)`.
   const auto each_sphere = [&](const auto& visit) {
     for (std::size_t i = 0; i < spheres.size(); ++i) {
-      const shapes::Sphere& s = spheres[i];
-      visit(static_cast<std::uint32_t>(i),
-            Vec3{static_cast<float>(s.center.x), static_cast<float>(s.center.y),
-                 static_cast<float>(s.center.z)},
-            static_cast<double>(static_cast<float>(std::abs(s.radius))));
+      const shapes::Sphere s = Unpack(Pack(spheres[i]));
+      visit(static_cast<std::uint32_t>(i), s.center, s.radius);
     }
   };
   std::size_t n = 0;
@@ -51,17 +49,17 @@ ParallelShadows::ParallelShadows(std::span<const shapes::Sphere> spheres, const 
     extent = std::max({extent, std::abs(c.x) + r, std::abs(c.y) + r, std::abs(c.z) + r});
   });
   if (n == 0 || !std::isfinite(extent) || extent <= 0) return;
-  margin_ = kRelativeMargin * extent;
+  const double margin = kRelativeMargin * extent;
   // The keys are floats: rounded by up to 2^-24 of 2.8 extents (1.7e-7 of one), less than
   // two margins; the slack is four.
-  slack_ = 4 * margin_;
+  slack_ = 4 * margin;
   // The entries' places on the plane are floats too (the same rounding); the cut by distance
   // from the line takes eight margins more than the radius.
-  plane_margin_ = 8 * margin_;
+  const double plane_margin = 8 * margin;
   max_origin_ = kOriginReach * extent;
   // A sphere's reach on the plane: its radius and two margins, one for the exact test's
   // rounding, one for the cells'.
-  const auto reach_of = [&](double r) { return r + 2 * margin_; };
+  const auto reach_of = [&](double r) { return r + 2 * margin; };
   double u_lo = INFINITY, u_hi = -INFINITY, v_lo = INFINITY, v_hi = -INFINITY;
   each_sphere([&](std::uint32_t, const Vec3& c, double r) {
     const double u = Dot(c, u_), v = Dot(c, v_), reach = reach_of(r);
@@ -72,10 +70,10 @@ ParallelShadows::ParallelShadows(std::span<const shapes::Sphere> spheres, const 
   });
   // Cells twice the mean reach wide (plus a margin), wider where the spheres are far apart.
   const double width = u_hi - u_lo, height = v_hi - v_lo;
-  double cell = 2 * reach_of(radii / static_cast<double>(n)) + 2 * margin_;
+  double cell = 2 * reach_of(radii / static_cast<double>(n)) + 2 * margin;
   const double most_cells = kCellsPerSphere * static_cast<double>(n) + 64;
   if ((width / cell + 1) * (height / cell + 1) > most_cells)
-    cell = std::max(cell, std::sqrt(width * height / most_cells) * 1.01 + margin_);
+    cell = std::max(cell, std::sqrt(width * height / most_cells) * 1.01 + margin);
   const double cols = std::floor(width / cell) + 1, rows = std::floor(height / cell) + 1;
   if (!(cols * rows <= 2 * most_cells)) return;
   u0_ = u_lo;
@@ -93,9 +91,9 @@ ParallelShadows::ParallelShadows(std::span<const shapes::Sphere> spheres, const 
   // found from the 2 x 2 cells nearest to any point of its disc when listed in its centre's
   // cell alone; a wider one is listed in every cell its disc's square overlaps.
   const double half_cell = cell / 2;
-  const auto cells_of = [&](const Vec3& c, double r, const auto& add) {
-    const double u = Dot(c, u_), v = Dot(c, v_), reach = reach_of(r);
-    if (reach + margin_ <= half_cell) {
+  const auto cells_of = [&](double u, double v, double r, const auto& add) {
+    const double reach = reach_of(r);
+    if (reach + margin <= half_cell) {
       add(static_cast<std::size_t>(row(v)) * columns_ + column(u));
       return;
     }
@@ -111,7 +109,7 @@ ParallelShadows::ParallelShadows(std::span<const shapes::Sphere> spheres, const 
   bool fits = true;
   each_sphere([&](std::uint32_t, const Vec3& c, double r) {
     if (!fits) return;
-    cells_of(c, r, [&](std::size_t i) {
+    cells_of(Dot(c, u_), Dot(c, v_), r, [&](std::size_t i) {
       ++first_[i + 1];
       ++total;
     });
@@ -134,8 +132,8 @@ ParallelShadows::ParallelShadows(std::span<const shapes::Sphere> spheres, const 
       const Entry entry{static_cast<float>(u), static_cast<float>(v),
                         static_cast<float>(Dot(c, unit_) + r), id};
       // Rounded up past the float's rounding (a relative 2^-24).
-      const float reach = static_cast<float>((r + plane_margin_) * (1 + 1e-6));
-      cells_of(c, r, [&](std::size_t i) {
+      const float reach = static_cast<float>((r + plane_margin) * (1 + 1e-6));
+      cells_of(u, v, r, [&](std::size_t i) {
         entries_[next[i]++] = entry;
         reach_[i] = std::max(reach_[i], reach);
       });
@@ -164,8 +162,9 @@ int ParallelShadows::Occluded(const Ray& ray, double t_min, double t_max,
   const Vec3& o = ray.origin;
   if (!(std::max({std::abs(o.x), std::abs(o.y), std::abs(o.z)}) <= max_origin_)) return -1;
   // The 2 x 2 cells nearest to where the line crosses the plane.
-  const double fu = (Dot(o, u_) - u0_) * inverse_cell_ - 0.5;
-  const double fv = (Dot(o, v_) - v0_) * inverse_cell_ - 0.5;
+  const double ou = Dot(o, u_), ov = Dot(o, v_);
+  const double fu = (ou - u0_) * inverse_cell_ - 0.5;
+  const double fv = (ov - v0_) * inverse_cell_ - 0.5;
   if (!(fu >= -1 && fv >= -1 && fu < columns_ && fv < rows_)) return 0;
   const int i0 = static_cast<int>(std::floor(fu)), j0 = static_cast<int>(std::floor(fv));
   const int i_lo = std::max(i0, 0), i_hi = std::min(i0 + 1, columns_ - 1);
@@ -173,7 +172,6 @@ int ParallelShadows::Occluded(const Ray& ray, double t_min, double t_max,
   // The spheres whose key is below this are wholly behind the origin, and so are all after
   // the first of them in a cell.
   const double behind = Dot(o, unit_) - slack_;
-  const double ou = Dot(o, u_), ov = Dot(o, v_);
   for (int j = j_lo; j <= j_hi; ++j) {
     for (int i = i_lo; i <= i_hi; ++i) {
       const std::size_t cell = static_cast<std::size_t>(j) * columns_ + i;
@@ -186,11 +184,7 @@ int ParallelShadows::Occluded(const Ray& ray, double t_min, double t_max,
         if (static_cast<double>(e->key) < behind) break;
         const double du = e->u - ou, dv = e->v - ov;
         if (du * du + dv * dv > reach2 || e->id == skip) continue;
-        const shapes::Sphere& s = spheres_[e->id];
-        const shapes::Sphere sphere{{static_cast<float>(s.center.x), static_cast<float>(s.center.y),
-                                     static_cast<float>(s.center.z)},
-                                    static_cast<float>(std::abs(s.radius))};
-        if (shapes::Intersect(sphere, ray, t_min, t_max) != kNoHit) return 1;
+        if (shapes::Intersect(Unpack(Pack(spheres_[e->id])), ray, t_min, t_max) != kNoHit) return 1;
       }
     }
   }

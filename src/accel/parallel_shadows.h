@@ -25,7 +25,7 @@ namespace lancer::accel {
 class ParallelShadows {
  public:
   ParallelShadows() = default;
-  // For `spheres` as the accelerator stores them (each rounded to float: Pack) and a finite,
+  // For `spheres` as the accelerator stores them (each rounded to float: accel::Pack) and a finite,
   // non-zero direction; it reads nothing else, so that it can be built beside the sphere tree,
   // and reads the spheres it tests from `spheres`, which must outlive it.
   // empty() where the grid would take more than kMaxBytes or list the spheres more than
@@ -63,10 +63,8 @@ class ParallelShadows {
   Vec3 u_, v_;  // the plane across it
   double u0_ = 0, v0_ = 0, inverse_cell_ = 0;
   int columns_ = 0, rows_ = 0;
-  double margin_ = 0;        // added to each radius: far above the rounding of the tests
-  double slack_ = 0;         // the keys' rounding, and a margin
-  double plane_margin_ = 0;  // the entries' places' rounding, and margins
-  double max_origin_ = 0;    // origins farther than this (largest coordinate) are not answered
+  double slack_ = 0;       // the keys' rounding, and a margin
+  double max_origin_ = 0;  // origins farther than this (largest coordinate) are not answered
   LargeVector<std::uint32_t> first_;  // cells + 1: where each cell's entries begin
   LargeVector<float> reach_;          // each cell's largest radius, with the margins
   LargeVector<Entry> entries_;

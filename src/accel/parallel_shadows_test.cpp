@@ -51,14 +51,17 @@ struct ShadowRay {
   Leaving leaving;
   std::uint32_t sphere;
 };
+// The probes aim at a cube of half-side `spread` around `centre`.
 std::vector<ShadowRay> ShadowRays(std::mt19937& rng, const Accelerator& accelerator,
-                                  const Vec3& to_light, double spread, int count) {
+                                  const Vec3& to_light, double spread, int count,
+                                  const Vec3& centre = {}) {
   std::vector<ShadowRay> rays;
   for (int tries = 0; tries < 20 * count && static_cast<int>(rays.size()) < count; ++tries) {
-    const Vec3 from{FloatValue(rng, -3 * spread, 3 * spread),
-                    FloatValue(rng, -3 * spread, 3 * spread), -4 * spread};
-    const Vec3 at{FloatValue(rng, -spread, spread), FloatValue(rng, -spread, spread),
-                  FloatValue(rng, -spread, spread)};
+    const Vec3 from = centre + Vec3{FloatValue(rng, -3 * spread, 3 * spread),
+                                    FloatValue(rng, -3 * spread, 3 * spread), -4 * spread};
+    const Vec3 at =
+        centre + Vec3{FloatValue(rng, -spread, spread), FloatValue(rng, -spread, spread),
+                      FloatValue(rng, -spread, spread)};
     const Ray probe{from, at - from};
     Hit hit;
     if (!accelerator.Intersect(probe, 0, kNoHit, &hit) || hit.kind != ShapeKind::kSphere) continue;
@@ -267,22 +270,10 @@ TEST(ParallelShadows, ScenesFarAndTinyAnswerAsTheExactTests) {
     prepared.PrepareDirection(direction);
     ASSERT_EQ(prepared.prepared_directions(), 1u);
     int occluded = 0, checked = 0;
-    for (int i = 0; i < 3000 && checked < 400; ++i) {
-      const Vec3 from =
-          offset + Vec3{FloatValue(rng, -15, 15), FloatValue(rng, -15, 15), -40} * scale;
-      const Vec3 at =
-          offset +
-          Vec3{FloatValue(rng, -5, 5), FloatValue(rng, -5, 5), FloatValue(rng, -5, 5)} * scale;
-      Hit hit;
-      if (!walked.Intersect({from, at - from}, 0, kNoHit, &hit)) continue;
-      const Vec3 point = Ray{from, at - from}.At(hit.t);
-      const double magnitude =
-          std::max({std::abs(point.x), std::abs(point.y), std::abs(point.z), 1.0});
-      const Ray ray{point + hit.normal * (1e-9 * magnitude), direction};
-      const Leaving leaving = LeavingSurface(hit, true);
-      const bool expected = BruteForce(scene, ray, 0, kNoHit, hit.index);
-      ASSERT_EQ(prepared.Occluded(ray, 0, kNoHit, leaving), expected) << i;
-      ASSERT_EQ(walked.Occluded(ray, 0, kNoHit, leaving), expected) << i;
+    for (const ShadowRay& r : ShadowRays(rng, walked, direction, 5 * scale, 400, offset)) {
+      const bool expected = BruteForce(scene, r.ray, 0, kNoHit, r.sphere);
+      ASSERT_EQ(prepared.Occluded(r.ray, 0, kNoHit, r.leaving), expected) << checked;
+      ASSERT_EQ(walked.Occluded(r.ray, 0, kNoHit, r.leaving), expected) << checked;
       occluded += expected;
       ++checked;
     }
