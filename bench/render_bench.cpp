@@ -8,6 +8,7 @@
 #include "accel/accelerator.h"
 #include "accel/bvh.h"
 #include "geometry/rotation.h"
+#include "render/lights.h"
 #include "shapes/box.h"
 #include "shapes/plane.h"
 #include "shapes/sphere.h"
@@ -116,5 +117,41 @@ void BM_AnyHit(benchmark::State& state) {
 BENCHMARK(BM_AnyHit)->Arg(1000)->Arg(100000)->Arg(1000000);
 
 }  // namespace
+
+// The samples of an area light (radius 1, 16 samples) seen from 1024 points of a floor, all
+// of them per iteration, the way the tracer takes them (/x/0: one LightSampler per point and
+// light, which computes the disc's frame, its turn and the spot's cosines once) and the way it
+// took them before (/x/1: all of that again for every sample, as SampleLight did). The
+// samples are the same. Args: 0 a point light, 1 a spot light; the way.
+void BM_AreaLightSamples(benchmark::State& state) {
+  scene::Light light;
+  light.kind = state.range(0) == 1 ? scene::LightKind::kSpot : scene::LightKind::kPoint;
+  light.position = {0, 4, 0};
+  light.direction = {0, -1, 0};
+  light.angle = 0.5;
+  light.falloff = 0.9;
+  light.radius = 1;
+  light.samples = 16;
+  const bool per_sample = state.range(1) == 1;
+  std::vector<Vec3> points;
+  for (int i = 0; i < 1024; ++i) points.push_back({(i % 32) * 0.25 - 4, 0, (i / 32) * 0.25 - 4});
+  const render::SpotCone cone(light);
+  for (auto _ : state) {
+    for (const Vec3& point : points) {
+      const double spin = render::PointSpin(point);
+      const render::LightSampler sampler(light, cone, point, spin);
+      for (int k = 0; k < sampler.count(); ++k) {
+        if (per_sample) {
+          const render::SpotCone again(light);
+          benchmark::DoNotOptimize(render::LightSampler(light, again, point, spin).Sample(k));
+        } else {
+          benchmark::DoNotOptimize(sampler.Sample(k));
+        }
+      }
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * points.size() * light.samples);
+}
+BENCHMARK(BM_AreaLightSamples)->ArgsProduct({{0, 1}, {0, 1}});
 
 BENCHMARK_MAIN();

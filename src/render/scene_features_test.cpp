@@ -165,6 +165,54 @@ TEST(Lights, SpotConeIsFullInsideZeroOutsideAndSmoothBetween) {
   EXPECT_NEAR(SpotFactor(spot, from_angle(halfway)), 0.5, 1e-12);
 }
 
+// LightSampler, checked against the geometry it stands for: each sample of an area light
+// is a point of the disc of its radius around its position, across the direction to the lit
+// point; the samples differ and spread over the disc; each carries 1/n of the intensity
+// times the spot's cone and the fade at its own distance; a light without a radius is one
+// sample at its position.
+TEST(Lights, SamplerPutsTheSamplesOnTheDiscFacingThePoint) {
+  scene::Light light = PointLight({1, 4, -0.5});
+  light.kind = scene::LightKind::kSpot;
+  light.direction = Normalize(Vec3{-0.2, -1, 0.1});
+  light.angle = 0.3;
+  light.falloff = 0.6;
+  light.fade_distance = 3;
+  light.fade_power = 2;
+  light.intensity = {0.9, 0.6, 0.3};
+  light.radius = 0.8;
+  light.samples = 16;
+  const Vec3 point{0.3, 0, 0.2};
+  const SpotCone cone(light);
+  EXPECT_EQ(cone.cos_full, std::cos(0.3));
+  EXPECT_EQ(cone.cos_zero, std::cos(0.6));
+  const LightSampler sampler(light, cone, point, PointSpin(point));
+  ASSERT_EQ(sampler.count(), 16);
+  const Vec3 axis = Normalize(point - light.position);
+  std::vector<Vec3> offsets;
+  int quadrants = 0;
+  for (int k = 0; k < sampler.count(); ++k) {
+    const LightSample sample = sampler.Sample(k);
+    EXPECT_NEAR(Length(sample.to_light), 1, 1e-12);
+    const Vec3 target = point + sample.to_light * sample.distance;
+    const Vec3 offset = target - light.position;
+    EXPECT_LE(Length(offset), 0.8 + 1e-9) << k;
+    EXPECT_NEAR(Dot(offset, axis), 0, 1e-9) << k;
+    for (const Vec3& other : offsets) EXPECT_GT(Length(offset - other), 1e-3) << k;
+    offsets.push_back(offset);
+    const Vec3 side = Normalize(Cross(axis, Vec3{1, 0, 0}));
+    quadrants |= 1 << ((Dot(offset, side) > 0) * 2 + (Dot(offset, Cross(axis, side)) > 0));
+    const double expected =
+        SpotFactor(light, sample.to_light) * 2 / (1 + std::pow(sample.distance / 3, 2)) / 16;
+    ExpectVecNear(sample.intensity, light.intensity * expected, 1e-12);
+  }
+  EXPECT_EQ(quadrants, 0xf);  // every quarter of the disc has samples
+  light.radius = 0;
+  const LightSampler one(light, cone, point, 0);
+  ASSERT_EQ(one.count(), 1);
+  const LightSample sample = one.Sample(0);
+  ExpectVecNear(point + sample.to_light * sample.distance, light.position, 1e-12);
+}
+
 TEST(Lights, RotatingASpotTurnsItsPositionAndAxis) {
   scene::Light spot = PointLight({0, 5, 0});
   spot.kind = scene::LightKind::kSpot;

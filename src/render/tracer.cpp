@@ -23,8 +23,10 @@ accel::Accelerator BuildAccelerator(const scene::Scene& scene, int threads, bool
 
 Tracer::Tracer(const scene::Scene& scene, int build_threads, bool shadow_grid)
     : scene_(scene), accelerator_(BuildAccelerator(scene, build_threads, shadow_grid)) {
-  for (const scene::Light& light : scene.lights)
+  for (const scene::Light& light : scene.lights) {
+    spot_cones_.emplace_back(light);
     directional_only_ = directional_only_ && light.kind == scene::LightKind::kDirectional;
+  }
   surface_needed_ = !scene.lights.empty();
   for (const scene::Material& material : scene.materials) {
     has_transparent_ = has_transparent_ || material.transparency > 0;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "accel/accelerator.h"
+#include "render/lights.h"
 #include "render/materials.h"
 #include "scene/scene.h"
 
@@ -98,8 +99,9 @@ class Tracer {
   const scene::Scene& scene_;
   accel::Accelerator accelerator_;
   scene::Material default_material_;
-  bool directional_only_ = true;  // every light is at infinity
-  bool has_transparent_ = false;  // some material lets light through
+  std::vector<SpotCone> spot_cones_;  // each light's, computed once
+  bool directional_only_ = true;      // every light is at infinity
+  bool has_transparent_ = false;      // some material lets light through
   // Some surface's colour depends on more than its material's colour and the ambient light:
   // there are lights, or a material reflects, lets light through or has a pattern.
   bool surface_needed_ = true;
