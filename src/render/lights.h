@@ -36,8 +36,8 @@ double SpotFactor(const scene::Light& light, const SpotCone& cone, const Vec3& t
 // SampleOffset (jittered inside their cell by a hash of `spin` when n is a square) mapped onto
 // the disc (concentric mapping), turned by the angle 2 pi * spin. What does not depend on the
 // sample (the disc's frame, its turn, the spot's cosines) is computed once, here: the
-// trigonometry of those was two thirds of a render with a 16-sample area light. The light and
-// the cone must outlive the sampler.
+// trigonometry of those was two thirds of a render with a 16-sample area light. The light must
+// outlive the sampler; `cone` is SpotCone(light).
 class LightSampler {
  public:
   LightSampler(const scene::Light& light, const SpotCone& cone, const Vec3& point, double spin);
@@ -46,7 +46,7 @@ class LightSampler {
 
  private:
   const scene::Light& light_;
-  const SpotCone& cone_;
+  SpotCone cone_;
   Vec3 point_;
   int count_;
   // Area lights: the disc's axes, the stratified grid's side (0: not a square count), the
