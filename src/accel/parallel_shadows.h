@@ -25,9 +25,10 @@ namespace lancer::accel {
 class ParallelShadows {
  public:
   ParallelShadows() = default;
-  // For `spheres` as the accelerator stores them (each rounded to float: accel::Pack) and a finite,
-  // non-zero direction; it reads nothing else, so that it can be built beside the sphere tree,
-  // and reads the spheres it tests from `spheres`, which must outlive it.
+  // For the scene's `spheres`, each rounded to float here as the accelerator stores it
+  // (accel::Pack), and a finite, non-zero direction; it reads nothing else, so that it can be
+  // built beside the sphere tree, and reads the spheres it tests from `spheres`, which must
+  // outlive it.
   // empty() where the grid would take more than kMaxBytes or list the spheres more than
   // kEntriesPerSphere times each and a thousand more (a few spheres far larger than the rest).
   ParallelShadows(std::span<const shapes::Sphere> spheres, const Vec3& direction);
