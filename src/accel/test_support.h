@@ -12,12 +12,14 @@
 
 namespace lancer::accel::test_support {
 
-// The walks this processor can run. This machine's (AVX-512) runs all three; elsewhere the
-// AVX2 cases are said to be missing rather than passed (a processor with AVX2 and without
-// AVX-512 runs the AVX2 walks for kAvx512, which packet_avx512_test.cpp checks).
+// The walks this processor can run: SSE2, AVX2, and AVX-512 where it has it (an accelerator
+// asked for AVX-512 on a processor without it runs AVX2, which packet_test.cpp checks, and
+// says so in simd(): asking for it here would test AVX2 twice). Without AVX2 the 8-wide
+// cases are said to be missing rather than passed.
 inline std::vector<SimdPath> AvailablePaths() {
-  if (DetectedSimd() >= SimdPath::kAvx2)
+  if (DetectedSimd() >= SimdPath::kAvx512)
     return {SimdPath::kSse2, SimdPath::kAvx2, SimdPath::kAvx512};
+  if (DetectedSimd() >= SimdPath::kAvx2) return {SimdPath::kSse2, SimdPath::kAvx2};
   ADD_FAILURE() << "this processor has no AVX2: the 8-wide walks are not tested";
   return {SimdPath::kSse2};
 }
