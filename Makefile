@@ -30,14 +30,18 @@ demo: deps
 test: build
 	ctest --test-dir $(BUILD) -j $(JOBS) --output-on-failure
 
-# The whole suite under AddressSanitizer + UndefinedBehaviorSanitizer (CMake preset "asan").
-asan: test-deps
+# The whole suite under AddressSanitizer + UndefinedBehaviorSanitizer (CMake preset "asan",
+# built with clang, which LANCER_WITH_FUZZ installs).
+asan:
+	LANCER_WITH_FUZZ=1 ./scripts/install-deps.sh --test
 	cmake --preset asan
 	cmake --build build/asan -j $(JOBS)
 	ctest --test-dir build/asan -j $(JOBS) --output-on-failure
 
-# The renderer's tests, and the loader's reading ahead, under ThreadSanitizer (CMake preset "tsan").
-tsan: test-deps
+# The renderer's tests, and the loader's reading ahead, under ThreadSanitizer (CMake preset
+# "tsan", built with clang).
+tsan:
+	LANCER_WITH_FUZZ=1 ./scripts/install-deps.sh --test
 	cmake --preset tsan
 	cmake --build build/tsan -j $(JOBS) --target render_test accel_test lang_test
 	ctest --test-dir build/tsan -j $(JOBS) --output-on-failure -R '^(Renderer|Tracer|Camera|Bvh|Accelerator|Sampling|Shading|PngWriter|FlatPut|ParallelShadows)\.'

@@ -3,7 +3,8 @@
 # already present are left alone, so a ready machine needs no network.
 #   scripts/install-deps.sh          what building and rendering needs (the README's first command)
 #   scripts/install-deps.sh --test   also what the test suite and the benchmarks need (make test)
-# LANCER_WITH_FUZZ=1 adds CI's extra tools: clang, its fuzzer runtime, clang-format.
+# LANCER_WITH_FUZZ=1 adds CI's extra tools: clang and its sanitizer and fuzzer runtimes (the asan
+# and fuzz presets build with clang), clang-format.
 set -eu
 # Building and rendering (Open MPI: renders spread over ranks by mpirun).
 packages="g++ cmake ninja-build make pkg-config libpng-dev zlib1g-dev libcpp-httplib-dev nlohmann-json3-dev libopenmpi-dev openmpi-bin libtinyobjloader-dev"
