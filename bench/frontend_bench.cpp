@@ -5,7 +5,9 @@
 
 #include <cstdio>
 #include <string>
+#include <vector>
 
+#include "lang/flat_put.h"
 #include "lang/load_scene.h"
 
 namespace {
@@ -105,6 +107,35 @@ void BM_LoadLoopSpheres(benchmark::State& state) {
   Load(state, LoopSpheres(static_cast<int>(state.range(0))));
 }
 
+// The fast path's reading of the grid's blocks alone (lang/flat_put.h), on one thread: /1 as
+// the loader reads them (ScanFlatPut: each block by the pattern of the one before, its numbers
+// only), /0 word by word (ScanFlatPutByWords), the baseline in the same run.
+void BM_ScanFlatPut(benchmark::State& state) {
+  using namespace lancer::lang;
+  const std::string text = GridSpheres(100000);
+  const Interner interner;
+  const Limits limits;
+  std::vector<std::uint32_t> froms;
+  for (std::size_t at = text.find("put sphere"); at != std::string::npos;
+       at = text.find("put sphere", at + 1))
+    froms.push_back(static_cast<std::uint32_t>(at + 10));
+  const bool pattern = state.range(0) != 0;
+  FlatPut put;
+  for (auto _ : state) {
+    for (const std::uint32_t from : froms) {
+      const bool ok =
+          pattern ? ScanFlatPut(text, from, ObjectKind::kSphere, interner, limits, put)
+                  : ScanFlatPutByWords(text, from, ObjectKind::kSphere, interner, limits, put);
+      if (!ok) state.SkipWithError("a grid line is not read");
+      benchmark::DoNotOptimize(put.properties[0].values[0]);
+    }
+  }
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * text.size()));
+  state.counters["blocks/s"] = benchmark::Counter(
+      static_cast<double>(froms.size() * state.iterations()), benchmark::Counter::kIsRate);
+}
+
+BENCHMARK(BM_ScanFlatPut)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_LoadFlatSpheres)->Arg(1000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_LoadFlatSpheresGeneralPath)
     ->Arg(1000)

@@ -1,5 +1,6 @@
 #include "lang/flat_put.h"
 
+#include <algorithm>
 #include <array>
 #include <cstring>
 
@@ -126,24 +127,30 @@ std::uint32_t RequiredOf(ObjectKind kind) {
   return kRequired[static_cast<std::size_t>(kind)];
 }
 
-// The values of one numeric property at `p`, checked as CheckObject checks them; false where
-// it would report something. Locals, not `property`: a store through its byte-sized count
-// could alias anything, and the compiler would reload everything after it.
-bool ReadValues(const char*& cursor, ObjectKind kind, const PropertySpec& spec,
-                const Interner& interner, PropertyValues& property,
-                std::uint64_t (&accepted)[kFirstType][3]) {
-  const char* p = cursor;
-  double values[3];
-  std::uint32_t count = 0;
-  for (;;) {
-    p = SkipBlanks(p);
-    if (count == 3 || !ReadNumber(p, values[count])) return false;
-    ++count;
-    p = SkipBlanks(p);
-    if (*p != ',') break;
-    ++p;
-  }
-  cursor = p;
+// The place in PropertiesOf(kind) of each well-known property (the first, as a search from
+// the front finds it), or kNoPlace: one load where a search would loop over the specs.
+constexpr std::uint8_t kNoPlace = 0xFF;
+std::uint8_t PlaceOf(ObjectKind kind, Symbol symbol) {
+  using Places = std::array<std::uint8_t, kWellKnownCount>;
+  static const auto kPlaces = [] {
+    std::array<Places, static_cast<std::size_t>(ObjectKind::kMesh) + 1> places;
+    for (std::size_t k = 0; k < places.size(); ++k) {
+      places[k].fill(kNoPlace);
+      const std::span<const PropertySpec> specs = PropertiesOf(static_cast<ObjectKind>(k));
+      for (std::size_t i = std::min<std::size_t>(specs.size(), kNoPlace); i-- > 0;) {
+        if (specs[i].name < kWellKnownCount)
+          places[k][specs[i].name] = static_cast<std::uint8_t>(i);
+      }
+    }
+    return places;
+  }();
+  return kPlaces[static_cast<std::size_t>(kind)][symbol];
+}
+
+// Whether CheckObject takes `count` values of `spec` without a word.
+bool AcceptValues(ObjectKind kind, const PropertySpec& spec, const Interner& interner,
+                  const double (&values)[3], std::uint32_t count,
+                  std::uint64_t (&accepted)[kFirstType][3]) {
   if (count != spec.min_values && count != spec.max_values) return false;
   if (spec.name >= kFirstType) return false;
   for (std::uint32_t k = 0; k < count; ++k) {
@@ -154,11 +161,127 @@ bool ReadValues(const char*& cursor, ObjectKind kind, const PropertySpec& spec,
     accepted[spec.name][k] = bits;
   }
   // The warning about a colour on POV-Ray's 0..1 scale.
-  if (Normalised(spec.name) == kSymColor && count == 3 &&
-      !(values[0] > 1 || values[1] > 1 || values[2] > 1) && LooksLikeUnitColour(values))
+  return !(Normalised(spec.name) == kSymColor && count == 3 &&
+           !(values[0] > 1 || values[1] > 1 || values[2] > 1) && LooksLikeUnitColour(values));
+}
+
+// The values of one numeric property at `p`, checked as CheckObject checks them; false where
+// it would report something. Locals, not `property`: a store through its byte-sized count
+// could alias anything, and the compiler would reload everything after it. Where each number
+// begins and ends goes to `out` (FlatPut::number_begin), for the pattern.
+bool ReadValues(const char*& cursor, const char* data, ObjectKind kind, const PropertySpec& spec,
+                const Interner& interner, PropertyValues& property, FlatPut& out) {
+  const char* p = cursor;
+  double values[3] = {0, 0, 0};
+  std::uint32_t count = 0;
+  for (;;) {
+    p = SkipBlanks(p);
+    const char* const begin = p;
+    if (count == 3 || !ReadNumber(p, values[count])) return false;
+    if (out.number_count < kMaxPatternNumbers) {
+      out.number_begin[out.number_count] = static_cast<std::uint32_t>(begin - data);
+      out.number_end[out.number_count] = static_cast<std::uint32_t>(p - data);
+    }
+    ++out.number_count;
+    ++count;
+    p = SkipBlanks(p);
+    if (*p != ',') break;
+    ++p;
+  }
+  cursor = p;
+  if (!AcceptValues(kind, spec, interner, values, count, out.accepted[static_cast<int>(kind)]))
     return false;
   property = {spec.name, static_cast<std::uint8_t>(count), {values[0], values[1], values[2]}};
   return true;
+}
+
+// What follows a block at `p` must not go on with it as an expression ('end + 1', 'end.x',
+// 'end or').
+bool EndsTheStatement(std::string_view text, const char* p) {
+  p = SkipBlanks(p);
+  if (p == text.data() + text.size()) return true;
+  const std::string_view next = ReadWord(p);
+  return !next.empty() && !SameWord(next, "and") && !SameWord(next, "or");
+}
+
+// Whether the `length` bytes at `p` (before `end`) are `piece`'s, which has 8 bytes to spare.
+inline bool SamePiece(const char* p, const char* end, const char* piece, std::uint32_t length) {
+  if (length <= 8 && end - p >= 8) {
+    std::uint64_t a, b;
+    std::memcpy(&a, p, 8);
+    std::memcpy(&b, piece, 8);
+    const std::uint64_t mask =
+        length == 8 ? ~std::uint64_t{0} : (std::uint64_t{1} << (8 * length)) - 1;
+    return ((a ^ b) & mask) == 0;
+  }
+  return end - p >= static_cast<std::ptrdiff_t>(length) && std::memcmp(p, piece, length) == 0;
+}
+
+// The block at `from` read by the pattern of the last one (FlatPut::pattern): false when its
+// bytes around the numbers differ, or when anything would be reported (the word-by-word
+// reading then decides, and reports the same).
+bool ReadByPattern(std::string_view text, std::uint32_t from, ObjectKind kind,
+                   const Interner& interner, FlatPut& out) {
+  const FlatPut::Pattern& pattern = out.pattern;
+  const char* const data = text.data();
+  const char* const text_end = data + text.size();
+  const char* p = data + from;
+  double numbers[kMaxPatternNumbers + 2];
+  for (std::uint32_t i = 0;; ++i) {
+    const std::uint32_t length = pattern.piece_length[i];
+    if (!SamePiece(p, text_end, pattern.bytes + pattern.piece_begin[i], length)) return false;
+    p += length;
+    if (i == pattern.numbers) break;
+    if (!ReadNumber(p, numbers[i])) return false;
+  }
+  // The last piece ends with 'end', which must be a word of its own (as ReadWord reads it).
+  if ((ClassOf(*p) & (kLetter | kDigit)) || static_cast<unsigned char>(*p) >= 0x80) return false;
+  std::uint32_t next = 0;
+  for (std::uint32_t i = 0; i < pattern.properties; ++i) {
+    const PropertySpec& spec = *pattern.specs[i];
+    const std::uint32_t count = pattern.counts[i];
+    double values[3] = {0, 0, 0};
+    for (std::uint32_t k = 0; k < count; ++k) values[k] = numbers[next + k];
+    next += count;
+    if (count > 0 &&
+        !AcceptValues(kind, spec, interner, values, count, out.accepted[static_cast<int>(kind)]))
+      return false;
+    out.properties[i] = {
+        spec.name, static_cast<std::uint8_t>(count), {values[0], values[1], values[2]}};
+  }
+  out.kind = kind;
+  out.count = pattern.properties;
+  if (CheckCombination(kind, {out.properties, out.count})) return false;
+  out.end = static_cast<std::uint32_t>(p - data);
+  if (!EndsTheStatement(text, p)) return false;
+  ++out.by_pattern;
+  return true;
+}
+
+// The pattern of the block just read word by word from `from` (FlatPut::pattern), when its
+// numbers and the bytes around them fit.
+void MakePattern(std::string_view text, std::uint32_t from, std::size_t max_length, FlatPut& out) {
+  FlatPut::Pattern& pattern = out.pattern;
+  if (out.number_count > kMaxPatternNumbers) return;
+  std::uint32_t used = 0, previous = from;
+  for (std::uint32_t i = 0; i <= out.number_count; ++i) {
+    const std::uint32_t begin = i < out.number_count ? out.number_begin[i] : out.end;
+    const std::uint32_t length = begin - previous;
+    if (length > 0xFF || used + length > kMaxPatternBytes) return;
+    // A number glued to the name before it ('radius-1'): a digit there would go on with the
+    // name ('radius2'), which the pattern would not see.
+    if (i < out.number_count && (ClassOf(text[begin - 1]) & (kLetter | kDigit))) return;
+    std::memcpy(pattern.bytes + used, text.data() + previous, length);
+    pattern.piece_begin[i] = static_cast<std::uint16_t>(used);
+    pattern.piece_length[i] = static_cast<std::uint8_t>(length);
+    used += length;
+    if (i < out.number_count) previous = out.number_end[i];
+  }
+  pattern.kind = out.kind;
+  pattern.max_length = static_cast<std::uint32_t>(max_length);
+  pattern.numbers = out.number_count;
+  pattern.properties = out.count;
+  pattern.valid = true;
 }
 
 }  // namespace
@@ -221,7 +344,10 @@ bool FlatPutKind(TokenKind keyword, ObjectKind& kind) {
   }
 }
 
-bool ScanFlatPut(std::string_view text, std::uint32_t from, ObjectKind kind,
+namespace {
+
+// ScanFlatPut word by word.
+bool ReadByWords(std::string_view text, std::uint32_t from, ObjectKind kind,
                  const Interner& interner, const Limits& limits, FlatPut& out) {
   const char* const data = text.data();  // followed by a NUL, as the lexer's text
   const char* p = data + from;
@@ -229,6 +355,8 @@ bool ScanFlatPut(std::string_view text, std::uint32_t from, ObjectKind kind,
   const std::size_t max_length = limits.max_identifier_length;
   std::uint32_t count = 0;
   std::uint32_t given = 0;  // bits by place in `specs`; the top one for 'color' or 'colour'
+  out.pattern.valid = false;
+  out.number_count = 0;
   for (;;) {
     p = SkipBlanks(p);
     const std::string_view word = ReadWord(p);
@@ -238,13 +366,8 @@ bool ScanFlatPut(std::string_view text, std::uint32_t from, ObjectKind kind,
     const PropertySpec* spec = nullptr;
     if (symbol == kNoProperty) {
       spec = FindByName(specs, word, interner);
-    } else {
-      for (const PropertySpec& candidate : specs) {
-        if (candidate.name == symbol) {
-          spec = &candidate;
-          break;
-        }
-      }
+    } else if (const std::uint8_t at = PlaceOf(kind, symbol); at != kNoPlace) {
+      spec = &specs[at];
     }
     if (!spec || count == kMaxFlatProperties) return false;
     const auto place = static_cast<std::uint32_t>(spec - specs.data());
@@ -253,14 +376,17 @@ bool ScanFlatPut(std::string_view text, std::uint32_t from, ObjectKind kind,
         Normalised(spec->name) == kSymColor ? (1u << 31) | (1u << place) : 1u << place;
     if (given & bit) return false;  // given twice
     given |= bit;
+    out.pattern.specs[count] = spec;
     PropertyValues& property = out.properties[count++];
     if (spec->max_values == 0) {  // a flag
       property = {spec->name, 0, {0, 0, 0}};
+      out.pattern.counts[count - 1] = 0;
       continue;
     }
     if (spec->kind != ValueKind::kNumber ||
-        !ReadValues(p, kind, *spec, interner, property, out.accepted[static_cast<int>(kind)]))
+        !ReadValues(p, data, kind, *spec, interner, property, out))
       return false;
+    out.pattern.counts[count - 1] = property.count;
   }
   const std::uint32_t required = RequiredOf(kind);
   if ((given & required) != required) return false;
@@ -268,11 +394,25 @@ bool ScanFlatPut(std::string_view text, std::uint32_t from, ObjectKind kind,
   out.count = count;
   if (CheckCombination(kind, {out.properties, count})) return false;
   out.end = static_cast<std::uint32_t>(p - data);
-  // What follows must not go on with the block as an expression ('end + 1', 'end.x', 'end or').
-  p = SkipBlanks(p);
-  if (p == data + text.size()) return true;
-  const std::string_view next = ReadWord(p);
-  return !next.empty() && !SameWord(next, "and") && !SameWord(next, "or");
+  if (!EndsTheStatement(text, p)) return false;
+  MakePattern(text, from, max_length, out);
+  return true;
+}
+
+}  // namespace
+
+bool ScanFlatPut(std::string_view text, std::uint32_t from, ObjectKind kind,
+                 const Interner& interner, const Limits& limits, FlatPut& out) {
+  const FlatPut::Pattern& pattern = out.pattern;
+  if (pattern.valid && pattern.kind == kind && pattern.max_length == limits.max_identifier_length &&
+      ReadByPattern(text, from, kind, interner, out))
+    return true;
+  return ReadByWords(text, from, kind, interner, limits, out);
+}
+
+bool ScanFlatPutByWords(std::string_view text, std::uint32_t from, ObjectKind kind,
+                        const Interner& interner, const Limits& limits, FlatPut& out) {
+  return ReadByWords(text, from, kind, interner, limits, out);
 }
 
 bool Parser::NextFlatPut(FlatPut& put) {

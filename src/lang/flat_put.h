@@ -7,6 +7,7 @@
 #include "lang/interner.h"
 #include "lang/limits.h"
 #include "lang/operations.h"
+#include "lang/properties.h"
 
 // The loader's fast path for the lines of an exported scene: a top-level
 // `put sphere center 1, -2, 3 radius 0.5 … end` whose values are all number literals is read
@@ -17,6 +18,10 @@ namespace lancer::lang {
 
 // More properties than any block has (a block with more repeats one: an error).
 inline constexpr std::uint32_t kMaxFlatProperties = 24;
+
+// More numbers than a pattern (FlatPut::pattern) holds, and the bytes of its text around them.
+inline constexpr std::uint32_t kMaxPatternNumbers = 32;
+inline constexpr std::uint32_t kMaxPatternBytes = 240;
 
 // A block read by ScanFlatPut: its kind, its properties' values in the order given (a flag
 // with no value), and where it ends.
@@ -32,6 +37,28 @@ struct FlatPut {
   // place (a NaN's at first): it is a function of these alone, and an exported scene repeats
   // most of its values from line to line. Kept from one ScanFlatPut to the next.
   std::uint64_t accepted[static_cast<int>(ObjectKind::kMesh) + 1][kFirstType][3];
+
+  // The last block read word by word, as a pattern for the next: an exported scene's lines
+  // differ in their numbers only. Its text around the numbers in pieces (piece i before number
+  // i, the last one up to and with 'end'), and its properties' names, specs and number of
+  // values. A block whose pieces are these bytes and whose numbers read as numbers is read
+  // with the same words, blanks and separators, so the word-by-word reading would take the
+  // same steps: only the numbers are read and checked again.
+  struct Pattern {
+    bool valid = false;
+    ObjectKind kind = ObjectKind::kSphere;
+    std::uint32_t max_length = 0;  // Limits::max_identifier_length it was read with
+    std::uint32_t numbers = 0, properties = 0;
+    const PropertySpec* specs[kMaxFlatProperties];
+    std::uint8_t counts[kMaxFlatProperties];
+    std::uint16_t piece_begin[kMaxPatternNumbers + 1];
+    std::uint8_t piece_length[kMaxPatternNumbers + 1];
+    char bytes[kMaxPatternBytes + 8];  // 8 to spare: pieces are compared 8 bytes at a time
+  } pattern;
+  std::uint64_t by_pattern = 0;  // blocks read by the pattern
+  // Where each number of the block being read word by word began and ended (offsets).
+  std::uint32_t number_begin[kMaxPatternNumbers], number_end[kMaxPatternNumbers];
+  std::uint32_t number_count = 0;
 };
 
 // The object kind a 'put' of this keyword puts, when the fast path takes it (not a mesh,
@@ -49,6 +76,10 @@ bool FlatPutKind(TokenKind keyword, ObjectKind& kind);
 // reads them (the same correctly rounded fast path, so the same bits).
 bool ScanFlatPut(std::string_view text, std::uint32_t from, ObjectKind kind,
                  const Interner& interner, const Limits& limits, FlatPut& out);
+// The same answer, read word by word without the last block's pattern (FlatPut::pattern),
+// as ScanFlatPut reads a block that does not follow it: the benchmarks' baseline.
+bool ScanFlatPutByWords(std::string_view text, std::uint32_t from, ObjectKind kind,
+                        const Interner& interner, const Limits& limits, FlatPut& out);
 
 // The 'put' and the block keyword of the statement after `from` (after blanks), as the lexer
 // would read them: false when anything else comes.

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -297,6 +298,152 @@ TEST(FlatPut, RandomStatementsGiveWhatTheGeneralPathGives) {
   // Both paths are exercised: the fast one on a good share of the statements.
   EXPECT_GT(taken, 300);
   EXPECT_LT(taken, 2700);
+}
+
+// `statement` with each of its numbers (a run of digits and '.' that is not part of a name,
+// with its '-') spelt as one of `spellings`, picked at random.
+std::string WithOtherNumbers(const std::string& statement,
+                             const std::vector<std::string>& spellings, std::mt19937& random) {
+  const auto is_digit = [](char c) { return (c >= '0' && c <= '9') || c == '.'; };
+  const auto in_name = [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+  };
+  std::string out;
+  for (std::size_t i = 0; i < statement.size();) {
+    const bool sign = statement[i] == '-' && i + 1 < statement.size() && is_digit(statement[i + 1]);
+    if ((is_digit(statement[i]) || sign) && (i == 0 || !in_name(statement[i - 1]))) {
+      std::size_t end = i + sign;
+      while (end < statement.size() && is_digit(statement[end])) ++end;
+      out += spellings[random() % spellings.size()];
+      i = end;
+      continue;
+    }
+    out += statement[i++];
+  }
+  return out;
+}
+
+// Lines that differ in their numbers only, as an exported scene's, each read by the pattern
+// of the one before where its numbers allow (FlatPut::pattern): the scene and the diagnostics
+// are the general path's, with numbers of every spelling, in range or not.
+TEST(FlatPut, LinesOfOnePatternGiveWhatTheGeneralPathGives) {
+  std::mt19937 random(20261218);
+  const std::vector<std::string> spellings = {"0",
+                                              "1",
+                                              "7",
+                                              "-3",
+                                              "0.35",
+                                              "-49.5",
+                                              "110",
+                                              "255",
+                                              "256",
+                                              "-0.5",
+                                              ".5",
+                                              "1.",
+                                              "12345678",
+                                              "123456789",
+                                              "1234567890123456789",
+                                              "0.000001",
+                                              "99999999.99999999",
+                                              "1e3",
+                                              "2x",
+                                              "1.2.3",
+                                              "--1",
+                                              "-",
+                                              "300",
+                                              "0.5",
+                                              "20"};
+  const std::vector<std::string> usual = {"0.35", "1", "0.5",   "2",  "20",
+                                          "110",  "7", "-49.5", "0.8"};
+  // Lines as exporters write them ('#' a number), and every fourth file a random statement.
+  const std::vector<std::string> skeletons = {
+      "put sphere center #,#,# radius # kd # ks # phong # color #,#,# end",
+      "put sphere center #, #, # radius # end",
+      "put box center #,#,# length #,#,# rotation #,#,# kd # color #,#,# end",
+      "put plane rotation #,#,# shift # kd # ks # phong # color #,#,# end",
+      "put light rotation #,#,# intensity # end",
+      "put cylinder base #,#,# apex #,#,# radius # open end",
+      "put torus center #,#,# major # minor # color #,#,# end",
+      "put triangle a #,#,# b #,#,# c #,#,# end",
+      "put sphere\tcenter #,#,#\n  radius # reflect # end",
+      "put disc center #,#,# radius # normal #,#,# end",
+      "put cone base #,#,# base_radius # apex #,#,# apex_radius # end",
+      "put light position #,#,# intensity # radius # samples # end"};
+  int by_pattern_files = 0;
+  for (int file = 0; file < 96; ++file) {
+    std::string text = kPrelude;
+    std::string skeleton = RandomStatement(random);
+    if (file % 4 != 3) {
+      skeleton = skeletons[file % skeletons.size()] + "\n";
+      for (char& c : skeleton) c = c == '#' ? '1' : c;
+    }
+    for (int line = 0; line < 30; ++line)
+      text += WithOtherNumbers(skeleton, line % 3 ? usual : spellings, random);
+    ExpectSameOutcome(text);
+    // How many of the lines the pattern read, read with one FlatPut as the loader reads them.
+    const Interner interner;
+    FlatPut put;
+    std::size_t at = text.find("put ", text.find("put light") + 1);
+    ObjectKind kind;
+    while (at != std::string::npos) {
+      Span put_word, keyword;
+      TokenKind keyword_kind;
+      if (!ReadPutKeyword(text, static_cast<std::uint32_t>(at), 64, put_word, keyword,
+                          keyword_kind) ||
+          !FlatPutKind(keyword_kind, kind))
+        break;
+      ScanFlatPut(text, keyword.end, kind, interner, {}, put);
+      at = text.find("\nput ", keyword.end);
+      if (at != std::string::npos) ++at;
+    }
+    by_pattern_files += put.by_pattern > 5;
+  }
+  // The pattern reads many lines of most files (a skeleton the fast path never takes reads none).
+  EXPECT_GT(by_pattern_files, 20);
+}
+
+// The values the pattern reads are the line's own, not the last line's: two lines of one
+// pattern, the second one's numbers written out here.
+TEST(FlatPut, ThePatternReadsTheNumbersOfTheLineItReads) {
+  const std::string text =
+      "put sphere center -49.5,-23.5,110 radius 0.35 kd 0.8 ks 0.3 phong 20 color 230,80,60 end\n"
+      "put sphere center 1.25,-0.5,7 radius 2 kd 0.125 ks 0.5 phong 3 color 0,255,17 end\n";
+  const Interner interner;
+  FlatPut put;
+  ASSERT_TRUE(ScanFlatPut(text, 10, ObjectKind::kSphere, interner, {}, put));
+  EXPECT_EQ(put.by_pattern, 0u);
+  const std::uint32_t second = static_cast<std::uint32_t>(text.find("put", 5) + 10);
+  ASSERT_TRUE(ScanFlatPut(text, second, ObjectKind::kSphere, interner, {}, put));
+  EXPECT_EQ(put.by_pattern, 1u);
+  EXPECT_EQ(put.end, text.size() - 1);
+  ASSERT_EQ(put.count, 6u);
+  const std::vector<std::vector<double>> expected = {{1.25, -0.5, 7}, {2}, {0.125},
+                                                     {0.5},           {3}, {0, 255, 17}};
+  const Symbol names[] = {kSymCenter, kSymRadius, kSymKd, kSymKs, kSymPhong, kSymColor};
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    EXPECT_EQ(put.properties[i].name, names[i]);
+    ASSERT_EQ(put.properties[i].count, expected[i].size());
+    for (std::size_t k = 0; k < expected[i].size(); ++k)
+      EXPECT_EQ(put.properties[i].values[k], expected[i][k]) << i << " " << k;
+  }
+  // A colour out of range: not taken (the general path reports it), and the pattern stays.
+  const std::string bad = "put sphere center 1,2,3 radius 1 color 0,256,0 end";
+  const std::string good = "put sphere center 1,2,3 radius 1 color 0,255,0 end";
+  FlatPut other;
+  ASSERT_TRUE(ScanFlatPut(good + "\n" + good, 10, ObjectKind::kSphere, interner, {}, other));
+  EXPECT_FALSE(ScanFlatPut(good + "\n" + bad, static_cast<std::uint32_t>(good.size() + 11),
+                           ObjectKind::kSphere, interner, {}, other));
+  EXPECT_EQ(other.by_pattern, 0u);
+  // A number glued to its name ('shift-2') makes no pattern: 'shift2' is then read word by
+  // word, as the name it is.
+  const std::string planes =
+      "put plane rotation 0,0,0 shift-2 end\nput plane rotation 0,0,0 shift2 end\n";
+  FlatPut glued;
+  ASSERT_TRUE(ScanFlatPut(planes, 9, ObjectKind::kPlane, interner, {}, glued));
+  EXPECT_FALSE(glued.pattern.valid);
+  EXPECT_FALSE(ScanFlatPut(planes, static_cast<std::uint32_t>(planes.find("put", 5) + 9),
+                           ObjectKind::kPlane, interner, {}, glued));
+  ExpectSameOutcome(kPrelude + planes);
 }
 
 // A long file of grid lines, with in between what ends a run of literal blocks or looks like

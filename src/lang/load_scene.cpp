@@ -166,6 +166,10 @@ void Loader::LoadFile(const SourceFile& source, std::uint32_t base) {
   if (options_.flat_fast_path && threads > 1 && source.text().size() >= options_.scan_ahead_from) {
     ahead = std::make_unique<ScanAhead>(source.text(), interner_, limits_,
                                         std::max<std::uint32_t>(options_.scan_ahead_chunk, 1));
+    // The spheres' reserved array is in huge pages from kHugePagesFrom bytes on.
+    const std::size_t sphere_bytes = scene_.spheres.capacity() * sizeof(scene_.spheres[0]);
+    if (base == 0 && scene_.spheres.empty() && sphere_bytes >= kHugePagesFrom)
+      ahead->PrefaultAhead(scene_.spheres.data(), sphere_bytes, sizeof(scene_.spheres[0]));
     parser.SetScanAhead(ahead.get());
   }
   TopLevel item;

@@ -1,7 +1,9 @@
 #include "lang/scan_ahead.h"
 
 #include <emmintrin.h>
+#include <sys/mman.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 
@@ -165,8 +167,12 @@ bool ScanAhead::Take(std::uint32_t from, ObjectKind kind, FlatPut& out) {
         continue;
       }
       const bool ok = ScanFlatPut(text_, from, kind, interner_, limits_, out);
-      if (!ok) Park();
-      return ok;
+      if (!ok) {
+        Park();
+        return false;
+      }
+      CountSphere(out.kind);
+      return true;
     }
     Chunk& chunk = chunks_[stretch.chunk];
     std::uint32_t queued = kQueued;
@@ -201,6 +207,7 @@ bool ScanAhead::Take(std::uint32_t from, ObjectKind kind, FlatPut& out) {
     out.end = record.end;
     std::memcpy(out.properties, &chunk.properties[record.first],
                 record.count * sizeof(PropertyValues));
+    CountSphere(out.kind);
     return true;
   }
 }
@@ -235,10 +242,34 @@ void ScanAhead::Read(Chunk& chunk, FlatPut& work) {
   }
 }
 
+void ScanAhead::PrefaultAhead(void* begin, std::size_t bytes, std::size_t bytes_per_sphere) {
+  prefault_begin_ = static_cast<char*>(begin);
+  prefault_bytes_ = bytes;
+  bytes_per_sphere_ = bytes_per_sphere;
+}
+
+bool ScanAhead::Prefault() {
+  if (prefault_begin_ == nullptr) return false;
+  const std::uint64_t spheres = spheres_taken_.load(std::memory_order_relaxed);
+  const std::size_t wanted =
+      std::min(prefault_bytes_, spheres * bytes_per_sphere_ + kPrefaultAhead);
+  if (prefaulted_ >= wanted) return false;
+  constexpr std::size_t kStep = std::size_t{2} << 20;  // a huge page, as the region is in
+  const std::size_t step = std::min(kStep, prefault_bytes_ - prefaulted_);
+  if (::madvise(prefault_begin_ + prefaulted_, step, MADV_POPULATE_WRITE) != 0) {
+    prefault_begin_ = nullptr;  // an older kernel (before 5.14), or the region is gone
+    return false;
+  }
+  prefaulted_ += step;
+  return true;
+}
+
 void ScanAhead::Run() {
   FlatPut work;  // its own memo of accepted values (FlatPut::accepted)
   std::uint64_t done = 0;
   for (;;) {
+    while (queued_.load(std::memory_order_acquire) == done && Prefault()) {
+    }
     WaitWhile(queued_, done);
     if (quit_.load(std::memory_order_relaxed)) return;
     const std::uint64_t queued = queued_.load(std::memory_order_acquire);

@@ -12,8 +12,8 @@
 // The loader's second core, for long runs of literal 'put' blocks (lang/flat_put.h): the text
 // ahead of the parser is cut into chunks at lines that start with 'put', and a thread reads
 // two chunks of every three while the parser reads the third itself and builds and places
-// every block. Reading a grid line is ~2,000 instructions and building and placing its object
-// ~700, so the two cores are about as busy. The answers are ScanFlatPut's, taken in the order
+// every block (most lines read by the pattern of the one before, FlatPut::pattern), which
+// keeps the two cores about as busy. The answers are ScanFlatPut's, taken in the order
 // of the text: a chunk read by the thread is used only if the blocks before it, one after the
 // other, lead exactly to its first block; else it is dropped and the parser reads on itself.
 // The scene and the diagnostics are the same whether or not the thread runs.
@@ -41,6 +41,16 @@ class ScanAhead {
 
   // How many of the blocks taken the thread had read.
   std::uint64_t taken_from_thread() const { return taken_from_thread_; }
+
+  // Memory the parser fills as it takes sphere blocks, `bytes_per_sphere` each from `begin`
+  // (the scene's spheres, reserved ahead): whenever the thread has no chunk to read, it faults
+  // the next pages in (MADV_POPULATE_WRITE), at most kPrefaultAhead bytes ahead of the parser,
+  // so that the parser does not stop at each page's first touch (a 2 MiB page is zeroed in
+  // 0.15-4 ms on a virtual machine). Nothing is written: should the region be freed meanwhile
+  // (more spheres than reserved), faulting it in is harmless, and it stops at `bytes`. Before
+  // the first Take; `begin` on a page boundary.
+  void PrefaultAhead(void* begin, std::size_t bytes, std::size_t bytes_per_sphere);
+  static constexpr std::size_t kPrefaultAhead = std::size_t{4} << 20;
 
   static constexpr std::uint32_t kChunkBytes = 48 << 10;
 
@@ -87,6 +97,12 @@ class ScanAhead {
   void Plan();
   // Reads a chunk's blocks (the thread).
   void Read(Chunk& chunk, FlatPut& work);
+  void CountSphere(ObjectKind kind) {
+    if (kind == ObjectKind::kSphere) spheres_taken_.store(++spheres_, std::memory_order_relaxed);
+  }
+  // Faults in the next step of the region of PrefaultAhead (the thread); false when it is
+  // done as far as the parser has come.
+  bool Prefault();
   void Run();
 
   const std::string_view text_;
@@ -101,7 +117,12 @@ class ScanAhead {
   std::uint64_t given_ = 0;    // chunks given to the thread so far (it reads them in order)
   std::uint32_t pattern_ = 0;  // stretches planned: every third is read here
   std::uint64_t taken_from_thread_ = 0;
-  alignas(64) std::atomic<std::uint64_t> queued_{0};  // chunks given, as the thread sees it
+  std::uint64_t spheres_ = 0;  // sphere blocks taken (the parser's count)
+  char* prefault_begin_ = nullptr;
+  std::size_t prefault_bytes_ = 0, bytes_per_sphere_ = 0;
+  std::size_t prefaulted_ = 0;                               // the thread's
+  alignas(64) std::atomic<std::uint64_t> spheres_taken_{0};  // spheres_, for the thread
+  alignas(64) std::atomic<std::uint64_t> queued_{0};         // chunks given, as the thread sees it
   std::atomic<bool> stop_{false};
   std::atomic<bool> quit_{false};
   std::thread thread_;
