@@ -424,6 +424,7 @@ bool Parser::NextFlatPut(FlatPut& put) {
     return false;
   }
   const std::uint32_t from = next_.span.end - base_;
+  put.built = nullptr;
   if (ahead_ != nullptr ? !ahead_->Take(from, kind, put)
                         : !ScanFlatPut(text_, from, kind, interner_, limits_, put)) {
     return false;

@@ -31,8 +31,11 @@ struct FlatPut {
   PropertyValues properties[kMaxFlatProperties];
   std::uint32_t count = 0;
   std::uint32_t end = 0;  // offset in the text just past the block's 'end'
-  Span statement;         // the 'put' statement (set by the parser, with the file's base)
-  Span value;             // the block, from its keyword
+  // The block's object as the reading thread built it (ScanAhead::Take; until the next Take),
+  // or null: BuildObject(kind, properties) is to be called.
+  const Object* built = nullptr;
+  Span statement;  // the 'put' statement (set by the parser, with the file's base)
+  Span value;      // the block, from its keyword
   // The bits of the last value CheckPropertyValue accepted, per kind of block, property and
   // place (a NaN's at first): it is a function of these alone, and an exported scene repeats
   // most of its values from line to line. Kept from one ScanFlatPut to the next.

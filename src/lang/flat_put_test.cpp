@@ -509,8 +509,9 @@ TEST(FlatPut, ReadAheadStopsAndRestarts) {
 }
 
 // Taken one after the other as the parser takes them, the blocks of a grid file come two
-// thirds from the thread (when the parser waits for it), each with the values of its line;
-// and all of them, with the right values, whether the thread keeps up or not.
+// thirds from the thread (when the parser waits for it), each with the values of its line
+// and, from the thread, the sphere it built of them; and all of them, with the right values,
+// whether the thread keeps up or not.
 TEST(FlatPut, TheThreadReadsTwoChunksOfThree) {
   std::string text;
   const int lines = 3000;
@@ -521,12 +522,21 @@ TEST(FlatPut, TheThreadReadsTwoChunksOfThree) {
   for (const ScanAhead::Mode mode : {ScanAhead::Mode::kWaitForThread, ScanAhead::Mode::kAdaptive}) {
     ScanAhead ahead(text, interner, limits, 4096, mode);
     FlatPut put;
+    std::uint64_t built = 0;  // blocks taken with the thread's object
     std::uint32_t from = 10;  // past the first 'put sphere'
     for (int i = 0; i < lines; ++i) {
       ASSERT_TRUE(ahead.Take(from, ObjectKind::kSphere, put)) << i;
       ASSERT_EQ(put.count, 2u);
       ASSERT_EQ(put.properties[0].values[0], i);
       ASSERT_EQ(put.properties[1].values[0], 0.5);
+      if (put.built != nullptr) {
+        ++built;
+        const auto* sphere = std::get_if<scene::Sphere>(&put.built->shape);
+        ASSERT_NE(sphere, nullptr) << i;
+        ASSERT_EQ(sphere->center.x, i);
+        ASSERT_EQ(sphere->center.z, 5);
+        ASSERT_EQ(sphere->radius, 0.5);
+      }
       Span put_word, keyword;
       TokenKind kind;
       if (i + 1 < lines) {
@@ -535,6 +545,7 @@ TEST(FlatPut, TheThreadReadsTwoChunksOfThree) {
         from = keyword.end;
       }
     }
+    EXPECT_EQ(built, ahead.taken_from_thread());
     if (mode == ScanAhead::Mode::kWaitForThread) {
       EXPECT_GT(ahead.taken_from_thread(), lines * 6u / 10);
       EXPECT_LT(ahead.taken_from_thread(), lines * 3u / 4);

@@ -119,9 +119,12 @@ class Loader {
     if (stopped_) return;
     Failed(interpreter_.Run(statement));
   }
-  // A 'put' the fast path read: what checking it would have folded, run as it would be.
+  // A 'put' the fast path read: what checking it would have folded, run as it would be (its
+  // object built by the reading thread, or here).
   void RunFlatPut(const FlatPut& put) {
     if (stopped_) return;
+    if (put.built != nullptr)
+      return Failed(interpreter_.RunPut(*put.built, put.statement, put.value));
     const Object object = BuildObject(put.kind, {put.properties, put.count});
     Failed(interpreter_.RunPut(object, put.statement, put.value));
   }

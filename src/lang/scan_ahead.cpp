@@ -100,7 +100,7 @@ void ScanAhead::Plan() {
       break;
     }
     planned_to_ = next.key + chunk_bytes_;
-    next.chunk = pattern_++ % 3 == 0 ? -1 : kPending;
+    next.chunk = pattern_++ % kEvery == 0 ? -1 : kPending;
     Stretch& last = plan_.back();
     if (last.chunk == kPending) {
       // Its end is known now: the thread may read it.
@@ -166,6 +166,7 @@ bool ScanAhead::Take(std::uint32_t from, ObjectKind kind, FlatPut& out) {
         Park();
         continue;
       }
+      out.built = nullptr;
       const bool ok = ScanFlatPut(text_, from, kind, interner_, limits_, out);
       if (!ok) {
         Park();
@@ -207,6 +208,7 @@ bool ScanAhead::Take(std::uint32_t from, ObjectKind kind, FlatPut& out) {
     out.end = record.end;
     std::memcpy(out.properties, &chunk.properties[record.first],
                 record.count * sizeof(PropertyValues));
+    out.built = &chunk.objects[chunk.next - 1];
     CountSphere(out.kind);
     return true;
   }
@@ -215,6 +217,7 @@ bool ScanAhead::Take(std::uint32_t from, ObjectKind kind, FlatPut& out) {
 void ScanAhead::Read(Chunk& chunk, FlatPut& work) {
   chunk.records.clear();
   chunk.properties.clear();
+  chunk.objects.clear();
   std::uint32_t from = chunk.key;
   ObjectKind kind = chunk.kind;
   while (!stop_.load(std::memory_order_relaxed)) {
@@ -228,6 +231,7 @@ void ScanAhead::Read(Chunk& chunk, FlatPut& work) {
       record.first = static_cast<std::uint32_t>(chunk.properties.size());
       chunk.properties.insert(chunk.properties.end(), work.properties,
                               work.properties + work.count);
+      chunk.objects.push_back(BuildObject(work.kind, {work.properties, work.count}));
     }
     chunk.records.push_back(record);
     if (!record.ok) return;

@@ -11,12 +11,14 @@
 
 // The loader's second core, for long runs of literal 'put' blocks (lang/flat_put.h): the text
 // ahead of the parser is cut into chunks at lines that start with 'put', and a thread reads
-// two chunks of every three while the parser reads the third itself and builds and places
-// every block (most lines read by the pattern of the one before, FlatPut::pattern), which
-// keeps the two cores about as busy. The answers are ScanFlatPut's, taken in the order
-// of the text: a chunk read by the thread is used only if the blocks before it, one after the
-// other, lead exactly to its first block; else it is dropped and the parser reads on itself.
-// The scene and the diagnostics are the same whether or not the thread runs.
+// two chunks of every three and builds their objects, while the parser reads the third and
+// builds its objects itself, and places every object. On the 10^6 grid (most lines read by
+// the pattern of the one before, FlatPut::pattern) one of three kept the two cores about as
+// busy; one of four, six and eight left the parser waiting for the thread. The answers are
+// ScanFlatPut's, taken in the order of the text: a chunk read by the thread is used only if the
+// blocks before it, one after the other, lead exactly to its first block; else it is dropped and
+// the parser reads on itself. The scene and the diagnostics are the same whether or not the thread
+// runs.
 namespace lancer::lang {
 
 class ScanAhead {
@@ -33,7 +35,8 @@ class ScanAhead {
   ScanAhead& operator=(const ScanAhead&) = delete;
 
   // ScanFlatPut(text, from, kind, interner, limits, out)'s answer, and on true its kind,
-  // properties and end in `out`: read here, or taken from the thread's chunk.
+  // properties and end in `out`: read here (`out.built` null), or taken from the thread's
+  // chunk with the object it built (`out.built`, valid until the next Take).
   bool Take(std::uint32_t from, ObjectKind kind, FlatPut& out);
   // Stops the thread and drops what it read ahead: from here on the interner may change (the
   // lexer reads names into it), which the thread must not see. Take starts it again.
@@ -53,6 +56,8 @@ class ScanAhead {
   static constexpr std::size_t kPrefaultAhead = std::size_t{4} << 20;
 
   static constexpr std::uint32_t kChunkBytes = 48 << 10;
+  // One stretch of every kEvery is read by the parser.
+  static constexpr std::uint32_t kEvery = 3;
 
  private:
   // A block the thread read: where it starts, ScanFlatPut's answer and what it read (its
@@ -75,7 +80,8 @@ class ScanAhead {
     ObjectKind kind = ObjectKind::kSphere;
     std::vector<Record> records;
     std::vector<PropertyValues> properties;
-    std::size_t next = 0;  // the parser's place in `records`
+    std::vector<Object> objects;  // each ok record's object, built by the thread, in order
+    std::size_t next = 0;         // the parser's place in `records`
     // The parser read it itself while the thread was at it: free once the thread is done.
     bool abandoned = false;
     std::atomic<std::uint32_t> state{kFree};
@@ -115,7 +121,7 @@ class ScanAhead {
   bool planning_ = false;         // the plan is on (false: no boundary ahead, read here)
   Chunk chunks_[kChunks];
   std::uint64_t given_ = 0;    // chunks given to the thread so far (it reads them in order)
-  std::uint32_t pattern_ = 0;  // stretches planned: every third is read here
+  std::uint32_t pattern_ = 0;  // stretches planned: one of every kEvery is read here
   std::uint64_t taken_from_thread_ = 0;
   std::uint64_t spheres_ = 0;  // sphere blocks taken (the parser's count)
   char* prefault_begin_ = nullptr;
