@@ -53,7 +53,7 @@ class ScanAhead {
   // (more spheres than reserved), faulting it in is harmless, and it stops at `bytes`. Before
   // the first Take; `begin` on a page boundary.
   void PrefaultAhead(void* begin, std::size_t bytes, std::size_t bytes_per_sphere);
-  static constexpr std::size_t kPrefaultAhead = std::size_t{4} << 20;
+  static constexpr std::size_t kPrefaultAhead = std::size_t{2} << 20;
 
   static constexpr std::uint32_t kChunkBytes = 48 << 10;
   // One stretch of every kEvery is read by the parser.
