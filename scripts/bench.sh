@@ -41,15 +41,19 @@ WORK=$BUILD/e2e
 say() { printf '%s\n' "$*" | tee -a "$WORK/bench.log"; }
 log() { printf '%s\n' "$*" >>"$WORK/bench.log"; }
 
-# --- 1. POV-Ray, only if missing -----------------------------------------------------------
-if ! command -v povray >/dev/null 2>&1; then
-  echo "povray is missing: installing the Debian package 'povray'"
+# --- 1. The peers, only if missing: POV-Ray and Embree 3 (benchmark-only) --------------------
+missing=""
+command -v povray >/dev/null 2>&1 || missing="$missing povray"
+dpkg-query -W -f='${Status}' libembree-dev 2>/dev/null | grep -q "ok installed" ||
+  missing="$missing libembree-dev"
+if [ -n "$missing" ]; then
+  echo "installing the missing Debian packages:$missing"
   if [ "$(id -u)" -eq 0 ]; then
-    apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y povray
+    apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y $missing
   elif command -v sudo >/dev/null 2>&1; then
-    sudo apt-get update && sudo DEBIAN_FRONTEND=noninteractive apt-get install -y povray
+    sudo apt-get update && sudo DEBIAN_FRONTEND=noninteractive apt-get install -y $missing
   else
-    echo "error: povray is not installed and neither root nor sudo is available" >&2
+    echo "error:$missing not installed and neither root nor sudo is available" >&2
     exit 1
   fi
 fi
