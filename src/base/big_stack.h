@@ -3,6 +3,8 @@
 #include <cstddef>
 #include <functional>
 
+#include "base/sanitizers.h"
+
 namespace lancer {
 
 // Runs `work` to completion on a thread whose stack has `stack_bytes` (reserved, committed
@@ -16,16 +18,6 @@ bool RunWithStack(std::size_t stack_bytes, const std::function<void()>& work);
 std::size_t StackLeft();
 
 // Frames are several times larger under the sanitizers: stack sizes are scaled by this.
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-inline constexpr std::size_t kStackScale = 8;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
-inline constexpr std::size_t kStackScale = 8;
-#else
-inline constexpr std::size_t kStackScale = 1;
-#endif
-#else
-inline constexpr std::size_t kStackScale = 1;
-#endif
+inline constexpr std::size_t kStackScale = kAddressSanitizer || kThreadSanitizer ? 8 : 1;
 
 }  // namespace lancer

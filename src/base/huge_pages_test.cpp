@@ -9,6 +9,8 @@
 #include <iostream>
 #include <string>
 
+#include "base/sanitizers.h"
+
 namespace lancer {
 namespace {
 
@@ -50,15 +52,6 @@ TEST(HugePages, SmallerBlocksComeFromMallocOnCacheLines) {
 
 // An 800x600 RGB frame (1.44 MB, under one huge page): first touched in a few page faults,
 // where 4 KiB pages take 352. Only where the kernel gives huge pages on request at all.
-// Built with AddressSanitizer: GCC says so with a macro, clang with __has_feature.
-#if defined(__SANITIZE_ADDRESS__)
-#define LANCER_ADDRESS_SANITIZER 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define LANCER_ADDRESS_SANITIZER 1
-#endif
-#endif
-
 TEST(HugePages, AFrameIsFirstTouchedInAFewFaults) {
   const std::string mode = HugePageMode();
   LargeVector<std::uint8_t> frame;
@@ -68,12 +61,12 @@ TEST(HugePages, AFrameIsFirstTouchedInAFewFaults) {
     std::cout << "transparent huge pages are off on this kernel: fault count not checked\n";
     return;
   }
-#if defined(LANCER_ADDRESS_SANITIZER)
-  // AddressSanitizer's allocator places the block, and its shadow (a byte per 8) is touched
-  // in 4 KiB pages along with it: the count is the sanitizer's, not the allocator's.
-  std::cout << "built with AddressSanitizer: fault count not checked\n";
-  return;
-#endif
+  if (kAddressSanitizer) {
+    // AddressSanitizer's allocator places the block, and its shadow (a byte per 8) is touched
+    // in 4 KiB pages along with it: the count is the sanitizer's, not the allocator's.
+    std::cout << "built with AddressSanitizer: fault count not checked\n";
+    return;
+  }
   const long before = MinorFaults();
   frame.resize(800 * 600 * 3, 1);
   const long faults = MinorFaults() - before;
