@@ -31,6 +31,7 @@
 
 #include "accel/accelerator.h"
 #include "accel/parallel_shadows.h"
+#include "accel/wide_avx2.h"
 #include "mesh/icosphere.h"
 #include "render/camera.h"
 #include "render/tracer.h"
@@ -315,6 +316,92 @@ void BM_MirrorRays(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_MirrorRays)->ArgsProduct({{1000, 100000}, {0, 1}});
+
+// The mirror rays of the sphere hits of each 4 x 2 pixel block (the tracer's 8-ray packets),
+// as groups of up to eight.
+std::vector<std::vector<MirrorRay>> MirrorGroups(const accel::Accelerator& accelerator) {
+  constexpr int kWidth = 800, kHeight = 600;
+  const std::vector<Ray> primary = PrimaryRays(kWidth, kHeight);
+  std::vector<std::vector<MirrorRay>> groups;
+  for (int by = 0; by < kHeight; by += 2)
+    for (int bx = 0; bx < kWidth; bx += 4) {
+      std::vector<MirrorRay> group;
+      for (int j = by; j < by + 2; ++j)
+        for (int i = bx; i < bx + 4; ++i) {
+          const Ray& ray = primary[j * kWidth + i];
+          accel::Hit hit;
+          if (!accelerator.Intersect(ray, 0, kNoHit, &hit) || hit.kind != accel::ShapeKind::kSphere)
+            continue;
+          const Vec3 direction = Normalize(ray.direction), point = ray.At(hit.t);
+          const bool inner = Dot(hit.normal, direction) > 0;
+          const Vec3 normal = inner ? -hit.normal : hit.normal;
+          group.push_back({{point + normal * render::SurfaceOffset(ray.origin, point),
+                            direction - normal * (2 * Dot(direction, normal))},
+                           accel::LeavingSurface(hit, !inner)});
+        }
+      if (!group.empty()) groups.push_back(group);
+    }
+  return groups;
+}
+
+// One group's sphere walk: the group walk (grouped) or each ray's own; returns the hits' bits.
+unsigned WalkGroup(const accel::Accelerator& accelerator, const std::vector<MirrorRay>& group,
+                   bool grouped, accel::avx2::SphereSlotHit* hits) {
+  Ray rays[8];
+  double t_max[8];
+  std::uint32_t skip[8];
+  const int n = static_cast<int>(group.size());
+  for (int i = 0; i < n; ++i) {
+    rays[i] = group[i].ray;
+    t_max[i] = kNoHit;
+    skip[i] = group[i].leaving.SphereSlot();
+  }
+  const auto* nodes = accelerator.sphere_nodes8().data();
+  const auto* blocks = accelerator.sphere_blocks().data();
+  const auto* ids = accelerator.sphere_block_ids().data();
+  unsigned found = 0;
+  if (grouped) {
+    accel::avx2::ClosestSpheres(nodes, blocks, ids, rays, n, 0, t_max, skip, hits, &found);
+  } else {
+    for (int i = 0; i < n; ++i)
+      found |= static_cast<unsigned>(accel::avx2::ClosestSphere(nodes, blocks, ids, rays[i],
+                                                                accel::TraversalRay(rays[i]), 0,
+                                                                kNoHit, skip[i], &hits[i]))
+               << i;
+  }
+  return found;
+}
+
+// The sphere tree's walk of those groups, each ray's own (0) or the group walk (1,
+// avx2::ClosestSpheres); items = rays. mismatches: rays whose answers differ (0).
+void BM_MirrorGroups(benchmark::State& state) {
+  if (!HasAvx2(state)) return;
+  const shapes::ShapeSet shape_set = GridOverAFloor(static_cast<int>(state.range(0)));
+  const accel::Accelerator accelerator(shape_set, {.threads = 2, .simd = accel::SimdPath::kAvx2});
+  const auto groups = MirrorGroups(accelerator);
+  const bool grouped = state.range(1) == 1;
+  int mismatches = 0;
+  for (const auto& group : groups) {
+    accel::avx2::SphereSlotHit own[8], together[8];
+    const unsigned a = WalkGroup(accelerator, group, false, own);
+    const unsigned b = WalkGroup(accelerator, group, true, together);
+    for (std::size_t i = 0; i < group.size(); ++i)
+      mismatches +=
+          (a >> i & 1) != (b >> i & 1) ||
+          ((a >> i & 1) && (own[i].t != together[i].t || own[i].slot != together[i].slot));
+  }
+  std::size_t g = 0, rays = 0;
+  for (auto _ : state) {
+    accel::avx2::SphereSlotHit hits[8];
+    benchmark::DoNotOptimize(WalkGroup(accelerator, groups[g], grouped, hits));
+    benchmark::DoNotOptimize(hits);
+    rays += groups[g].size();
+    if (++g == groups.size()) g = 0;
+  }
+  state.counters["mismatches"] = mismatches;
+  state.SetItemsProcessed(static_cast<std::int64_t>(rays));
+}
+BENCHMARK(BM_MirrorGroups)->ArgsProduct({{1000, 100000}, {0, 1}});
 
 // The shadow rays toward a light at infinity from the surfaces that the primary rays and
 // their mirror rays hit (the tracer's rays: moved off the surface, each with its Leaving).

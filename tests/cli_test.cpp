@@ -599,10 +599,10 @@ TEST_F(Cli, ImagesAreTheSameOnEverySimdPath) {
 // rays at once), of 8 where the AVX2 one does (LANCER_PACKETS=off: one by one): the images are
 // the same bytes with packets of either width, without them and on the SSE2 path (no packets),
 // for the seed's Annex A (a 4-wide tree), gallery scenes, and grids of spheres seen
-// ambient-only, lit over a floor, through a lens, through a fisheye and from inside a glass sphere;
-// and meshes: one instance turned and scaled (its tree walked by packets) ambient-only and lit,
-// flat, with loose triangles in front (walked by packets too), and the gallery's vases (many
-// instances: the top-level BVH ray by ray).
+// ambient-only, lit over a floor, of mirrors, through a lens, through a fisheye and from inside a
+// glass sphere; and meshes: one instance turned and scaled (its tree walked by packets)
+// ambient-only and lit, flat, with loose triangles in front (walked by packets too), and the
+// gallery's vases (many instances: the top-level BVH ray by ray).
 TEST_F(Cli, ImagesAreTheSameWithAndWithoutPackets) {
   const std::string examples = std::string(LANCER_SOURCE_DIR) + "/examples/";
   const std::string grid =
@@ -612,6 +612,11 @@ TEST_F(Cli, ImagesAreTheSameWithAndWithoutPackets) {
   const std::string lit =
       "put light rotation -0.6, 0, 0.4 intensity 0.8 end\n"
       "put plane shift -4 reflect 0.3 end\n";
+  const std::string mirror_grid =
+      "for i = 0 to 7\n for j = 0 to 7\n  for k = 0 to 7\n"
+      "   put sphere center i - 3.5, j - 3.5, 10 + k radius 0.42 reflect 0.4 color 200, 100, 50 "
+      "end\n"
+      "  end\n end\nend\n";
   const std::string vase = "put rotate scale mesh file \"" + examples + "models/vase.obj\"";
   const std::string triangles =
       "for i = 0 to 5\n for j = 0 to 3\n"
@@ -619,11 +624,11 @@ TEST_F(Cli, ImagesAreTheSameWithAndWithoutPackets) {
       "   c 0.25 * i - 0.6, 0.3 * j + 0.25, -0.75 color 50, 200, 90 end\n"
       " end\nend\n";
   const std::string scenes[] = {
-      examples + "annex-a.scn",
-      examples + "sphereflake.scn",
-      examples + "chess.scn",
+      examples + "annex-a.scn", examples + "sphereflake.scn", examples + "chess.scn",
       Write("ambient.scn", "ambient 0.5\ncamera angle 0.8 end\n" + grid),
       Write("lit.scn", "camera angle 0.8 end\n" + lit + grid),
+      // Mirror spheres: the first bounce's rays walked as groups (Accelerator::IntersectGroup).
+      Write("mirror_grid.scn", "camera angle 0.8 end\n" + lit + mirror_grid),
       Write("lens.scn", "camera angle 0.8 aperture 0.4 distance 12 end\n" + lit + grid),
       Write("fisheye.scn", "camera angle 4 end\n" + lit + grid),
       Write("inside.scn",

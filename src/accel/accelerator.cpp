@@ -584,6 +584,55 @@ unsigned Accelerator::IntersectPacket(std::span<const Ray> rays, double t_min, d
   return result;
 }
 
+unsigned Accelerator::IntersectGroup(std::span<const Ray> rays, const Leaving* leaving, Hit* hits,
+                                     bool normal) const {
+  const std::size_t count = std::min<std::size_t>(rays.size(), kPacket);
+  unsigned result = 0;
+  if (shapes_ == nullptr) return result;
+  if (!packets_ || simd_ < SimdPath::kAvx2 || blocks_.empty() || count < 2) {
+    for (std::size_t r = 0; r < count; ++r)
+      result |= static_cast<unsigned>(Intersect(rays[r], 0, kNoHit, &hits[r], normal, leaving[r]))
+                << r;
+    return result;
+  }
+  // Intersect's parts in its order, the spheres' walk eight rays at a time.
+  constexpr int kGroup = 8;
+  double closest[kPacket];
+  Candidate best[kPacket];
+  unsigned found = 0;
+  for (std::size_t r = 0; r < count; ++r) {
+    closest[r] = kNoHit;
+    if (IntersectUnbounded(rays[r], 0, &closest[r], &best[r], leaving[r].Plane())) found |= 1u << r;
+  }
+  for (std::size_t first = 0; first < count; first += kGroup) {
+    const int n = static_cast<int>(std::min<std::size_t>(kGroup, count - first));
+    std::uint32_t skip[kGroup];
+    for (int r = 0; r < n; ++r) skip[r] = leaving[first + r].SphereSlot();
+    avx2::SphereSlotHit sphere_hits[kGroup];
+    unsigned group_found = 0;
+    avx2::ClosestSpheres(sphere_nodes8_.data(), blocks_.data(), block_ids_.data(), &rays[first], n,
+                         0, &closest[first], skip, sphere_hits, &group_found);
+    for (unsigned bits = group_found; bits != 0; bits &= bits - 1) {
+      const int r = __builtin_ctz(bits);
+      Candidate& c = best[first + r];
+      closest[first + r] = c.t = sphere_hits[r].t;
+      c.kind = ShapeKind::kSphere;
+      c.index = sphere_hits[r].slot;
+    }
+    found |= group_found << first;
+  }
+  for (std::size_t r = 0; r < count; ++r) {
+    if (others_) {
+      const TraversalRay traversal(rays[r]);
+      if (IntersectOthers(rays[r], &traversal, 0, &closest[r], &best[r])) found |= 1u << r;
+    }
+    if ((found >> r & 1) == 0) continue;
+    Complete(best[r], rays[r], normal, &hits[r]);
+    result |= 1u << r;
+  }
+  return result;
+}
+
 bool Accelerator::OccludedUnbounded(const Ray& ray, double t_min, double t_max,
                                     std::uint32_t skip_plane) const {
   for (const shapes::ShapeRef ref : unbounded_) {

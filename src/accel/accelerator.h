@@ -93,6 +93,14 @@ class Accelerator {
   unsigned IntersectPacket(std::span<const Ray> rays, double t_min, double t_max, Hit* hits,
                            bool normal = true) const;
   static constexpr int kPacket = 16;
+  // Intersect for each of up to kPacket rays with t in (0, infinity), each with its own
+  // Leaving (more rays are an error): bit i of the result is Intersect(rays[i], 0, kNoHit,
+  // &hits[i], normal, leaving[i]), the same hits to the last bit. The rays need share
+  // nothing (the mirror rays of neighbouring points): where packets() and the AVX2 trees
+  // run, the sphere tree is walked by groups of eight rays (avx2::ClosestSpheres), each node
+  // once for the rays of the group that reach it; the rest ray by ray.
+  unsigned IntersectGroup(std::span<const Ray> rays, const Leaving* leaving, Hit* hits,
+                          bool normal = true) const;
   // Whether IntersectPacket walks packets: BuildOptions::packets, at least the AVX2 path (the
   // processor has it and the options or LANCER_SIMD do not ask for SSE2), PacketsEnabled().
   bool packets() const { return packets_; }

@@ -13,6 +13,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <new>
 
 #include "accel/bvh.h"
 #include "accel/leaf_tests.h"
@@ -117,9 +118,10 @@ struct SlabRay8 {
 
 // TraverseClosest4 (bvh.h) for eight children: nearest first, the others on the stack.
 // Ray8: TraversalRay8, or SlabRay8 (the triangle walks).
+// From node `start` (the root: 0) on; returns the bound the walk ended with.
 template <class Leaf, class Ray8>
-void TraverseClosest8(const Bvh8Node* nodes, const Ray8& ray, float t_min, float t_max,
-                      Leaf& leaf) {
+float TraverseClosest8(const Bvh8Node* nodes, const Ray8& ray, float t_min, float t_max, Leaf& leaf,
+                       std::uint32_t start = 0) {
   struct Entry {
     std::uint32_t child;
     float t;
@@ -128,7 +130,7 @@ void TraverseClosest8(const Bvh8Node* nodes, const Ray8& ray, float t_min, float
   Entry stack[7 * kMaxDepth + 1];
   int size = 0;
   const __m256 t_min8 = _mm256_set1_ps(t_min);
-  std::uint32_t current = 0;
+  std::uint32_t current = start;
   for (;;) {
     const Bvh8Node& node = nodes[current];
     __m256 entries;
@@ -157,7 +159,7 @@ void TraverseClosest8(const Bvh8Node* nodes, const Ray8& ray, float t_min, float
       t_max = leaf(next & ~kBvh4Leaf, t_max);
     }
     for (;;) {
-      if (size == 0) return;
+      if (size == 0) return t_max;
       const Entry entry = stack[--size];
       if (!StillOpen(entry.t, t_max)) continue;
       if ((entry.child & kBvh4Leaf) == 0) {
@@ -165,6 +167,119 @@ void TraverseClosest8(const Bvh8Node* nodes, const Ray8& ray, float t_min, float
         break;
       }
       t_max = leaf(entry.child & ~kBvh4Leaf, t_max);
+    }
+  }
+}
+
+// ChildEntries8's test of one ray, as the lanes' comparison (all ones where the ray enters
+// the child) rather than its bits.
+[[gnu::always_inline]] inline __m256 ChildMask8(const Bvh8Node& node, const TraversalRay8& ray,
+                                                __m256 t_min, __m256 t_max, __m256 counted,
+                                                __m256* entries) {
+  constexpr float kWiden = kSlabWiden;
+  auto distance = [&](int row, int k) {
+    return _mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(node.bounds[row]), ray.origin[k]),
+                         ray.inverse_direction[k]);
+  };
+  const __m256 x0 = distance(ray.near_row[0], 0), x1 = distance(ray.far_row[0], 0);
+  const __m256 y0 = distance(ray.near_row[1], 1), y1 = distance(ray.far_row[1], 1);
+  const __m256 z0 = distance(ray.near_row[2], 2), z1 = distance(ray.far_row[2], 2);
+  const __m256 entry = _mm256_max_ps(_mm256_max_ps(x0, y0), _mm256_max_ps(z0, t_min));
+  const __m256 exit = _mm256_mul_ps(_mm256_min_ps(_mm256_min_ps(x1, y1), _mm256_min_ps(z1, t_max)),
+                                    _mm256_set1_ps(kWiden));
+  *entries = entry;
+  return _mm256_and_ps(_mm256_cmp_ps(entry, exit, _CMP_LE_OS), counted);
+}
+
+// TraverseClosest8 for up to eight rays walked together: a node is tested for each ray of
+// the group that reached it (its own slab test, ChildMask8), the children entered by any of
+// them are visited nearest first by the smallest entry among those rays, each with the rays
+// that entered it, and a leaf is tested for each of those rays with its own leaf test and
+// bound. A ray's leaf test thus sees every leaf its own walk would test (a node it enters is
+// visited with it; a node is dropped for a ray only past that ray's bound), and the leaf tests'
+// answers do not depend on the order they meet the leaves in.
+template <class Leaf>
+void TraverseClosestGroup8(const Bvh8Node* nodes, const TraversalRay8* rays, int count, float t_min,
+                           float* bound, Leaf* leaves) {
+  struct Entry {
+    std::uint32_t child;
+    std::uint32_t rays;
+    float t;
+  };
+  Entry stack[7 * kMaxDepth + 1];
+  int size = 0;
+  const __m256 t_min8 = _mm256_set1_ps(t_min);
+  const __m256 infinity = _mm256_set1_ps(std::numeric_limits<float>::infinity());
+  const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  std::uint32_t current = 0;
+  unsigned active = (1u << count) - 1;
+  const auto bounds = [&] {
+    return _mm256_mul_ps(_mm256_load_ps(bound), _mm256_set1_ps(kSlabWiden));
+  };
+  const auto test_leaf = [&](std::uint32_t block, unsigned group) {
+    for (; group != 0; group &= group - 1) {
+      const int r = __builtin_ctz(group);
+      bound[r] = leaves[r](block, bound[r]);
+    }
+  };
+  for (;;) {
+    if ((active & (active - 1)) == 0) {
+      // One ray of the group reached this node: its own walk of the subtree.
+      const int r = __builtin_ctz(active);
+      bound[r] = TraverseClosest8(nodes, rays[r], t_min, bound[r], leaves[r], current);
+    } else {
+      const Bvh8Node& node = nodes[current];
+      const __m256 counted = _mm256_castsi256_ps(
+          _mm256_cmpgt_epi32(_mm256_set1_epi32(static_cast<int>(node.count)), lane));
+      __m256 nearest = infinity;
+      __m256i entered = _mm256_setzero_si256();
+      for (unsigned rest = active; rest != 0; rest &= rest - 1) {
+        const int r = __builtin_ctz(rest);
+        __m256 entries;
+        const __m256 in =
+            ChildMask8(node, rays[r], t_min8, _mm256_set1_ps(bound[r]), counted, &entries);
+        nearest = _mm256_min_ps(nearest, _mm256_blendv_ps(infinity, entries, in));
+        entered = _mm256_or_si256(
+            entered, _mm256_and_si256(_mm256_castps_si256(in), _mm256_set1_epi32(1 << r)));
+      }
+      const int hits = _mm256_movemask_ps(
+          _mm256_castsi256_ps(_mm256_cmpgt_epi32(entered, _mm256_setzero_si256())));
+      if (hits != 0) {
+        alignas(32) float t[8];
+        alignas(32) std::uint32_t group[8];
+        _mm256_store_ps(t, nearest);
+        _mm256_store_si256(reinterpret_cast<__m256i*>(group), entered);
+        int first = __builtin_ctz(hits);
+        if ((hits & (hits - 1)) != 0) {
+          int order[8];
+          const int n = NearestFirst(hits, t, order);
+          for (int j = n - 1; j > 0; --j) {
+            stack[size++] = {node.child[order[j]], group[order[j]], t[order[j]]};
+            Prefetch(nodes, node.child[order[j]]);
+          }
+          first = order[0];
+        }
+        const std::uint32_t next = node.child[first];
+        if ((next & kBvh4Leaf) == 0) {
+          current = next;
+          active = group[first];
+          continue;
+        }
+        test_leaf(next & ~kBvh4Leaf, group[first]);
+      }
+    }
+    for (;;) {
+      if (size == 0) return;
+      const Entry entry = stack[--size];
+      const unsigned open = entry.rays & static_cast<unsigned>(_mm256_movemask_ps(_mm256_cmp_ps(
+                                             _mm256_set1_ps(entry.t), bounds(), _CMP_LE_OS)));
+      if (open == 0) continue;
+      if ((entry.child & kBvh4Leaf) == 0) {
+        current = entry.child;
+        active = open;
+        break;
+      }
+      test_leaf(entry.child & ~kBvh4Leaf, open);
     }
   }
 }
@@ -303,6 +418,34 @@ bool ClosestSphere(const Bvh8Node* nodes, const SphereBlock* blocks, const std::
   if (!leaf.found) return false;
   *hit = {leaf.closest, leaf.slot};
   return true;
+}
+
+void ClosestSpheres(const Bvh8Node* nodes, const SphereBlock* blocks, const std::uint32_t* ids,
+                    const Ray* rays, int count, double t_min, const double* t_max,
+                    const std::uint32_t* skip_slots, SphereSlotHit* hits, unsigned* found) {
+  *found = 0;
+  if (count < 1 || count > 8) return;
+  // Each ray's leaf test and broadcast ray, constructed for the rays there are.
+  alignas(leaf::SphereClosest) unsigned char leaf_storage[8 * sizeof(leaf::SphereClosest)];
+  alignas(TraversalRay8) unsigned char ray_storage[8 * sizeof(TraversalRay8)];
+  alignas(32) float bound[8];  // -infinity past the count: those lanes are never entered
+  for (int r = 0; r < 8; ++r) bound[r] = -std::numeric_limits<float>::infinity();
+  for (int r = 0; r < count; ++r) {
+    new (leaf_storage + r * sizeof(leaf::SphereClosest)) leaf::SphereClosest(
+        blocks, ids, rays[r], t_min, t_max[r], skip_slots ? skip_slots[r] : kNoSurface);
+    new (ray_storage + r * sizeof(TraversalRay8)) TraversalRay8(TraversalRay(rays[r]));
+    bound[r] = Bound(t_max[r]);
+  }
+  auto* leaves = std::launder(reinterpret_cast<leaf::SphereClosest*>(leaf_storage));
+  const auto* rays8 = std::launder(reinterpret_cast<const TraversalRay8*>(ray_storage));
+  TraverseClosestGroup8(nodes, rays8, count, leaves[0].t_min_float, bound, leaves);
+  unsigned result = 0;
+  for (int r = 0; r < count; ++r) {
+    if (!leaves[r].found) continue;
+    hits[r] = {leaves[r].closest, leaves[r].slot};
+    result |= 1u << r;
+  }
+  *found = result;
 }
 
 void Closest(const Bvh8Node* nodes, const Ray& ray, float t_min, float t_max,

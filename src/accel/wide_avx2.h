@@ -21,6 +21,12 @@ struct SphereSlotHit {
 bool ClosestSphere(const Bvh8Node* nodes, const SphereBlock* blocks, const std::uint32_t* ids,
                    const Ray& ray, const TraversalRay& traversal, double t_min, double t_max,
                    std::uint32_t skip_slot, SphereSlotHit* hit);
+// ClosestSphere for up to eight rays at once (count, 1..8), walked as a group: bit r of *found
+// and hits[r] are ClosestSphere's answer for rays[r] with t_max[r] and skip_slots[r] (null: no
+// slot skipped), to the last bit.
+void ClosestSpheres(const Bvh8Node* nodes, const SphereBlock* blocks, const std::uint32_t* ids,
+                    const Ray* rays, int count, double t_min, const double* t_max,
+                    const std::uint32_t* skip_slots, SphereSlotHit* hits, unsigned* found);
 // The triangle walks take the double ray: their slab tests measure from SlabOrigins (bvh.h).
 void Closest(const Bvh8Node* nodes, const Ray& ray, float t_min, float t_max,
              leaf::TriangleClosest& leaf);

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <new>
+#include <type_traits>
 
 #include "render/patterns.h"
 
@@ -18,6 +20,21 @@ accel::Accelerator BuildAccelerator(const scene::Scene& scene, int threads, bool
         options.shadow_directions.push_back(-light.direction);
   return accel::Accelerator(scene, scene.csg_parts, scene.meshes, options);
 }
+
+// Room for N values of T, not initialized: a packet's arrays are written only where they are
+// used (constructing all of them at each call, as `T name[N]` does, was a tenth of Annex A's
+// frame once the mirror rays of a packet were traced together, in calls of a few rays).
+template <class T, int N>
+class Scratch {
+  static_assert(std::is_trivially_copyable_v<T> && std::is_trivially_destructible_v<T>);
+
+ public:
+  T* data() { return std::launder(reinterpret_cast<T*>(bytes_)); }
+  T& operator[](int i) { return data()[i]; }
+
+ private:
+  alignas(T) unsigned char bytes_[N * sizeof(T)];
+};
 
 }  // namespace
 
@@ -54,9 +71,9 @@ Vec3 Tracer::Trace(const Ray& ray, int depth, std::uint64_t* rays, double weight
          material.pattern.kind == scene::PatternKind::kNone && !material.fresnel;
 }
 
-[[gnu::always_inline]] inline Tracer::SeedPoint Tracer::SeedPointOf(const Ray& ray,
-                                                                    const accel::Hit& hit) const {
-  SeedPoint p;
+[[gnu::always_inline]] inline void Tracer::SeedPointOf(const Ray& ray, const accel::Hit& hit,
+                                                       SeedPoint* out) const {
+  SeedPoint& p = *out;
   p.direction = Normalize(ray.direction);
   const Vec3 point = ray.At(hit.t);
   // Both sides of every surface are lit: use the normal on the viewer's side.
@@ -65,7 +82,6 @@ Vec3 Tracer::Trace(const Ray& ray, int depth, std::uint64_t* rays, double weight
   p.leaving = accel::LeavingSurface(hit, !inner_side);
   // Offset along the normal so that secondary rays cannot hit this surface again.
   p.origin = point + p.normal * SurfaceOffset(ray.origin, point);
-  return p;
 }
 
 [[gnu::always_inline]] inline Vec3 Tracer::SeedFinish(const SeedPoint& p,
@@ -83,7 +99,8 @@ Vec3 Tracer::Trace(const Ray& ray, int depth, std::uint64_t* rays, double weight
 
 void Tracer::TracePacket(std::span<const Ray> rays, int depth, std::uint64_t* rays_traced,
                          Vec3* colours) const {
-  accel::Hit hits[accel::Accelerator::kPacket];
+  Scratch<accel::Hit, accel::Accelerator::kPacket> scratch;
+  accel::Hit* hits = scratch.data();
   const unsigned found = accelerator_.IntersectPacket(rays, 0, kNoHit, hits, surface_needed_);
   const std::size_t count = std::min<std::size_t>(rays.size(), accel::Accelerator::kPacket);
   *rays_traced += count;
@@ -98,23 +115,57 @@ void Tracer::TracePacket(std::span<const Ray> rays, int depth, std::uint64_t* ra
       colours[i] = Shade(rays[i], hits[i], depth, rays_traced, 1.0);
     }
   }
-  if (seed != 0) ShadeSeedPacket(rays, hits, seed, depth, rays_traced, colours);
+  if (seed != 0) ShadeSeedPacket(rays, hits, seed, nullptr, depth, rays_traced, colours, 0);
+}
+
+void Tracer::TraceMirrors(std::span<const Ray> rays, const accel::Leaving* leaving,
+                          const double* weights, int depth, std::uint64_t* rays_traced,
+                          Vec3* colours, int bounce) const {
+  Scratch<accel::Hit, accel::Accelerator::kPacket> scratch;
+  accel::Hit* hits = scratch.data();
+  const std::size_t count = std::min<std::size_t>(rays.size(), accel::Accelerator::kPacket);
+  // The mirror rays of a primary packet's hits start from neighbouring points in nearby
+  // directions, and are walked as groups; after another bounce they have scattered, and the
+  // group walk no longer pays (on grids of 10^3 and 10^5 mirror spheres, walking the second
+  // bounce's rays as groups too took 0-4 % longer).
+  unsigned found = 0;
+  if (bounce == 1) {
+    found = accelerator_.IntersectGroup(rays, leaving, hits, surface_needed_);
+  } else {
+    for (std::size_t i = 0; i < count; ++i)
+      found |= static_cast<unsigned>(accelerator_.Intersect(rays[i], 0, kNoHit, &hits[i],
+                                                            surface_needed_, leaving[i]))
+               << i;
+  }
+  *rays_traced += count;
+  unsigned seed = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    if ((found >> i & 1) == 0) {
+      colours[i] = scene_.background;
+    } else if (SeedPath(MaterialOf(hits[i]))) {
+      seed |= 1u << i;
+    } else {
+      colours[i] = Shade(rays[i], hits[i], depth, rays_traced, weights[i]);
+    }
+  }
+  if (seed != 0) ShadeSeedPacket(rays, hits, seed, weights, depth, rays_traced, colours, bounce);
 }
 
 void Tracer::ShadeSeedPacket(std::span<const Ray> rays, const accel::Hit* hits, unsigned seed,
-                             int depth, std::uint64_t* rays_traced, Vec3* colours) const {
+                             const double* weights, int depth, std::uint64_t* rays_traced,
+                             Vec3* colours, int bounce) const {
   constexpr int kPacket = accel::Accelerator::kPacket;
-  SeedPoint points[kPacket];
+  Scratch<SeedPoint, kPacket> points;
   for (unsigned rest = seed; rest != 0; rest &= rest - 1) {
     const int i = __builtin_ctz(rest);
-    points[i] = SeedPointOf(rays[i], hits[i]);
+    SeedPointOf(rays[i], hits[i], &points[i]);
     colours[i] = scene_.ambient * MaterialOf(hits[i]).color;
   }
   for (const scene::Light& light : scene_.lights) {
     const Vec3 to_light = -light.direction;
-    Ray shadow[kPacket];
-    accel::Leaving leaving[kPacket];
-    int of[kPacket];  // the ray of each shadow ray
+    Scratch<Ray, kPacket> shadow;
+    Scratch<accel::Leaving, kPacket> leaving;
+    Scratch<int, kPacket> of;  // the ray of each shadow ray
     int n = 0;
     for (unsigned rest = seed; rest != 0; rest &= rest - 1) {
       const int i = __builtin_ctz(rest);
@@ -125,8 +176,18 @@ void Tracer::ShadeSeedPacket(std::span<const Ray> rays, const accel::Hit* hits, 
       of[n++] = i;
     }
     *rays_traced += static_cast<std::uint64_t>(n);
-    const unsigned occluded =
-        accelerator_.OccludedPacket(std::span<const Ray>(shadow, n), 0, kNoHit, leaving);
+    // The shadow rays of a primary packet start from neighbouring points (their spheres walked
+    // in packets); those of mirror rays' hits are scattered, and go one by one (each through
+    // the light's grid, where it has one).
+    unsigned occluded = 0;
+    if (bounce == 0) {
+      occluded = accelerator_.OccludedPacket(std::span<const Ray>(shadow.data(), n), 0, kNoHit,
+                                             leaving.data());
+    } else {
+      for (int s = 0; s < n; ++s)
+        occluded |= static_cast<unsigned>(accelerator_.Occluded(shadow[s], 0, kNoHit, leaving[s]))
+                    << s;
+    }
     for (int s = 0; s < n; ++s) {
       if ((occluded >> s & 1) != 0) continue;
       const int i = of[s];
@@ -134,9 +195,33 @@ void Tracer::ShadeSeedPacket(std::span<const Ray> rays, const accel::Hit* hits, 
                                       -points[i].direction, light.intensity);
     }
   }
+  // SeedFinish for the packet: the mirror rays that it would trace, traced together.
+  Scratch<Ray, kPacket> mirrors;
+  Scratch<accel::Leaving, kPacket> leaving;
+  Scratch<double, kPacket> mirror_weights;
+  Scratch<int, kPacket> of;  // the ray of each mirror ray
+  int n = 0;
   for (unsigned rest = seed; rest != 0; rest &= rest - 1) {
     const int i = __builtin_ctz(rest);
-    colours[i] = SeedFinish(points[i], MaterialOf(hits[i]), colours[i], depth, rays_traced, 1.0);
+    const scene::Material& material = MaterialOf(hits[i]);
+    const double reflected_weight = (weights != nullptr ? weights[i] : 1.0) * material.reflect;
+    if (depth > 0 && material.reflect > 0 && reflected_weight >= kBailout) {
+      const SeedPoint& p = points[i];
+      mirrors[n] = {p.origin, p.direction - p.normal * (2 * Dot(p.direction, p.normal))};
+      leaving[n] = p.leaving;
+      mirror_weights[n] = reflected_weight;
+      of[n++] = i;
+    } else {
+      colours[i] = Saturate(colours[i]);
+    }
+  }
+  if (n == 0) return;
+  Scratch<Vec3, kPacket> seen;
+  TraceMirrors(std::span<const Ray>(mirrors.data(), n), leaving.data(), mirror_weights.data(),
+               depth - 1, rays_traced, seen.data(), bounce + 1);
+  for (int m = 0; m < n; ++m) {
+    const int i = of[m];
+    colours[i] = Saturate(colours[i] + seen[m] * MaterialOf(hits[i]).reflect);
   }
 }
 
@@ -148,7 +233,8 @@ Vec3 Tracer::Shade(const Ray& ray, const accel::Hit& hit, int depth, std::uint64
   if (!surface_needed_) return Saturate(scene_.ambient * material.color);
   // The seed's surfaces keep the seed's path, unchanged: opaque, one colour, lights at infinity.
   if (!SeedPath(material)) return ShadeGeneral(ray, hit, material, depth, rays, weight);
-  const SeedPoint p = SeedPointOf(ray, hit);
+  SeedPoint p;
+  SeedPointOf(ray, hit, &p);
   const Vec3 to_eye = -p.direction;
   Vec3 colour = scene_.ambient * material.color;
   for (const scene::Light& light : scene_.lights) {

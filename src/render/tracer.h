@@ -73,14 +73,23 @@ class Tracer {
     Vec3 direction, normal, origin;
     accel::Leaving leaving;
   };
-  SeedPoint SeedPointOf(const Ray& ray, const accel::Hit& hit) const;
+  void SeedPointOf(const Ray& ray, const accel::Hit& hit, SeedPoint* out) const;
   // ... and, given the colour lit there, the mirror's share added and the sum clamped.
   Vec3 SeedFinish(const SeedPoint& point, const scene::Material& material, Vec3 colour, int depth,
                   std::uint64_t* rays, double weight) const;
-  // Shade for the rays of a packet in `seed` (all SeedPath), their shadow rays toward each
-  // light traced together (Accelerator::OccludedPacket): the same colours.
-  void ShadeSeedPacket(std::span<const Ray> rays, const accel::Hit* hits, unsigned seed, int depth,
-                       std::uint64_t* rays_traced, Vec3* colours) const;
+  // Shade for the rays of a packet in `seed` (all SeedPath), each of weight weights[i] (null:
+  // 1), `bounce` mirror bounces after a primary ray (0: primary rays): their shadow rays toward
+  // each light traced together (Accelerator::OccludedPacket) where they are primary, and their
+  // mirror rays together too (TraceMirrors): the same colours.
+  void ShadeSeedPacket(std::span<const Ray> rays, const accel::Hit* hits, unsigned seed,
+                       const double* weights, int depth, std::uint64_t* rays_traced, Vec3* colours,
+                       int bounce) const;
+  // Trace for each of up to accel::Accelerator::kPacket mirror rays of bounce `bounce` (1: off
+  // the hits of primary rays), ray i of weight weights[i] leaving leaving[i]: colours[i] is
+  // Trace(rays[i], depth, rays_traced, weights[i], leaving[i]), the same bytes. The first
+  // bounce's closest hits are found together (Accelerator::IntersectGroup).
+  void TraceMirrors(std::span<const Ray> rays, const accel::Leaving* leaving, const double* weights,
+                    int depth, std::uint64_t* rays_traced, Vec3* colours, int bounce) const;
   // Everything but the seed's opaque, plain, directionally lit surface: patterns, point, spot
   // and area lights, transparency, refraction, Fresnel.
   Vec3 ShadeGeneral(const Ray& ray, const accel::Hit& hit, const scene::Material& material,
