@@ -274,17 +274,19 @@ struct MirrorRay {
   Ray ray;
   accel::Leaving leaving;
 };
+MirrorRay MirrorOf(const Ray& ray, const accel::Hit& hit) {
+  const Vec3 direction = Normalize(ray.direction), point = ray.At(hit.t);
+  const bool inner = Dot(hit.normal, direction) > 0;
+  const Vec3 normal = inner ? -hit.normal : hit.normal;
+  return {{point + normal * render::SurfaceOffset(ray.origin, point),
+           direction - normal * (2 * Dot(direction, normal))},
+          accel::LeavingSurface(hit, !inner)};
+}
 std::vector<MirrorRay> MirrorRays(const accel::Accelerator& accelerator) {
   std::vector<MirrorRay> rays;
   for (const Ray& ray : PrimaryRays(800, 600)) {
     accel::Hit hit;
-    if (!accelerator.Intersect(ray, 0, kNoHit, &hit)) continue;
-    const Vec3 direction = Normalize(ray.direction), point = ray.At(hit.t);
-    const bool inner = Dot(hit.normal, direction) > 0;
-    const Vec3 normal = inner ? -hit.normal : hit.normal;
-    rays.push_back({{point + normal * render::SurfaceOffset(ray.origin, point),
-                     direction - normal * (2 * Dot(direction, normal))},
-                    accel::LeavingSurface(hit, !inner)});
+    if (accelerator.Intersect(ray, 0, kNoHit, &hit)) rays.push_back(MirrorOf(ray, hit));
   }
   return rays;
 }
@@ -330,14 +332,8 @@ std::vector<std::vector<MirrorRay>> MirrorGroups(const accel::Accelerator& accel
         for (int i = bx; i < bx + 4; ++i) {
           const Ray& ray = primary[j * kWidth + i];
           accel::Hit hit;
-          if (!accelerator.Intersect(ray, 0, kNoHit, &hit) || hit.kind != accel::ShapeKind::kSphere)
-            continue;
-          const Vec3 direction = Normalize(ray.direction), point = ray.At(hit.t);
-          const bool inner = Dot(hit.normal, direction) > 0;
-          const Vec3 normal = inner ? -hit.normal : hit.normal;
-          group.push_back({{point + normal * render::SurfaceOffset(ray.origin, point),
-                            direction - normal * (2 * Dot(direction, normal))},
-                           accel::LeavingSurface(hit, !inner)});
+          if (accelerator.Intersect(ray, 0, kNoHit, &hit) && hit.kind == accel::ShapeKind::kSphere)
+            group.push_back(MirrorOf(ray, hit));
         }
       if (!group.empty()) groups.push_back(group);
     }

@@ -51,8 +51,8 @@ struct BuildOptions {
   // unless LANCER_SIMD forces a path (Accelerator::SpherePath).
   std::optional<SimdPath> simd = std::nullopt;
   // Whether Accelerator::IntersectPacket may walk the sphere and triangle trees with packets of
-  // rays (only on the AVX2 path, and unless LANCER_PACKETS=off); the answers are the same either
-  // way.
+  // rays, and Accelerator::IntersectGroup the sphere tree with groups of them (only on the AVX2
+  // path, and unless LANCER_PACKETS=off); the answers are the same either way.
   bool packets = true;
   // Triangles per leaf of a TriangleBvh's AVX2 tree: 8 (TriangleBlock8, tested 8 wide), or 4
   // (TriangleBlock, tested 4 wide: the layout before the 8-wide leaves, kept so that

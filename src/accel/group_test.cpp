@@ -18,30 +18,8 @@ namespace {
 using lancer::kNoHit;
 
 using test_support::AvailablePaths;
+using test_support::DenseScene;
 using test_support::FloatValue;
-
-// Spheres close enough that a mirror ray off one meets others, a floor and a tilted plane,
-// boxes (the generic tree) and, with `triangles`, loose triangles.
-shapes::ShapeSet Scene(std::mt19937& rng, int spheres, bool triangles) {
-  shapes::ShapeSet scene;
-  for (int i = 0; i < spheres; ++i)
-    scene.spheres.push_back(
-        {{FloatValue(rng, -10, 10), FloatValue(rng, -10, 10), FloatValue(rng, -10, 10)},
-         FloatValue(rng, 0.3, 1.2)});
-  for (int i = 0; i < 20; ++i)
-    scene.boxes.push_back(
-        {{FloatValue(rng, -10, 10), FloatValue(rng, -10, 10), FloatValue(rng, -10, 10)},
-         {0.5, 0.7, 0.4},
-         {}});
-  if (triangles)
-    for (int i = 0; i < 30; ++i) {
-      const Vec3 a{FloatValue(rng, -10, 10), FloatValue(rng, -10, 10), FloatValue(rng, -10, 10)};
-      scene.triangles.push_back({a, a + Vec3{1, 0, 0.2}, a + Vec3{0, 1, -0.3}});
-    }
-  scene.planes.push_back({{0, 1, 0}, -11});
-  scene.planes.push_back({Normalize({0.2, -1, 0.1}), -12});
-  return scene;
-}
 
 // The mirror rays of the hits of a camera's 4 x 2 pixel blocks, in the blocks' order, as the
 // tracer makes them (the origin moved off the surface, the Leaving of the surface), with a
@@ -102,7 +80,7 @@ void ExpectSameHit(const Hit& group, const Hit& single, bool normal) {
 TEST(Group, MirrorRaysGetTheirOwnHits) {
   std::mt19937 rng(47);
   for (const bool triangles : {false, true}) {
-    const shapes::ShapeSet scene = Scene(rng, 1200, triangles);
+    const shapes::ShapeSet scene = DenseScene(rng, 1200, triangles ? 30 : 0);
     for (const SimdPath simd : AvailablePaths()) {
       for (const bool packets : {true, false}) {
         SCOPED_TRACE(std::string(SimdName(simd)) + (packets ? " packets" : " ray by ray") +
@@ -157,7 +135,7 @@ TEST(Group, TheGroupWalkGivesEachRayItsOwnWalksAnswer) {
     return;
   }
   std::mt19937 rng(5);
-  const shapes::ShapeSet scene = Scene(rng, 3000, false);
+  const shapes::ShapeSet scene = DenseScene(rng, 3000);
   const Accelerator accelerator(scene, {.max_leaf_size = 4, .simd = SimdPath::kAvx2});
   ASSERT_EQ(accelerator.simd(), SimdPath::kAvx2);
   std::normal_distribution<double> gaussian;

@@ -16,25 +16,8 @@ namespace {
 using lancer::kNoHit;
 
 using test_support::AvailablePaths;
+using test_support::DenseScene;
 using test_support::FloatValue;
-
-// Spheres packed closely enough that a ray leaving one meets others, two floors, and boxes
-// (which are never skipped).
-shapes::ShapeSet DenseScene(std::mt19937& rng, int spheres) {
-  shapes::ShapeSet scene;
-  for (int i = 0; i < spheres; ++i)
-    scene.spheres.push_back(
-        {{FloatValue(rng, -10, 10), FloatValue(rng, -10, 10), FloatValue(rng, -10, 10)},
-         FloatValue(rng, 0.3, 1.2)});
-  for (int i = 0; i < 20; ++i)
-    scene.boxes.push_back(
-        {{FloatValue(rng, -10, 10), FloatValue(rng, -10, 10), FloatValue(rng, -10, 10)},
-         {0.5, 0.7, 0.4},
-         {}});
-  scene.planes.push_back({{0, 1, 0}, -11});
-  scene.planes.push_back({Normalize({0.2, -1, 0.1}), -12});
-  return scene;
-}
 
 // Where the tracer starts a ray leaving a surface point (render::SurfaceOffset): moved off
 // along the normal on the side the ray goes to.

@@ -30,8 +30,9 @@ SimdPath ChooseSimd(std::optional<SimdPath> forced, SimdPath detected);
 // Whether LANCER_SIMD names a path (then DefaultSimd() is that one, and nothing else chooses).
 bool SimdForced();
 
-// Whether packets of rays may be walked together (Accelerator::IntersectPacket): false when
-// LANCER_PACKETS=off (asked once per process), else true.
+// Whether packets of rays may be walked together (Accelerator::IntersectPacket, and the groups
+// of Accelerator::IntersectGroup): false when LANCER_PACKETS=off (asked once per process), else
+// true.
 bool PacketsEnabled();
 
 // "sse2", "avx2", "avx512".

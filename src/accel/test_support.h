@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "accel/simd.h"
+#include "shapes/shape_set.h"
 
 namespace lancer::accel::test_support {
 
@@ -29,6 +30,28 @@ inline std::vector<SimdPath> AvailablePaths() {
 // accelerator's in the last bits.
 [[gnu::noinline]] inline double FloatValue(std::mt19937& rng, double lo, double hi) {
   return static_cast<float>(std::uniform_real_distribution<double>(lo, hi)(rng));
+}
+
+// Spheres packed closely enough that a ray leaving one meets others, 20 boxes (the generic
+// tree, never skipped by a Leaving), `triangles` loose triangles, a floor and a tilted plane.
+inline shapes::ShapeSet DenseScene(std::mt19937& rng, int spheres, int triangles = 0) {
+  shapes::ShapeSet scene;
+  for (int i = 0; i < spheres; ++i)
+    scene.spheres.push_back(
+        {{FloatValue(rng, -10, 10), FloatValue(rng, -10, 10), FloatValue(rng, -10, 10)},
+         FloatValue(rng, 0.3, 1.2)});
+  for (int i = 0; i < 20; ++i)
+    scene.boxes.push_back(
+        {{FloatValue(rng, -10, 10), FloatValue(rng, -10, 10), FloatValue(rng, -10, 10)},
+         {0.5, 0.7, 0.4},
+         {}});
+  for (int i = 0; i < triangles; ++i) {
+    const Vec3 a{FloatValue(rng, -10, 10), FloatValue(rng, -10, 10), FloatValue(rng, -10, 10)};
+    scene.triangles.push_back({a, a + Vec3{1, 0, 0.2}, a + Vec3{0, 1, -0.3}});
+  }
+  scene.planes.push_back({{0, 1, 0}, -11});
+  scene.planes.push_back({Normalize({0.2, -1, 0.1}), -12});
+  return scene;
 }
 
 }  // namespace lancer::accel::test_support

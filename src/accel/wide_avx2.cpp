@@ -47,8 +47,10 @@ struct TraversalRay8 {
   }
 };
 
-// ChildEntries (bvh.h) for eight children: the same float operations lane by lane.
-[[gnu::always_inline]] inline int ChildEntries8(const Bvh8Node& node, const TraversalRay8& ray,
+// The slab test of ChildEntries (bvh.h) for eight children, the same float operations lane
+// by lane: the lanes' comparison (all ones where the ray may enter the child, past the count
+// too), their entry distances in *entries.
+[[gnu::always_inline]] inline __m256 ChildTest8(const Bvh8Node& node, const TraversalRay8& ray,
                                                 __m256 t_min, __m256 t_max, __m256* entries) {
   constexpr float kWiden = kSlabWiden;
   auto distance = [&](int row, int k) {
@@ -62,7 +64,13 @@ struct TraversalRay8 {
   const __m256 exit = _mm256_mul_ps(_mm256_min_ps(_mm256_min_ps(x1, y1), _mm256_min_ps(z1, t_max)),
                                     _mm256_set1_ps(kWiden));
   *entries = entry;
-  return _mm256_movemask_ps(_mm256_cmp_ps(entry, exit, _CMP_LE_OS)) & ((1 << node.count) - 1);
+  return _mm256_cmp_ps(entry, exit, _CMP_LE_OS);
+}
+
+// ChildEntries (bvh.h) for eight children: the bits of the children the ray may enter.
+[[gnu::always_inline]] inline int ChildEntries8(const Bvh8Node& node, const TraversalRay8& ray,
+                                                __m256 t_min, __m256 t_max, __m256* entries) {
+  return _mm256_movemask_ps(ChildTest8(node, ray, t_min, t_max, entries)) & ((1 << node.count) - 1);
 }
 
 // SlabRay4 (bvh.h) for eight lanes: the triangle walks' ray.
@@ -171,28 +179,8 @@ float TraverseClosest8(const Bvh8Node* nodes, const Ray8& ray, float t_min, floa
   }
 }
 
-// ChildEntries8's test of one ray, as the lanes' comparison (all ones where the ray enters
-// the child) rather than its bits.
-[[gnu::always_inline]] inline __m256 ChildMask8(const Bvh8Node& node, const TraversalRay8& ray,
-                                                __m256 t_min, __m256 t_max, __m256 counted,
-                                                __m256* entries) {
-  constexpr float kWiden = kSlabWiden;
-  auto distance = [&](int row, int k) {
-    return _mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(node.bounds[row]), ray.origin[k]),
-                         ray.inverse_direction[k]);
-  };
-  const __m256 x0 = distance(ray.near_row[0], 0), x1 = distance(ray.far_row[0], 0);
-  const __m256 y0 = distance(ray.near_row[1], 1), y1 = distance(ray.far_row[1], 1);
-  const __m256 z0 = distance(ray.near_row[2], 2), z1 = distance(ray.far_row[2], 2);
-  const __m256 entry = _mm256_max_ps(_mm256_max_ps(x0, y0), _mm256_max_ps(z0, t_min));
-  const __m256 exit = _mm256_mul_ps(_mm256_min_ps(_mm256_min_ps(x1, y1), _mm256_min_ps(z1, t_max)),
-                                    _mm256_set1_ps(kWiden));
-  *entries = entry;
-  return _mm256_and_ps(_mm256_cmp_ps(entry, exit, _CMP_LE_OS), counted);
-}
-
 // TraverseClosest8 for up to eight rays walked together: a node is tested for each ray of
-// the group that reached it (its own slab test, ChildMask8), the children entered by any of
+// the group that reached it (its own slab test, ChildTest8), the children entered by any of
 // them are visited nearest first by the smallest entry among those rays, each with the rays
 // that entered it, and a leaf is tested for each of those rays with its own leaf test and
 // bound. A ray's leaf test thus sees every leaf its own walk would test (a node it enters is
@@ -236,8 +224,8 @@ void TraverseClosestGroup8(const Bvh8Node* nodes, const TraversalRay8* rays, int
       for (unsigned rest = active; rest != 0; rest &= rest - 1) {
         const int r = __builtin_ctz(rest);
         __m256 entries;
-        const __m256 in =
-            ChildMask8(node, rays[r], t_min8, _mm256_set1_ps(bound[r]), counted, &entries);
+        const __m256 in = _mm256_and_ps(
+            ChildTest8(node, rays[r], t_min8, _mm256_set1_ps(bound[r]), &entries), counted);
         nearest = _mm256_min_ps(nearest, _mm256_blendv_ps(infinity, entries, in));
         entered = _mm256_or_si256(
             entered, _mm256_and_si256(_mm256_castps_si256(in), _mm256_set1_epi32(1 << r)));

@@ -102,9 +102,15 @@ void Tracer::TracePacket(std::span<const Ray> rays, int depth, std::uint64_t* ra
   Scratch<accel::Hit, accel::Accelerator::kPacket> scratch;
   accel::Hit* hits = scratch.data();
   const unsigned found = accelerator_.IntersectPacket(rays, 0, kNoHit, hits, surface_needed_);
+  ShadeHits(rays, hits, found, nullptr, depth, rays_traced, colours, 0);
+}
+
+void Tracer::ShadeHits(std::span<const Ray> rays, const accel::Hit* hits, unsigned found,
+                       const double* weights, int depth, std::uint64_t* rays_traced, Vec3* colours,
+                       int bounce) const {
   const std::size_t count = std::min<std::size_t>(rays.size(), accel::Accelerator::kPacket);
   *rays_traced += count;
-  // The seed's surfaces (SeedPath) have their shadow rays traced together, per light.
+  // The seed's surfaces (SeedPath) are shaded together.
   unsigned seed = 0;
   for (std::size_t i = 0; i < count; ++i) {
     if ((found >> i & 1) == 0) {
@@ -112,10 +118,11 @@ void Tracer::TracePacket(std::span<const Ray> rays, int depth, std::uint64_t* ra
     } else if (SeedPath(MaterialOf(hits[i]))) {
       seed |= 1u << i;
     } else {
-      colours[i] = Shade(rays[i], hits[i], depth, rays_traced, 1.0);
+      colours[i] =
+          Shade(rays[i], hits[i], depth, rays_traced, weights != nullptr ? weights[i] : 1.0);
     }
   }
-  if (seed != 0) ShadeSeedPacket(rays, hits, seed, nullptr, depth, rays_traced, colours, 0);
+  if (seed != 0) ShadeSeedPacket(rays, hits, seed, weights, depth, rays_traced, colours, bounce);
 }
 
 void Tracer::TraceMirrors(std::span<const Ray> rays, const accel::Leaving* leaving,
@@ -137,18 +144,7 @@ void Tracer::TraceMirrors(std::span<const Ray> rays, const accel::Leaving* leavi
                                                             surface_needed_, leaving[i]))
                << i;
   }
-  *rays_traced += count;
-  unsigned seed = 0;
-  for (std::size_t i = 0; i < count; ++i) {
-    if ((found >> i & 1) == 0) {
-      colours[i] = scene_.background;
-    } else if (SeedPath(MaterialOf(hits[i]))) {
-      seed |= 1u << i;
-    } else {
-      colours[i] = Shade(rays[i], hits[i], depth, rays_traced, weights[i]);
-    }
-  }
-  if (seed != 0) ShadeSeedPacket(rays, hits, seed, weights, depth, rays_traced, colours, bounce);
+  ShadeHits(rays, hits, found, weights, depth, rays_traced, colours, bounce);
 }
 
 void Tracer::ShadeSeedPacket(std::span<const Ray> rays, const accel::Hit* hits, unsigned seed,

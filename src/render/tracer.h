@@ -77,6 +77,12 @@ class Tracer {
   // ... and, given the colour lit there, the mirror's share added and the sum clamped.
   Vec3 SeedFinish(const SeedPoint& point, const scene::Material& material, Vec3 colour, int depth,
                   std::uint64_t* rays, double weight) const;
+  // What TracePacket and TraceMirrors do once the closest hits are found (bit i of `found`:
+  // rays[i] has hits[i]): the background, Shade, or for the seed's surfaces ShadeSeedPacket;
+  // weights and bounce as there.
+  void ShadeHits(std::span<const Ray> rays, const accel::Hit* hits, unsigned found,
+                 const double* weights, int depth, std::uint64_t* rays_traced, Vec3* colours,
+                 int bounce) const;
   // Shade for the rays of a packet in `seed` (all SeedPath), each of weight weights[i] (null:
   // 1), `bounce` mirror bounces after a primary ray (0: primary rays): their shadow rays toward
   // each light traced together (Accelerator::OccludedPacket) where they are primary, and their
