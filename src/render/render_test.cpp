@@ -403,6 +403,32 @@ TEST(Renderer, CountsPrimaryShadowAndReflectionRays) {
   EXPECT_EQ(stats.rays, 40u * 30 * 4);
 }
 
+// A hundred bounces, the most `--depth` allows, between two parallel mirrors: every camera ray
+// goes on bouncing (none is parallel to them), each bounce is counted and adds its share, and
+// the frame ends (no stack runs out). Spheres off to the side, which no ray meets, make the
+// mirror rays walk the sphere tree (the first bounce's rays as groups).
+TEST(Renderer, AHundredBouncesBetweenTwoMirrors) {
+  scene::Scene scene;
+  scene.ambient = {0.001, 0.001, 0.001};
+  scene::Material mirror;
+  mirror.kd = 0;
+  mirror.reflect = 1;
+  scene.materials = {mirror};
+  scene.planes = {{{0, 1, 0}, -5, 0}, {{0, 1, 0}, 5, 0}};
+  for (int i = 0; i < 40; ++i) scene.spheres.push_back({{1000.0 + 2 * i, 0, 10}, 0.5, 0});
+  scene.camera.angle = 0.8;
+  RenderStats stats;
+  const Image image =
+      Render(scene, {.width = 40, .height = 30, .samples_per_pixel = 1, .threads = 2, .depth = 100},
+             &stats, {}, nullptr);
+  // Each pixel's primary ray and its 100 mirror rays; no light, so no shadow ray.
+  EXPECT_EQ(stats.rays, 40u * 30 * 101);
+  // Each of the 101 surfaces seen adds the ambient 0.001 of its white (the mirror's weight is
+  // 1): 0.101, the byte round(25.755) = 26.
+  ASSERT_EQ(image.rgb.size(), 40u * 30 * 3);
+  for (const std::uint8_t byte : image.rgb) ASSERT_EQ(byte, 26);
+}
+
 TEST(Renderer, ProgressRisesToOneAtMostAHundredTimes) {
   std::vector<double> reports;
   Render(
