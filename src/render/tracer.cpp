@@ -84,16 +84,24 @@ Vec3 Tracer::Trace(const Ray& ray, int depth, std::uint64_t* rays, double weight
   p.origin = point + p.normal * SurfaceOffset(ray.origin, point);
 }
 
+[[gnu::always_inline]] inline bool Tracer::SeedMirror(const SeedPoint& p,
+                                                      const scene::Material& material, int depth,
+                                                      double weight, Ray* mirror,
+                                                      double* mirror_weight) const {
+  *mirror_weight = weight * material.reflect;
+  if (!(depth > 0 && material.reflect > 0 && *mirror_weight >= kBailout)) return false;
+  *mirror = {p.origin, p.direction - p.normal * (2 * Dot(p.direction, p.normal))};
+  return true;
+}
+
 [[gnu::always_inline]] inline Vec3 Tracer::SeedFinish(const SeedPoint& p,
                                                       const scene::Material& material, Vec3 colour,
                                                       int depth, std::uint64_t* rays,
                                                       double weight) const {
-  const double reflected_weight = weight * material.reflect;
-  if (depth > 0 && material.reflect > 0 && reflected_weight >= kBailout) {
-    const Vec3 mirror = p.direction - p.normal * (2 * Dot(p.direction, p.normal));
-    colour +=
-        Trace({p.origin, mirror}, depth - 1, rays, reflected_weight, p.leaving) * material.reflect;
-  }
+  Ray mirror;
+  double mirror_weight;
+  if (SeedMirror(p, material, depth, weight, &mirror, &mirror_weight))
+    colour += Trace(mirror, depth - 1, rays, mirror_weight, p.leaving) * material.reflect;
   return Saturate(colour);
 }
 
@@ -199,13 +207,9 @@ void Tracer::ShadeSeedPacket(std::span<const Ray> rays, const accel::Hit* hits, 
   int n = 0;
   for (unsigned rest = seed; rest != 0; rest &= rest - 1) {
     const int i = __builtin_ctz(rest);
-    const scene::Material& material = MaterialOf(hits[i]);
-    const double reflected_weight = (weights != nullptr ? weights[i] : 1.0) * material.reflect;
-    if (depth > 0 && material.reflect > 0 && reflected_weight >= kBailout) {
-      const SeedPoint& p = points[i];
-      mirrors[n] = {p.origin, p.direction - p.normal * (2 * Dot(p.direction, p.normal))};
-      leaving[n] = p.leaving;
-      mirror_weights[n] = reflected_weight;
+    if (SeedMirror(points[i], MaterialOf(hits[i]), depth, weights != nullptr ? weights[i] : 1.0,
+                   &mirrors[n], &mirror_weights[n])) {
+      leaving[n] = points[i].leaving;
       of[n++] = i;
     } else {
       colours[i] = Saturate(colours[i]);

@@ -74,6 +74,10 @@ class Tracer {
     accel::Leaving leaving;
   };
   void SeedPointOf(const Ray& ray, const accel::Hit& hit, SeedPoint* out) const;
+  // ... whether its mirror ray is traced (a mirror, bounces left, a weight of kBailout or more),
+  // that ray and its weight ...
+  bool SeedMirror(const SeedPoint& point, const scene::Material& material, int depth, double weight,
+                  Ray* mirror, double* mirror_weight) const;
   // ... and, given the colour lit there, the mirror's share added and the sum clamped.
   Vec3 SeedFinish(const SeedPoint& point, const scene::Material& material, Vec3 colour, int depth,
                   std::uint64_t* rays, double weight) const;
