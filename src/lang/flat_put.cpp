@@ -204,6 +204,18 @@ bool EndsTheStatement(std::string_view text, const char* p) {
   return !next.empty() && !SameWord(next, "and") && !SameWord(next, "or");
 }
 
+// The end of a block read either way, its `count` properties in out.properties and its 'end'
+// just before `p`: its kind, count and end in `out`, and whether nothing would be reported
+// (the combination of its properties, what follows it).
+bool FinishBlock(std::string_view text, const char* p, ObjectKind kind, std::uint32_t count,
+                 FlatPut& out) {
+  out.kind = kind;
+  out.count = count;
+  if (CheckCombination(kind, {out.properties, count})) return false;
+  out.end = static_cast<std::uint32_t>(p - text.data());
+  return EndsTheStatement(text, p);
+}
+
 // Whether the `length` bytes at `p` (before `end`) are `piece`'s, which has 8 bytes to spare.
 inline bool SamePiece(const char* p, const char* end, const char* piece, std::uint32_t length) {
   if (length <= 8 && end - p >= 8) {
@@ -249,11 +261,7 @@ bool ReadByPattern(std::string_view text, std::uint32_t from, ObjectKind kind,
     out.properties[i] = {
         spec.name, static_cast<std::uint8_t>(count), {values[0], values[1], values[2]}};
   }
-  out.kind = kind;
-  out.count = pattern.properties;
-  if (CheckCombination(kind, {out.properties, out.count})) return false;
-  out.end = static_cast<std::uint32_t>(p - data);
-  if (!EndsTheStatement(text, p)) return false;
+  if (!FinishBlock(text, p, kind, pattern.properties, out)) return false;
   ++out.by_pattern;
   return true;
 }
@@ -390,11 +398,7 @@ bool ReadByWords(std::string_view text, std::uint32_t from, ObjectKind kind,
   }
   const std::uint32_t required = RequiredOf(kind);
   if ((given & required) != required) return false;
-  out.kind = kind;
-  out.count = count;
-  if (CheckCombination(kind, {out.properties, count})) return false;
-  out.end = static_cast<std::uint32_t>(p - data);
-  if (!EndsTheStatement(text, p)) return false;
+  if (!FinishBlock(text, p, kind, count, out)) return false;
   MakePattern(text, from, max_length, out);
   return true;
 }
