@@ -104,7 +104,10 @@ class ScanAhead {
   // Reads a chunk's blocks (the thread).
   void Read(Chunk& chunk, FlatPut& work);
   void CountSphere(ObjectKind kind) {
-    if (kind == ObjectKind::kSphere) spheres_taken_.store(++spheres_, std::memory_order_relaxed);
+    // The parser alone writes it: a load and a store, no atomic read-modify-write.
+    if (kind == ObjectKind::kSphere)
+      spheres_taken_.store(spheres_taken_.load(std::memory_order_relaxed) + 1,
+                           std::memory_order_relaxed);
   }
   // Faults in the next step of the region of PrefaultAhead (the thread); false when it is
   // done as far as the parser has come.
@@ -123,12 +126,12 @@ class ScanAhead {
   std::uint64_t given_ = 0;    // chunks given to the thread so far (it reads them in order)
   std::uint32_t pattern_ = 0;  // stretches planned: one of every kEvery is read here
   std::uint64_t taken_from_thread_ = 0;
-  std::uint64_t spheres_ = 0;  // sphere blocks taken (the parser's count)
   char* prefault_begin_ = nullptr;
   std::size_t prefault_bytes_ = 0, bytes_per_sphere_ = 0;
-  std::size_t prefaulted_ = 0;                               // the thread's
-  alignas(64) std::atomic<std::uint64_t> spheres_taken_{0};  // spheres_, for the thread
-  alignas(64) std::atomic<std::uint64_t> queued_{0};         // chunks given, as the thread sees it
+  std::size_t prefaulted_ = 0;  // the thread's
+  // Sphere blocks taken: counted by the parser, read by the thread.
+  alignas(64) std::atomic<std::uint64_t> spheres_taken_{0};
+  alignas(64) std::atomic<std::uint64_t> queued_{0};  // chunks given, as the thread sees it
   std::atomic<bool> stop_{false};
   std::atomic<bool> quit_{false};
   std::thread thread_;
