@@ -5,6 +5,7 @@
 //   build/release/bench/simd_bench --benchmark_filter=Packets   (single rays against packets)
 //   build/release/bench/simd_bench --benchmark_filter=ShadowPackets   (the same for shadow rays)
 //   build/release/bench/simd_bench --benchmark_filter=MirrorRays   (mirror rays, with Leaving)
+//   build/release/bench/simd_bench --benchmark_filter=FewSpheres   (a few spheres: walk or not)
 //   build/release/bench/simd_bench --benchmark_filter=ShadowRays   (the tree walk, or the grid of
 //                                                                   a prepared direction)
 //
@@ -141,6 +142,36 @@ void BM_RandomAny(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_RandomAny)->ArgsProduct({{1000, 1000000}, {0, 1}});
+
+// A few spheres (Annex A has 6) and a floor, single rays: the 4-wide tree's walk (mode 0,
+// BuildOptions::simd = kSse2, the path such scenes took before) against every block's leaf
+// test in turn (mode 1, the default there: Accelerator::kFewSphereBlocks). Args: sphere count,
+// mode, query (0 = closest hit, 1 = any hit). The primary rays of BM_Primary. items = rays.
+void BM_FewSpheres(benchmark::State& state) {
+  shapes::ShapeSet shape_set;
+  shape_set.spheres = SphereGrid(static_cast<int>(state.range(0)));
+  shape_set.planes.push_back({{0, 1, 0}, -1.5});
+  accel::BuildOptions options;
+  if (state.range(1) == 0) options.simd = accel::SimdPath::kSse2;
+  const accel::Accelerator accelerator(shape_set, options);
+  if (accelerator.few_spheres() != (state.range(1) == 1)) {
+    state.SkipWithError("not the path asked for (LANCER_SIMD set?)");
+    return;
+  }
+  const std::vector<Ray> rays = PrimaryRays(800, 600);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    if (state.range(2) == 0) {
+      accel::Hit hit;
+      benchmark::DoNotOptimize(accelerator.Intersect(rays[i], 0, kNoHit, &hit));
+    } else {
+      benchmark::DoNotOptimize(accelerator.Occluded(rays[i], 0, kNoHit));
+    }
+    if (++i == rays.size()) i = 0;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_FewSpheres)->ArgsProduct({{6, 16}, {0, 1}, {0, 1}});
 
 // Primary rays in the renderer's order (each pixel's samples in turn, row by row) traced 8 at a
 // time, one by one (Intersect) or as one packet (IntersectPacket), on the AVX2 path: the ratio

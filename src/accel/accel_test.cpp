@@ -143,6 +143,59 @@ TEST(Accelerator, FewShapesAndEmptyScenes) {
   EXPECT_FALSE(empty.Occluded({{0, 0, 0}, {0, 0, 1}}, 0, kNoHit));
 }
 
+// Up to kFewSphereBlocks blocks, and no path asked for, single rays test every block instead
+// of walking the tree: the brute-force answers still, with boxes and planes beside them, and
+// for rays that leave a sphere (its slot skipped) those of the tree's walk.
+TEST(Accelerator, AFewSpheresAreTestedWithoutAWalk) {
+  for (const int spheres : {1, 3, 6, 9, 16}) {
+    for (const int others : {0, 1}) {
+      SCOPED_TRACE(testing::Message() << spheres << " spheres, others " << others);
+      std::mt19937 rng(40 + spheres + others);
+      const double extent = 10;
+      const RandomScene scene = MakeScene(rng, spheres, 3 * others, others, extent);
+      const Accelerator few(scene, {});
+      const Accelerator walked(scene, {.simd = SimdPath::kSse2});
+      ASSERT_FALSE(walked.few_spheres());
+      // Sixteen spheres may need more than four blocks; fewer always fit.
+      if (spheres <= 9) {
+        ASSERT_TRUE(few.few_spheres());
+      }
+      int hits = 0;
+      for (int r = 0; r < 4000; ++r) {
+        // Aimed at a sphere: a random ray of this few shapes would mostly miss.
+        const shapes::Sphere& target = scene.spheres[rng() % scene.spheres.size()];
+        const Ray wild = RandomRay(rng, extent);
+        const Ray ray{wild.origin,
+                      Normalize(target.center + wild.direction * target.radius - wild.origin)};
+        const double t_max = TMax(r, extent);
+        const BruteHit expected = BruteForce(scene, ray, t_max);
+        Hit hit;
+        const bool found = few.Intersect(ray, 0, t_max, &hit);
+        ASSERT_EQ(found, expected.t != kNoHit) << "ray " << r;
+        EXPECT_EQ(few.Occluded(ray, 0, t_max), found) << "ray " << r;
+        if (!found) continue;
+        ++hits;
+        EXPECT_EQ(hit.t, expected.t) << "ray " << r;
+        EXPECT_EQ(hit.kind, expected.kind) << "ray " << r;
+        EXPECT_EQ(hit.index, expected.index) << "ray " << r;
+        if (hit.kind != ShapeKind::kSphere) continue;
+        // On to the far side of the sphere hit, out of it: the same hit as the walk's.
+        const Vec3 out = ray.At(hit.t) + ray.direction * (2 * scene.spheres[hit.index].radius);
+        const Ray on{ray.At(hit.t), Normalize(out - scene.spheres[hit.index].center)};
+        const Leaving leaving = LeavingSurface(hit, true);
+        Hit from_few, from_walk;
+        const bool few_found = few.Intersect(on, 0, kNoHit, &from_few, true, leaving);
+        ASSERT_EQ(few_found, walked.Intersect(on, 0, kNoHit, &from_walk, true, leaving));
+        EXPECT_EQ(few.Occluded(on, 0, kNoHit, leaving), few_found) << "ray " << r;
+        if (!few_found) continue;
+        EXPECT_EQ(from_few.t, from_walk.t) << "ray " << r;
+        EXPECT_EQ(from_few.index, from_walk.index) << "ray " << r;
+      }
+      EXPECT_GE(hits, 1000);
+    }
+  }
+}
+
 TEST(Accelerator, IdenticalSpheresStillBuildAndHit) {
   std::vector<shapes::Sphere> spheres(1000, shapes::Sphere{{0, 0, 5}, 1});
   spheres[500].center = {0, 0, 4.5};

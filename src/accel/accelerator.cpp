@@ -167,6 +167,7 @@ void Accelerator::BuildSpheres(const BuildOptions& options) {
         std::max({node.hi[0] - node.lo[0], node.hi[1] - node.lo[1], node.hi[2] - node.lo[2]});
   }
   leaf_extent_ = extents / static_cast<double>(leaves);
+  few_spheres_ = !options.simd && !SimdForced() && blocks_.size() <= kFewSphereBlocks;
   if (simd_ >= SimdPath::kAvx2) {
     sphere_nodes8_ = CollapseToBvh8(bvh.nodes);
   } else {
@@ -212,7 +213,7 @@ void Accelerator::BuildGeneric(const BuildOptions& options) {
   generic_.resize(refs.size());
   for (std::size_t i = 0; i < refs.size(); ++i) generic_[i] = refs[generic_bvh_.order[i]];
   one_instance_ = generic_.size() == 1 && generic_[0].kind == ShapeKind::kInstance;
-  walks_ = !blocks_.empty() || (!generic_.empty() && !one_instance_);
+  walks_ = (!blocks_.empty() && !few_spheres_) || (!generic_.empty() && !one_instance_);
   others_ = !triangles_.empty() || !generic_.empty();
 }
 
@@ -346,19 +347,26 @@ bool Accelerator::IntersectUnbounded(const Ray& ray, double t_min, double* close
   return found;
 }
 
-bool Accelerator::IntersectSpheres(const Ray& ray, const TraversalRay& traversal, double t_min,
+bool Accelerator::IntersectSpheres(const Ray& ray, const TraversalRay* traversal, double t_min,
                                    double* closest, Candidate* best,
                                    std::uint32_t skip_slot) const {
   if (blocks_.empty()) return false;
   // Culling runs in float (widened); each candidate is decided in double.
   avx2::SphereSlotHit hit;
-  if (simd_ >= SimdPath::kAvx2) {
+  if (few_spheres_) {
+    // Every block's leaf test, in block order (the answer does not depend on the order).
+    leaf::SphereClosest spheres(blocks_.data(), block_ids_.data(), ray, t_min, *closest, skip_slot);
+    float bound = Bound(*closest);
+    for (std::uint32_t b = 0; b < blocks_.size(); ++b) bound = spheres(b, bound);
+    if (!spheres.found) return false;
+    hit = {spheres.closest, spheres.slot};
+  } else if (simd_ >= SimdPath::kAvx2) {
     if (!avx2::ClosestSphere(sphere_nodes8_.data(), blocks_.data(), block_ids_.data(), ray,
-                             traversal, t_min, *closest, skip_slot, &hit))
+                             *traversal, t_min, *closest, skip_slot, &hit))
       return false;
   } else {
     leaf::SphereClosest spheres(blocks_.data(), block_ids_.data(), ray, t_min, *closest, skip_slot);
-    TraverseClosest4(sphere_nodes_.data(), TraversalRay4(traversal), spheres.t_min_float,
+    TraverseClosest4(sphere_nodes_.data(), TraversalRay4(*traversal), spheres.t_min_float,
                      Bound(*closest), spheres);
     if (!spheres.found) return false;
     hit = {spheres.closest, spheres.slot};
@@ -423,10 +431,12 @@ bool Accelerator::Intersect(const Ray& ray, double t_min, double t_max, Hit* hit
   bool found = IntersectUnbounded(ray, t_min, &closest, &best, leaving.Plane());
   if (walks_) {
     const TraversalRay traversal(ray);
-    found = IntersectSpheres(ray, traversal, t_min, &closest, &best, leaving.SphereSlot()) || found;
+    found =
+        IntersectSpheres(ray, &traversal, t_min, &closest, &best, leaving.SphereSlot()) || found;
     if (others_) found = IntersectOthers(ray, &traversal, t_min, &closest, &best) || found;
-  } else if (others_) {
-    found = IntersectOthers(ray, nullptr, t_min, &closest, &best) || found;
+  } else {
+    found = IntersectSpheres(ray, nullptr, t_min, &closest, &best, leaving.SphereSlot()) || found;
+    if (others_) found = IntersectOthers(ray, nullptr, t_min, &closest, &best) || found;
   }
   if (!found) return false;
   Complete(best, ray, normal, hit);
@@ -572,7 +582,7 @@ unsigned Accelerator::IntersectPacket(std::span<const Ray> rays, double t_min, d
   for (std::size_t r = 0; r < count; ++r) {
     if (!spheres || !others) {
       const TraversalRay traversal(rays[r]);
-      if (!spheres && IntersectSpheres(rays[r], traversal, t_min, &closest[r], &best[r]))
+      if (!spheres && IntersectSpheres(rays[r], &traversal, t_min, &closest[r], &best[r]))
         found |= 1u << r;
       if (!others && IntersectOthers(rays[r], &traversal, t_min, &closest[r], &best[r]))
         found |= 1u << r;
@@ -658,15 +668,20 @@ bool Accelerator::OccludedOthers(const Ray& ray, const TraversalRay& traversal, 
                      });
 }
 
-bool Accelerator::OccludedSpheres(const Ray& ray, const TraversalRay& traversal, double t_min,
+bool Accelerator::OccludedSpheres(const Ray& ray, const TraversalRay* traversal, double t_min,
                                   double t_max, std::uint32_t skip_slot) const {
   const float t_min_float = RoundDown(t_min), t_max_float = Bound(t_max);
   const leaf::SphereAny spheres(blocks_.data(), ray, t_min, t_max, skip_slot);
+  if (few_spheres_) {
+    for (std::uint32_t b = 0; b < blocks_.size(); ++b)
+      if (spheres(b)) return true;
+    return false;
+  }
   const LeafHint hint = any_hint;
   if (hint.tree == this && hint.block < blocks_.size() && spheres(hint.block)) return true;
   if (simd_ >= SimdPath::kAvx2
-          ? avx2::Any(sphere_nodes8_.data(), traversal, t_min_float, t_max_float, spheres)
-          : TraverseAny4(sphere_nodes_.data(), TraversalRay4(traversal), t_min_float, t_max_float,
+          ? avx2::Any(sphere_nodes8_.data(), *traversal, t_min_float, t_max_float, spheres)
+          : TraverseAny4(sphere_nodes_.data(), TraversalRay4(*traversal), t_min_float, t_max_float,
                          spheres)) {
     any_hint = {this, spheres.hit_block};
     return true;
@@ -680,9 +695,11 @@ bool Accelerator::Occluded(const Ray& ray, double t_min, double t_max, Leaving l
   const int parallel =
       blocks_.empty() ? 0 : ParallelOccluded(ray, t_min, t_max, leaving.SphereSlot());
   if (parallel > 0) return true;
+  if (parallel < 0 && !walks_ && !others_)
+    return OccludedSpheres(ray, nullptr, t_min, t_max, leaving.SphereSlot());
   if (parallel < 0 || others_) {
     const TraversalRay traversal(ray);
-    if (parallel < 0 && OccludedSpheres(ray, traversal, t_min, t_max, leaving.SphereSlot()))
+    if (parallel < 0 && OccludedSpheres(ray, &traversal, t_min, t_max, leaving.SphereSlot()))
       return true;
     return OccludedOthers(ray, traversal, t_min, t_max);
   }
@@ -746,8 +763,8 @@ unsigned Accelerator::OccludedGroup(const Ray* rays, const Leaving* leaving, int
     pending &= ~cluster;
     if ((cluster & (cluster - 1)) == 0) {
       const int r = __builtin_ctz(cluster);
-      if (OccludedSpheres(rays[r], TraversalRay(rays[r]), t_min, t_max, skip_slots[r]))
-        open &= ~cluster;
+      const TraversalRay traversal(rays[r]);
+      if (OccludedSpheres(rays[r], &traversal, t_min, t_max, skip_slots[r])) open &= ~cluster;
       continue;
     }
     avx2::ShadowPacket packet(rays, n, t_min, t_max, cluster);

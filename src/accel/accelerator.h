@@ -134,6 +134,12 @@ class Accelerator {
   // most kFourWideSpheres spheres (unless LANCER_SIMD forces a path), else DefaultSimd().
   static SimdPath SpherePath(const BuildOptions& options, std::size_t spheres);
   static constexpr std::size_t kFourWideSpheres = 16;
+  // Up to this many sphere blocks (the 4-wide tree's one node), and unless a path is asked
+  // for (BuildOptions::simd, LANCER_SIMD), a ray's sphere tests are every block's leaf test in
+  // block order, not a walk: no node test, and no TraversalRay made for it. The packets still
+  // walk the tree.
+  static constexpr std::size_t kFewSphereBlocks = 4;
+  bool few_spheres() const { return few_spheres_; }
   // The sphere BVH, 4 wide; its leaf children are positions in the block array.
   const LargeVector<Bvh4Node>& sphere_nodes() const { return sphere_nodes_; }
   // The same spheres' BVH 8 wide (the same leaves).
@@ -162,7 +168,8 @@ class Accelerator {
   // generic BVH (after the spheres).
   bool OccludedUnbounded(const Ray& ray, double t_min, double t_max,
                          std::uint32_t skip_plane = kNoSurface) const;
-  bool OccludedSpheres(const Ray& ray, const TraversalRay& traversal, double t_min, double t_max,
+  // traversal: the ray's TraversalRay, or null where walks_ is false (few_spheres_).
+  bool OccludedSpheres(const Ray& ray, const TraversalRay* traversal, double t_min, double t_max,
                        std::uint32_t skip_slot = kNoSurface) const;
   bool OccludedOthers(const Ray& ray, const TraversalRay& traversal, double t_min,
                       double t_max) const;
@@ -184,10 +191,11 @@ class Accelerator {
   // skip_plane, skip_slot: the plane index, the sphere block slot not tested (Leaving).
   bool IntersectUnbounded(const Ray& ray, double t_min, double* closest, Candidate* best,
                           std::uint32_t skip_plane = kNoSurface) const;
-  bool IntersectSpheres(const Ray& ray, const TraversalRay& traversal, double t_min,
+  // traversal (IntersectSpheres, IntersectOthers): the ray's TraversalRay, or null where
+  // walks_ is false.
+  bool IntersectSpheres(const Ray& ray, const TraversalRay* traversal, double t_min,
                         double* closest, Candidate* best,
                         std::uint32_t skip_slot = kNoSurface) const;
-  // traversal: the ray's TraversalRay, or null where walks_ is false.
   bool IntersectOthers(const Ray& ray, const TraversalRay* traversal, double t_min, double* closest,
                        Candidate* best) const;
   // The sphere walk of a packet (packet_avx512.cpp where packets16(), else packet_avx2.cpp, up
@@ -215,6 +223,7 @@ class Accelerator {
   bool packets_ = false;
   bool packet16_ = false;
   bool one_instance_ = false;  // the generic BVH holds one shape, a mesh instance
+  bool few_spheres_ = false;   // kFewSphereBlocks: single rays test every block, no walk
   bool walks_ = false;         // a walk needs the ray's TraversalRay (spheres, generic BVH)
   bool others_ = false;        // loose triangles or a generic BVH
   LargeVector<Bvh4Node> sphere_nodes_;
