@@ -25,8 +25,7 @@ bool CameraRay(const CameraFrame& frame, int width, int height, double x, double
                double lens_v, Ray* ray) {
   Vec3 through;
   if (!frame.fisheye) {
-    through = frame.right * ((2 * x / width - 1) * frame.half_width) +
-              frame.up * ((1 - 2 * y / height) * frame.half_height) + frame.forward;
+    through = PinholeThrough(frame, ColumnTerm(frame, width, x), RowTerm(frame, height, y));
   } else {
     const double u = 2 * x / width - 1, v = (1 - 2 * y / height) * frame.aspect;
     const double r = std::sqrt(u * u + v * v);

@@ -33,6 +33,23 @@ CameraFrame MakeCameraFrame(const scene::Camera& camera, int width, int height);
 bool CameraRay(const CameraFrame& frame, int width, int height, double x, double y, double lens_u,
                double lens_v, Ray* ray);
 
+// CameraRay's rectilinear pinhole ray (aperture 0, angle below pi) in two halves, each the
+// same for a whole column or row of samples: the right-hand term of image position x, the
+// upward term of position y, and the ray through both, which is CameraRay's bit for bit (it
+// is how CameraRay makes it). The renderer computes each term once per tile column and row.
+inline Vec3 ColumnTerm(const CameraFrame& frame, int width, double x) {
+  return frame.right * ((2 * x / width - 1) * frame.half_width);
+}
+inline Vec3 RowTerm(const CameraFrame& frame, int height, double y) {
+  return frame.up * ((1 - 2 * y / height) * frame.half_height);
+}
+inline Vec3 PinholeThrough(const CameraFrame& frame, const Vec3& column, const Vec3& row) {
+  return column + row + frame.forward;
+}
+inline Ray PinholeRay(const CameraFrame& frame, const Vec3& column, const Vec3& row) {
+  return {frame.origin, Normalize(PinholeThrough(frame, column, row))};
+}
+
 // The same for a camera given whole (computes its frame; for tests and tools).
 Ray CameraRay(const scene::Camera& camera, int width, int height, double x, double y, double lens_u,
               double lens_v);

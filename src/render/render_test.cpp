@@ -340,6 +340,41 @@ TEST(Renderer, ColourBytesRoundAsLroundDoes) {
   EXPECT_EQ(ColourByte(254.4999 / 255), 254);
 }
 
+// Each pixel is the mean of the tracer's colours of CameraRay's rays through its samples, one
+// ray at a time: whatever way the renderer makes its rays (a pinhole's from per-column and
+// per-row terms) and traces them (packets), bit for bit. Sizes that leave partial tiles; a
+// square and a non-square sample count; a wide angle.
+TEST(Renderer, PixelsAreTheTracersColoursOfCameraRaysOneByOne) {
+  scene::Scene scene = BusyScene();
+  scene.camera.angle = 1.3;
+  const int width = 41, height = 23;
+  for (const int samples : {1, 4, 3}) {
+    SCOPED_TRACE(samples);
+    const RenderOptions options{
+        .width = width, .height = height, .samples_per_pixel = samples, .threads = 2, .depth = 3};
+    const Image image = Render(scene, options, nullptr, {}, nullptr);
+    ASSERT_EQ(image.rgb.size(), static_cast<std::size_t>(width) * height * 3);
+    const Tracer tracer(scene, 1, true);
+    std::uint64_t rays = 0;
+    for (int j = 0; j < height; ++j) {
+      for (int i = 0; i < width; ++i) {
+        Vec3 sum;
+        for (int s = 0; s < samples; ++s) {
+          double u, v;
+          SampleOffset(s, samples, &u, &v);
+          sum += tracer.Trace(CameraRay(scene.camera, width, height, i + u, j + v, 0.5, 0.5), 3,
+                              &rays);
+        }
+        sum = sum * (1.0 / samples);
+        const std::uint8_t* pixel = &image.rgb[(static_cast<std::size_t>(j) * width + i) * 3];
+        ASSERT_EQ(pixel[0], ColourByte(sum.x)) << i << "," << j;
+        ASSERT_EQ(pixel[1], ColourByte(sum.y)) << i << "," << j;
+        ASSERT_EQ(pixel[2], ColourByte(sum.z)) << i << "," << j;
+      }
+    }
+  }
+}
+
 TEST(Renderer, ImageIsByteIdenticalForOneTwoAndThreeThreads) {
   scene::Scene scene = BusyScene();
   scene.camera.aperture = 0.1;

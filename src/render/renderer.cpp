@@ -9,6 +9,7 @@
 #include "base/parallel.h"
 #include "base/timer.h"
 #include "render/camera.h"
+#include "render/scratch.h"
 #include "render/tracer.h"
 
 namespace lancer::render {
@@ -76,19 +77,39 @@ struct FrameContext {
 // colours are summed in sample order, as one by one.
 constexpr int kBlock = 4;
 
+//
+// A pinhole camera's rays are made from the tile's column and row terms (ColumnTerm, RowTerm:
+// each computed once per column or row of samples, in `terms`), the same rays as CameraRay's.
 void RenderTile(const FrameContext& frame, int x0, int y0, int x1, int y1, std::uint8_t* out,
-                std::size_t stride, std::uint64_t* rays) {
+                std::size_t stride, std::uint64_t* rays, std::vector<Vec3>* terms) {
   constexpr int kPacket = accel::Accelerator::kPacket;
-  Vec3 sums[kTileSize * kTileSize];
-  Ray packet[kPacket];
+  const int samples = frame.samples;
+  const bool pinhole = !frame.lens && !frame.camera.fisheye;
+  Vec3* columns = nullptr;
+  Vec3* rows = nullptr;
+  if (pinhole) {
+    terms->resize(static_cast<std::size_t>(2 * kTileSize * samples));
+    columns = terms->data();
+    rows = columns + kTileSize * samples;
+    for (int i = x0; i < x1; ++i)
+      for (int s = 0; s < samples; ++s)
+        columns[(i - x0) * samples + s] =
+            ColumnTerm(frame.camera, frame.width, i + frame.offsets[2 * s]);
+    for (int j = y0; j < y1; ++j)
+      for (int s = 0; s < samples; ++s)
+        rows[(j - y0) * samples + s] =
+            RowTerm(frame.camera, frame.height, j + frame.offsets[2 * s + 1]);
+  }
+  Scratch<Vec3, kTileSize * kTileSize> sums;  // each pixel's, cleared at its first sample
+  Scratch<Ray, kPacket> packet;
   int pixel_of[kPacket];  // each pending sample's pixel in the tile
   bool traced[kPacket];   // false: the camera sees no scene there (the background)
   int pending = 0, packet_size = 0;
   const auto flush = [&] {
-    Vec3 colours[kPacket];
+    Scratch<Vec3, kPacket> colours;  // TracePacket writes each ray's
     if (packet_size > 0)
-      frame.tracer.TracePacket(std::span<const Ray>(packet, packet_size), frame.depth, rays,
-                               colours);
+      frame.tracer.TracePacket(std::span<const Ray>(packet.data(), packet_size), frame.depth, rays,
+                               colours.data());
     for (int e = 0, next = 0; e < pending; ++e)
       sums[pixel_of[e]] += traced[e] ? colours[next++] : frame.background;
     pending = packet_size = 0;
@@ -99,15 +120,21 @@ void RenderTile(const FrameContext& frame, int x0, int y0, int x1, int y1, std::
         for (int i = bx; i < std::min(bx + kBlock, x1); ++i) {
           const int pixel = (j - y0) * kTileSize + (i - x0);
           sums[pixel] = Vec3{};
-          for (int s = 0; s < frame.samples; ++s) {
-            const double u = frame.offsets[2 * s], v = frame.offsets[2 * s + 1];
-            double lens_u = 0.5, lens_v = 0.5;
-            if (frame.lens) {
-              lens_u = HashToUnit(i, j, s, 0);
-              lens_v = HashToUnit(i, j, s, 1);
+          for (int s = 0; s < samples; ++s) {
+            if (pinhole) {
+              packet[packet_size] = PinholeRay(frame.camera, columns[(i - x0) * samples + s],
+                                               rows[(j - y0) * samples + s]);
+              traced[pending] = true;
+            } else {
+              const double u = frame.offsets[2 * s], v = frame.offsets[2 * s + 1];
+              double lens_u = 0.5, lens_v = 0.5;
+              if (frame.lens) {
+                lens_u = HashToUnit(i, j, s, 0);
+                lens_v = HashToUnit(i, j, s, 1);
+              }
+              traced[pending] = CameraRay(frame.camera, frame.width, frame.height, i + u, j + v,
+                                          lens_u, lens_v, &packet[packet_size]);
             }
-            traced[pending] = CameraRay(frame.camera, frame.width, frame.height, i + u, j + v,
-                                        lens_u, lens_v, &packet[packet_size]);
             packet_size += traced[pending];
             pixel_of[pending++] = pixel;
             if (pending == kPacket) flush();
@@ -171,6 +198,7 @@ std::uint64_t FrameRenderer::RenderRect(const PixelRect& rect, std::uint8_t* rgb
                              samples, depth, lens,    srgb,  scene_.background};
   RunOnThreads(std::min(options_.threads, tile_count), [&](int) {
     std::uint64_t rays = 0;
+    std::vector<Vec3> terms;  // RenderTile's camera terms, kept from tile to tile
     for (;;) {
       if (cancel != nullptr && cancel->load(std::memory_order_relaxed)) break;
       const int tile = next_tile.fetch_add(1);
@@ -181,7 +209,7 @@ std::uint64_t FrameRenderer::RenderRect(const PixelRect& rect, std::uint8_t* rgb
       const std::size_t stride = static_cast<std::size_t>(rect.width()) * 3;
       RenderTile(context, x0, y0, x1, y1,
                  &rgb[static_cast<std::size_t>(y0 - rect.y0) * stride + (x0 - rect.x0) * 3], stride,
-                 &rays);
+                 &rays, &terms);
       reporter.TileDone();
     }
     total_rays.fetch_add(rays);
