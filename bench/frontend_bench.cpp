@@ -106,6 +106,13 @@ void BM_LoadRecursiveSpheres(benchmark::State& state) {
 void BM_LoadLoopSpheres(benchmark::State& state) {
   Load(state, LoopSpheres(static_cast<int>(state.range(0))));
 }
+// The loop with its arithmetic evaluated by walking the trees (no lang/number_program.h), the
+// baseline of the one above in the same run.
+void BM_LoadLoopSpheresTreeWalk(benchmark::State& state) {
+  lancer::lang::LoadOptions options;
+  options.number_programs = false;
+  Load(state, LoopSpheres(static_cast<int>(state.range(0))), options);
+}
 
 // The fast path's reading of the grid's blocks alone (lang/flat_put.h), on one thread: /1 as
 // the loader reads them (ScanFlatPut: each block by the pattern of the one before, its numbers
@@ -145,6 +152,7 @@ BENCHMARK(BM_LoadFlatSpheresGeneralPath)
 BENCHMARK(BM_LoadGridSpheres)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_LoadGridSpheresGeneralPath)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_LoadLoopSpheres)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_LoadLoopSpheresTreeWalk)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_LoadRecursiveSpheres)
     ->Arg(1000)
     ->Arg(100000)

@@ -77,12 +77,17 @@ enum class ObjectKind : std::uint8_t {
 };
 enum class TransformKind : std::uint8_t { kTranslate, kRotate, kScale };
 
+struct NumberProgram;
+
 struct Expr {
   ExprKind kind;
   Type type = Type::kError;  // checked
   bool checked = false;      // checked: CheckExpr has been through it (it is checked once)
   Span span;
   const Value* constant = nullptr;  // checked: the value, when known before running
+  // checked, where the checker was given an arena: the arithmetic of this node and all under
+  // it as one program (lang/number_program.h), or null.
+  const NumberProgram* program = nullptr;
 };
 
 struct IntegerExpr : Expr {

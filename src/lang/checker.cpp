@@ -2,6 +2,7 @@
 
 #include "lang/csg_values.h"
 #include "lang/limits.h"
+#include "lang/number_program.h"
 #include "lang/operations.h"
 #include "lang/properties.h"
 
@@ -443,11 +444,14 @@ Type Checker::CheckExpr(Expr* expr) {
     case ExprKind::kName:
       return CheckName(static_cast<NameExpr*>(expr));
     case ExprKind::kUnary:
-      return CheckUnary(static_cast<UnaryExpr*>(expr));
+      CheckUnary(static_cast<UnaryExpr*>(expr));
+      return Compile(expr);
     case ExprKind::kBinary:
-      return CheckBinary(static_cast<BinaryExpr*>(expr));
+      CheckBinary(static_cast<BinaryExpr*>(expr));
+      return Compile(expr);
     case ExprKind::kCall:
-      return CheckCall(static_cast<CallExpr*>(expr));
+      CheckCall(static_cast<CallExpr*>(expr));
+      return Compile(expr);
     case ExprKind::kObject:
       return CheckObject(static_cast<ObjectExpr*>(expr));
     case ExprKind::kTransform:
@@ -459,6 +463,14 @@ Type Checker::CheckExpr(Expr* expr) {
     case ExprKind::kCsg:
       return CheckCsg(static_cast<CsgExpr*>(expr));
   }
+  return expr->type;
+}
+
+Type Checker::Compile(Expr* expr) {
+  // A constant needs no program; nor does a node with an error (it never runs).
+  if (arena_ != nullptr && !expr->constant &&
+      (expr->type == Type::kInt || expr->type == Type::kFloat))
+    expr->program = CompileNumber(*expr, *arena_);
   return expr->type;
 }
 

@@ -6,6 +6,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "base/arena.h"
 #include "lang/ast.h"
 #include "lang/diagnostic.h"
 #include "lang/interner.h"
@@ -26,6 +27,10 @@ class Checker {
   // Binds a name visible everywhere before the first line, as a constant (the `clock`); a
   // 'let' of the same name shadows it.
   void Predefine(Symbol name, Value value);
+  // From here on, each arithmetic expression that can be one is compiled into a program
+  // (Expr::program, lang/number_program.h) in `arena`, the arena of the nodes checked next
+  // (its programs live and die with them). Null (the default): none is.
+  void SetArena(Arena* arena) { arena_ = arena; }
   void CheckProcedure(ProcDecl* procedure, ConstantPool& constants);
   void CheckTopLevel(Stmt* statement, ConstantPool& constants);
   // Resolves calls to procedures defined after them; reports those still unknown.
@@ -87,6 +92,8 @@ class Checker {
   void Resolve(const ForwardCall& forward);
   void ReportNoValue(const CallExpr* call);
   Type CheckExpr(Expr* expr);
+  // Gives a checked arithmetic node its program (SetArena); returns its type.
+  Type Compile(Expr* expr);
   Type CheckName(NameExpr* name);
   Type CheckUnary(UnaryExpr* unary);
   Type CheckBinary(BinaryExpr* binary);
@@ -139,6 +146,7 @@ class Checker {
   const Interner& interner_;
   DiagnosticSink& sink_;
   ConstantPool* pool_ = nullptr;         // the current item's constants
+  Arena* arena_ = nullptr;               // SetArena's
   std::deque<Value> binding_constants_;  // constants of bindings, which outlive their item
   // Visible bindings, innermost last, per name; undo_ records what each scope added.
   std::unordered_map<Symbol, std::vector<Binding>> bindings_;

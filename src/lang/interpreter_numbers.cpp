@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "lang/interpreter.h"
+#include "lang/number_program.h"
 #include "lang/operations.h"
 
 namespace lancer::lang {
@@ -94,6 +95,10 @@ inline bool Interpreter::LeafInteger(const Expr& expr, std::int64_t& value) cons
 
 double Interpreter::EvaluateNumber(const Expr& expr) {
   if (expr.constant) return expr.constant->AsNumber();
+  // Its program, where it has one; where that fails, the walk below reports the error.
+  Number answer;
+  if (expr.program && RunNumber(*expr.program, stack_.data() + frame_base_, &answer))
+    return expr.type == Type::kInt ? static_cast<double>(answer.integer) : answer.number;
   if (expr.type == Type::kInt) return static_cast<double>(EvaluateInteger(expr));
   if (expr.type != Type::kFloat) return Evaluate(expr).AsNumber();
   switch (expr.kind) {
@@ -128,6 +133,9 @@ double Interpreter::EvaluateNumber(const Expr& expr) {
 
 std::int64_t Interpreter::EvaluateInteger(const Expr& expr) {
   if (expr.constant) return expr.constant->integer;
+  Number answer;
+  if (expr.program && RunNumber(*expr.program, stack_.data() + frame_base_, &answer))
+    return answer.integer;
   switch (expr.kind) {
     case ExprKind::kName:
       return stack_[frame_base_ + static_cast<const NameExpr&>(expr).slot.index].integer;

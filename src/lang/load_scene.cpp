@@ -61,6 +61,9 @@ class Loader {
       return interpreter_.EvaluateConstantCall(call, result);
     });
     checker_.SetOverrides(options.overrides);
+    // Programs live in the arena of the nodes they were compiled from (scratch_, whose blocks
+    // go to kept_ with the items that wait).
+    if (options.number_programs) checker_.SetArena(&scratch_);
     checker_.Predefine(interner_.Intern("clock"), Value::Float(options.clock));
     standard_library_ = options.standard_library;
     if (standard_library_.empty() && options.find_standard_library)

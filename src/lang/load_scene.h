@@ -29,6 +29,9 @@ struct LoadOptions {
   // Top-level 'put's of literal blocks go straight into the scene (lang/flat_put.h); off,
   // every statement is parsed, checked and run (the tests and benchmarks compare the two).
   bool flat_fast_path = true;
+  // Arithmetic compiled into programs as it is checked (lang/number_program.h); off, every
+  // expression is evaluated by walking its tree (the tests and benchmarks compare the two).
+  bool number_programs = true;
   // Threads of the load: from 2, a second reads literal 'put' blocks ahead of the parser
   // (lang/scan_ahead.h), in chunks of about scan_ahead_chunk bytes, in files of at least
   // scan_ahead_from bytes (below ~10 MB starting the thread costs more than it saves, on the
