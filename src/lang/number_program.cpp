@@ -45,6 +45,7 @@ class Compiler {
         if (unary.op != Operator::kNegate || unary.operand->type != expr.type) return false;
         if (!Emit(*unary.operand)) return false;
         steps_.push_back({integer ? NumberOp::kNegateInt : NumberOp::kNegateFloat});
+        ++operations_;
         return true;
       }
       case ExprKind::kBinary: {
@@ -70,6 +71,7 @@ class Compiler {
         // An 'entier' operation has two 'entier' operands; a 'flottant' one takes either.
         const Expr& right = *binary.right;
         if (!Operand(*binary.left, integer)) return false;
+        ++operations_;
         if (integer && right.type != Type::kInt) return false;
         if (right.type != Type::kInt && right.type != Type::kFloat) return false;
         if (right.constant) {
@@ -100,6 +102,7 @@ class Compiler {
         const Expr& argument = *call.arguments[0];
         if (!Emit(argument)) return false;
         if (argument.type == Type::kInt) return true;  // rounding an 'entier' keeps it
+        ++operations_;
         steps_.push_back({call.name == kSymFloor  ? NumberOp::kFloor
                           : call.name == kSymCeil ? NumberOp::kCeil
                                                   : NumberOp::kRound});
@@ -109,6 +112,8 @@ class Compiler {
         return false;
     }
   }
+
+  int operations() const { return operations_; }
 
   const NumberProgram* Finish(Arena& arena) const {
     auto* steps = arena.MakeArray<NumberStep>(steps_.size());
@@ -139,13 +144,16 @@ class Compiler {
 
   std::vector<NumberStep> steps_;
   int depth_ = 0;
+  int operations_ = 0;  // arithmetic operations (not pushes, nor kToFloat)
 };
 
 }  // namespace
 
 const NumberProgram* CompileNumber(const Expr& expr, Arena& arena) {
   Compiler compiler;
-  if (!compiler.Emit(expr)) return nullptr;
+  // One operation on constants and locals: the tree walk reads its operands in place
+  // (Interpreter::LeafNumber), and the call to a program would cost more than it saves.
+  if (!compiler.Emit(expr) || compiler.operations() < 2) return nullptr;
   return compiler.Finish(arena);
 }
 

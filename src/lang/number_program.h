@@ -77,7 +77,8 @@ struct NumberProgram {
 };
 
 // The program of `expr` (checked), in `arena`; null when some node under it is not arithmetic
-// on numbers, or its stack would pass kMaxDepth. Its answer has expr's type.
+// on numbers, or its stack would pass kMaxDepth, or it makes fewer than two operations (one is
+// as fast walked). Its answer has expr's type.
 const NumberProgram* CompileNumber(const Expr& expr, Arena& arena);
 
 // Runs the program on the locals of a frame: its answer in *answer ('entier' or 'flottant', as

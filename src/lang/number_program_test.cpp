@@ -232,6 +232,8 @@ TEST(NumberProgram, CompilesArithmeticAndRunsIt) {
   ASSERT_TRUE(RunNumber(*program, frame, &answer));
   EXPECT_EQ(answer.number, 0.25 + 15);
 
+  // One operation alone is walked: no program.
+  EXPECT_EQ(CompileNumber(times, arena), nullptr);
   // A comparison is not arithmetic: no program.
   BinaryExpr less = nodes.Binary(Operator::kLess, a, three, Type::kBool);
   EXPECT_EQ(CompileNumber(less, arena), nullptr);
