@@ -20,8 +20,9 @@
 #    against rtcIntersect1; then the 10^6-triangle mesh, one ray at a time and the whole path;
 #    both again at 1 spp), simd_bench (the SSE2 and AVX2 walks; mesh rays one by one against
 #    packets; the AVX2 8-ray sphere packets against the AVX-512 16-ray ones; shadow rays one by
-#    one against packets)
-#    image_bench (PNG writing) and the front-end benchmark.
+#    one against packets; a few spheres walked or tested block by block),
+#    image_bench (PNG writing) and the front-end benchmark (the loop's arithmetic as programs
+#    against the tree walk).
 #
 # Everything it writes is under $BUILD/e2e (the 10^6 scene is ~90 MB; never commit it). The
 # full log, with every run, is $BUILD/e2e/bench.log. Takes ~3-5 minutes on 2 cores.
@@ -240,8 +241,8 @@ else
 fi
 
 say ""
-say "## simd_bench (the BVH walks on each path, one thread: sse2 = /0, avx2 = /1; PacketWidth: avx2 8-ray packets = /0, avx512 16-ray = /1; ShadowPackets: shadow rays one by one = /0, in packets = /1; MirrorRays: mirror rays testing their own surface = /0, skipping it (Leaving) = /1; MirrorGroups: the mirror rays of 4x2 pixel blocks, each walking the sphere tree alone = /0, as a group = /1; ShadowRays: shadow rays toward a light at infinity through the sphere tree = /0, through the grid across the light = /1; PrepareDirection: that grid's build)"
-"$BENCH/simd_bench" --benchmark_min_time=0.5 --benchmark_filter='Primary|Mesh|PacketWidth|ShadowPackets|MirrorRays|MirrorGroups|ShadowRays|PrepareDirection' 2>&1 | grep -v '^\*\*\*' | tee -a "$WORK/bench.log"
+say "## simd_bench (the BVH walks on each path, one thread: sse2 = /0, avx2 = /1; PacketWidth: avx2 8-ray packets = /0, avx512 16-ray = /1; ShadowPackets: shadow rays one by one = /0, in packets = /1; MirrorRays: mirror rays testing their own surface = /0, skipping it (Leaving) = /1; MirrorGroups: the mirror rays of 4x2 pixel blocks, each walking the sphere tree alone = /0, as a group = /1; ShadowRays: shadow rays toward a light at infinity through the sphere tree = /0, through the grid across the light = /1; PrepareDirection: that grid's build; FewSpheres: a few spheres, the 4-wide walk = /N/0, every block = /N/1)"
+"$BENCH/simd_bench" --benchmark_min_time=0.5 --benchmark_filter='Primary|Mesh|PacketWidth|ShadowPackets|MirrorRays|MirrorGroups|ShadowRays|PrepareDirection|FewSpheres' 2>&1 | grep -v '^\*\*\*' | tee -a "$WORK/bench.log"
 
 say ""
 say "## image_bench (writing an 800x600 PNG: the run-length compression, rle:1, against level 3, rle:0; EncodePng on 1 thread against 2)"
