@@ -2,7 +2,7 @@
 // input ends quickly; any crash, sanitizer report, hang or blow-up is a bug. The formatter
 // too: an accepted input, formatted, is accepted and evaluates to the same scene, and the
 // formatted text formats to itself. And the fast path for literal blocks gives what the
-// general path gives.
+// general path gives, and the arithmetic compiled into programs what the tree walk gives.
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -50,6 +50,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   lancer::lang::LoadOptions general;
   general.flat_fast_path = false;
   expect_same(general);
+  // Every expression evaluated by walking its tree (no lang/number_program.h programs).
+  lancer::lang::LoadOptions walked;
+  walked.number_programs = false;
+  expect_same(walked);
   // Reading the blocks ahead on a second thread, in chunks of a few lines.
   lancer::lang::LoadOptions ahead;
   ahead.threads = 2;
