@@ -80,6 +80,19 @@ BruteHit BruteForce(const RandomScene& scene, const Ray& ray, double t_max) {
   return best;
 }
 
+// Intersect and Occluded of ray number r against its brute-force answer; *found: whether
+// Intersect found a hit (in *hit).
+void ExpectBruteForceAnswer(const Accelerator& accelerator, const Ray& ray, double t_max,
+                            const BruteHit& expected, int r, Hit* hit, bool* found) {
+  *found = accelerator.Intersect(ray, 0, t_max, hit);
+  ASSERT_EQ(*found, expected.t != kNoHit) << "ray " << r;
+  EXPECT_EQ(accelerator.Occluded(ray, 0, t_max), *found) << "ray " << r;
+  if (!*found) return;
+  EXPECT_EQ(hit->t, expected.t) << "ray " << r;
+  EXPECT_EQ(hit->kind, expected.kind) << "ray " << r;
+  EXPECT_EQ(hit->index, expected.index) << "ray " << r;
+}
+
 // Every third ray of the brute-force comparisons stops at `extent`, the others go on.
 double TMax(int ray, double extent) { return ray % 3 == 0 ? 1.0 * extent : kNoHit; }
 
@@ -103,16 +116,11 @@ void ExpectAgreesWithBruteForce(int leaf_size, int threads, int spheres, int box
     for (int r = 0; r < 3000; ++r) {
       const Ray& ray = rays[r];
       const double t_max = TMax(r, extent);
-      const BruteHit& expected = answers[r];
       Hit hit;
-      const bool found = accelerator.Intersect(ray, 0, t_max, &hit);
-      ASSERT_EQ(found, expected.t != kNoHit) << "ray " << r;
-      EXPECT_EQ(accelerator.Occluded(ray, 0, t_max), found) << "ray " << r;
-      if (!found) continue;
-      ++hits;
-      EXPECT_EQ(hit.t, expected.t) << "ray " << r;
-      EXPECT_EQ(hit.kind, expected.kind) << "ray " << r;
-      EXPECT_EQ(hit.index, expected.index) << "ray " << r;
+      bool found;
+      ExpectBruteForceAnswer(accelerator, ray, t_max, answers[r], r, &hit, &found);
+      ASSERT_FALSE(testing::Test::HasFatalFailure());
+      hits += found;
     }
     // The scene is dense enough for the comparison to mean something.
     EXPECT_GE(hits, min_hits);
@@ -168,16 +176,12 @@ TEST(Accelerator, AFewSpheresAreTestedWithoutAWalk) {
         const Ray ray{wild.origin,
                       Normalize(target.center + wild.direction * target.radius - wild.origin)};
         const double t_max = TMax(r, extent);
-        const BruteHit expected = BruteForce(scene, ray, t_max);
         Hit hit;
-        const bool found = few.Intersect(ray, 0, t_max, &hit);
-        ASSERT_EQ(found, expected.t != kNoHit) << "ray " << r;
-        EXPECT_EQ(few.Occluded(ray, 0, t_max), found) << "ray " << r;
+        bool found;
+        ExpectBruteForceAnswer(few, ray, t_max, BruteForce(scene, ray, t_max), r, &hit, &found);
+        ASSERT_FALSE(testing::Test::HasFatalFailure());
         if (!found) continue;
         ++hits;
-        EXPECT_EQ(hit.t, expected.t) << "ray " << r;
-        EXPECT_EQ(hit.kind, expected.kind) << "ray " << r;
-        EXPECT_EQ(hit.index, expected.index) << "ray " << r;
         if (hit.kind != ShapeKind::kSphere) continue;
         // On to the far side of the sphere hit, out of it: the same hit as the walk's.
         const Vec3 out = ray.At(hit.t) + ray.direction * (2 * scene.spheres[hit.index].radius);
