@@ -186,6 +186,22 @@ say "$(printf 'loading the 10^6 file (%s MB): %.3f s (best %.3f s); BVH build 10
   "$(($(stat -c %s "$WORK/grid-1000000.scn") / 1000000))" "$(field "$g6" load_seconds)" "$(best "$g6" load_seconds)" \
   "$(field "$g6" build_seconds)" "$(best "$g6" build_seconds)" "$(echo "$(field "$g6" 2) / 1024" | bc -l)")"
 
+# A 'for' loop making 10^6 spheres (the loop of frontend_bench's BM_LoadLoopSpheres): its
+# load_seconds, the image 8x8 so that the load is most of the run.
+cat >"$WORK/loop-1000000.scn" <<'SCN'
+camera angle 0.8 end
+for i = 0 to 999999
+  put sphere center (i - floor(i / 100) * 100) * 0.01, (floor(i / 100) - floor(i / 10000) * 100) * 0.01, 3 + floor(i / 10000) * 0.01 radius 0.004 kd 0.9 ks 0.1 phong 10 color 40 + (i - floor(i / 3) * 3) * 100, 40, 40 end
+end
+SCN
+: >"$WORK/loop.runs"
+for ((run = 0; run < RUNS; ++run)); do
+  "$LANCER" render "$WORK/loop-1000000.scn" -o "$WORK/loop.png" --width 8 --height 8 --spp 1 \
+    --threads "$THREADS" --stats=json --quiet 2>/dev/null | tail -n 1 | sed 's/^/0 0 /' >>"$WORK/loop.runs"
+done
+say "$(printf 'loading a for loop of 10^6 spheres: %.3f s (best %.3f s)' \
+  "$(field "$WORK/loop.runs" load_seconds)" "$(best "$WORK/loop.runs" load_seconds)")"
+
 say ""
 # --- Meshes: a 10^6-triangle OBJ end to end; 10^4 instances of a 10^5-triangle mesh ------------
 # The OBJ files are written by icosphere_obj (a geodesic sphere of 20 n^2 triangles).
