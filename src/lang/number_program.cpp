@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <vector>
 
@@ -23,7 +22,8 @@ static_assert(static_cast<int>(NumberOp::kMultiplyIntLocal) ==
 
 class Compiler {
  public:
-  // Appends the steps that leave expr's value (of expr's type) on the stack.
+  // Appends the steps that make expr's value (of expr's type) the running value, the one
+  // before it pushed on the stack.
   bool Emit(const Expr& expr) {
     if (expr.type != Type::kInt && expr.type != Type::kFloat) return false;
     const bool integer = expr.type == Type::kInt;
