@@ -20,6 +20,7 @@ using lancer::kNoHit;
 using test_support::AvailablePaths;
 using test_support::DenseScene;
 using test_support::FloatValue;
+using test_support::OffSurface;
 
 // The mirror rays of the hits of a camera's 4 x 2 pixel blocks, in the blocks' order, as the
 // tracer makes them (the origin moved off the surface, the Leaving of the surface), with a
@@ -44,9 +45,7 @@ std::vector<Secondary> MirrorRays(const Accelerator& accelerator, std::mt19937& 
           const Vec3 point = eye + direction * hit.t;
           const bool inner = Dot(hit.normal, direction) > 0;
           const Vec3 side = inner ? -hit.normal : hit.normal;
-          const double magnitude = std::max(
-              {std::abs(point.x), std::abs(point.y), std::abs(point.z), std::abs(eye.z), 1e-3});
-          const Vec3 origin = point + side * (1e-9 * magnitude);
+          const Vec3 origin = OffSurface(eye, point, side);
           const Leaving leaving = LeavingSurface(hit, !inner);
           Vec3 out = direction - side * (2 * Dot(direction, side));
           const int kind = (i + 3 * j) % 11;

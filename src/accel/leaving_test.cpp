@@ -18,15 +18,7 @@ using lancer::kNoHit;
 using test_support::AvailablePaths;
 using test_support::DenseScene;
 using test_support::FloatValue;
-
-// Where the tracer starts a ray leaving a surface point (render::SurfaceOffset): moved off
-// along the normal on the side the ray goes to.
-Vec3 OffSurface(const Vec3& from, const Vec3& point, const Vec3& side) {
-  const double magnitude =
-      std::max({std::abs(from.x), std::abs(from.y), std::abs(from.z), std::abs(point.x),
-                std::abs(point.y), std::abs(point.z), 1e-3});
-  return point + side * (1e-9 * magnitude);
-}
+using test_support::OffSurface;
 
 void ExpectSameHit(const Accelerator& accelerator, const Ray& ray, Leaving leaving, int* skipped) {
   Hit plain, skipping;

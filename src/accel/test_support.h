@@ -5,10 +5,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 #include <vector>
 
 #include "accel/simd.h"
+#include "geometry/vec3.h"
 #include "shapes/shape_set.h"
 
 namespace lancer::accel::test_support {
@@ -23,6 +26,16 @@ inline std::vector<SimdPath> AvailablePaths() {
   if (DetectedSimd() >= SimdPath::kAvx2) return {SimdPath::kSse2, SimdPath::kAvx2};
   ADD_FAILURE() << "this processor has no AVX2: the 8-wide walks are not tested";
   return {SimdPath::kSse2};
+}
+
+// Where the tracer starts a ray leaving a surface point (render::SurfaceOffset): moved off
+// along the normal on the side the ray goes to, by 1e-9 of the largest coordinate of the
+// ray that reached the point (its origin `from`) and of the point.
+inline Vec3 OffSurface(const Vec3& from, const Vec3& point, const Vec3& side) {
+  const double magnitude =
+      std::max({std::abs(from.x), std::abs(from.y), std::abs(from.z), std::abs(point.x),
+                std::abs(point.y), std::abs(point.z), 1e-3});
+  return point + side * (1e-9 * magnitude);
 }
 
 // A uniform value in [lo, hi) rounded to float. Out of line, as in mixed_shapes_test.cpp:
