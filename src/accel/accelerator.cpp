@@ -695,15 +695,19 @@ bool Accelerator::Occluded(const Ray& ray, double t_min, double t_max, Leaving l
   const int parallel =
       blocks_.empty() ? 0 : ParallelOccluded(ray, t_min, t_max, leaving.SphereSlot());
   if (parallel > 0) return true;
-  if (parallel < 0 && !walks_ && !others_)
-    return OccludedSpheres(ray, nullptr, t_min, t_max, leaving.SphereSlot());
-  if (parallel < 0 || others_) {
-    const TraversalRay traversal(ray);
-    if (parallel < 0 && OccludedSpheres(ray, &traversal, t_min, t_max, leaving.SphereSlot()))
-      return true;
-    return OccludedOthers(ray, traversal, t_min, t_max);
-  }
-  return false;
+  if (!others_)
+    return parallel < 0 && OccludedSpheresAlone(ray, t_min, t_max, leaving.SphereSlot());
+  const TraversalRay traversal(ray);
+  if (parallel < 0 && OccludedSpheres(ray, &traversal, t_min, t_max, leaving.SphereSlot()))
+    return true;
+  return OccludedOthers(ray, traversal, t_min, t_max);
+}
+
+bool Accelerator::OccludedSpheresAlone(const Ray& ray, double t_min, double t_max,
+                                       std::uint32_t skip_slot) const {
+  if (few_spheres_) return OccludedSpheres(ray, nullptr, t_min, t_max, skip_slot);
+  const TraversalRay traversal(ray);
+  return OccludedSpheres(ray, &traversal, t_min, t_max, skip_slot);
 }
 
 const ParallelShadows* Accelerator::GridFor(const Vec3& direction) const {
@@ -763,8 +767,7 @@ unsigned Accelerator::OccludedGroup(const Ray* rays, const Leaving* leaving, int
     pending &= ~cluster;
     if ((cluster & (cluster - 1)) == 0) {
       const int r = __builtin_ctz(cluster);
-      const TraversalRay traversal(rays[r]);
-      if (OccludedSpheres(rays[r], &traversal, t_min, t_max, skip_slots[r])) open &= ~cluster;
+      if (OccludedSpheresAlone(rays[r], t_min, t_max, skip_slots[r])) open &= ~cluster;
       continue;
     }
     avx2::ShadowPacket packet(rays, n, t_min, t_max, cluster);

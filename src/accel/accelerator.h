@@ -173,6 +173,10 @@ class Accelerator {
                        std::uint32_t skip_slot = kNoSurface) const;
   bool OccludedOthers(const Ray& ray, const TraversalRay& traversal, double t_min,
                       double t_max) const;
+  // OccludedSpheres for a ray whose TraversalRay nothing else needs: made only where the
+  // spheres are walked (not with few_spheres_).
+  bool OccludedSpheresAlone(const Ray& ray, double t_min, double t_max,
+                            std::uint32_t skip_slot) const;
   // A prepared direction's answer for the spheres (ParallelShadows::Occluded), or -1 where
   // no grid can say.
   int ParallelOccluded(const Ray& ray, double t_min, double t_max, std::uint32_t skip_slot) const;
