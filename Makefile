@@ -38,13 +38,13 @@ asan:
 	cmake --build build/asan -j $(JOBS)
 	ctest --test-dir build/asan -j $(JOBS) --output-on-failure
 
-# The renderer's tests, and the loader's reading ahead, under ThreadSanitizer (CMake preset
-# "tsan", built with clang).
+# The renderer's tests, and the loader's reading ahead and its loops on two threads, under
+# ThreadSanitizer (CMake preset "tsan", built with clang).
 tsan:
 	LANCER_WITH_FUZZ=1 ./scripts/install-deps.sh --test
 	cmake --preset tsan
 	cmake --build build/tsan -j $(JOBS) --target render_test accel_test lang_test
-	ctest --test-dir build/tsan -j $(JOBS) --output-on-failure -R '^(Renderer|Tracer|Camera|Bvh|Accelerator|Sampling|Shading|PngWriter|FlatPut|ParallelShadows)\.'
+	ctest --test-dir build/tsan -j $(JOBS) --output-on-failure -R '^(Renderer|Tracer|Camera|Bvh|Accelerator|Sampling|Shading|PngWriter|FlatPut|ParallelShadows|ParallelLoop)\.'
 
 # Each libFuzzer target for FUZZ_SECONDS (CMake preset "fuzz", clang).
 FUZZ_SECONDS ?= 60

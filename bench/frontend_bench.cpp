@@ -106,8 +106,15 @@ void BM_LoadRecursiveSpheres(benchmark::State& state) {
 void BM_LoadLoopSpheres(benchmark::State& state) {
   Load(state, LoopSpheres(static_cast<int>(state.range(0))));
 }
+// The loop on one thread (no second thread for its later iterations, lang/
+// interpreter_parallel.cpp), the baseline of BM_LoadLoopSpheres in the same run.
+void BM_LoadLoopSpheresOneThread(benchmark::State& state) {
+  lancer::lang::LoadOptions options;
+  options.threads = 1;
+  Load(state, LoopSpheres(static_cast<int>(state.range(0))), options);
+}
 // The loop with its arithmetic evaluated by walking the trees (no lang/number_program.h), the
-// baseline of the one above in the same run.
+// baseline of BM_LoadLoopSpheres in the same run.
 void BM_LoadLoopSpheresTreeWalk(benchmark::State& state) {
   lancer::lang::LoadOptions options;
   options.number_programs = false;
@@ -152,6 +159,7 @@ BENCHMARK(BM_LoadFlatSpheresGeneralPath)
 BENCHMARK(BM_LoadGridSpheres)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_LoadGridSpheresGeneralPath)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_LoadLoopSpheres)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_LoadLoopSpheresOneThread)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_LoadLoopSpheresTreeWalk)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_LoadRecursiveSpheres)
     ->Arg(1000)

@@ -2,7 +2,8 @@
 // input ends quickly; any crash, sanitizer report, hang or blow-up is a bug. The formatter
 // too: an accepted input, formatted, is accepted and evaluates to the same scene, and the
 // formatted text formats to itself. And the fast path for literal blocks gives what the
-// general path gives, and the arithmetic compiled into programs what the tree walk gives.
+// general path gives, the arithmetic compiled into programs what the tree walk gives, and loops
+// run on two threads what one thread gives.
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -60,6 +61,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   ahead.scan_ahead_from = 0;
   ahead.scan_ahead_chunk = static_cast<std::uint32_t>(size % 97 + 1);
   expect_same(ahead);
+  // Loops on two threads from 2 iterations on (lang/interpreter_parallel.cpp), the second
+  // thread recording a few objects at most.
+  lancer::lang::LoadOptions loops;
+  loops.threads = 2;
+  loops.parallel_loops_from = 2;
+  loops.parallel_loop_record_bytes = size % 1024 + 1;
+  expect_same(loops);
   std::string json;
   bool first = true;
   lancer::lang::AppendJson(source, result.diagnostics, json, first);

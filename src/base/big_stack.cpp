@@ -33,6 +33,16 @@ void* RunJob(void* argument) {
   return nullptr;
 }
 
+// Starts `job` on a new thread with a stack of `stack_bytes`: false when it cannot be made.
+bool Start(std::size_t stack_bytes, Job* job, pthread_t* thread) {
+  pthread_attr_t attributes;
+  if (pthread_attr_init(&attributes) != 0) return false;
+  const bool made = pthread_attr_setstacksize(&attributes, stack_bytes) == 0 &&
+                    pthread_create(thread, &attributes, RunJob, job) == 0;
+  pthread_attr_destroy(&attributes);
+  return made;
+}
+
 }  // namespace
 
 std::size_t StackLeft() {
@@ -42,15 +52,27 @@ std::size_t StackLeft() {
 }
 
 bool RunWithStack(std::size_t stack_bytes, const std::function<void()>& work) {
-  pthread_attr_t attributes;
-  if (pthread_attr_init(&attributes) != 0) return false;
   Job job{&work, nullptr};
   pthread_t thread;
-  const bool made = pthread_attr_setstacksize(&attributes, stack_bytes) == 0 &&
-                    pthread_create(&thread, &attributes, RunJob, &job) == 0;
-  pthread_attr_destroy(&attributes);
-  if (!made) return false;
+  if (!Start(stack_bytes, &job, &thread)) return false;
   pthread_join(thread, nullptr);
+  if (job.error) std::rethrow_exception(job.error);
+  return true;
+}
+
+bool RunBeside(std::size_t stack_bytes, const std::function<void()>& beside,
+               const std::function<void()>& here) {
+  Job job{&beside, nullptr};
+  pthread_t thread;
+  if (!Start(stack_bytes, &job, &thread)) return false;
+  std::exception_ptr error;
+  try {
+    here();
+  } catch (...) {
+    error = std::current_exception();
+  }
+  pthread_join(thread, nullptr);
+  if (error) std::rethrow_exception(error);
   if (job.error) std::rethrow_exception(job.error);
   return true;
 }

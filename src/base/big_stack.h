@@ -12,6 +12,12 @@ namespace lancer {
 // Returns false, without running `work`, when such a thread cannot be made.
 bool RunWithStack(std::size_t stack_bytes, const std::function<void()>& work);
 
+// Runs `beside` on a thread made as RunWithStack makes one while `here` runs on the calling
+// thread, and returns when both have (an exception from either is rethrown then, `here`'s
+// first). Returns false, without running either, when the thread cannot be made.
+bool RunBeside(std::size_t stack_bytes, const std::function<void()>& beside,
+               const std::function<void()>& here);
+
 // Bytes of stack left below the caller's frame on a thread started by RunWithStack (a very
 // large number on other threads). Deep recursions check it, so that no frame size, however
 // a compiler or sanitizer inflates it, can overflow the stack.

@@ -335,26 +335,34 @@ void Interpreter::WarnBehind(Span span) {
                        {}});
 }
 
+bool Interpreter::CountPut(std::uint64_t leaves, Span span) {
+  objects_ += leaves;
+  if (objects_ <= limits_.max_objects) return true;
+  Fail(DiagnosticKind::TooManyObjects, span,
+       "the scene puts more than " + std::to_string(limits_.max_objects) +
+           " shapes and lights (raise the limit with --max-objects)");
+  return false;
+}
+
+void Interpreter::NoteBehind(bool behind, Span span) {
+  if (camera_after_puts_) return;
+  if (calls_.empty()) {
+    if (behind) WarnBehind(span);
+  } else if (last_site_ && last_site_->span.begin == span.begin) {
+    // A recursion usually puts from the same place again and again.
+    last_site_->all_behind = last_site_->all_behind && behind;
+  } else {
+    auto [site, added] = put_sites_.try_emplace(span.begin, PutSite{span, behind});
+    site->second.all_behind = site->second.all_behind && behind;
+    last_site_ = &site->second;
+  }
+}
+
 void Interpreter::Put(const Object& object, Span span) {
-  objects_ += LeafCount(object);
-  if (objects_ > limits_.max_objects) {
-    return Fail(DiagnosticKind::TooManyObjects, span,
-                "the scene puts more than " + std::to_string(limits_.max_objects) +
-                    " shapes and lights (raise the limit with --max-objects)");
-  }
-  if (!camera_after_puts_ && !std::holds_alternative<scene::Light>(object.shape)) {
-    const bool behind = BehindCamera(object, view_);
-    if (calls_.empty()) {
-      if (behind) WarnBehind(span);
-    } else if (last_site_ && last_site_->span.begin == span.begin) {
-      // A recursion usually puts from the same place again and again.
-      last_site_->all_behind = last_site_->all_behind && behind;
-    } else {
-      auto [site, added] = put_sites_.try_emplace(span.begin, PutSite{span, behind});
-      site->second.all_behind = site->second.all_behind && behind;
-      last_site_ = &site->second;
-    }
-  }
+  if (recording_) return Record(object, span);
+  if (!CountPut(LeafCount(object), span)) return;
+  if (!camera_after_puts_ && !std::holds_alternative<scene::Light>(object.shape))
+    NoteBehind(BehindCamera(object, view_), span);
   if (const auto* sphere = std::get_if<scene::Sphere>(&object.shape)) {
     // The common case, without PlaceObject's dispatch (as it places a sphere).
     scene::Sphere placed = *sphere;

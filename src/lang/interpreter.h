@@ -36,6 +36,21 @@ class Interpreter {
   std::optional<Diagnostic> EvaluateConstantCall(const CallExpr& call, Value& result);
   // The warnings of the whole run (a 'put' whose objects are all behind the camera).
   std::vector<Diagnostic> TakeWarnings();
+  // From `threads` 2 on, a top-level 'for' loop of at least `from_iterations` iterations whose
+  // body only computes and places objects runs its later iterations on a second thread with a
+  // stack of `stack_bytes` (interpreter_parallel.cpp); the scene, its order and the diagnostics
+  // are the same.
+  // That thread records at most about `record_bytes` of objects, and leaves the rest to this one.
+  void set_parallel_loops(int threads, std::uint64_t from_iterations, std::size_t stack_bytes,
+                          std::size_t record_bytes) {
+    loop_threads_ = threads;
+    parallel_loops_from_ = from_iterations;
+    loop_stack_bytes_ = stack_bytes;
+    loop_record_bytes_ = record_bytes;
+  }
+  // How many loops ran so, and how many of their iterations the second thread ran.
+  std::uint64_t parallel_loops() const { return parallel_loops_; }
+  std::uint64_t second_thread_iterations() const { return second_thread_iterations_; }
 
  private:
   // Records the first run-time error; every caller returns as soon as failure_ is set.
@@ -100,6 +115,39 @@ class Interpreter {
   bool EvaluateVectorInto(const Expr& expr, double* out);
   // Ends the run after a loop's step of 0 (known only when the loop starts).
   void FailZeroStep(const ForStmt& loop);
+  // The values a 'for' loop's variable takes, by their index k from 0 (count of them, at
+  // most 2^64 - 1), and the variable's slot.
+  struct LoopValues {
+    bool integer = false;
+    std::int64_t first_integer = 0, stride_integer = 0;
+    double first = 0, stride = 0;
+    std::uint64_t count = 0;
+    std::size_t slot = 0;
+    Value At(std::uint64_t k) const {
+      if (integer) {
+        return Value::Int(
+            static_cast<std::int64_t>(static_cast<std::uint64_t>(first_integer) +
+                                      k * static_cast<std::uint64_t>(stride_integer)));
+      }
+      return Value::Float(first + static_cast<double>(k) * stride);
+    }
+  };
+  // Runs iterations [begin, end) of a loop.
+  void RunIterations(const ForStmt& loop, const LoopValues& values, std::uint64_t begin,
+                     std::uint64_t end);
+  // The whole loop, its later iterations run on a second thread, when it may (see
+  // set_parallel_loops); false, having done nothing, when it may not.
+  bool RunLoopInParallel(const ForStmt& loop, const LoopValues& values);
+
+  // What a loop's iterations on the second thread put, for the first to place in order.
+  struct Recording;
+  // Put, on that thread: the object is recorded, not placed or counted.
+  void Record(const Object& object, Span span);
+  // Put's counting and warning, its placing apart: counts `leaves` shapes and lights (false,
+  // failed, past the limit), and notes whether what the 'put' at `span` placed was behind the
+  // camera (`behind`, for what is not a light; ignored after the camera moved).
+  bool CountPut(std::uint64_t leaves, Span span);
+  void NoteBehind(bool behind, Span span);
 
   bool returning_ = false;  // a 'return' has run: blocks stop until the function call ends
   Value return_value_;
@@ -129,6 +177,13 @@ class Interpreter {
   ViewPlane view_;  // of scene_.camera
   std::vector<Diagnostic> warnings_;
   bool camera_after_puts_ = false;  // objects were placed before the camera was set
+  int loop_threads_ = 1;
+  std::uint64_t parallel_loops_from_ = 0;
+  std::size_t loop_stack_bytes_ = 0;
+  std::size_t loop_record_bytes_ = 0;
+  std::uint64_t parallel_loops_ = 0, second_thread_iterations_ = 0;
+  bool in_parallel_loop_ = false;   // running the first part of a loop that has a second thread
+  Recording* recording_ = nullptr;  // set on a loop's second thread
 
   // Open-addressing set of material ids (kNoMaterial = empty), keyed by the material's value:
   // a million distinct textures cost 8 bytes each here, not a map node each.

@@ -29,27 +29,50 @@ void Interpreter::ExecuteFor(const ForStmt& loop) {
   if (failure_) return;
   const Value step = loop.step ? Evaluate(*loop.step) : Value::Int(1);
   if (failure_) return;
-  const std::size_t slot = frame_base_ + loop.slot.index;
+  LoopValues values;
+  values.slot = frame_base_ + loop.slot.index;
   if (loop.type == Type::kInt) {
-    const std::int64_t last = to.integer, stride = step.integer;
+    const std::int64_t first = from.integer, last = to.integer, stride = step.integer;
     if (stride == 0) return FailZeroStep(loop);
-    for (std::int64_t i = from.integer; stride > 0 ? i <= last : i >= last;) {
-      if (!Step(loop.span)) return;
-      stack_[slot] = Value::Int(i);
-      ExecuteBlock(loop.body);
-      if (failure_ || returning_) return;
-      if (__builtin_add_overflow(i, stride, &i)) break;  // past the last entier
+    values.integer = true;
+    values.first_integer = first;
+    values.stride_integer = stride;
+    // first + k * stride for every k that stays within [first, last] (or [last, first]):
+    // the loop ends at the last entier it reaches without overflowing.
+    const auto magnitude = [](std::int64_t x) {
+      return x < 0 ? 0 - static_cast<std::uint64_t>(x) : static_cast<std::uint64_t>(x);
+    };
+    if (stride > 0 ? first <= last : first >= last) {
+      const std::uint64_t span =
+          stride > 0 ? static_cast<std::uint64_t>(last) - static_cast<std::uint64_t>(first)
+                     : static_cast<std::uint64_t>(first) - static_cast<std::uint64_t>(last);
+      const std::uint64_t steps = span / magnitude(stride);
+      // Every entier from the least to the greatest: one more than a 64-bit count holds, and
+      // far more than any step limit lets run.
+      values.count = steps == ~std::uint64_t{0} ? steps : steps + 1;
     }
-    return;
+  } else {
+    const double first = from.AsNumber(), stride = step.AsNumber();
+    if (stride == 0) return FailZeroStep(loop);
+    values.first = first;
+    values.stride = stride;
+    // The k-th value is first + k * stride, not a running sum, so that no rounding accumulates;
+    // the slack lets 'for x = 0 to 1 step 0.1' reach 1 despite 0.1 not being exact.
+    const double last_k = std::floor((to.AsNumber() - first) / stride + 1e-9);
+    if (last_k >= 0) {
+      values.count = last_k < 0x1p64 ? static_cast<std::uint64_t>(last_k) : ~std::uint64_t{0};
+      if (values.count != ~std::uint64_t{0}) ++values.count;
+    }
   }
-  const double first = from.AsNumber(), stride = step.AsNumber();
-  if (stride == 0) return FailZeroStep(loop);
-  // The k-th value is first + k * stride, not a running sum, so that no rounding accumulates;
-  // the slack lets 'for x = 0 to 1 step 0.1' reach 1 despite 0.1 not being exact.
-  const double count = std::floor((to.AsNumber() - first) / stride + 1e-9);
-  for (double k = 0; k <= count; ++k) {
+  if (RunLoopInParallel(loop, values)) return;
+  RunIterations(loop, values, 0, values.count);
+}
+
+void Interpreter::RunIterations(const ForStmt& loop, const LoopValues& values, std::uint64_t begin,
+                                std::uint64_t end) {
+  for (std::uint64_t k = begin; k < end; ++k) {
     if (!Step(loop.span)) return;
-    stack_[slot] = Value::Float(first + k * stride);
+    stack_[values.slot] = values.At(k);
     ExecuteBlock(loop.body);
     if (failure_ || returning_) return;
   }

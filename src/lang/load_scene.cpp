@@ -57,6 +57,10 @@ class Loader {
     // huge pages (a LargeVector): 10^6 spheres are 40 MB, 10,000 page faults in 4 KiB pages.
     scene_.spheres.reserve(std::min<std::size_t>(source.text().size() / 64, limits.max_objects));
     interpreter_.set_scene_file(source.name());
+    // The second thread of a loop calls nothing: its stack is for nesting alone.
+    interpreter_.set_parallel_loops(
+        options.threads > 0 ? options.threads : HardwareThreads(), options.parallel_loops_from,
+        kBaseStack + limits.max_nesting * kStackPerNesting, options.parallel_loop_record_bytes);
     checker_.SetFunctionEvaluator([this](const CallExpr& call, Value& result) {
       return interpreter_.EvaluateConstantCall(call, result);
     });
@@ -90,6 +94,8 @@ class Loader {
     if (sink_.error_count() == 0) WarnAboutTheWholeScene(scene_, sink_);
     if (sink_.error_count() == 0) result_.scene = std::move(scene_);
     result_.diagnostics = sink_.TakeSorted();
+    result_.parallel_loops = interpreter_.parallel_loops();
+    result_.second_thread_iterations = interpreter_.second_thread_iterations();
     AddIncludeNotes();
   }
 

@@ -37,6 +37,14 @@ struct LoadOptions {
   // scan_ahead_from bytes (below ~10 MB starting the thread costs more than it saves, on the
   // 2-core machine of docs/performance.md). 0: HardwareThreads().
   int threads = 0;
+  // From 2 threads, a top-level 'for' loop that only computes and places objects, and takes at
+  // least this many steps (its iterations times its body's statements, inner loops with
+  // constant bounds counted whole), runs its second half on the second thread
+  // (lang/interpreter_parallel.cpp); 0: never.
+  std::uint64_t parallel_loops_from = 8192;
+  // What that thread records before it leaves the rest of the loop to the first (about 10^6
+  // spheres in 64 MiB).
+  std::size_t parallel_loop_record_bytes = std::size_t{64} << 20;
   std::size_t scan_ahead_from = std::size_t{16} << 20;
   std::uint32_t scan_ahead_chunk = 48 << 10;
 };
@@ -48,6 +56,10 @@ struct LoadResult {
   // included file once (owned by `included`). Print the diagnostics with these.
   std::vector<SourceRange> files;
   std::vector<std::unique_ptr<SourceFile>> included;
+  // Top-level loops whose later iterations ran on a second thread (LoadOptions::
+  // parallel_loops_from), and how many of their iterations that thread ran.
+  std::uint64_t parallel_loops = 0;
+  std::uint64_t second_thread_iterations = 0;
 };
 
 // The front end, and the only place that writes the order of its stages: lex and parse one
