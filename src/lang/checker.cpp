@@ -684,6 +684,7 @@ Type Checker::CheckObject(ObjectExpr* object) {
   const ObjectKind kind = object->object;
   object->type = kind == ObjectKind::kCamera ? Type::kVoid : Type::kObject;
   bool all_constant = true;
+  bool reads_file = false;  // a mesh's 'file' or an 'image'
   bool valid = true;
   // A valid block has each property once, so the values fit in a fixed array.
   PropertyValues values[32];
@@ -717,7 +718,8 @@ Type Checker::CheckObject(ObjectExpr* object) {
       continue;
     }
     if (spec.kind == ValueKind::kString) {
-      // The file is read when the block runs (the interpreter): never a constant object.
+      // The interpreter reads the file: now (block_evaluator_) if the block is otherwise
+      // constant, else when the block runs.
       const Type type = CheckExpr(property.values[0]);
       if (property.values.size != 1 || (type != Type::kString && type != Type::kError)) {
         Report(DiagnosticKind::PropertyType, property.values[0]->span,
@@ -725,7 +727,10 @@ Type Checker::CheckObject(ObjectExpr* object) {
                    " needs a 'chaine' (a file name in quotes), found '" + TypeName(type) + "'");
         valid = false;
       }
-      all_constant = false;
+      reads_file = true;
+      all_constant = all_constant && property.values[0]->constant;
+      // Present for the rules between properties ('mapping' goes with 'image').
+      if (value_count < std::size(values)) values[value_count++] = {property.name, 1, {0, 0, 0}};
       continue;
     }
     if (spec.kind == ValueKind::kWord) {
@@ -813,8 +818,21 @@ Type Checker::CheckObject(ObjectExpr* object) {
       object->type = Type::kError;
       return object->type;
     }
-    object->constant = Constant(
-        Value::Obj(std::make_shared<const Object>(BuildObject(kind, {values, value_count}))));
+    if (!reads_file) {
+      object->constant = Constant(
+          Value::Obj(std::make_shared<const Object>(BuildObject(kind, {values, value_count}))));
+    } else if (block_evaluator_ && sink_.error_count() == 0) {
+      // Read now, so that the block is a constant like any other (bound by a top-level 'let',
+      // put many times); a file that cannot be read is an error of the check.
+      Value result;
+      if (std::optional<Diagnostic> failure = block_evaluator_(*object, result)) {
+        Diagnostic& reported = Report(failure->kind, failure->span, failure->message);
+        for (Note& note : failure->notes) reported.notes.push_back(std::move(note));
+        object->type = Type::kError;
+        return object->type;
+      }
+      object->constant = Constant(std::move(result));
+    }
   }
   return object->type;
 }

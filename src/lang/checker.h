@@ -40,6 +40,11 @@ class Checker {
   // constant too (functions are pure); set by LoadScene. Without it such calls run later.
   using FunctionEvaluator = std::function<std::optional<Diagnostic>(const CallExpr&, Value&)>;
   void SetFunctionEvaluator(FunctionEvaluator evaluator) { evaluator_ = std::move(evaluator); }
+  // Evaluates a block that reads a file (a mesh's 'file', an 'image') and whose values are all
+  // constants, so that it is a constant too (a top-level 'let' can then bind it); set by
+  // LoadScene. Without it such blocks are evaluated when they run.
+  using BlockEvaluator = std::function<std::optional<Diagnostic>(const ObjectExpr&, Value&)>;
+  void SetBlockEvaluator(BlockEvaluator evaluator) { block_evaluator_ = std::move(evaluator); }
 
   // True when the item just checked uses a definition that failed (a 'let' whose value had
   // an error): it must not run, though it has no error of its own.
@@ -167,6 +172,7 @@ class Checker {
   std::uint32_t loop_depth_ = 0;
   ProcDecl* function_ = nullptr;  // the function whose body is being checked
   FunctionEvaluator evaluator_;
+  BlockEvaluator block_evaluator_;
   struct Override {
     std::string name, value;
     bool used = false;

@@ -34,6 +34,10 @@ class Interpreter {
   // Evaluates a checked call of a user function whose arguments are constants, for the
   // checker (functions are pure, so such a call is a constant); a failure comes back as for Run.
   std::optional<Diagnostic> EvaluateConstantCall(const CallExpr& call, Value& result);
+  // Evaluates a checked block whose values are all constants but that reads a file (a mesh,
+  // an image), for the checker: the file is read into the scene now, and the block is a
+  // constant; a failure comes back as for Run.
+  std::optional<Diagnostic> EvaluateConstantBlock(const ObjectExpr& block, Value& result);
   // The warnings of the whole run (a 'put' whose objects are all behind the camera).
   std::vector<Diagnostic> TakeWarnings();
   // From `threads` 2 on, a top-level 'for' loop of at least `from_iterations` iterations whose

@@ -130,6 +130,15 @@ std::optional<Diagnostic> Interpreter::EvaluateConstantCall(const CallExpr& call
   return failure;
 }
 
+std::optional<Diagnostic> Interpreter::EvaluateConstantBlock(const ObjectExpr& block,
+                                                             Value& result) {
+  result = EvaluateObject(block);
+  if (!failure_) return std::nullopt;
+  std::optional<Diagnostic> failure = std::move(failure_);
+  failure_.reset();
+  return failure;
+}
+
 Value Interpreter::EvaluateBuiltin(const CallExpr& call) {
   Value arguments[3];
   for (std::uint32_t i = 0; i < call.arguments.size; ++i) {

@@ -64,6 +64,9 @@ class Loader {
     checker_.SetFunctionEvaluator([this](const CallExpr& call, Value& result) {
       return interpreter_.EvaluateConstantCall(call, result);
     });
+    checker_.SetBlockEvaluator([this](const ObjectExpr& block, Value& result) {
+      return interpreter_.EvaluateConstantBlock(block, result);
+    });
     checker_.SetOverrides(options.overrides);
     // Programs live in the arena of the nodes they were compiled from (scratch_, whose blocks
     // go to kept_ with the items that wait).
