@@ -194,13 +194,21 @@ for i = 0 to 999999
   put sphere center (i - floor(i / 100) * 100) * 0.01, (floor(i / 100) - floor(i / 10000) * 100) * 0.01, 3 + floor(i / 10000) * 0.01 radius 0.004 kd 0.9 ks 0.1 phong 10 color 40 + (i - floor(i / 3) * 3) * 100, 40, 40 end
 end
 SCN
+# On $THREADS threads (its later iterations on the second, lang/interpreter_parallel.cpp) and,
+# alternated, on one: the baseline in the same run.
 : >"$WORK/loop.runs"
+: >"$WORK/loop1.runs"
 for ((run = 0; run < RUNS; ++run)); do
-  "$LANCER" render "$WORK/loop-1000000.scn" -o "$WORK/loop.png" --width 8 --height 8 --spp 1 \
-    --threads "$THREADS" --stats=json --quiet 2>/dev/null | tail -n 1 | sed 's/^/0 0 /' >>"$WORK/loop.runs"
+  for tag in loop loop1; do
+    threads=$THREADS
+    [[ $tag == loop ]] || threads=1
+    "$LANCER" render "$WORK/loop-1000000.scn" -o "$WORK/loop.png" --width 8 --height 8 --spp 1 \
+      --threads "$threads" --stats=json --quiet 2>/dev/null | tail -n 1 | sed 's/^/0 0 /' >>"$WORK/$tag.runs"
+  done
 done
-say "$(printf 'loading a for loop of 10^6 spheres: %.3f s (best %.3f s)' \
-  "$(field "$WORK/loop.runs" load_seconds)" "$(best "$WORK/loop.runs" load_seconds)")"
+say "$(printf 'loading a for loop of 10^6 spheres: %.3f s (best %.3f s); on one thread %.3f s (best %.3f s)' \
+  "$(field "$WORK/loop.runs" load_seconds)" "$(best "$WORK/loop.runs" load_seconds)" \
+  "$(field "$WORK/loop1.runs" load_seconds)" "$(best "$WORK/loop1.runs" load_seconds)")"
 
 say ""
 # --- Meshes: a 10^6-triangle OBJ end to end; 10^4 instances of a 10^5-triangle mesh ------------
