@@ -211,31 +211,35 @@ Split ChooseSplit(PrimRef* refs, std::size_t count, const RangeInfo& info, int d
       if (count <= static_cast<std::size_t>(max_leaf_size) && split_cost >= leaf_cost) return split;
       const int k = best_axis;
       // A primitive goes left when its bin along k is at most best_bin: one compare of the
-      // bins (lane k of the mask), and the children's centroid bounds in registers.
+      // bins (lane k of the mask).
       const __m128i best = _mm_set1_epi32(best_bin);
       const int lane = 1 << k;
       auto goes_left = [&](__m128 centroid) {
         return (_mm_movemask_ps(_mm_castsi128_ps(_mm_cmpgt_epi32(binner.Bins(centroid), best))) &
                 lane) == 0;
       };
-      // Hoare partition that also gathers the children's centroid bounds.
+      // Partitioned without a branch per primitive, whose side is as unpredictable as the
+      // input's order (the Hoare partition's mispredicted branches cost a build of randomly
+      // ordered spheres ~20 %): each primitive is swapped to the end of the left part, which
+      // grows by one when it goes left. The children's centroid bounds are gathered on the
+      // way, the centroid blended with an empty bound on the side it does not go to. Which
+      // primitives go left, and so every node's bounds, does not depend on their order.
+      const Box4 empty;
+      const auto pick = [](__m128 mask, __m128 a, __m128 b) {
+        return _mm_or_ps(_mm_and_ps(mask, a), _mm_andnot_ps(mask, b));
+      };
       Box4 left_centroids, right_centroids;
-      std::size_t left = 0, right = count;
-      for (;;) {
-        while (left < right) {
-          const __m128 c = refs[left].Centroid();
-          if (!goes_left(c)) break;
-          left_centroids.Grow(c);
-          ++left;
-        }
-        while (left < right) {
-          const __m128 c = refs[right - 1].Centroid();
-          if (goes_left(c)) break;
-          right_centroids.Grow(c);
-          --right;
-        }
-        if (left >= right) break;
-        std::swap(refs[left], refs[right - 1]);
+      std::size_t left = 0;
+      for (std::size_t i = 0; i < count; ++i) {
+        const PrimRef ref = refs[i];
+        const __m128 c = ref.Centroid();
+        const int goes = goes_left(c) ? 1 : 0;
+        const __m128 to_left = _mm_castsi128_ps(_mm_set1_epi32(-goes));
+        left_centroids.Grow(pick(to_left, c, empty.lo), pick(to_left, c, empty.hi));
+        right_centroids.Grow(pick(to_left, empty.lo, c), pick(to_left, empty.hi, c));
+        refs[i] = refs[left];
+        refs[left] = ref;
+        left += static_cast<std::size_t>(goes);
       }
       split.left.centroids = left_centroids;
       split.right.centroids = right_centroids;
