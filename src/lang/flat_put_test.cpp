@@ -510,8 +510,8 @@ TEST(FlatPut, ReadAheadStopsAndRestarts) {
 
 // Taken one after the other as the parser takes them, the blocks of a grid file come two
 // thirds from the thread (when the parser waits for it), each with the values of its line
-// and, from the thread, the sphere it built of them; and all of them, with the right values,
-// whether the thread keeps up or not.
+// (read by the parser) or the sphere built of them (by the thread); and all of them, with the
+// right values, whether the thread keeps up or not.
 TEST(FlatPut, TheThreadReadsTwoChunksOfThree) {
   std::string text;
   const int lines = 3000;
@@ -527,9 +527,10 @@ TEST(FlatPut, TheThreadReadsTwoChunksOfThree) {
     for (int i = 0; i < lines; ++i) {
       ASSERT_TRUE(ahead.Take(from, ObjectKind::kSphere, put)) << i;
       ASSERT_EQ(put.count, 2u);
-      ASSERT_EQ(put.properties[0].values[0], i);
-      ASSERT_EQ(put.properties[1].values[0], 0.5);
-      if (put.built != nullptr) {
+      if (put.built == nullptr) {  // read by the parser: its values (the thread's: its object)
+        ASSERT_EQ(put.properties[0].values[0], i);
+        ASSERT_EQ(put.properties[1].values[0], 0.5);
+      } else {
         ++built;
         const auto* sphere = std::get_if<scene::Sphere>(&put.built->shape);
         ASSERT_NE(sphere, nullptr) << i;

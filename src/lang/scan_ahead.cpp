@@ -206,8 +206,6 @@ bool ScanAhead::Take(std::uint32_t from, ObjectKind kind, FlatPut& out) {
     out.kind = record.kind;
     out.count = record.count;
     out.end = record.end;
-    std::memcpy(out.properties, &chunk.properties[record.first],
-                record.count * sizeof(PropertyValues));
     out.built = &chunk.objects[chunk.next - 1];
     CountSphere(out.kind);
     return true;
@@ -216,7 +214,6 @@ bool ScanAhead::Take(std::uint32_t from, ObjectKind kind, FlatPut& out) {
 
 void ScanAhead::Read(Chunk& chunk, FlatPut& work) {
   chunk.records.clear();
-  chunk.properties.clear();
   chunk.objects.clear();
   std::uint32_t from = chunk.key;
   ObjectKind kind = chunk.kind;
@@ -228,9 +225,6 @@ void ScanAhead::Read(Chunk& chunk, FlatPut& work) {
       record.kind = work.kind;
       record.count = static_cast<std::uint8_t>(work.count);
       record.end = work.end;
-      record.first = static_cast<std::uint32_t>(chunk.properties.size());
-      chunk.properties.insert(chunk.properties.end(), work.properties,
-                              work.properties + work.count);
       chunk.objects.push_back(BuildObject(work.kind, {work.properties, work.count}));
     }
     chunk.records.push_back(record);

@@ -35,8 +35,9 @@ class ScanAhead {
   ScanAhead& operator=(const ScanAhead&) = delete;
 
   // ScanFlatPut(text, from, kind, interner, limits, out)'s answer, and on true its kind,
-  // properties and end in `out`: read here (`out.built` null), or taken from the thread's
-  // chunk with the object it built (`out.built`, valid until the next Take).
+  // count of properties and end in `out`: read here (`out.built` null, the properties in
+  // `out.properties`), or taken from the thread's chunk with the object it built of them
+  // (`out.built`, valid until the next Take; `out.properties` is not filled).
   bool Take(std::uint32_t from, ObjectKind kind, FlatPut& out);
   // Stops the thread and drops what it read ahead: from here on the interner may change (the
   // lexer reads names into it), which the thread must not see. Take starts it again.
@@ -60,10 +61,10 @@ class ScanAhead {
   static constexpr std::uint32_t kEvery = 3;
 
  private:
-  // A block the thread read: where it starts, ScanFlatPut's answer and what it read (its
-  // properties in the chunk's `properties`, from `first`).
+  // A block the thread read: where it starts, ScanFlatPut's answer and what it read (the
+  // object it built of its properties in the chunk's `objects`).
   struct Record {
-    std::uint32_t from = 0, end = 0, first = 0;
+    std::uint32_t from = 0, end = 0;
     ObjectKind kind = ObjectKind::kSphere;
     std::uint8_t count = 0;
     bool ok = false;
@@ -79,7 +80,6 @@ class ScanAhead {
     std::uint32_t key = 0, stop = 0;
     ObjectKind kind = ObjectKind::kSphere;
     std::vector<Record> records;
-    std::vector<PropertyValues> properties;
     std::vector<Object> objects;  // each ok record's object, built by the thread, in order
     std::size_t next = 0;         // the parser's place in `records`
     // The parser read it itself while the thread was at it: free once the thread is done.
