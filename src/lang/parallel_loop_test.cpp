@@ -101,17 +101,23 @@ TEST(ParallelLoop, EveryStatementAPlaceableBodyMayHave) {
   EXPECT_EQ(behind, 10);  // i = 291 … 300
 }
 
+// Loads a loop of 1,000 iterations of `body` as ExpectAsOneThread does; expects it to fail
+// with `kind` first.
+LoadResult ExpectFailing(const std::string& body, DiagnosticKind kind) {
+  LoadResult two = ExpectAsOneThread("for i = 0 to 999\n  " + body + "\nend\n");
+  EXPECT_FALSE(two.scene);
+  EXPECT_FALSE(two.diagnostics.empty());
+  if (!two.diagnostics.empty()) {
+    EXPECT_EQ(two.diagnostics[0].kind, kind);
+  }
+  return two;
+}
+
 // A run-time error in the second half is found where one thread finds it: the iterations
 // before it are placed from the recording, the failing one is run again on the first thread.
 TEST(ParallelLoop, AnErrorInTheSecondHalfIsOneThreads) {
-  const std::string text =
-      "for i = 0 to 999\n"
-      "  put sphere center 0, 0, 5 + 1 / (i - 900) radius 1 end\n"
-      "end\n";
-  const LoadResult two = ExpectAsOneThread(text);
-  EXPECT_FALSE(two.scene);
-  ASSERT_FALSE(two.diagnostics.empty());
-  EXPECT_EQ(two.diagnostics[0].kind, DiagnosticKind::DivisionByZero);
+  const LoadResult two = ExpectFailing("put sphere center 0, 0, 5 + 1 / (i - 900) radius 1 end",
+                                       DiagnosticKind::DivisionByZero);
   EXPECT_EQ(two.parallel_loops, 1u);
   // The second thread began past the middle and stopped at i = 900.
   EXPECT_GT(two.second_thread_iterations, 0u);
@@ -119,14 +125,8 @@ TEST(ParallelLoop, AnErrorInTheSecondHalfIsOneThreads) {
 }
 
 TEST(ParallelLoop, AnErrorInTheFirstHalfIsOneThreads) {
-  const std::string text =
-      "for i = 0 to 999\n"
-      "  put sphere center 0, 0, 5 radius 1 color 200 + i, 0, 0 end\n"
-      "end\n";
-  const LoadResult two = ExpectAsOneThread(text);
-  EXPECT_FALSE(two.scene);
-  ASSERT_FALSE(two.diagnostics.empty());
-  EXPECT_EQ(two.diagnostics[0].kind, DiagnosticKind::ColourOutOfRange);
+  const LoadResult two = ExpectFailing("put sphere center 0, 0, 5 radius 1 color 200 + i, 0, 0 end",
+                                       DiagnosticKind::ColourOutOfRange);
   EXPECT_EQ(two.parallel_loops, 0u);
 }
 
