@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "geometry/vec3_testing.h"
 #include "lang/load_scene.h"
@@ -98,6 +100,36 @@ TEST(Extensions, BackgroundIsNotAReservedWord) {
       Load("let background = 2\nput sphere center 0,0,5 radius background end\n");
   EXPECT_EQ(s.spheres[0].radius, 2);
   EXPECT_EQ(s.background, (Vec3{0, 0, 0}));
+}
+
+// The x of each sphere a scene puts, in order.
+std::vector<double> Xs(const std::string& text) {
+  std::vector<double> xs;
+  for (const scene::Sphere& sphere : Load(text).spheres) xs.push_back(sphere.center.x);
+  return xs;
+}
+
+// A loop over 'entier's ends at the last value it reaches without overflowing, up or down,
+// and a 'flottant' loop at the last k with first + k * step within the bound (with its slack).
+TEST(Extensions, LoopsEndAtTheLastValueWithinTheBound) {
+  EXPECT_EQ(Xs("for i = 9223372036854775805 to 9223372036854775807\n"
+               "  put sphere center i - 9223372036854775800, 0, 5 radius 0.1 end\nend\n"),
+            (std::vector<double>{5, 6, 7}));
+  EXPECT_EQ(Xs("for i = 9223372036854775800 to 9223372036854775807 step 5\n"
+               "  put sphere center i - 9223372036854775800, 0, 5 radius 0.1 end\nend\n"),
+            (std::vector<double>{0, 5}));
+  EXPECT_EQ(Xs("for i = -9223372036854775806 to -9223372036854775807 - 1 step -1\n"
+               "  put sphere center i + 9223372036854775800, 0, 5 radius 0.1 end\nend\n"),
+            (std::vector<double>{-6, -7, -8}));
+  EXPECT_EQ(Xs("for i = 7 to 0 step -3\n  put sphere center i, 0, 5 radius 0.1 end\nend\n"),
+            (std::vector<double>{7, 4, 1}));
+  EXPECT_EQ(Xs("for i = 1 to 0\n  put sphere center i, 0, 5 radius 0.1 end\nend\n"
+               "put sphere center 9, 0, 5 radius 0.1 end\n"),
+            (std::vector<double>{9}));
+  EXPECT_EQ(Xs("for x = 0 to 1 step 0.25\n  put sphere center x, 0, 5 radius 0.1 end\nend\n"),
+            (std::vector<double>{0, 0.25, 0.5, 0.75, 1}));
+  EXPECT_EQ(Xs("for x = 1 to 0.3 step -0.35\n  put sphere center x, 0, 5 radius 0.1 end\nend\n"),
+            (std::vector<double>{1, 1 - 0.35, 1 + 2 * -0.35}));
 }
 
 }  // namespace
