@@ -192,8 +192,8 @@ bool Interpreter::RunLoopInParallel(const ForStmt& loop, const LoopValues& value
   if (work < 0 ||
       static_cast<double>(values.count) * (1 + work) < static_cast<double>(parallel_loops_from_))
     return false;
-  // The second thread's iterations take longer (it records them); the first places them
-  // after its own in a twentieth of the time.
+  // The first thread also places what the second recorded (on the 10^6 loop of
+  // docs/performance.md, 12 ms after halves of 116 and 110 ms): it takes a little more.
   const std::uint64_t middle = values.count / 2 + values.count / 64;
   Recording recording;
   recording.scene.camera = scene_.camera;
