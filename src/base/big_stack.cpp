@@ -52,12 +52,7 @@ std::size_t StackLeft() {
 }
 
 bool RunWithStack(std::size_t stack_bytes, const std::function<void()>& work) {
-  Job job{&work, nullptr};
-  pthread_t thread;
-  if (!Start(stack_bytes, &job, &thread)) return false;
-  pthread_join(thread, nullptr);
-  if (job.error) std::rethrow_exception(job.error);
-  return true;
+  return RunBeside(stack_bytes, work, [] {});
 }
 
 bool RunBeside(std::size_t stack_bytes, const std::function<void()>& beside,

@@ -49,6 +49,7 @@ class Loader {
          LoadResult& result)
       : limits_(limits),
         options_(options),
+        threads_(options.threads > 0 ? options.threads : HardwareThreads()),
         result_(result),
         checker_(interner_, sink_),
         interpreter_(interner_, limits, scene_) {
@@ -58,9 +59,9 @@ class Loader {
     scene_.spheres.reserve(std::min<std::size_t>(source.text().size() / 64, limits.max_objects));
     interpreter_.set_scene_file(source.name());
     // The second thread of a loop calls nothing: its stack is for nesting alone.
-    interpreter_.set_parallel_loops(
-        options.threads > 0 ? options.threads : HardwareThreads(), options.parallel_loops_from,
-        kBaseStack + limits.max_nesting * kStackPerNesting, options.parallel_loop_record_bytes);
+    interpreter_.set_parallel_loops(threads_, options.parallel_loops_from,
+                                    kBaseStack + limits.max_nesting * kStackPerNesting,
+                                    options.parallel_loop_record_bytes);
     checker_.SetFunctionEvaluator([this](const CallExpr& call, Value& result) {
       return interpreter_.EvaluateConstantCall(call, result);
     });
@@ -153,6 +154,7 @@ class Loader {
 
   const Limits& limits_;
   const LoadOptions& options_;
+  const int threads_;  // LoadOptions::threads, 0 made HardwareThreads()
   LoadResult& result_;
   DiagnosticSink sink_;
   Interner interner_;
@@ -176,9 +178,8 @@ class Loader {
 void Loader::LoadFile(const SourceFile& source, std::uint32_t base) {
   Parser parser(source.text(), interner_, sink_, limits_, base);
   parser.SetArena(&scratch_);
-  const int threads = options_.threads > 0 ? options_.threads : HardwareThreads();
   std::unique_ptr<ScanAhead> ahead;
-  if (options_.flat_fast_path && threads > 1 && source.text().size() >= options_.scan_ahead_from) {
+  if (options_.flat_fast_path && threads_ > 1 && source.text().size() >= options_.scan_ahead_from) {
     ahead = std::make_unique<ScanAhead>(source.text(), interner_, limits_,
                                         std::max<std::uint32_t>(options_.scan_ahead_chunk, 1));
     // The spheres' reserved array is in huge pages from kHugePagesFrom bytes on.
