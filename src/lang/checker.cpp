@@ -30,6 +30,11 @@ Diagnostic& Checker::Report(DiagnosticKind kind, Span span, std::string message)
   return sink_.Error(kind, span, std::move(message));
 }
 
+void Checker::ReportFailure(Diagnostic failure) {
+  Diagnostic& reported = Report(failure.kind, failure.span, std::move(failure.message));
+  for (Note& note : failure.notes) reported.notes.push_back(std::move(note));
+}
+
 const Value* Checker::Constant(Value value) {
   pool_->push_back(std::move(value));
   return &pool_->back();
@@ -826,8 +831,7 @@ Type Checker::CheckObject(ObjectExpr* object) {
       // put many times); a file that cannot be read is an error of the check.
       Value result;
       if (std::optional<Diagnostic> failure = block_evaluator_(*object, result)) {
-        Diagnostic& reported = Report(failure->kind, failure->span, failure->message);
-        for (Note& note : failure->notes) reported.notes.push_back(std::move(note));
+        ReportFailure(std::move(*failure));
         object->type = Type::kError;
         return object->type;
       }

@@ -147,6 +147,8 @@ class Checker {
   bool CheckVectorValues(List<Expr*> values, std::uint32_t wanted, double* out, bool& constant,
                          bool& valid);
   Diagnostic& Report(DiagnosticKind kind, Span span, std::string message);
+  // Reports what an evaluation for the checker failed with (a constant call, a block read now).
+  void ReportFailure(Diagnostic failure);
 
   const Interner& interner_;
   DiagnosticSink& sink_;

@@ -128,8 +128,7 @@ Type Checker::CheckFunctionCall(CallExpr* call, ProcDecl& function) {
     return call->type;
   Value result;
   if (std::optional<Diagnostic> failure = evaluator_(*call, result)) {
-    Diagnostic& reported = Report(failure->kind, failure->span, failure->message);
-    for (Note& note : failure->notes) reported.notes.push_back(std::move(note));
+    ReportFailure(std::move(*failure));
     return call->type;
   }
   if (function.result == Type::kFloat && result.type == Type::kInt)

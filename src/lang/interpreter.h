@@ -16,6 +16,29 @@ namespace lancer::lang {
 
 struct PropertyValues;  // lang/operations.h
 
+// The values a 'for' loop's variable takes, by their index k from 0 (count of them, at most
+// 2^64 - 1), and the variable's slot.
+struct ForValues {
+  bool integer = false;
+  std::int64_t first_integer = 0, stride_integer = 0;
+  double first = 0, stride = 0;
+  std::uint64_t count = 0;
+  std::size_t slot = 0;
+  Value At(std::uint64_t k) const {
+    if (integer) {
+      return Value::Int(static_cast<std::int64_t>(static_cast<std::uint64_t>(first_integer) +
+                                                  k * static_cast<std::uint64_t>(stride_integer)));
+    }
+    return Value::Float(first + static_cast<double>(k) * stride);
+  }
+};
+// The values of a loop of variable type `type` (entier or flottant) from `from` to `to` by
+// `step` (not 0), slot 0: an 'entier' loop ends at the last value it reaches without
+// overflowing; the k-th value of a 'flottant' one is from + k * step (no rounding
+// accumulates), the last within `to` with a slack of 1e-9 steps (so that 'for x = 0 to 1 step
+// 0.1' reaches 1).
+ForValues ValuesOf(Type type, const Value& from, const Value& to, const Value& step);
+
 // Runs checked statements and builds the scene: a tree-walking evaluator over the AST, with
 // values in slots the checker assigned. Each procedure activation is a frame on one stack.
 class Interpreter {
@@ -40,15 +63,15 @@ class Interpreter {
   std::optional<Diagnostic> EvaluateConstantBlock(const ObjectExpr& block, Value& result);
   // The warnings of the whole run (a 'put' whose objects are all behind the camera).
   std::vector<Diagnostic> TakeWarnings();
-  // From `threads` 2 on, a top-level 'for' loop of at least `from_iterations` iterations whose
-  // body only computes and places objects runs its later iterations on a second thread with a
-  // stack of `stack_bytes` (interpreter_parallel.cpp); the scene, its order and the diagnostics
-  // are the same.
-  // That thread records at most about `record_bytes` of objects, and leaves the rest to this one.
-  void set_parallel_loops(int threads, std::uint64_t from_iterations, std::size_t stack_bytes,
+  // From `threads` 2 on, a top-level 'for' loop whose body only computes and places objects
+  // and that takes at least `from_steps` steps runs its later iterations on a second thread
+  // with a stack of `stack_bytes` (interpreter_parallel.cpp); the scene, its order and the
+  // diagnostics are the same. That thread records at most about `record_bytes` of objects,
+  // and leaves the rest to this one.
+  void set_parallel_loops(int threads, std::uint64_t from_steps, std::size_t stack_bytes,
                           std::size_t record_bytes) {
     loop_threads_ = threads;
-    parallel_loops_from_ = from_iterations;
+    parallel_loops_from_ = from_steps;
     loop_stack_bytes_ = stack_bytes;
     loop_record_bytes_ = record_bytes;
   }
@@ -63,6 +86,9 @@ class Interpreter {
   void Abandon();
   // Ends a top-level statement: its failure (none when it only abandoned), the stacks reset.
   std::optional<Diagnostic> EndStatement();
+  // Ends an evaluation for the checker (EvaluateConstantCall, EvaluateConstantBlock): its
+  // failure, if any, taken and the stacks reset.
+  std::optional<Diagnostic> TakeConstantFailure();
   // Counts one statement; false (and failed) past the limit.
   bool Step(Span span);
 
@@ -119,29 +145,12 @@ class Interpreter {
   bool EvaluateVectorInto(const Expr& expr, double* out);
   // Ends the run after a loop's step of 0 (known only when the loop starts).
   void FailZeroStep(const ForStmt& loop);
-  // The values a 'for' loop's variable takes, by their index k from 0 (count of them, at
-  // most 2^64 - 1), and the variable's slot.
-  struct LoopValues {
-    bool integer = false;
-    std::int64_t first_integer = 0, stride_integer = 0;
-    double first = 0, stride = 0;
-    std::uint64_t count = 0;
-    std::size_t slot = 0;
-    Value At(std::uint64_t k) const {
-      if (integer) {
-        return Value::Int(
-            static_cast<std::int64_t>(static_cast<std::uint64_t>(first_integer) +
-                                      k * static_cast<std::uint64_t>(stride_integer)));
-      }
-      return Value::Float(first + static_cast<double>(k) * stride);
-    }
-  };
   // Runs iterations [begin, end) of a loop.
-  void RunIterations(const ForStmt& loop, const LoopValues& values, std::uint64_t begin,
+  void RunIterations(const ForStmt& loop, const ForValues& values, std::uint64_t begin,
                      std::uint64_t end);
   // The whole loop, its later iterations run on a second thread, when it may (see
   // set_parallel_loops); false, having done nothing, when it may not.
-  bool RunLoopInParallel(const ForStmt& loop, const LoopValues& values);
+  bool RunLoopInParallel(const ForStmt& loop, const ForValues& values);
 
   // What a loop's iterations on the second thread put, for the first to place in order.
   struct Recording;

@@ -18,27 +18,13 @@ void Interpreter::FailZeroStep(const ForStmt& loop) {
        "the step of 'for' is 0: the loop would never end");
 }
 
-void Interpreter::ExecuteFor(const ForStmt& loop) {
-  // At the top level, the loop's variables live in a frame of their own at the stack's base.
-  // A loop whose header the parser could not read (reported there) ends its statement quietly.
-  if (!loop.from || !loop.to) return Abandon();
-  if (calls_.empty() && stack_.size() < loop.frame_size) stack_.resize(loop.frame_size);
-  const Value from = Evaluate(*loop.from);
-  if (failure_) return;
-  const Value to = Evaluate(*loop.to);
-  if (failure_) return;
-  const Value step = loop.step ? Evaluate(*loop.step) : Value::Int(1);
-  if (failure_) return;
-  LoopValues values;
-  values.slot = frame_base_ + loop.slot.index;
-  if (loop.type == Type::kInt) {
+ForValues ValuesOf(Type type, const Value& from, const Value& to, const Value& step) {
+  ForValues values;
+  if (type == Type::kInt) {
     const std::int64_t first = from.integer, last = to.integer, stride = step.integer;
-    if (stride == 0) return FailZeroStep(loop);
     values.integer = true;
     values.first_integer = first;
     values.stride_integer = stride;
-    // first + k * stride for every k that stays within [first, last] (or [last, first]):
-    // the loop ends at the last entier it reaches without overflowing.
     const auto magnitude = [](std::int64_t x) {
       return x < 0 ? 0 - static_cast<std::uint64_t>(x) : static_cast<std::uint64_t>(x);
     };
@@ -51,24 +37,37 @@ void Interpreter::ExecuteFor(const ForStmt& loop) {
       // far more than any step limit lets run.
       values.count = steps == ~std::uint64_t{0} ? steps : steps + 1;
     }
-  } else {
-    const double first = from.AsNumber(), stride = step.AsNumber();
-    if (stride == 0) return FailZeroStep(loop);
-    values.first = first;
-    values.stride = stride;
-    // The k-th value is first + k * stride, not a running sum, so that no rounding accumulates;
-    // the slack lets 'for x = 0 to 1 step 0.1' reach 1 despite 0.1 not being exact.
-    const double last_k = std::floor((to.AsNumber() - first) / stride + 1e-9);
-    if (last_k >= 0) {
-      values.count = last_k < 0x1p64 ? static_cast<std::uint64_t>(last_k) : ~std::uint64_t{0};
-      if (values.count != ~std::uint64_t{0}) ++values.count;
-    }
+    return values;
   }
+  values.first = from.AsNumber();
+  values.stride = step.AsNumber();
+  const double last_k = std::floor((to.AsNumber() - values.first) / values.stride + 1e-9);
+  if (last_k >= 0) {
+    values.count = last_k < 0x1p64 ? static_cast<std::uint64_t>(last_k) : ~std::uint64_t{0};
+    if (values.count != ~std::uint64_t{0}) ++values.count;
+  }
+  return values;
+}
+
+void Interpreter::ExecuteFor(const ForStmt& loop) {
+  // At the top level, the loop's variables live in a frame of their own at the stack's base.
+  // A loop whose header the parser could not read (reported there) ends its statement quietly.
+  if (!loop.from || !loop.to) return Abandon();
+  if (calls_.empty() && stack_.size() < loop.frame_size) stack_.resize(loop.frame_size);
+  const Value from = Evaluate(*loop.from);
+  if (failure_) return;
+  const Value to = Evaluate(*loop.to);
+  if (failure_) return;
+  const Value step = loop.step ? Evaluate(*loop.step) : Value::Int(1);
+  if (failure_) return;
+  if (loop.type == Type::kInt ? step.integer == 0 : step.AsNumber() == 0) return FailZeroStep(loop);
+  ForValues values = ValuesOf(loop.type, from, to, step);
+  values.slot = frame_base_ + loop.slot.index;
   if (RunLoopInParallel(loop, values)) return;
   RunIterations(loop, values, 0, values.count);
 }
 
-void Interpreter::RunIterations(const ForStmt& loop, const LoopValues& values, std::uint64_t begin,
+void Interpreter::RunIterations(const ForStmt& loop, const ForValues& values, std::uint64_t begin,
                                 std::uint64_t end) {
   for (std::uint64_t k = begin; k < end; ++k) {
     if (!Step(loop.span)) return;
@@ -120,22 +119,24 @@ Value Interpreter::CallFunction(const CallExpr& call) {
 
 std::optional<Diagnostic> Interpreter::EvaluateConstantCall(const CallExpr& call, Value& result) {
   result = CallFunction(call);
-  if (!failure_) return std::nullopt;
-  std::optional<Diagnostic> failure = std::move(failure_);
-  failure_.reset();
-  calls_.clear();
-  stack_.clear();
-  frame_base_ = 0;
-  returning_ = false;
-  return failure;
+  return TakeConstantFailure();
 }
 
 std::optional<Diagnostic> Interpreter::EvaluateConstantBlock(const ObjectExpr& block,
                                                              Value& result) {
   result = EvaluateObject(block);
+  return TakeConstantFailure();
+}
+
+std::optional<Diagnostic> Interpreter::TakeConstantFailure() {
   if (!failure_) return std::nullopt;
   std::optional<Diagnostic> failure = std::move(failure_);
   failure_.reset();
+  abandoned_ = false;
+  calls_.clear();
+  stack_.clear();
+  frame_base_ = 0;
+  returning_ = false;
   return failure;
 }
 

@@ -20,7 +20,6 @@
 // first thread runs the second half itself.
 #include <algorithm>
 #include <atomic>
-#include <cmath>
 #include <new>
 
 #include "base/big_stack.h"
@@ -118,13 +117,14 @@ bool Placeable(const Expr* expr) {
   return false;
 }
 
-// How many iterations a loop whose bounds are constants makes (about); 1 when they are not.
+// How many iterations a loop whose bounds are constants makes; 1 when they are not (or its
+// step is 0, which fails).
 double Iterations(const ForStmt& loop) {
   if (!loop.from->constant || !loop.to->constant || (loop.step && !loop.step->constant)) return 1;
-  const double step = loop.step ? loop.step->constant->AsNumber() : 1;
-  const double count =
-      std::floor((loop.to->constant->AsNumber() - loop.from->constant->AsNumber()) / step) + 1;
-  return count >= 1 ? count : 0;
+  const Value step = loop.step ? *loop.step->constant : Value::Int(1);
+  if (loop.type == Type::kInt ? step.integer == 0 : step.AsNumber() == 0) return 1;
+  return static_cast<double>(
+      ValuesOf(loop.type, *loop.from->constant, *loop.to->constant, step).count);
 }
 
 // The steps that running `statements` takes (about: the longer branch of each 'if', inner
@@ -184,7 +184,7 @@ void Interpreter::Record(const Object& object, Span span) {
   recording.others.push_back(object);
 }
 
-bool Interpreter::RunLoopInParallel(const ForStmt& loop, const LoopValues& values) {
+bool Interpreter::RunLoopInParallel(const ForStmt& loop, const ForValues& values) {
   if (loop_threads_ < 2 || recording_ || in_parallel_loop_ || !calls_.empty() ||
       parallel_loops_from_ == 0 || values.count < 2)
     return false;

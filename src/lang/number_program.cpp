@@ -27,15 +27,8 @@ class Compiler {
   bool Emit(const Expr& expr) {
     if (expr.type != Type::kInt && expr.type != Type::kFloat) return false;
     const bool integer = expr.type == Type::kInt;
-    if (expr.constant) {
-      NumberStep step{integer ? NumberOp::kInt : NumberOp::kFloat};
-      if (integer) {
-        step.value.integer = expr.constant->integer;
-      } else {
-        step.value.number = expr.constant->AsNumber();
-      }
-      return Push(step);
-    }
+    if (expr.constant)
+      return Push(ConstantStep(integer ? NumberOp::kInt : NumberOp::kFloat, expr, integer));
     switch (expr.kind) {
       case ExprKind::kName:
         return Push({integer ? NumberOp::kLocalInt : NumberOp::kLocalNumber,
@@ -75,13 +68,7 @@ class Compiler {
         if (integer && right.type != Type::kInt) return false;
         if (right.type != Type::kInt && right.type != Type::kFloat) return false;
         if (right.constant) {
-          NumberStep step{static_cast<NumberOp>(op + kValueForm)};
-          if (integer) {
-            step.value.integer = right.constant->integer;
-          } else {
-            step.value.number = right.constant->AsNumber();
-          }
-          steps_.push_back(step);
+          steps_.push_back(ConstantStep(static_cast<NumberOp>(op + kValueForm), right, integer));
           return true;
         }
         if (right.kind == ExprKind::kName) {
@@ -125,6 +112,16 @@ class Compiler {
   }
 
  private:
+  // A step of `op` carrying a constant's value, as an 'entier' (integer) or a 'flottant'.
+  static NumberStep ConstantStep(NumberOp op, const Expr& constant, bool integer) {
+    NumberStep step{op};
+    if (integer) {
+      step.value.integer = constant.constant->integer;
+    } else {
+      step.value.number = constant.constant->AsNumber();
+    }
+    return step;
+  }
   bool Push(NumberStep step) {
     steps_.push_back(step);
     return ++depth_ <= kMaxDepth;
