@@ -77,7 +77,6 @@ struct FrameContext {
 // colours are summed in sample order, as one by one.
 constexpr int kBlock = 4;
 
-//
 // A pinhole camera's rays are made from the tile's column and row terms (ColumnTerm, RowTerm:
 // each computed once per column or row of samples, in `terms`), the same rays as CameraRay's.
 void RenderTile(const FrameContext& frame, int x0, int y0, int x1, int y1, std::uint8_t* out,
