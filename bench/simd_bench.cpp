@@ -8,6 +8,8 @@
 //   build/release/bench/simd_bench --benchmark_filter=FewSpheres   (a few spheres: walk or not)
 //   build/release/bench/simd_bench --benchmark_filter=ShadowRays   (the tree walk, or the grid of
 //                                                                   a prepared direction)
+//   build/release/bench/simd_bench --benchmark_filter=Each   (scattered rays eight at a time:
+//                                                             one by one, or the planes by two)
 //
 // Args: shape count, path (0 = sse2, 1 = avx2). Primary: the 800x600 pixel-centre rays of an
 // 0.8 rad camera into a grid of spheres filling the view (embree_compare's scene), one thread;
@@ -473,6 +475,53 @@ void BM_ShadowRays(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_ShadowRays)->ArgsProduct({{1000, 100000, 1000000}, {0, 1}});
+
+// The mirror rays (Each: 0) or those shadow rays through the prepared direction (1), eight at
+// a time as the tracer hands the scattered ones of a packet, each alone (Intersect, Occluded:
+// the second argument 0) or the floor tested two rays at a time (IntersectEach, OccludedEach:
+// 1), on the AVX2 path; items = rays. The answers are the same (group_test.cpp).
+void BM_Each(benchmark::State& state) {
+  if (!HasAvx2(state)) return;
+  const shapes::ShapeSet shape_set = GridOverAFloor(1000);
+  accel::Accelerator accelerator(shape_set, {.threads = 2, .simd = accel::SimdPath::kAvx2});
+  const bool shadows = state.range(0) == 1, each = state.range(1) == 1;
+  const std::vector<MirrorRay> secondary =
+      shadows ? SecondaryShadowRays(accelerator) : MirrorRays(accelerator);
+  if (shadows) accelerator.PrepareDirection(kToLight);
+  constexpr std::size_t kEight = 8;
+  const std::size_t groups = secondary.size() / kEight;
+  std::vector<Ray> rays;
+  std::vector<accel::Leaving> leaving;
+  for (std::size_t i = 0; i < groups * kEight; ++i) {
+    rays.push_back(secondary[i].ray);
+    leaving.push_back(secondary[i].leaving);
+  }
+  std::size_t g = 0;
+  for (auto _ : state) {
+    const std::span<const Ray> group(&rays[g * kEight], kEight);
+    const accel::Leaving* from = &leaving[g * kEight];
+    unsigned bits = 0;
+    accel::Hit hits[kEight];
+    if (shadows && each) {
+      bits = accelerator.OccludedEach(group, 0, kNoHit, from);
+    } else if (shadows) {
+      for (std::size_t r = 0; r < kEight; ++r)
+        bits |= static_cast<unsigned>(accelerator.Occluded(group[r], 0, kNoHit, from[r])) << r;
+    } else if (each) {
+      bits = accelerator.IntersectEach(group, from, hits);
+    } else {
+      for (std::size_t r = 0; r < kEight; ++r)
+        bits |= static_cast<unsigned>(
+                    accelerator.Intersect(group[r], 0, kNoHit, &hits[r], true, from[r]))
+                << r;
+    }
+    benchmark::DoNotOptimize(bits);
+    benchmark::DoNotOptimize(hits);
+    if (++g == groups) g = 0;
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(kEight));
+}
+BENCHMARK(BM_Each)->ArgsProduct({{0, 1}, {0, 1}});
 
 // Preparing a direction: the grid of the spheres across it; items = spheres.
 void BM_PrepareDirection(benchmark::State& state) {

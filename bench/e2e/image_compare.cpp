@@ -52,7 +52,8 @@ int main(int argc, char** argv) {
   const long pixels = static_cast<long>(a->width) * a->height;
   long identical = 0, within = 0, off_by_one = 0;
   int worst = 0;
-  lancer::render::Image diff{a->width, a->height, lancer::LargeVector<std::uint8_t>(pixels * 3, 0)};
+  lancer::render::Image diff{a->width, a->height,
+                             lancer::UninitialisedVector<std::uint8_t>(pixels * 3, 0)};
   for (long p = 0; p < pixels; ++p) {
     int difference = 0;
     for (int c = 0; c < 3; ++c)

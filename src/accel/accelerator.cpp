@@ -215,6 +215,15 @@ void Accelerator::BuildGeneric(const BuildOptions& options) {
   one_instance_ = generic_.size() == 1 && generic_[0].kind == ShapeKind::kInstance;
   walks_ = (!blocks_.empty() && !few_spheres_) || (!generic_.empty() && !one_instance_);
   others_ = !triangles_.empty() || !generic_.empty();
+  planes_only_ = !unbounded_.empty() &&
+                 std::all_of(unbounded_.begin(), unbounded_.end(),
+                             [](shapes::ShapeRef ref) { return ref.kind == ShapeKind::kPlane; });
+  if (planes_only_) {
+    for (const shapes::ShapeRef ref : unbounded_) {
+      const shapes::Plane& plane = shapes_->planes[ref.index];
+      planes_.push_back({{plane.normal.x, plane.normal.y, plane.normal.z}, plane.shift, ref.index});
+    }
+  }
 }
 
 std::size_t Accelerator::MemoryBytes() const {
@@ -347,6 +356,140 @@ bool Accelerator::IntersectUnbounded(const Ray& ray, double t_min, double* close
   return found;
 }
 
+namespace {
+
+// Two rays in the lanes of SSE2 registers (the second may repeat the first), for the planes'
+// tests.
+struct TwoRays {
+  __m128d origin[3], direction[3];
+  __m128d surely_crossing;  // kSurelyCrossing * (|dx| + |dy| + |dz|), as shapes::Intersect
+  // kParallelCosine * length and -kParallelCosine * length, made when first needed.
+  mutable __m128d parallel_above = _mm_setzero_pd(), parallel_below = _mm_setzero_pd();
+  mutable bool have_length = false;
+
+  TwoRays(const Ray& a, const Ray& b) {
+    const __m128d magnitude = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffff));
+    for (int k = 0; k < 3; ++k) {
+      origin[k] = _mm_set_pd(b.origin[k], a.origin[k]);
+      direction[k] = _mm_set_pd(b.direction[k], a.direction[k]);
+    }
+    surely_crossing = _mm_mul_pd(_mm_set1_pd(shapes::kSurelyCrossing),
+                                 _mm_add_pd(_mm_add_pd(_mm_and_pd(direction[0], magnitude),
+                                                       _mm_and_pd(direction[1], magnitude)),
+                                            _mm_and_pd(direction[2], magnitude)));
+  }
+
+  void MakeLength() const {
+    if (have_length) return;
+    // Length(direction): the square root of Dot(d, d), its terms added in Dot's order.
+    const __m128d length = _mm_sqrt_pd(_mm_add_pd(
+        _mm_add_pd(_mm_mul_pd(direction[0], direction[0]), _mm_mul_pd(direction[1], direction[1])),
+        _mm_mul_pd(direction[2], direction[2])));
+    parallel_above = _mm_mul_pd(_mm_set1_pd(shapes::kParallelCosine), length);
+    parallel_below = _mm_mul_pd(_mm_set1_pd(-shapes::kParallelCosine), length);
+    have_length = true;
+  }
+};
+
+// shapes::Intersect (Plane) in both lanes, the same operations: the mask of the lanes whose
+// ray crosses the plane at a t in (t_min, t_max), that t in *t. forward: t_min >= 0.
+[[gnu::always_inline]] inline __m128d CrossPlane(const double normal[3], double shift,
+                                                 const TwoRays& rays, bool forward, __m128d t_min,
+                                                 __m128d t_max, __m128d* t) {
+  const auto dot = [normal](const __m128d* v) {
+    return _mm_add_pd(_mm_add_pd(_mm_mul_pd(_mm_set1_pd(normal[0]), v[0]),
+                                 _mm_mul_pd(_mm_set1_pd(normal[1]), v[1])),
+                      _mm_mul_pd(_mm_set1_pd(normal[2]), v[2]));
+  };
+  const __m128d denominator = dot(rays.direction);
+  const __m128d numerator = _mm_sub_pd(_mm_set1_pd(shift), dot(rays.origin));
+  const __m128d zero = _mm_setzero_pd();
+  // Going away from the plane or starting on it (where t_min >= 0), or parallel to it.
+  __m128d miss = _mm_setzero_pd();
+  if (forward)
+    miss = _mm_or_pd(_mm_and_pd(_mm_cmple_pd(numerator, zero), _mm_cmpgt_pd(denominator, zero)),
+                     _mm_and_pd(_mm_cmpge_pd(numerator, zero), _mm_cmplt_pd(denominator, zero)));
+  // Parallel, where not surely crossing (the exact test answers the same in the lanes that are).
+  const __m128d magnitude = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffff));
+  const __m128d surely = _mm_cmpgt_pd(_mm_and_pd(denominator, magnitude), rays.surely_crossing);
+  if (_mm_movemask_pd(surely) != 3) {
+    rays.MakeLength();
+    miss = _mm_or_pd(miss, _mm_and_pd(_mm_cmpgt_pd(denominator, rays.parallel_below),
+                                      _mm_cmplt_pd(denominator, rays.parallel_above)));
+  }
+  *t = _mm_div_pd(numerator, denominator);
+  return _mm_andnot_pd(miss, _mm_and_pd(_mm_cmpgt_pd(*t, t_min), _mm_cmplt_pd(*t, t_max)));
+}
+
+// The lanes' bits of a plane that one or both rays skip (their Leaving).
+inline int SkippedLanes(std::uint32_t plane, const std::uint32_t skip[2]) {
+  return (plane == skip[0] ? 1 : 0) | (plane == skip[1] ? 2 : 0);
+}
+
+}  // namespace
+
+unsigned Accelerator::IntersectPlanes(const Ray* rays, int count, double t_min,
+                                      const Leaving* leaving, double* closest,
+                                      Candidate* best) const {
+  unsigned found = 0;
+  const bool forward = t_min >= 0;
+  const __m128d low = _mm_set1_pd(t_min);
+  for (int r = 0; r < count; r += 2) {
+    const int second = r + 1 < count ? r + 1 : r;
+    const int lanes = second != r ? 3 : 1;
+    const TwoRays two(rays[r], rays[second]);
+    __m128d near = _mm_set_pd(closest[second], closest[r]);
+    const std::uint32_t skip[2] = {leaving != nullptr ? leaving[r].Plane() : kNoSurface,
+                                   leaving != nullptr ? leaving[second].Plane() : kNoSurface};
+    for (const UnboundedPlane& plane : planes_) {
+      __m128d t;
+      const __m128d crosses = CrossPlane(plane.normal, plane.shift, two, forward, low, near, &t);
+      const int bits = _mm_movemask_pd(crosses) & lanes & ~SkippedLanes(plane.index, skip);
+      if (bits == 0) continue;
+      const __m128d take = _mm_castsi128_pd(_mm_set_epi64x(-(bits >> 1), -(bits & 1)));
+      near = _mm_or_pd(_mm_and_pd(take, t), _mm_andnot_pd(take, near));
+      alignas(16) double ts[2];
+      _mm_store_pd(ts, t);
+      for (int lane = 0; lane < 2; ++lane) {
+        if ((bits >> lane & 1) == 0) continue;
+        Candidate& c = best[r + lane];
+        c.t = ts[lane];
+        c.kind = ShapeKind::kPlane;
+        c.index = plane.index;
+      }
+      found |= static_cast<unsigned>(bits) << r;
+    }
+    alignas(16) double out[2];
+    _mm_store_pd(out, near);
+    closest[r] = out[0];
+    if (lanes == 3) closest[r + 1] = out[1];
+  }
+  return found;
+}
+
+unsigned Accelerator::OccludedPlanes(const Ray* rays, int count, double t_min, double t_max,
+                                     const Leaving* leaving) const {
+  unsigned blocked = 0;
+  const bool forward = t_min >= 0;
+  const __m128d low = _mm_set1_pd(t_min), high = _mm_set1_pd(t_max);
+  for (int r = 0; r < count; r += 2) {
+    const int second = r + 1 < count ? r + 1 : r;
+    const int lanes = second != r ? 3 : 1;
+    const TwoRays two(rays[r], rays[second]);
+    const std::uint32_t skip[2] = {leaving != nullptr ? leaving[r].Plane() : kNoSurface,
+                                   leaving != nullptr ? leaving[second].Plane() : kNoSurface};
+    int bits = 0;
+    for (const UnboundedPlane& plane : planes_) {
+      __m128d t;
+      bits |= _mm_movemask_pd(CrossPlane(plane.normal, plane.shift, two, forward, low, high, &t)) &
+              ~SkippedLanes(plane.index, skip);
+      if ((bits & lanes) == lanes) break;
+    }
+    blocked |= static_cast<unsigned>(bits & lanes) << r;
+  }
+  return blocked;
+}
+
 bool Accelerator::IntersectSpheres(const Ray& ray, const TraversalRay* traversal, double t_min,
                                    double* closest, Candidate* best,
                                    std::uint32_t skip_slot) const {
@@ -428,19 +571,49 @@ bool Accelerator::Intersect(const Ray& ray, double t_min, double t_max, Hit* hit
   Candidate best;
   // Unbounded shapes first: a floor hit bounds the walks below, which then skip what lies
   // beyond it.
-  bool found = IntersectUnbounded(ray, t_min, &closest, &best, leaving.Plane());
+  const bool found = IntersectUnbounded(ray, t_min, &closest, &best, leaving.Plane());
+  return IntersectBounded(ray, t_min, closest, best, found, leaving.SphereSlot(), normal, hit);
+}
+
+[[gnu::always_inline]] inline bool Accelerator::IntersectBounded(const Ray& ray, double t_min,
+                                                                 double closest, Candidate& best,
+                                                                 bool found,
+                                                                 std::uint32_t skip_slot,
+                                                                 bool normal, Hit* hit) const {
   if (walks_) {
     const TraversalRay traversal(ray);
-    found =
-        IntersectSpheres(ray, &traversal, t_min, &closest, &best, leaving.SphereSlot()) || found;
+    found = IntersectSpheres(ray, &traversal, t_min, &closest, &best, skip_slot) || found;
     if (others_) found = IntersectOthers(ray, &traversal, t_min, &closest, &best) || found;
   } else {
-    found = IntersectSpheres(ray, nullptr, t_min, &closest, &best, leaving.SphereSlot()) || found;
+    found = IntersectSpheres(ray, nullptr, t_min, &closest, &best, skip_slot) || found;
     if (others_) found = IntersectOthers(ray, nullptr, t_min, &closest, &best) || found;
   }
   if (!found) return false;
   Complete(best, ray, normal, hit);
   return true;
+}
+
+unsigned Accelerator::IntersectEach(std::span<const Ray> rays, const Leaving* leaving, Hit* hits,
+                                    bool normal) const {
+  const int count = static_cast<int>(std::min<std::size_t>(rays.size(), kPacket));
+  unsigned result = 0;
+  if (shapes_ == nullptr) return result;
+  if (!planes_only_) {
+    for (int r = 0; r < count; ++r)
+      result |= static_cast<unsigned>(Intersect(rays[r], 0, kNoHit, &hits[r], normal, leaving[r]))
+                << r;
+    return result;
+  }
+  double closest[kPacket];
+  Candidate best[kPacket];
+  for (int r = 0; r < count; ++r) closest[r] = kNoHit;
+  const unsigned found = IntersectPlanes(rays.data(), count, 0, leaving, closest, best);
+  for (int r = 0; r < count; ++r)
+    result |= static_cast<unsigned>(IntersectBounded(rays[r], 0, closest[r], best[r],
+                                                     (found >> r & 1) != 0, leaving[r].SphereSlot(),
+                                                     normal, &hits[r]))
+              << r;
+  return result;
 }
 
 namespace {
@@ -569,10 +742,12 @@ unsigned Accelerator::IntersectPacket(std::span<const Ray> rays, double t_min, d
   double closest[kPacket];
   Candidate best[kPacket];
   unsigned found = 0;
-  for (std::size_t r = 0; r < count; ++r) {
-    closest[r] = t_max;
-    if (!unbounded_.empty() && IntersectUnbounded(rays[r], t_min, &closest[r], &best[r]))
-      found |= 1u << r;
+  for (std::size_t r = 0; r < count; ++r) closest[r] = t_max;
+  if (planes_only_) {
+    found = IntersectPlanes(rays.data(), static_cast<int>(count), t_min, nullptr, closest, best);
+  } else if (!unbounded_.empty()) {
+    for (std::size_t r = 0; r < count; ++r)
+      if (IntersectUnbounded(rays[r], t_min, &closest[r], &best[r])) found |= 1u << r;
   }
   // The spheres before the others, as in Intersect (a tie goes to the part walked first).
   const bool spheres =
@@ -610,9 +785,13 @@ unsigned Accelerator::IntersectGroup(std::span<const Ray> rays, const Leaving* l
   double closest[kPacket];
   Candidate best[kPacket];
   unsigned found = 0;
-  for (std::size_t r = 0; r < count; ++r) {
-    closest[r] = kNoHit;
-    if (IntersectUnbounded(rays[r], 0, &closest[r], &best[r], leaving[r].Plane())) found |= 1u << r;
+  for (std::size_t r = 0; r < count; ++r) closest[r] = kNoHit;
+  if (planes_only_) {
+    found = IntersectPlanes(rays.data(), static_cast<int>(count), 0, leaving, closest, best);
+  } else {
+    for (std::size_t r = 0; r < count; ++r)
+      if (IntersectUnbounded(rays[r], 0, &closest[r], &best[r], leaving[r].Plane()))
+        found |= 1u << r;
   }
   for (std::size_t first = 0; first < count; first += kGroup) {
     const int n = static_cast<int>(std::min<std::size_t>(kGroup, count - first));
@@ -692,15 +871,37 @@ bool Accelerator::OccludedSpheres(const Ray& ray, const TraversalRay* traversal,
 bool Accelerator::Occluded(const Ray& ray, double t_min, double t_max, Leaving leaving) const {
   if (shapes_ == nullptr) return false;
   if (OccludedUnbounded(ray, t_min, t_max, leaving.Plane())) return true;
-  const int parallel =
-      blocks_.empty() ? 0 : ParallelOccluded(ray, t_min, t_max, leaving.SphereSlot());
+  return OccludedBounded(ray, t_min, t_max, leaving.SphereSlot());
+}
+
+[[gnu::always_inline]] inline bool Accelerator::OccludedBounded(const Ray& ray, double t_min,
+                                                                double t_max,
+                                                                std::uint32_t skip_slot) const {
+  const int parallel = blocks_.empty() ? 0 : ParallelOccluded(ray, t_min, t_max, skip_slot);
   if (parallel > 0) return true;
-  if (!others_)
-    return parallel < 0 && OccludedSpheresAlone(ray, t_min, t_max, leaving.SphereSlot());
+  if (!others_) return parallel < 0 && OccludedSpheresAlone(ray, t_min, t_max, skip_slot);
   const TraversalRay traversal(ray);
-  if (parallel < 0 && OccludedSpheres(ray, &traversal, t_min, t_max, leaving.SphereSlot()))
-    return true;
+  if (parallel < 0 && OccludedSpheres(ray, &traversal, t_min, t_max, skip_slot)) return true;
   return OccludedOthers(ray, traversal, t_min, t_max);
+}
+
+unsigned Accelerator::OccludedEach(std::span<const Ray> rays, double t_min, double t_max,
+                                   const Leaving* leaving) const {
+  const int count = static_cast<int>(std::min<std::size_t>(rays.size(), kPacket));
+  unsigned occluded = 0;
+  if (shapes_ == nullptr) return occluded;
+  Leaving none[kPacket];
+  if (leaving == nullptr) leaving = none;
+  if (!planes_only_) {
+    for (int r = 0; r < count; ++r)
+      occluded |= static_cast<unsigned>(Occluded(rays[r], t_min, t_max, leaving[r])) << r;
+    return occluded;
+  }
+  occluded = OccludedPlanes(rays.data(), count, t_min, t_max, leaving);
+  for (int r = 0; r < count; ++r)
+    if ((occluded >> r & 1) == 0 && OccludedBounded(rays[r], t_min, t_max, leaving[r].SphereSlot()))
+      occluded |= 1u << r;
+  return occluded;
 }
 
 bool Accelerator::OccludedSpheresAlone(const Ray& ray, double t_min, double t_max,
@@ -756,9 +957,12 @@ unsigned Accelerator::OccludedGroup(const Ray* rays, const Leaving* leaving, int
                                     double t_max) const {
   std::uint32_t skip_slots[avx2::kShadowPacketSize];
   unsigned open = 0;
-  for (int r = 0; r < n; ++r) {
-    skip_slots[r] = leaving[r].SphereSlot();
-    if (!OccludedUnbounded(rays[r], t_min, t_max, leaving[r].Plane())) open |= 1u << r;
+  for (int r = 0; r < n; ++r) skip_slots[r] = leaving[r].SphereSlot();
+  if (planes_only_) {
+    open = ((1u << n) - 1) & ~OccludedPlanes(rays, n, t_min, t_max, leaving);
+  } else {
+    for (int r = 0; r < n; ++r)
+      if (!OccludedUnbounded(rays[r], t_min, t_max, leaving[r].Plane())) open |= 1u << r;
   }
   // Rays whose origins lie far apart make a wide beam that enters many nodes: each packet holds
   // origins within a sphere leaf's size of each other; a ray alone walks alone.

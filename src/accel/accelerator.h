@@ -101,6 +101,10 @@ class Accelerator {
   // once for the rays of the group that reach it; the rest ray by ray.
   unsigned IntersectGroup(std::span<const Ray> rays, const Leaving* leaving, Hit* hits,
                           bool normal = true) const;
+  // The same answers for rays that share nothing and are walked one by one (the mirror rays
+  // of scattered points): only the planes are tested two rays at a time.
+  unsigned IntersectEach(std::span<const Ray> rays, const Leaving* leaving, Hit* hits,
+                         bool normal = true) const;
   // Whether IntersectPacket walks packets: BuildOptions::packets, at least the AVX2 path (the
   // processor has it and the options or LANCER_SIMD do not ask for SSE2), PacketsEnabled().
   bool packets() const { return packets_; }
@@ -114,6 +118,10 @@ class Accelerator {
   // once for each eight of them. leaving: null, or each ray's Leaving.
   unsigned OccludedPacket(std::span<const Ray> rays, double t_min, double t_max,
                           const Leaving* leaving = nullptr) const;
+  // The same answers for rays that share nothing (the shadow rays of scattered points), each
+  // ray alone but for the planes, tested two rays at a time.
+  unsigned OccludedEach(std::span<const Ray> rays, double t_min, double t_max,
+                        const Leaving* leaving = nullptr) const;
   // Prepares Occluded for the rays of exactly this direction (the shadow rays toward a light
   // at infinity): their spheres are then found in a grid across it (ParallelShadows), not by
   // a walk of the sphere tree; the answers are the same. Not while queries run.
@@ -195,6 +203,20 @@ class Accelerator {
   // skip_plane, skip_slot: the plane index, the sphere block slot not tested (Leaving).
   bool IntersectUnbounded(const Ray& ray, double t_min, double* closest, Candidate* best,
                           std::uint32_t skip_plane = kNoSurface) const;
+  // IntersectUnbounded for each of rays[0, count) (count <= kPacket) where every unbounded
+  // shape is a plane (planes_only_), two rays at a time in SSE2 doubles: shapes::Intersect's
+  // operations lane by lane, so the same answers to the last bit. Ray r starts from
+  // closest[r] and skips leaving[r]'s plane (leaving may be null); returns the rays hit.
+  unsigned IntersectPlanes(const Ray* rays, int count, double t_min, const Leaving* leaving,
+                           double* closest, Candidate* best) const;
+  // OccludedUnbounded for each of rays[0, count) likewise: the rays a plane blocks.
+  unsigned OccludedPlanes(const Ray* rays, int count, double t_min, double t_max,
+                          const Leaving* leaving) const;
+  // Intersect after its unbounded part, which left closest, best and found.
+  bool IntersectBounded(const Ray& ray, double t_min, double closest, Candidate& best, bool found,
+                        std::uint32_t skip_slot, bool normal, Hit* hit) const;
+  // Occluded after its unbounded part.
+  bool OccludedBounded(const Ray& ray, double t_min, double t_max, std::uint32_t skip_slot) const;
   // traversal (IntersectSpheres, IntersectOthers): the ray's TraversalRay, or null where
   // walks_ is false.
   bool IntersectSpheres(const Ray& ray, const TraversalRay* traversal, double t_min,
@@ -241,7 +263,15 @@ class Accelerator {
   Bvh generic_bvh_;
   std::vector<shapes::ShapeRef> generic_;    // leaf order
   std::vector<shapes::ShapeRef> unbounded_;  // planes, unbounded CSG nodes
-  std::vector<ParallelShadows> parallel_;    // the shadow directions' grids
+  // The unbounded shapes when they are all planes (planes_only_), in unbounded_'s order.
+  struct UnboundedPlane {
+    double normal[3];
+    double shift;
+    std::uint32_t index;  // in the shape set's planes
+  };
+  std::vector<UnboundedPlane> planes_;
+  bool planes_only_ = false;
+  std::vector<ParallelShadows> parallel_;  // the shadow directions' grids
 };
 
 // The sphere rounded to float, as the accelerator stores it (radius made non-negative).

@@ -1,5 +1,6 @@
-// Rays walked as a group (Accelerator::IntersectGroup, avx2::ClosestSpheres): rays that share
-// nothing, such as the mirror rays of neighbouring points, get each ray's own answer.
+// Rays walked as a group (Accelerator::IntersectGroup, avx2::ClosestSpheres), or one by one
+// but for the planes (IntersectEach, OccludedEach): rays that share nothing, such as the
+// mirror rays of neighbouring points, get each ray's own answer.
 
 #include <gtest/gtest.h>
 
@@ -180,6 +181,121 @@ TEST(Group, TheGroupWalkGivesEachRayItsOwnWalksAnswer) {
   EXPECT_GE(hits, 3000);
   EXPECT_GE(bounded, 3000);
   EXPECT_GE(skipped, 2000);
+}
+
+// Rays that share nothing, answered one by one but for the planes, tested two rays at a time
+// (IntersectEach, OccludedEach): Intersect's and Occluded's answers to the last bit, for every
+// count from 1 to 16 (an odd count leaves a lane of the last pair empty), each ray with its
+// Leaving (many start on a plane), among five planes, on every path.
+TEST(Each, RaysOneByOneButForThePlanesGetTheirOwnAnswers) {
+  std::mt19937 rng(11);
+  shapes::ShapeSet scene = DenseScene(rng, 600);
+  scene.planes.push_back({Normalize({1, 0.3, -0.2}), 9});
+  scene.planes.push_back({{0, 0, 1}, 10.5});
+  scene.planes.push_back({Normalize({-0.4, 0.1, 1}), -11});
+  std::normal_distribution<double> gaussian;
+  for (const SimdPath simd : AvailablePaths()) {
+    for (const bool packets : {true, false}) {
+      SCOPED_TRACE(std::string(SimdName(simd)) + (packets ? " packets" : " ray by ray"));
+      const Accelerator accelerator(scene, {.max_leaf_size = 4, .simd = simd, .packets = packets});
+      int plane_hits = 0, sphere_hits = 0, from_planes = 0, blocked = 0, open = 0;
+      for (const Vec3& eye : {Vec3{0.5, 0.25, -30}, Vec3{0.3, -0.7, -2}}) {
+        std::vector<Secondary> rays = MirrorRays(accelerator, rng, eye);
+        ASSERT_GE(rays.size(), 1000u);
+        for (std::size_t first = 0, groups = 0; first < rays.size(); ++groups) {
+          const std::size_t count =
+              std::min<std::size_t>(1 + groups % Accelerator::kPacket, rays.size() - first);
+          Ray group[Accelerator::kPacket];
+          Leaving leavings[Accelerator::kPacket];
+          for (std::size_t r = 0; r < count; ++r) {
+            group[r] = rays[first + r].ray;
+            leavings[r] = rays[first + r].leaving;
+            from_planes += leavings[r].Plane() != kNoSurface;
+          }
+          const bool normal = groups % 3 != 0;
+          Hit found[Accelerator::kPacket];
+          const std::span<const Ray> span(group, count);
+          const unsigned bits = accelerator.IntersectEach(span, leavings, found, normal);
+          EXPECT_EQ(bits >> count, 0u);
+          const double t_max = groups % 2 ? kNoHit : FloatValue(rng, 0.5, 20);
+          const unsigned shadowed = accelerator.OccludedEach(span, 0, t_max, leavings);
+          EXPECT_EQ(shadowed >> count, 0u);
+          for (std::size_t r = 0; r < count; ++r) {
+            SCOPED_TRACE(first + r);
+            Hit single;
+            const bool hit =
+                accelerator.Intersect(group[r], 0, kNoHit, &single, normal, leavings[r]);
+            ASSERT_EQ((bits >> r & 1) != 0, hit);
+            if (hit) {
+              (single.kind == ShapeKind::kPlane ? plane_hits : sphere_hits) += 1;
+              ExpectSameHit(found[r], single, normal);
+            }
+            const bool occluded = accelerator.Occluded(group[r], 0, t_max, leavings[r]);
+            EXPECT_EQ((shadowed >> r & 1) != 0, occluded);
+            (occluded ? blocked : open) += 1;
+          }
+          first += count;
+        }
+      }
+      EXPECT_GE(plane_hits, 300);
+      EXPECT_GE(sphere_hits, 1000);
+      EXPECT_GE(from_planes, 100);
+      EXPECT_GE(blocked, 1000);
+      EXPECT_GE(open, 300);
+    }
+  }
+}
+
+// Rays nearly along a plane, |n.d| on either side of the parallel bound 1e-12 |d|, meet it
+// 10^12 away or not at all, one by one or two at a time; a lane past the count is not
+// answered for.
+TEST(Each, RaysAlongAPlaneMeetItAsOneByOne) {
+  std::mt19937 rng(3);
+  shapes::ShapeSet scene;
+  scene.spheres.push_back({{0, 0, 0}, 1});
+  scene.planes.push_back({{0, 0, 1}, 10.5});
+  std::normal_distribution<double> gaussian;
+  for (const SimdPath simd : AvailablePaths()) {
+    SCOPED_TRACE(SimdName(simd));
+    const Accelerator accelerator(scene, {.simd = simd});
+    int hits = 0, misses = 0;
+    for (int trial = 0; trial < 200; ++trial) {
+      const int count = 1 + trial % Accelerator::kPacket;
+      Ray rays[Accelerator::kPacket];
+      bool meets[Accelerator::kPacket];
+      for (int r = 0; r < count; ++r) {
+        // From z = 9 going up or from z = 12 going down, 1.5 from the plane.
+        const double scale[] = {0.5, 0.9, 1.1, 3, 7};
+        const double s = scale[(trial + r) % 5];
+        Vec3 d{gaussian(rng) * 3, gaussian(rng) * 3, 0};
+        const bool below = (trial + r) % 2 == 0;
+        d.z = (below ? 1 : -1) * 1e-12 * s * Length(d);
+        rays[r] = {{FloatValue(rng, -8, 8), FloatValue(rng, -8, 8), below ? 9.0 : 12.0}, d};
+        meets[r] = s > 1;
+      }
+      Hit found[Accelerator::kPacket];
+      Leaving none[Accelerator::kPacket];
+      const std::span<const Ray> span(rays, count);
+      const unsigned bits = accelerator.IntersectEach(span, none, found);
+      const unsigned shadowed = accelerator.OccludedEach(span, 0, kNoHit);
+      EXPECT_EQ(bits >> count, 0u);
+      EXPECT_EQ(shadowed >> count, 0u);
+      for (int r = 0; r < count; ++r) {
+        SCOPED_TRACE(r);
+        EXPECT_EQ((bits >> r & 1) != 0, meets[r]);
+        EXPECT_EQ((shadowed >> r & 1) != 0, meets[r]);
+        if (!meets[r]) {
+          ++misses;
+          continue;
+        }
+        ++hits;
+        EXPECT_EQ(found[r].kind, ShapeKind::kPlane);
+        EXPECT_EQ(found[r].t, (rays[r].direction.z > 0 ? 1.5 : -1.5) / rays[r].direction.z);
+      }
+    }
+    EXPECT_GE(hits, 500);
+    EXPECT_GE(misses, 500);
+  }
 }
 
 }  // namespace

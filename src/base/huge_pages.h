@@ -2,6 +2,8 @@
 
 #include <cstddef>
 #include <new>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace lancer {
@@ -34,5 +36,33 @@ struct HugePageAllocator {
 // A std::vector for big arrays (BVH nodes, primitive arrays).
 template <class T>
 using LargeVector = std::vector<T, HugePageAllocator<T>>;
+
+// HugePageAllocator whose value-initialisation leaves an element as it is: resize(n) writes
+// nothing, so a fresh buffer's pages are first touched by whoever fills it (a frame's pixels,
+// each written once by a render thread: the kernel clears each page on that first touch
+// anyway, and clearing it once more beforehand, on one thread, cost an 800x600 render ~1 %).
+template <class T>
+struct UninitialisedAllocator : HugePageAllocator<T> {
+  template <class U>
+  struct rebind {
+    using other = UninitialisedAllocator<U>;
+  };
+  UninitialisedAllocator() = default;
+  template <class U>
+  UninitialisedAllocator(const UninitialisedAllocator<U>&) {}
+  template <class U>
+  void construct(U* p) noexcept(std::is_nothrow_default_constructible_v<U>) {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+
+// A LargeVector whose resize leaves the new elements uninitialised (trivial types only).
+template <class T>
+requires std::is_trivially_default_constructible_v<T>
+using UninitialisedVector = std::vector<T, UninitialisedAllocator<T>>;
 
 }  // namespace lancer

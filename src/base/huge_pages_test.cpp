@@ -74,5 +74,25 @@ TEST(HugePages, AFrameIsFirstTouchedInAFewFaults) {
   EXPECT_EQ(frame[800 * 600 * 3 - 1], 1);
 }
 
+// An UninitialisedVector's resize writes nothing: a fresh frame is not touched (no page
+// fault) until it is filled, and what a shrink left behind is still there when it grows back.
+TEST(HugePages, AnUninitialisedVectorsResizeWritesNothing) {
+  UninitialisedVector<std::uint8_t> frame;
+  frame.reserve(800 * 600 * 3);
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(frame.data()) % kHugePage, 0u);
+  if (!kAddressSanitizer) {
+    const long before = MinorFaults();
+    frame.resize(800 * 600 * 3);
+    EXPECT_EQ(MinorFaults() - before, 0);
+  }
+  UninitialisedVector<std::uint8_t> bytes(4, 9);  // a value given is written
+  EXPECT_EQ(bytes, (UninitialisedVector<std::uint8_t>{9, 9, 9, 9}));
+  bytes[2] = 7;
+  bytes.resize(1);
+  bytes.resize(4);
+  EXPECT_EQ(bytes[2], 7);
+  EXPECT_EQ(bytes.capacity(), 4u);
+}
+
 }  // namespace
 }  // namespace lancer

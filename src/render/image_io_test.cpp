@@ -53,7 +53,7 @@ std::string Contents(const std::string& path) {
 
 Image Gradient(int width, int height) {
   Image image{width, height,
-              LargeVector<std::uint8_t>(static_cast<std::size_t>(width) * height * 3)};
+              UninitialisedVector<std::uint8_t>(static_cast<std::size_t>(width) * height * 3, 0)};
   for (int j = 0; j < height; ++j)
     for (int i = 0; i < width; ++i) {
       std::uint8_t* p = &image.rgb[(static_cast<std::size_t>(j) * width + i) * 3];
@@ -85,7 +85,7 @@ TEST(ImageIo, PngCompressionsRoundTripFlatAndNoisyPixels) {
   const TemporaryDirectory temporary("png_compression");
   const std::string& dir = temporary.path();
   const int width = 400, height = 300;
-  Image flat{width, height, LargeVector<std::uint8_t>(std::size_t{width} * height * 3)};
+  Image flat{width, height, UninitialisedVector<std::uint8_t>(std::size_t{width} * height * 3, 0)};
   for (std::size_t k = 0; k < flat.rgb.size(); ++k)
     flat.rgb[k] = k < flat.rgb.size() / 2 ? 200 : static_cast<std::uint8_t>(40 + k % 3);
   Image noisy = flat;
@@ -156,7 +156,7 @@ TEST(ImageIo, FailedWriteLeavesTheExistingFileUntouchedAndNoTemporary) {
   ASSERT_EQ(WriteImage(path, Gradient(8, 8)), std::nullopt);
   const std::string before = Contents(path);
   // A pixel buffer of the wrong size is refused before anything is written.
-  const Image broken{8, 8, LargeVector<std::uint8_t>(10)};
+  const Image broken{8, 8, UninitialisedVector<std::uint8_t>(10, 0)};
   EXPECT_NE(WriteImage(path, broken), std::nullopt);
   EXPECT_EQ(Contents(path), before);
   EXPECT_EQ(ListDirectory(dir), std::vector<std::string>{"e.png"});

@@ -14,7 +14,7 @@ namespace lancer::render {
 namespace {
 
 Image Pixels(int width, int height, std::uint32_t seed, bool noisy) {
-  Image image{width, height, LargeVector<std::uint8_t>(std::size_t(width) * height * 3)};
+  Image image{width, height, UninitialisedVector<std::uint8_t>(std::size_t(width) * height * 3, 0)};
   std::uint32_t state = seed;
   for (std::size_t k = 0; k < image.rgb.size(); ++k) {
     state = state * 1664525u + 1013904223u;  // a linear congruential generator
@@ -64,12 +64,13 @@ std::string UpFiltered(const Image& image) {
 }
 
 // Decodes with libpng, from memory.
-LargeVector<std::uint8_t> DecodeWithLibpng(const std::string& png, int* width, int* height) {
+UninitialisedVector<std::uint8_t> DecodeWithLibpng(const std::string& png, int* width,
+                                                   int* height) {
   png_image decoder{};
   decoder.version = PNG_IMAGE_VERSION;
   if (!png_image_begin_read_from_memory(&decoder, png.data(), png.size())) return {};
   decoder.format = PNG_FORMAT_RGB;
-  LargeVector<std::uint8_t> rgb(PNG_IMAGE_SIZE(decoder));
+  UninitialisedVector<std::uint8_t> rgb(PNG_IMAGE_SIZE(decoder));
   if (!png_image_finish_read(&decoder, nullptr, rgb.data(), 0, nullptr)) return {};
   *width = static_cast<int>(decoder.width);
   *height = static_cast<int>(decoder.height);

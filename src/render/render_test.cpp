@@ -403,7 +403,7 @@ TEST(Renderer, RectanglesRenderedApartAssembleIntoTheSameImage) {
     SCOPED_TRACE(side);
     options.threads = side == 40 ? 1 : 3;
     const FrameRenderer renderer(scene, options);
-    LargeVector<std::uint8_t> assembled(whole.rgb.size(), 7);
+    UninitialisedVector<std::uint8_t> assembled(whole.rgb.size(), 7);
     for (int y0 = 0; y0 < 61; y0 += side) {
       for (int x0 = 0; x0 < 97; x0 += side) {
         const PixelRect rect{x0, y0, std::min(x0 + side, 97), std::min(y0 + side, 61)};

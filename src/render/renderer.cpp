@@ -223,7 +223,8 @@ Image Render(const scene::Scene& scene, const RenderOptions& options, RenderStat
   Image image;
   image.width = std::max(options.width, 1);
   image.height = std::max(options.height, 1);
-  image.rgb.assign(static_cast<std::size_t>(image.width) * image.height * 3, 0);
+  // Not cleared: RenderRect writes every pixel (on the threads that render them).
+  image.rgb.resize(static_cast<std::size_t>(image.width) * image.height * 3);
   const std::uint64_t rays =
       renderer.RenderRect({0, 0, image.width, image.height}, image.rgb.data(), progress, cancel);
   if (stats != nullptr) {

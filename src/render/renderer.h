@@ -47,7 +47,7 @@ inline std::uint8_t ColourByte(double c) {
 // (base/huge_pages.h) rather than 352 first touches of 4 KiB pages.
 struct Image {
   int width = 0, height = 0;
-  LargeVector<std::uint8_t> rgb;
+  UninitialisedVector<std::uint8_t> rgb;
 };
 
 struct RenderStats {

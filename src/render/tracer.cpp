@@ -131,10 +131,7 @@ void Tracer::TraceMirrors(std::span<const Ray> rays, const accel::Leaving* leavi
   if (bounce == 1) {
     found = accelerator_.IntersectGroup(rays, leaving, hits, surface_needed_);
   } else {
-    for (std::size_t i = 0; i < count; ++i)
-      found |= static_cast<unsigned>(accelerator_.Intersect(rays[i], 0, kNoHit, &hits[i],
-                                                            surface_needed_, leaving[i]))
-               << i;
+    found = accelerator_.IntersectEach(rays.first(count), leaving, hits, surface_needed_);
   }
   ShadeHits(rays, hits, found, weights, depth, rays_traced, colours, bounce);
 }
@@ -172,9 +169,8 @@ void Tracer::ShadeSeedPacket(std::span<const Ray> rays, const accel::Hit* hits, 
       occluded = accelerator_.OccludedPacket(std::span<const Ray>(shadow.data(), n), 0, kNoHit,
                                              leaving.data());
     } else {
-      for (int s = 0; s < n; ++s)
-        occluded |= static_cast<unsigned>(accelerator_.Occluded(shadow[s], 0, kNoHit, leaving[s]))
-                    << s;
+      occluded = accelerator_.OccludedEach(std::span<const Ray>(shadow.data(), n), 0, kNoHit,
+                                           leaving.data());
     }
     for (int s = 0; s < n; ++s) {
       if ((occluded >> s & 1) != 0) continue;

@@ -21,6 +21,7 @@ struct Plane {
 // this, a wall turned by a rounded pi/2 (cos = 6e-17) meets every vertical shadow ray 1e17
 // units up, and puts the whole floor in shadow.
 inline constexpr double kParallelCosine = 1e-12;
+inline constexpr double kSurelyCrossing = 2 * kParallelCosine;
 
 // The t in (t_min, t_max) where the ray crosses the plane, else kNoHit (also for a ray parallel
 // to the plane, which never crosses it or lies in it and sees it edge-on).
@@ -32,9 +33,15 @@ inline double Intersect(const Plane& plane, const Ray& ray, double t_min, double
   // without its square root and division (half the rays that pass a floor).
   if (t_min >= 0 && ((numerator <= 0 && denominator > 0) || (numerator >= 0 && denominator < 0)))
     return kNoHit;
-  const double length = Length(ray.direction);
-  if (denominator > -kParallelCosine * length && denominator < kParallelCosine * length)
-    return kNoHit;
+  // Parallel: |denominator| below kParallelCosine * length. Above twice that times
+  // |dx| + |dy| + |dz| (>= length), whatever the rounding, it is not: no square root then.
+  const Vec3& d = ray.direction;
+  if (!(std::abs(denominator) >
+        kSurelyCrossing * (std::abs(d.x) + std::abs(d.y) + std::abs(d.z)))) {
+    const double length = Length(ray.direction);
+    if (denominator > -kParallelCosine * length && denominator < kParallelCosine * length)
+      return kNoHit;
+  }
   const double t = numerator / denominator;
   return t > t_min && t < t_max ? t : kNoHit;
 }

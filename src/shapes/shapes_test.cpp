@@ -131,6 +131,26 @@ TEST(Plane, RayParallelButForRoundingMisses) {
   EXPECT_EQ(Intersect(wall, {{0, -1, 8}, {0, 1, 0}}, 1e-9, kNoHit), kNoHit);
 }
 
+// The parallel rule, |n.d| < 1e-12 |d|, holds for directions of any length, on either side of
+// the bound and on either side of the shortcut that skips |d| (|n.d| above 2e-12 (|dx| + |dy| +
+// |dz|), which is above the bound whatever the rounding). Here |d| is about 3: the bound is
+// 3e-12, the shortcut from about 6e-12.
+TEST(Plane, TheParallelBoundHoldsForAnyDirectionLength) {
+  const Plane floor{{0, 1, 0}, -2};  // 2 below the origin
+  for (const double sign : {1.0, -1.0}) {
+    for (const double y : {2.9e-12, 3.1e-12, 5e-12, 7e-12}) {
+      SCOPED_TRACE(sign * y);
+      // From y = -4 going up (sign 1) or from y = 0 going down (sign -1): 2 away either way.
+      const Ray from{{0, sign > 0 ? -4.0 : 0.0, 0}, {3, sign * y, 0}};
+      const double t = Intersect(floor, from, 0, kNoHit);
+      if (y < 3e-12)
+        EXPECT_EQ(t, kNoHit);
+      else
+        EXPECT_EQ(t, 2 / y);
+    }
+  }
+}
+
 TEST(Box, AxisAlignedBoxIsHitOnNearFace) {
   const Box box{{0, 0, 10}, {2, 4, 6}, Mat3::Identity()};
   EXPECT_DOUBLE_EQ(Intersect(box, {{0, 0, 0}, {0, 0, 1}}, 0, kNoHit), 7);
