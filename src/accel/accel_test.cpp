@@ -151,9 +151,10 @@ TEST(Accelerator, FewShapesAndEmptyScenes) {
   EXPECT_FALSE(empty.Occluded({{0, 0, 0}, {0, 0, 1}}, 0, kNoHit));
 }
 
-// Up to kFewSphereBlocks blocks, and no path asked for, single rays test every block instead
-// of walking the tree: the brute-force answers still, with boxes and planes beside them, and
-// for rays that leave a sphere (its slot skipped) those of the tree's walk.
+// Up to kFewSphereBlocks blocks, and no path asked for, single rays test every sphere instead
+// of walking the tree (in blocks packed full, not the tree's leaves): the brute-force answers
+// still, with boxes and planes beside them, and for rays that leave a sphere (its slot
+// skipped) those of the tree's walk, down to the block slot of the sphere hit.
 TEST(Accelerator, AFewSpheresAreTestedWithoutAWalk) {
   for (const int spheres : {1, 3, 6, 9, 16}) {
     for (const int others : {0, 1}) {
@@ -194,6 +195,7 @@ TEST(Accelerator, AFewSpheresAreTestedWithoutAWalk) {
         if (!few_found) continue;
         EXPECT_EQ(from_few.t, from_walk.t) << "ray " << r;
         EXPECT_EQ(from_few.index, from_walk.index) << "ray " << r;
+        EXPECT_EQ(from_few.surface, from_walk.surface) << "ray " << r;  // the same block slot
       }
       EXPECT_GE(hits, 1000);
     }

@@ -168,6 +168,36 @@ void Accelerator::BuildSpheres(const BuildOptions& options) {
   }
   leaf_extent_ = extents / static_cast<double>(leaves);
   few_spheres_ = !options.simd && !SimdForced() && blocks_.size() <= kFewSphereBlocks;
+  if (few_spheres_) {
+    // The leaves' blocks hold what the tree grouped (the 6 spheres of Annex A in 3 blocks);
+    // the single rays' tests go through blocks packed full, in slot order.
+    few_slot_of_dense_.clear();
+    few_dense_of_slot_.assign(blocks_.size() * kBlock, kNoSurface);
+    for (std::uint32_t slot = 0; slot < blocks_.size() * kBlock; ++slot) {
+      if (std::isnan(blocks_[slot / kBlock].radius[slot % kBlock])) continue;
+      few_dense_of_slot_[slot] = static_cast<std::uint32_t>(few_slot_of_dense_.size());
+      few_slot_of_dense_.push_back(slot);
+    }
+    const std::size_t dense = few_slot_of_dense_.size();
+    few_blocks_.resize((dense + kBlock - 1) / kBlock);
+    few_ids_.assign(few_blocks_.size() * kBlock, 0);
+    for (std::size_t d = 0; d < few_blocks_.size() * kBlock; ++d) {
+      SphereBlock& block = few_blocks_[d / kBlock];
+      const int lane = static_cast<int>(d % kBlock);
+      if (d < dense) {
+        const std::uint32_t slot = few_slot_of_dense_[d];
+        const SphereBlock& from = blocks_[slot / kBlock];
+        const int from_lane = static_cast<int>(slot % kBlock);
+        block.x[lane] = from.x[from_lane];
+        block.y[lane] = from.y[from_lane];
+        block.z[lane] = from.z[from_lane];
+        block.radius[lane] = from.radius[from_lane];
+        few_ids_[d] = block_ids_[slot];
+      } else {
+        block.x[lane] = block.y[lane] = block.z[lane] = block.radius[lane] = nan;
+      }
+    }
+  }
   if (simd_ >= SimdPath::kAvx2) {
     sphere_nodes8_ = CollapseToBvh8(bvh.nodes);
   } else {
@@ -230,6 +260,9 @@ std::size_t Accelerator::MemoryBytes() const {
   std::size_t bytes =
       sphere_nodes_.size() * sizeof(Bvh4Node) + sphere_nodes8_.size() * sizeof(Bvh8Node) +
       blocks_.size() * sizeof(SphereBlock) + block_ids_.size() * sizeof(std::uint32_t) +
+      few_blocks_.size() * sizeof(SphereBlock) +
+      (few_slot_of_dense_.size() + few_dense_of_slot_.size() + few_ids_.size()) *
+          sizeof(std::uint32_t) +
       triangles_.MemoryBytes() + generic_bvh_.MemoryBytes() +
       (generic_.size() + unbounded_.size()) * sizeof(shapes::ShapeRef);
   for (const TriangleBvh& tree : mesh_trees_) bytes += tree.MemoryBytes();
@@ -497,12 +530,13 @@ bool Accelerator::IntersectSpheres(const Ray& ray, const TraversalRay* traversal
   // Culling runs in float (widened); each candidate is decided in double.
   avx2::SphereSlotHit hit;
   if (few_spheres_) {
-    // Every block's leaf test, in block order (the answer does not depend on the order).
-    leaf::SphereClosest spheres(blocks_.data(), block_ids_.data(), ray, t_min, *closest, skip_slot);
+    // Every packed block's leaf test, in block order (the answer does not depend on the order).
+    leaf::SphereClosest spheres(few_blocks_.data(), few_ids_.data(), ray, t_min, *closest,
+                                FewDense(skip_slot));
     float bound = Bound(*closest);
-    for (std::uint32_t b = 0; b < blocks_.size(); ++b) bound = spheres(b, bound);
+    for (std::uint32_t b = 0; b < few_blocks_.size(); ++b) bound = spheres(b, bound);
     if (!spheres.found) return false;
-    hit = {spheres.closest, spheres.slot};
+    hit = {spheres.closest, few_slot_of_dense_[spheres.slot]};
   } else if (simd_ >= SimdPath::kAvx2) {
     if (!avx2::ClosestSphere(sphere_nodes8_.data(), blocks_.data(), block_ids_.data(), ray,
                              *traversal, t_min, *closest, skip_slot, &hit))
@@ -850,12 +884,13 @@ bool Accelerator::OccludedOthers(const Ray& ray, const TraversalRay& traversal, 
 bool Accelerator::OccludedSpheres(const Ray& ray, const TraversalRay* traversal, double t_min,
                                   double t_max, std::uint32_t skip_slot) const {
   const float t_min_float = RoundDown(t_min), t_max_float = Bound(t_max);
-  const leaf::SphereAny spheres(blocks_.data(), ray, t_min, t_max, skip_slot);
   if (few_spheres_) {
-    for (std::uint32_t b = 0; b < blocks_.size(); ++b)
+    const leaf::SphereAny spheres(few_blocks_.data(), ray, t_min, t_max, FewDense(skip_slot));
+    for (std::uint32_t b = 0; b < few_blocks_.size(); ++b)
       if (spheres(b)) return true;
     return false;
   }
+  const leaf::SphereAny spheres(blocks_.data(), ray, t_min, t_max, skip_slot);
   const LeafHint hint = any_hint;
   if (hint.tree == this && hint.block < blocks_.size() && spheres(hint.block)) return true;
   if (simd_ >= SimdPath::kAvx2

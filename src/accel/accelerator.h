@@ -257,7 +257,14 @@ class Accelerator {
   LargeVector<SphereBlock> blocks_;
   double leaf_extent_ = 0;                // the mean largest side of the sphere leaves' boxes
   LargeVector<std::uint32_t> block_ids_;  // 4 per block: indices of the input spheres
-  TriangleBvh triangles_;                 // the loose triangles
+  // With few_spheres_, the same spheres packed full into blocks for the single rays' tests:
+  // each packed slot's block slot (and back, kNoSurface for an empty slot), its input index.
+  std::vector<SphereBlock> few_blocks_;
+  std::vector<std::uint32_t> few_slot_of_dense_, few_dense_of_slot_, few_ids_;
+  std::uint32_t FewDense(std::uint32_t slot) const {
+    return slot == kNoSurface ? kNoSurface : few_dense_of_slot_[slot];
+  }
+  TriangleBvh triangles_;  // the loose triangles
   std::vector<const shapes::Mesh*> meshes_;
   std::vector<TriangleBvh> mesh_trees_;  // one per mesh
   Bvh generic_bvh_;
