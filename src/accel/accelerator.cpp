@@ -808,12 +808,8 @@ unsigned Accelerator::IntersectGroup(std::span<const Ray> rays, const Leaving* l
   const std::size_t count = std::min<std::size_t>(rays.size(), kPacket);
   unsigned result = 0;
   if (shapes_ == nullptr) return result;
-  if (!packets_ || simd_ < SimdPath::kAvx2 || blocks_.empty() || count < 2) {
-    for (std::size_t r = 0; r < count; ++r)
-      result |= static_cast<unsigned>(Intersect(rays[r], 0, kNoHit, &hits[r], normal, leaving[r]))
-                << r;
-    return result;
-  }
+  if (!packets_ || simd_ < SimdPath::kAvx2 || blocks_.empty() || count < 2)
+    return IntersectEach(rays.first(count), leaving, hits, normal);
   // Intersect's parts in its order, the spheres' walk eight rays at a time.
   constexpr int kGroup = 8;
   double closest[kPacket];
@@ -1040,9 +1036,8 @@ unsigned Accelerator::OccludedPacket(std::span<const Ray> rays, double t_min, do
     const int n = std::min(count - first, avx2::kShadowPacketSize);
     const Ray* group = rays.data() + first;
     if (!packets_ || blocks_.empty() || n < 2 || !avx2::ShadowRaysShareDirection(group, n)) {
-      for (int r = 0; r < n; ++r)
-        occluded |= static_cast<unsigned>(Occluded(group[r], t_min, t_max, leaving[first + r]))
-                    << (first + r);
+      occluded |= OccludedEach(std::span<const Ray>(group, n), t_min, t_max, leaving + first)
+                  << first;
       continue;
     }
     occluded |= OccludedGroup(group, leaving + first, n, t_min, t_max) << first;
