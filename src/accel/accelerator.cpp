@@ -641,7 +641,46 @@ unsigned Accelerator::IntersectEach(std::span<const Ray> rays, const Leaving* le
   double closest[kPacket];
   Candidate best[kPacket];
   for (int r = 0; r < count; ++r) closest[r] = kNoHit;
-  const unsigned found = IntersectPlanes(rays.data(), count, 0, leaving, closest, best);
+  unsigned found = IntersectPlanes(rays.data(), count, 0, leaving, closest, best);
+  if (few_spheres_ && packets_ && count >= 2) {
+    // A few spheres: every one tested for eight rays at a time (avx2::ClosestFewSpheres),
+    // then each ray's other shapes.
+    for (int first = 0; first < count; first += 8) {
+      const int n = std::min(count - first, 8);
+      std::uint32_t skip[8];
+      for (int r = 0; r < n; ++r) skip[r] = FewDense(leaving[first + r].SphereSlot());
+      avx2::SphereSlotHit sphere_hits[8];
+      unsigned group_found = 0;
+      avx2::ClosestFewSpheres(few_blocks_.data(), static_cast<std::uint32_t>(few_blocks_.size()),
+                              few_ids_.data(), &rays[first], n, 0, &closest[first], skip,
+                              sphere_hits, &group_found);
+      for (unsigned bits = group_found; bits != 0; bits &= bits - 1) {
+        const int r = __builtin_ctz(bits);
+        Candidate& c = best[first + r];
+        closest[first + r] = c.t = sphere_hits[r].t;
+        c.kind = ShapeKind::kSphere;
+        c.index = few_slot_of_dense_[sphere_hits[r].slot];
+      }
+      found |= group_found << first;
+    }
+    for (int r = 0; r < count; ++r) {
+      if (others_) {
+        // The generic BVH's walk needs the ray's TraversalRay (walks_); with one instance, not.
+        bool other = false;
+        if (walks_) {
+          const TraversalRay traversal(rays[r]);
+          other = IntersectOthers(rays[r], &traversal, 0, &closest[r], &best[r]);
+        } else {
+          other = IntersectOthers(rays[r], nullptr, 0, &closest[r], &best[r]);
+        }
+        if (other) found |= 1u << r;
+      }
+      if ((found >> r & 1) == 0) continue;
+      Complete(best[r], rays[r], normal, &hits[r]);
+      result |= 1u << r;
+    }
+    return result;
+  }
   for (int r = 0; r < count; ++r)
     result |= static_cast<unsigned>(IntersectBounded(rays[r], 0, closest[r], best[r],
                                                      (found >> r & 1) != 0, leaving[r].SphereSlot(),

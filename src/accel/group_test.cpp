@@ -246,6 +246,69 @@ TEST(Each, RaysOneByOneButForThePlanesGetTheirOwnAnswers) {
   }
 }
 
+// With a few spheres, every one is tested for eight rays at a time (avx2::ClosestFewSpheres,
+// in IntersectEach and IntersectGroup): the mirror rays of an Annex A-like scene (a big sphere,
+// small ones before it, a floor; with and without boxes beside them) get Intersect's hits to
+// the last bit, for every count from 1 to 16.
+TEST(Each, AFewSpheresTestedForEightRaysAtOnceGiveEachRayItsOwnHit) {
+  std::mt19937 rng(21);
+  for (const int boxes : {0, 1, 2}) {
+    SCOPED_TRACE(testing::Message() << boxes << " boxes");
+    // Annex A's six spheres, which the tree puts in three leaves: the test packs them in two.
+    shapes::ShapeSet scene;
+    scene.spheres.push_back({{0, 0.5, 12}, 4});
+    for (int i = 0; i < 5; ++i) scene.spheres.push_back({{-2.0 + i, -2.4, 7}, 0.4});
+    scene.planes.push_back({Normalize({0, 1, 0.08}), -3});
+    for (int i = 0; i < boxes; ++i)
+      scene.boxes.push_back({{-3.0 + 6 * i, -1, 6}, {0.6, 0.8, 0.5}, {}});
+    const Accelerator accelerator(scene, {});
+    ASSERT_TRUE(accelerator.few_spheres());
+    EXPECT_EQ(accelerator.sphere_blocks().size(), 3u);
+    if (!accelerator.packets()) {
+      ADD_FAILURE() << "no AVX2 packets on this processor: the eight-ray test is not tested";
+      return;
+    }
+    std::vector<Secondary> rays;
+    for (const Vec3& eye : {Vec3{0.2, 0.4, -6}, Vec3{1, -1, -4}, Vec3{-1, 1.5, -8}, Vec3{0, -2, 0},
+                            Vec3{3, 0.2, 2}}) {
+      const std::vector<Secondary> more = MirrorRays(accelerator, rng, eye);
+      rays.insert(rays.end(), more.begin(), more.end());
+    }
+    ASSERT_GE(rays.size(), 5000u);
+    int sphere_hits = 0, leaving = 0;
+    for (std::size_t first = 0, groups = 0; first < rays.size(); ++groups) {
+      const std::size_t count =
+          std::min<std::size_t>(1 + groups % Accelerator::kPacket, rays.size() - first);
+      Ray group[Accelerator::kPacket];
+      Leaving leavings[Accelerator::kPacket];
+      for (std::size_t r = 0; r < count; ++r) {
+        group[r] = rays[first + r].ray;
+        leavings[r] = rays[first + r].leaving;
+        leaving += leavings[r].SphereSlot() != kNoSurface;
+      }
+      const bool normal = groups % 3 != 0;
+      const std::span<const Ray> span(group, count);
+      Hit each[Accelerator::kPacket], grouped[Accelerator::kPacket];
+      const unsigned bits = accelerator.IntersectEach(span, leavings, each, normal);
+      EXPECT_EQ(accelerator.IntersectGroup(span, leavings, grouped, normal), bits);
+      EXPECT_EQ(bits >> count, 0u);
+      for (std::size_t r = 0; r < count; ++r) {
+        SCOPED_TRACE(first + r);
+        Hit single;
+        const bool hit = accelerator.Intersect(group[r], 0, kNoHit, &single, normal, leavings[r]);
+        ASSERT_EQ((bits >> r & 1) != 0, hit);
+        if (!hit) continue;
+        sphere_hits += single.kind == ShapeKind::kSphere;
+        ExpectSameHit(each[r], single, normal);
+        ExpectSameHit(grouped[r], single, normal);
+      }
+      first += count;
+    }
+    EXPECT_GE(sphere_hits, 500);
+    EXPECT_GE(leaving, 500);
+  }
+}
+
 // Rays nearly along a plane, |n.d| on either side of the parallel bound 1e-12 |d|, meet it
 // 10^12 away or not at all, one by one or two at a time; a lane past the count is not
 // answered for.

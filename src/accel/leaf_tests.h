@@ -152,17 +152,24 @@ struct SphereClosest {
     while (lanes != 0) {
       const int lane = __builtin_ctz(lanes);
       lanes &= lanes - 1;
-      const double limit = found ? Above(closest) : closest;
-      const double t = shapes::Intersect(BlockSphere(block, lane), *ray, t_min, limit);
-      const std::uint32_t s = block_index * kBlock + lane;
-      if (t < closest || (found && t == closest && ids[s] < ids[slot])) {
-        closest = t;
-        slot = s;
-        found = true;
-        bound = Bound(t);
-        // The hit's input index is read once the walk ends (a cache miss in a large scene).
-        __builtin_prefetch(&ids[s]);
-      }
+      bound = Decide(block_index, lane, bound);
+    }
+    return bound;
+  }
+
+  // The double test of a candidate, the sphere in `lane` of block `block_index`: kept if it is
+  // the closest so far; returns the new float bound.
+  [[gnu::always_inline]] float Decide(std::uint32_t block_index, int lane, float bound) {
+    const double limit = found ? Above(closest) : closest;
+    const double t = shapes::Intersect(BlockSphere(blocks[block_index], lane), *ray, t_min, limit);
+    const std::uint32_t s = block_index * kBlock + lane;
+    if (t < closest || (found && t == closest && ids[s] < ids[slot])) {
+      closest = t;
+      slot = s;
+      found = true;
+      bound = Bound(t);
+      // The hit's input index is read once the walk ends (a cache miss in a large scene).
+      __builtin_prefetch(&ids[s]);
     }
     return bound;
   }

@@ -11,6 +11,7 @@
 
 #include <immintrin.h>
 
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <new>
@@ -406,6 +407,96 @@ bool ClosestSphere(const Bvh8Node* nodes, const SphereBlock* blocks, const std::
   if (!leaf.found) return false;
   *hit = {leaf.closest, leaf.slot};
   return true;
+}
+
+void ClosestFewSpheres(const SphereBlock* blocks, std::uint32_t block_count,
+                       const std::uint32_t* ids, const Ray* rays, int count, double t_min,
+                       const double* t_max, const std::uint32_t* skip_slots, SphereSlotHit* hits,
+                       unsigned* found) {
+  *found = 0;
+  if (count < 1 || count > 8) return;
+  alignas(leaf::SphereClosest) unsigned char storage[8 * sizeof(leaf::SphereClosest)];
+  leaf::SphereClosest* leaves = std::launder(reinterpret_cast<leaf::SphereClosest*>(storage));
+  // Each ray's leaf::SphereRay values, one ray per lane (the lanes past the count repeat the
+  // first ray, and are never taken).
+  enum { kOx, kOy, kOz, kDx, kDy, kDz, kInverseA, kInverseLength, kMagnitude, kValues };
+  alignas(32) float lanes[kValues][8];
+  alignas(32) float bound[8];
+  for (int r = 0; r < count; ++r) {
+    new (&leaves[r]) leaf::SphereClosest(blocks, ids, rays[r], t_min, t_max[r],
+                                         skip_slots != nullptr ? skip_slots[r] : kNoSurface);
+    bound[r] = Bound(t_max[r]);
+  }
+  for (int r = 0; r < 8; ++r) {
+    const leaf::SphereRay& v = leaves[r < count ? r : 0].block_ray;
+    const __m128 values[kValues] = {
+        v.ox, v.oy, v.oz, v.dx, v.dy, v.dz, v.inverse_a, v.inverse_length, v.origin_magnitude};
+    for (int k = 0; k < kValues; ++k) lanes[k][r] = _mm_cvtss_f32(values[k]);
+    if (r >= count) bound[r] = -std::numeric_limits<float>::infinity();
+  }
+  const auto load = [&](int k) { return _mm256_load_ps(lanes[k]); };
+  const __m256 ox = load(kOx), oy = load(kOy), oz = load(kOz);
+  const __m256 dx = load(kDx), dy = load(kDy), dz = load(kDz);
+  const __m256 inverse_a = load(kInverseA), inverse_length = load(kInverseLength);
+  const __m256 origin_magnitude = load(kMagnitude);
+  const __m256 t_low = _mm256_set1_ps(leaves[0].t_min_float);
+  const __m256 zero = _mm256_setzero_ps(), sign = _mm256_set1_ps(-0.0f);
+  const auto abs = [sign](__m256 v) { return _mm256_andnot_ps(sign, v); };
+  __m256 t_high = _mm256_load_ps(bound);
+  const int valid = (1 << count) - 1;
+  for (std::uint32_t b = 0; b < block_count; ++b) {
+    const SphereBlock& block = blocks[b];
+    for (int lane = 0; lane < leaf::kBlock; ++lane) {
+      if (std::isnan(block.radius[lane])) continue;
+      // leaf::SphereCandidates for this sphere and the eight rays.
+      const float sx = block.x[lane], sy = block.y[lane], sz = block.z[lane];
+      const __m256 r = _mm256_set1_ps(block.radius[lane]);
+      const __m256 fx = _mm256_sub_ps(ox, _mm256_set1_ps(sx));
+      const __m256 fy = _mm256_sub_ps(oy, _mm256_set1_ps(sy));
+      const __m256 fz = _mm256_sub_ps(oz, _mm256_set1_ps(sz));
+      const __m256 b_ = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(fx, dx), _mm256_mul_ps(fy, dy)),
+                                      _mm256_mul_ps(fz, dz));
+      const __m256 s = _mm256_mul_ps(b_, inverse_a);
+      const __m256 lx = _mm256_sub_ps(fx, _mm256_mul_ps(dx, s));
+      const __m256 ly = _mm256_sub_ps(fy, _mm256_mul_ps(dy, s));
+      const __m256 lz = _mm256_sub_ps(fz, _mm256_mul_ps(dz, s));
+      const __m256 ll = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(lx, lx), _mm256_mul_ps(ly, ly)),
+                                      _mm256_mul_ps(lz, lz));
+      const __m128 centre =
+          _mm_max_ps(_mm_max_ps(leaf::Abs(_mm_set_ss(sx)), leaf::Abs(_mm_set_ss(sy))),
+                     leaf::Abs(_mm_set_ss(sz)));
+      const __m256 centre_magnitude = _mm256_set1_ps(_mm_cvtss_f32(centre));
+      const __m256 widen = _mm256_add_ps(
+          _mm256_mul_ps(r, _mm256_set1_ps(1e-4f)),
+          _mm256_mul_ps(_mm256_add_ps(origin_magnitude, centre_magnitude), _mm256_set1_ps(1e-5f)));
+      const __m256 wide_r = _mm256_add_ps(r, widen);
+      const __m256 discriminant = _mm256_sub_ps(_mm256_mul_ps(wide_r, wide_r), ll);
+      const int meets = _mm256_movemask_ps(_mm256_cmp_ps(discriminant, zero, _CMP_GE_OS)) & valid;
+      if (meets == 0) continue;
+      const __m256 half_chord =
+          _mm256_sqrt_ps(_mm256_mul_ps(_mm256_max_ps(discriminant, zero), inverse_a));
+      const __m256 slack = _mm256_add_ps(_mm256_mul_ps(widen, inverse_length),
+                                         _mm256_mul_ps(abs(s), _mm256_set1_ps(1e-5f)));
+      const __m256 t_centre = _mm256_sub_ps(zero, s);
+      const __m256 t_near = _mm256_sub_ps(_mm256_sub_ps(t_centre, half_chord), slack);
+      const __m256 t_far = _mm256_add_ps(_mm256_add_ps(t_centre, half_chord), slack);
+      const int candidates =
+          meets & _mm256_movemask_ps(_mm256_and_ps(_mm256_cmp_ps(t_far, t_low, _CMP_GE_OS),
+                                                   _mm256_cmp_ps(t_near, t_high, _CMP_LE_OS)));
+      if (candidates == 0) continue;
+      for (int c = candidates; c != 0; c &= c - 1) {
+        const int ray = __builtin_ctz(c);
+        if (leaves[ray].skip.Lanes(b, 1 << lane) == 0) continue;
+        bound[ray] = leaves[ray].Decide(b, lane, bound[ray]);
+      }
+      t_high = _mm256_load_ps(bound);
+    }
+  }
+  for (int r = 0; r < count; ++r) {
+    if (!leaves[r].found) continue;
+    hits[r] = {leaves[r].closest, leaves[r].slot};
+    *found |= 1u << r;
+  }
 }
 
 void ClosestSpheres(const Bvh8Node* nodes, const SphereBlock* blocks, const std::uint32_t* ids,

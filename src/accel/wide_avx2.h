@@ -27,6 +27,15 @@ bool ClosestSphere(const Bvh8Node* nodes, const SphereBlock* blocks, const std::
 void ClosestSpheres(const Bvh8Node* nodes, const SphereBlock* blocks, const std::uint32_t* ids,
                     const Ray* rays, int count, double t_min, const double* t_max,
                     const std::uint32_t* skip_slots, SphereSlotHit* hits, unsigned* found);
+// ClosestSpheres without a tree, for a few blocks: every sphere of blocks[0, block_count) (a
+// lane whose radius is NaN holds none) tested for up to eight rays at once, the rays in the
+// lanes of leaf::SphereCandidates' float test (the same operations for each ray and sphere,
+// so the same candidates), each candidate decided in double as leaf::SphereClosest decides:
+// the same answers as ClosestSphere's. skip_slots: each ray's, or null.
+void ClosestFewSpheres(const SphereBlock* blocks, std::uint32_t block_count,
+                       const std::uint32_t* ids, const Ray* rays, int count, double t_min,
+                       const double* t_max, const std::uint32_t* skip_slots, SphereSlotHit* hits,
+                       unsigned* found);
 // The triangle walks take the double ray: their slab tests measure from SlabOrigins (bvh.h).
 void Closest(const Bvh8Node* nodes, const Ray& ray, float t_min, float t_max,
              leaf::TriangleClosest& leaf);
