@@ -643,26 +643,8 @@ unsigned Accelerator::IntersectEach(std::span<const Ray> rays, const Leaving* le
   for (int r = 0; r < count; ++r) closest[r] = kNoHit;
   unsigned found = IntersectPlanes(rays.data(), count, 0, leaving, closest, best);
   if (few_spheres_ && packets_ && count >= 2) {
-    // A few spheres: every one tested for eight rays at a time (avx2::ClosestFewSpheres),
-    // then each ray's other shapes.
-    for (int first = 0; first < count; first += 8) {
-      const int n = std::min(count - first, 8);
-      std::uint32_t skip[8];
-      for (int r = 0; r < n; ++r) skip[r] = FewDense(leaving[first + r].SphereSlot());
-      avx2::SphereSlotHit sphere_hits[8];
-      unsigned group_found = 0;
-      avx2::ClosestFewSpheres(few_blocks_.data(), static_cast<std::uint32_t>(few_blocks_.size()),
-                              few_ids_.data(), &rays[first], n, 0, &closest[first], skip,
-                              sphere_hits, &group_found);
-      for (unsigned bits = group_found; bits != 0; bits &= bits - 1) {
-        const int r = __builtin_ctz(bits);
-        Candidate& c = best[first + r];
-        closest[first + r] = c.t = sphere_hits[r].t;
-        c.kind = ShapeKind::kSphere;
-        c.index = few_slot_of_dense_[sphere_hits[r].slot];
-      }
-      found |= group_found << first;
-    }
+    // A few spheres: every one tested for eight rays at a time, then each ray's other shapes.
+    FewSpheres(rays.data(), count, 0, leaving, closest, best, &found);
     for (int r = 0; r < count; ++r) {
       if (others_) {
         // The generic BVH's walk needs the ray's TraversalRay (walks_); with one instance, not.
@@ -722,6 +704,29 @@ bool WalkPacket(const Accelerator& accelerator, std::span<const Ray> rays, doubl
 }
 
 }  // namespace
+
+void Accelerator::FewSpheres(const Ray* rays, int count, double t_min, const Leaving* leaving,
+                             double* closest, Candidate* best, unsigned* found) const {
+  for (int first = 0; first < count; first += 8) {
+    const int n = std::min(count - first, 8);
+    std::uint32_t skip[8];
+    for (int r = 0; r < n; ++r)
+      skip[r] = leaving != nullptr ? FewDense(leaving[first + r].SphereSlot()) : kNoSurface;
+    avx2::SphereSlotHit sphere_hits[8];
+    unsigned group_found = 0;
+    avx2::ClosestFewSpheres(few_blocks_.data(), static_cast<std::uint32_t>(few_blocks_.size()),
+                            few_ids_.data(), &rays[first], n, t_min, &closest[first], skip,
+                            sphere_hits, &group_found);
+    for (unsigned bits = group_found; bits != 0; bits &= bits - 1) {
+      const int r = __builtin_ctz(bits);
+      Candidate& c = best[first + r];
+      closest[first + r] = c.t = sphere_hits[r].t;
+      c.kind = ShapeKind::kSphere;
+      c.index = few_slot_of_dense_[sphere_hits[r].slot];
+    }
+    *found |= group_found << first;
+  }
+}
 
 bool Accelerator::PacketSpheres(std::span<const Ray> rays, double t_min, double* closest,
                                 Candidate* best, unsigned* found) const {

@@ -224,8 +224,14 @@ class Accelerator {
                         std::uint32_t skip_slot = kNoSurface) const;
   bool IntersectOthers(const Ray& ray, const TraversalRay* traversal, double t_min, double* closest,
                        Candidate* best) const;
+  // With few_spheres_ and packets_: each sphere tested for rays[0, count), eight at a time
+  // (avx2::ClosestFewSpheres), each ray from closest[r] with leaving[r]'s sphere skipped
+  // (leaving may be null); lowers closest, fills best and sets the bits of *found of the hits.
+  void FewSpheres(const Ray* rays, int count, double t_min, const Leaving* leaving, double* closest,
+                  Candidate* best, unsigned* found) const;
   // The sphere walk of a packet (packet_avx512.cpp where packets16(), else packet_avx2.cpp, up
-  // to 8 rays); false when it cannot be one packet.
+  // to 8 rays); false when it cannot be one packet. (FewSpheres does not pay there: the
+  // packet's frustum, from one origin, passes the sky's blocks by at once.)
   bool PacketSpheres(std::span<const Ray> rays, double t_min, double* closest, Candidate* best,
                      unsigned* found) const;
   // The generic BVH's part of IntersectOthers: its walk, or where it holds one mesh instance,
