@@ -476,14 +476,28 @@ void BM_ShadowRays(benchmark::State& state) {
 }
 BENCHMARK(BM_ShadowRays)->ArgsProduct({{1000, 100000, 1000000}, {0, 1}});
 
+// Annex A's shapes (six spheres, a floor), in the frame of SphereGrid's camera.
+shapes::ShapeSet AnnexLike() {
+  shapes::ShapeSet shape_set;
+  shape_set.spheres.push_back({{0, 0.5, 12}, 4});
+  for (int i = 0; i < 5; ++i) shape_set.spheres.push_back({{-2.0 + i, -2.4, 7}, 0.4});
+  shape_set.planes.push_back({Normalize({0, 1, 0.08}), -3});
+  return shape_set;
+}
+
 // The mirror rays (Each: 0) or those shadow rays through the prepared direction (1), eight at
 // a time as the tracer hands the scattered ones of a packet, each alone (Intersect, Occluded:
-// the second argument 0) or the floor tested two rays at a time (IntersectEach, OccludedEach:
-// 1), on the AVX2 path; items = rays. The answers are the same (group_test.cpp).
+// the second argument 0) or together (IntersectEach, OccludedEach: 1): the floor tested two
+// rays at a time, and among a few spheres every sphere for eight rays at once. Third
+// argument: the 10^3 grid over a floor, on the AVX2 path (0), or AnnexLike (1, the path
+// chosen for a few spheres). items = rays. The answers are the same (group_test.cpp).
 void BM_Each(benchmark::State& state) {
   if (!HasAvx2(state)) return;
-  const shapes::ShapeSet shape_set = GridOverAFloor(1000);
-  accel::Accelerator accelerator(shape_set, {.threads = 2, .simd = accel::SimdPath::kAvx2});
+  const bool annex = state.range(2) == 1;
+  const shapes::ShapeSet shape_set = annex ? AnnexLike() : GridOverAFloor(1000);
+  accel::Accelerator accelerator(
+      shape_set, annex ? accel::BuildOptions{.threads = 2}
+                       : accel::BuildOptions{.threads = 2, .simd = accel::SimdPath::kAvx2});
   const bool shadows = state.range(0) == 1, each = state.range(1) == 1;
   const std::vector<MirrorRay> secondary =
       shadows ? SecondaryShadowRays(accelerator) : MirrorRays(accelerator);
@@ -521,7 +535,7 @@ void BM_Each(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(kEight));
 }
-BENCHMARK(BM_Each)->ArgsProduct({{0, 1}, {0, 1}});
+BENCHMARK(BM_Each)->ArgsProduct({{0, 1}, {0, 1}, {0, 1}});
 
 // Preparing a direction: the grid of the spheres across it; items = spheres.
 void BM_PrepareDirection(benchmark::State& state) {
