@@ -74,6 +74,26 @@ void ExpectSameHit(const Hit& group, const Hit& single, bool normal) {
   EXPECT_EQ(group.normal.z, single.normal.z);
 }
 
+// The rays in groups of 1, 2, ... kPacket, 1, 2, ... rays (the counts a packet's scattered rays
+// come in): visit(group, its Leavings, the group's number, the index of its first ray); stops
+// at a fatal failure.
+template <class Visit>
+void InGroups(const std::vector<Secondary>& rays, Visit visit) {
+  for (std::size_t first = 0, groups = 0; first < rays.size(); ++groups) {
+    const std::size_t count =
+        std::min<std::size_t>(1 + groups % Accelerator::kPacket, rays.size() - first);
+    Ray group[Accelerator::kPacket];
+    Leaving leavings[Accelerator::kPacket];
+    for (std::size_t r = 0; r < count; ++r) {
+      group[r] = rays[first + r].ray;
+      leavings[r] = rays[first + r].leaving;
+    }
+    visit(std::span<const Ray>(group, count), leavings, groups, first);
+    if (testing::Test::HasFatalFailure()) return;
+    first += count;
+  }
+}
+
 // Groups of 1 to 16 mirror rays, from outside the spheres and from among them, get Intersect's
 // hits to the last bit, with and without normals, on every path, with and without packets
 // (the group walk runs on the AVX paths with packets; the others answer ray by ray).
@@ -87,26 +107,18 @@ TEST(Group, MirrorRaysGetTheirOwnHits) {
                      (triangles ? " triangles" : ""));
         const Accelerator accelerator(scene,
                                       {.max_leaf_size = 4, .simd = simd, .packets = packets});
-        int hits = 0, groups = 0, leaving = 0;
+        int hits = 0, leaving = 0;
         for (const Vec3& eye : {Vec3{0.5, 0.25, -30}, Vec3{0.3, -0.7, -2}}) {
           const std::vector<Secondary> rays = MirrorRays(accelerator, rng, eye);
           ASSERT_GE(rays.size(), 1000u);
-          for (std::size_t first = 0; first < rays.size(); ++groups) {
-            const std::size_t count =
-                std::min<std::size_t>(1 + groups % Accelerator::kPacket, rays.size() - first);
-            Ray group[Accelerator::kPacket];
-            Leaving leavings[Accelerator::kPacket];
-            for (std::size_t r = 0; r < count; ++r) {
-              group[r] = rays[first + r].ray;
-              leavings[r] = rays[first + r].leaving;
-              leaving += leavings[r].surface != kNoSurface;
-            }
+          InGroups(rays, [&](std::span<const Ray> group, const Leaving* leavings,
+                             std::size_t groups, std::size_t first) {
             const bool normal = groups % 3 != 0;
             Hit found[Accelerator::kPacket];
-            const unsigned bits = accelerator.IntersectGroup(std::span<const Ray>(group, count),
-                                                             leavings, found, normal);
-            for (std::size_t r = 0; r < count; ++r) {
+            const unsigned bits = accelerator.IntersectGroup(group, leavings, found, normal);
+            for (std::size_t r = 0; r < group.size(); ++r) {
               SCOPED_TRACE(first + r);
+              leaving += leavings[r].surface != kNoSurface;
               Hit single;
               const bool hit =
                   accelerator.Intersect(group[r], 0, kNoHit, &single, normal, leavings[r]);
@@ -115,9 +127,8 @@ TEST(Group, MirrorRaysGetTheirOwnHits) {
               ++hits;
               ExpectSameHit(found[r], single, normal);
             }
-            EXPECT_EQ(bits >> count, 0u);
-            first += count;
-          }
+            EXPECT_EQ(bits >> group.size(), 0u);
+          });
         }
         EXPECT_GE(hits, 1000);
         EXPECT_GE(leaving, 1000);
@@ -202,26 +213,18 @@ TEST(Each, RaysOneByOneButForThePlanesGetTheirOwnAnswers) {
       for (const Vec3& eye : {Vec3{0.5, 0.25, -30}, Vec3{0.3, -0.7, -2}}) {
         std::vector<Secondary> rays = MirrorRays(accelerator, rng, eye);
         ASSERT_GE(rays.size(), 1000u);
-        for (std::size_t first = 0, groups = 0; first < rays.size(); ++groups) {
-          const std::size_t count =
-              std::min<std::size_t>(1 + groups % Accelerator::kPacket, rays.size() - first);
-          Ray group[Accelerator::kPacket];
-          Leaving leavings[Accelerator::kPacket];
-          for (std::size_t r = 0; r < count; ++r) {
-            group[r] = rays[first + r].ray;
-            leavings[r] = rays[first + r].leaving;
-            from_planes += leavings[r].Plane() != kNoSurface;
-          }
+        InGroups(rays, [&](std::span<const Ray> group, const Leaving* leavings, std::size_t groups,
+                           std::size_t first) {
           const bool normal = groups % 3 != 0;
           Hit found[Accelerator::kPacket];
-          const std::span<const Ray> span(group, count);
-          const unsigned bits = accelerator.IntersectEach(span, leavings, found, normal);
-          EXPECT_EQ(bits >> count, 0u);
+          const unsigned bits = accelerator.IntersectEach(group, leavings, found, normal);
+          EXPECT_EQ(bits >> group.size(), 0u);
           const double t_max = groups % 2 ? kNoHit : FloatValue(rng, 0.5, 20);
-          const unsigned shadowed = accelerator.OccludedEach(span, 0, t_max, leavings);
-          EXPECT_EQ(shadowed >> count, 0u);
-          for (std::size_t r = 0; r < count; ++r) {
+          const unsigned shadowed = accelerator.OccludedEach(group, 0, t_max, leavings);
+          EXPECT_EQ(shadowed >> group.size(), 0u);
+          for (std::size_t r = 0; r < group.size(); ++r) {
             SCOPED_TRACE(first + r);
+            from_planes += leavings[r].Plane() != kNoSurface;
             Hit single;
             const bool hit =
                 accelerator.Intersect(group[r], 0, kNoHit, &single, normal, leavings[r]);
@@ -234,8 +237,7 @@ TEST(Each, RaysOneByOneButForThePlanesGetTheirOwnAnswers) {
             EXPECT_EQ((shadowed >> r & 1) != 0, occluded);
             (occluded ? blocked : open) += 1;
           }
-          first += count;
-        }
+        });
       }
       EXPECT_GE(plane_hits, 300);
       EXPECT_GE(sphere_hits, 1000);
@@ -276,24 +278,16 @@ TEST(Each, AFewSpheresTestedForEightRaysAtOnceGiveEachRayItsOwnHit) {
     }
     ASSERT_GE(rays.size(), 5000u);
     int sphere_hits = 0, leaving = 0;
-    for (std::size_t first = 0, groups = 0; first < rays.size(); ++groups) {
-      const std::size_t count =
-          std::min<std::size_t>(1 + groups % Accelerator::kPacket, rays.size() - first);
-      Ray group[Accelerator::kPacket];
-      Leaving leavings[Accelerator::kPacket];
-      for (std::size_t r = 0; r < count; ++r) {
-        group[r] = rays[first + r].ray;
-        leavings[r] = rays[first + r].leaving;
-        leaving += leavings[r].SphereSlot() != kNoSurface;
-      }
+    InGroups(rays, [&](std::span<const Ray> group, const Leaving* leavings, std::size_t groups,
+                       std::size_t first) {
       const bool normal = groups % 3 != 0;
-      const std::span<const Ray> span(group, count);
       Hit each[Accelerator::kPacket], grouped[Accelerator::kPacket];
-      const unsigned bits = accelerator.IntersectEach(span, leavings, each, normal);
-      EXPECT_EQ(accelerator.IntersectGroup(span, leavings, grouped, normal), bits);
-      EXPECT_EQ(bits >> count, 0u);
-      for (std::size_t r = 0; r < count; ++r) {
+      const unsigned bits = accelerator.IntersectEach(group, leavings, each, normal);
+      EXPECT_EQ(accelerator.IntersectGroup(group, leavings, grouped, normal), bits);
+      EXPECT_EQ(bits >> group.size(), 0u);
+      for (std::size_t r = 0; r < group.size(); ++r) {
         SCOPED_TRACE(first + r);
+        leaving += leavings[r].SphereSlot() != kNoSurface;
         Hit single;
         const bool hit = accelerator.Intersect(group[r], 0, kNoHit, &single, normal, leavings[r]);
         ASSERT_EQ((bits >> r & 1) != 0, hit);
@@ -302,8 +296,7 @@ TEST(Each, AFewSpheresTestedForEightRaysAtOnceGiveEachRayItsOwnHit) {
         ExpectSameHit(each[r], single, normal);
         ExpectSameHit(grouped[r], single, normal);
       }
-      first += count;
-    }
+    });
     EXPECT_GE(sphere_hits, 500);
     EXPECT_GE(leaving, 500);
   }
