@@ -60,7 +60,8 @@ inline Leaving LeavingSurface(const Hit& hit, bool outer_side) {
 // All the shapes of a scene, ready for ray queries. The kinds with a fast path have their own
 // tree: spheres in 4-wide SSE blocks, triangles in 4-wide blocks too (TriangleBvh); every
 // other bounded shape (boxes, cylinders, cones, discs, tori, CSG nodes, mesh instances) is a
-// leaf of one BVH with tagged dispatch; planes and unbounded CSG nodes are tested one by one.
+// leaf of one BVH with tagged dispatch; planes and unbounded CSG nodes are tested aside (the
+// planes two rays at a time where a query has several rays).
 // Each mesh has one bottom-level TriangleBvh, shared by all its instances. The accelerator
 // reads the shape set, CSG parts and meshes it was built from: they must outlive it.
 class Accelerator {
@@ -102,7 +103,8 @@ class Accelerator {
   unsigned IntersectGroup(std::span<const Ray> rays, const Leaving* leaving, Hit* hits,
                           bool normal = true) const;
   // The same answers for rays that share nothing and are walked one by one (the mirror rays
-  // of scattered points): only the planes are tested two rays at a time.
+  // of scattered points): only the planes are tested two rays at a time, and where few_spheres()
+  // and packets(), every sphere for eight rays at once (FewSpheres).
   unsigned IntersectEach(std::span<const Ray> rays, const Leaving* leaving, Hit* hits,
                          bool normal = true) const;
   // Whether IntersectPacket walks packets: BuildOptions::packets, at least the AVX2 path (the
