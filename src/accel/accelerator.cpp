@@ -179,23 +179,21 @@ void Accelerator::BuildSpheres(const BuildOptions& options) {
       few_slot_of_dense_.push_back(slot);
     }
     const std::size_t dense = few_slot_of_dense_.size();
-    few_blocks_.resize((dense + kBlock - 1) / kBlock);
+    SphereBlock empty;
+    for (int lane = 0; lane < kBlock; ++lane)
+      empty.x[lane] = empty.y[lane] = empty.z[lane] = empty.radius[lane] = nan;
+    few_blocks_.assign((dense + kBlock - 1) / kBlock, empty);
     few_ids_.assign(few_blocks_.size() * kBlock, 0);
-    for (std::size_t d = 0; d < few_blocks_.size() * kBlock; ++d) {
+    for (std::size_t d = 0; d < dense; ++d) {
+      const std::uint32_t slot = few_slot_of_dense_[d];
       SphereBlock& block = few_blocks_[d / kBlock];
-      const int lane = static_cast<int>(d % kBlock);
-      if (d < dense) {
-        const std::uint32_t slot = few_slot_of_dense_[d];
-        const SphereBlock& from = blocks_[slot / kBlock];
-        const int from_lane = static_cast<int>(slot % kBlock);
-        block.x[lane] = from.x[from_lane];
-        block.y[lane] = from.y[from_lane];
-        block.z[lane] = from.z[from_lane];
-        block.radius[lane] = from.radius[from_lane];
-        few_ids_[d] = block_ids_[slot];
-      } else {
-        block.x[lane] = block.y[lane] = block.z[lane] = block.radius[lane] = nan;
-      }
+      const SphereBlock& from = blocks_[slot / kBlock];
+      const int lane = static_cast<int>(d % kBlock), from_lane = static_cast<int>(slot % kBlock);
+      block.x[lane] = from.x[from_lane];
+      block.y[lane] = from.y[from_lane];
+      block.z[lane] = from.z[from_lane];
+      block.radius[lane] = from.radius[from_lane];
+      few_ids_[d] = block_ids_[slot];
     }
   }
   if (simd_ >= SimdPath::kAvx2) {
@@ -461,10 +459,17 @@ inline int SkippedLanes(std::uint32_t plane, const std::uint32_t skip[2]) {
 
 }  // namespace
 
-unsigned Accelerator::IntersectPlanes(const Ray* rays, int count, double t_min,
-                                      const Leaving* leaving, double* closest,
-                                      Candidate* best) const {
+unsigned Accelerator::IntersectUnboundedEach(const Ray* rays, int count, double t_min,
+                                             const Leaving* leaving, double* closest,
+                                             Candidate* best) const {
   unsigned found = 0;
+  if (!planes_only_) {
+    for (int r = 0; r < count; ++r)
+      if (IntersectUnbounded(rays[r], t_min, &closest[r], &best[r],
+                             leaving != nullptr ? leaving[r].Plane() : kNoSurface))
+        found |= 1u << r;
+    return found;
+  }
   const bool forward = t_min >= 0;
   const __m128d low = _mm_set1_pd(t_min);
   for (int r = 0; r < count; r += 2) {
@@ -500,9 +505,16 @@ unsigned Accelerator::IntersectPlanes(const Ray* rays, int count, double t_min,
   return found;
 }
 
-unsigned Accelerator::OccludedPlanes(const Ray* rays, int count, double t_min, double t_max,
-                                     const Leaving* leaving) const {
+unsigned Accelerator::OccludedUnboundedEach(const Ray* rays, int count, double t_min, double t_max,
+                                            const Leaving* leaving) const {
   unsigned blocked = 0;
+  if (!planes_only_) {
+    for (int r = 0; r < count; ++r)
+      if (OccludedUnbounded(rays[r], t_min, t_max,
+                            leaving != nullptr ? leaving[r].Plane() : kNoSurface))
+        blocked |= 1u << r;
+    return blocked;
+  }
   const bool forward = t_min >= 0;
   const __m128d low = _mm_set1_pd(t_min), high = _mm_set1_pd(t_max);
   for (int r = 0; r < count; r += 2) {
@@ -617,11 +629,18 @@ bool Accelerator::Intersect(const Ray& ray, double t_min, double t_max, Hit* hit
   if (walks_) {
     const TraversalRay traversal(ray);
     found = IntersectSpheres(ray, &traversal, t_min, &closest, &best, skip_slot) || found;
-    if (others_) found = IntersectOthers(ray, &traversal, t_min, &closest, &best) || found;
-  } else {
-    found = IntersectSpheres(ray, nullptr, t_min, &closest, &best, skip_slot) || found;
-    if (others_) found = IntersectOthers(ray, nullptr, t_min, &closest, &best) || found;
+    return IntersectRest(ray, &traversal, t_min, closest, best, found, normal, hit);
   }
+  found = IntersectSpheres(ray, nullptr, t_min, &closest, &best, skip_slot) || found;
+  return IntersectRest(ray, nullptr, t_min, closest, best, found, normal, hit);
+}
+
+[[gnu::always_inline]] inline bool Accelerator::IntersectRest(const Ray& ray,
+                                                              const TraversalRay* traversal,
+                                                              double t_min, double closest,
+                                                              Candidate& best, bool found,
+                                                              bool normal, Hit* hit) const {
+  if (others_) found = IntersectOthers(ray, traversal, t_min, &closest, &best) || found;
   if (!found) return false;
   Complete(best, ray, normal, hit);
   return true;
@@ -632,34 +651,24 @@ unsigned Accelerator::IntersectEach(std::span<const Ray> rays, const Leaving* le
   const int count = static_cast<int>(std::min<std::size_t>(rays.size(), kPacket));
   unsigned result = 0;
   if (shapes_ == nullptr) return result;
-  if (!planes_only_) {
-    for (int r = 0; r < count; ++r)
-      result |= static_cast<unsigned>(Intersect(rays[r], 0, kNoHit, &hits[r], normal, leaving[r]))
-                << r;
-    return result;
-  }
   double closest[kPacket];
   Candidate best[kPacket];
   for (int r = 0; r < count; ++r) closest[r] = kNoHit;
-  unsigned found = IntersectPlanes(rays.data(), count, 0, leaving, closest, best);
+  unsigned found = IntersectUnboundedEach(rays.data(), count, 0, leaving, closest, best);
   if (few_spheres_ && packets_ && count >= 2) {
-    // A few spheres: every one tested for eight rays at a time, then each ray's other shapes.
+    // A few spheres: every one tested for eight rays at a time, then each ray's other shapes
+    // (the generic BVH's walk needs the ray's TraversalRay where walks_).
     FewSpheres(rays.data(), count, 0, leaving, closest, best, &found);
     for (int r = 0; r < count; ++r) {
-      if (others_) {
-        // The generic BVH's walk needs the ray's TraversalRay (walks_); with one instance, not.
-        bool other = false;
-        if (walks_) {
-          const TraversalRay traversal(rays[r]);
-          other = IntersectOthers(rays[r], &traversal, 0, &closest[r], &best[r]);
-        } else {
-          other = IntersectOthers(rays[r], nullptr, 0, &closest[r], &best[r]);
-        }
-        if (other) found |= 1u << r;
+      const bool hit = (found >> r & 1) != 0;
+      bool rest;
+      if (walks_) {
+        const TraversalRay traversal(rays[r]);
+        rest = IntersectRest(rays[r], &traversal, 0, closest[r], best[r], hit, normal, &hits[r]);
+      } else {
+        rest = IntersectRest(rays[r], nullptr, 0, closest[r], best[r], hit, normal, &hits[r]);
       }
-      if ((found >> r & 1) == 0) continue;
-      Complete(best[r], rays[r], normal, &hits[r]);
-      result |= 1u << r;
+      result |= static_cast<unsigned>(rest) << r;
     }
     return result;
   }
@@ -821,12 +830,9 @@ unsigned Accelerator::IntersectPacket(std::span<const Ray> rays, double t_min, d
   Candidate best[kPacket];
   unsigned found = 0;
   for (std::size_t r = 0; r < count; ++r) closest[r] = t_max;
-  if (planes_only_) {
-    found = IntersectPlanes(rays.data(), static_cast<int>(count), t_min, nullptr, closest, best);
-  } else if (!unbounded_.empty()) {
-    for (std::size_t r = 0; r < count; ++r)
-      if (IntersectUnbounded(rays[r], t_min, &closest[r], &best[r])) found |= 1u << r;
-  }
+  if (!unbounded_.empty())
+    found =
+        IntersectUnboundedEach(rays.data(), static_cast<int>(count), t_min, nullptr, closest, best);
   // The spheres before the others, as in Intersect (a tie goes to the part walked first).
   const bool spheres =
       blocks_.empty() || PacketSpheres(rays.first(count), t_min, closest, best, &found);
@@ -860,13 +866,7 @@ unsigned Accelerator::IntersectGroup(std::span<const Ray> rays, const Leaving* l
   Candidate best[kPacket];
   unsigned found = 0;
   for (std::size_t r = 0; r < count; ++r) closest[r] = kNoHit;
-  if (planes_only_) {
-    found = IntersectPlanes(rays.data(), static_cast<int>(count), 0, leaving, closest, best);
-  } else {
-    for (std::size_t r = 0; r < count; ++r)
-      if (IntersectUnbounded(rays[r], 0, &closest[r], &best[r], leaving[r].Plane()))
-        found |= 1u << r;
-  }
+  found = IntersectUnboundedEach(rays.data(), static_cast<int>(count), 0, leaving, closest, best);
   for (std::size_t first = 0; first < count; first += kGroup) {
     const int n = static_cast<int>(std::min<std::size_t>(kGroup, count - first));
     std::uint32_t skip[kGroup];
@@ -965,17 +965,12 @@ unsigned Accelerator::OccludedEach(std::span<const Ray> rays, double t_min, doub
   const int count = static_cast<int>(std::min<std::size_t>(rays.size(), kPacket));
   unsigned occluded = 0;
   if (shapes_ == nullptr) return occluded;
-  Leaving none[kPacket];
-  if (leaving == nullptr) leaving = none;
-  if (!planes_only_) {
-    for (int r = 0; r < count; ++r)
-      occluded |= static_cast<unsigned>(Occluded(rays[r], t_min, t_max, leaving[r])) << r;
-    return occluded;
-  }
-  occluded = OccludedPlanes(rays.data(), count, t_min, t_max, leaving);
-  for (int r = 0; r < count; ++r)
-    if ((occluded >> r & 1) == 0 && OccludedBounded(rays[r], t_min, t_max, leaving[r].SphereSlot()))
+  occluded = OccludedUnboundedEach(rays.data(), count, t_min, t_max, leaving);
+  for (int r = 0; r < count; ++r) {
+    const std::uint32_t skip = leaving != nullptr ? leaving[r].SphereSlot() : kNoSurface;
+    if ((occluded >> r & 1) == 0 && OccludedBounded(rays[r], t_min, t_max, skip))
       occluded |= 1u << r;
+  }
   return occluded;
 }
 
@@ -1031,14 +1026,8 @@ unsigned Accelerator::ShadowCluster(const Ray* rays, unsigned pending) const {
 unsigned Accelerator::OccludedGroup(const Ray* rays, const Leaving* leaving, int n, double t_min,
                                     double t_max) const {
   std::uint32_t skip_slots[avx2::kShadowPacketSize];
-  unsigned open = 0;
   for (int r = 0; r < n; ++r) skip_slots[r] = leaving[r].SphereSlot();
-  if (planes_only_) {
-    open = ((1u << n) - 1) & ~OccludedPlanes(rays, n, t_min, t_max, leaving);
-  } else {
-    for (int r = 0; r < n; ++r)
-      if (!OccludedUnbounded(rays[r], t_min, t_max, leaving[r].Plane())) open |= 1u << r;
-  }
+  unsigned open = ((1u << n) - 1) & ~OccludedUnboundedEach(rays, n, t_min, t_max, leaving);
   // Rays whose origins lie far apart make a wide beam that enters many nodes: each packet holds
   // origins within a sphere leaf's size of each other; a ray alone walks alone.
   for (unsigned pending = open; pending != 0;) {

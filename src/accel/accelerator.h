@@ -205,18 +205,22 @@ class Accelerator {
   // skip_plane, skip_slot: the plane index, the sphere block slot not tested (Leaving).
   bool IntersectUnbounded(const Ray& ray, double t_min, double* closest, Candidate* best,
                           std::uint32_t skip_plane = kNoSurface) const;
-  // IntersectUnbounded for each of rays[0, count) (count <= kPacket) where every unbounded
-  // shape is a plane (planes_only_), two rays at a time in SSE2 doubles: shapes::Intersect's
-  // operations lane by lane, so the same answers to the last bit. Ray r starts from
-  // closest[r] and skips leaving[r]'s plane (leaving may be null); returns the rays hit.
-  unsigned IntersectPlanes(const Ray* rays, int count, double t_min, const Leaving* leaving,
-                           double* closest, Candidate* best) const;
-  // OccludedUnbounded for each of rays[0, count) likewise: the rays a plane blocks.
-  unsigned OccludedPlanes(const Ray* rays, int count, double t_min, double t_max,
-                          const Leaving* leaving) const;
+  // IntersectUnbounded for each of rays[0, count) (count <= kPacket): ray r starts from
+  // closest[r] and skips leaving[r]'s plane (leaving may be null); returns the rays hit. Where
+  // every unbounded shape is a plane (planes_only_), two rays at a time in SSE2 doubles:
+  // shapes::Intersect's operations lane by lane, so the same answers to the last bit.
+  unsigned IntersectUnboundedEach(const Ray* rays, int count, double t_min, const Leaving* leaving,
+                                  double* closest, Candidate* best) const;
+  // OccludedUnbounded for each of rays[0, count) likewise: the rays an unbounded shape blocks.
+  unsigned OccludedUnboundedEach(const Ray* rays, int count, double t_min, double t_max,
+                                 const Leaving* leaving) const;
   // Intersect after its unbounded part, which left closest, best and found.
   bool IntersectBounded(const Ray& ray, double t_min, double closest, Candidate& best, bool found,
                         std::uint32_t skip_slot, bool normal, Hit* hit) const;
+  // Intersect after its spheres too: the other shapes (traversal: the ray's TraversalRay, or
+  // null where walks_ is false), then the hit completed.
+  bool IntersectRest(const Ray& ray, const TraversalRay* traversal, double t_min, double closest,
+                     Candidate& best, bool found, bool normal, Hit* hit) const;
   // Occluded after its unbounded part.
   bool OccludedBounded(const Ray& ray, double t_min, double t_max, std::uint32_t skip_slot) const;
   // traversal (IntersectSpheres, IntersectOthers): the ray's TraversalRay, or null where

@@ -254,13 +254,14 @@ TEST(Each, RaysOneByOneButForThePlanesGetTheirOwnAnswers) {
 // the last bit, for every count from 1 to 16.
 TEST(Each, AFewSpheresTestedForEightRaysAtOnceGiveEachRayItsOwnHit) {
   std::mt19937 rng(21);
-  for (const int boxes : {0, 1, 2}) {
+  for (const int boxes : {0, 1, 2, -1}) {
+    // -1: no boxes and no floor either (no plane: the unbounded part ray by ray).
     SCOPED_TRACE(testing::Message() << boxes << " boxes");
     // Annex A's six spheres, which the tree puts in three leaves: the test packs them in two.
     shapes::ShapeSet scene;
     scene.spheres.push_back({{0, 0.5, 12}, 4});
     for (int i = 0; i < 5; ++i) scene.spheres.push_back({{-2.0 + i, -2.4, 7}, 0.4});
-    scene.planes.push_back({Normalize({0, 1, 0.08}), -3});
+    if (boxes >= 0) scene.planes.push_back({Normalize({0, 1, 0.08}), -3});
     for (int i = 0; i < boxes; ++i)
       scene.boxes.push_back({{-3.0 + 6 * i, -1, 6}, {0.6, 0.8, 0.5}, {}});
     const Accelerator accelerator(scene, {});
@@ -297,7 +298,8 @@ TEST(Each, AFewSpheresTestedForEightRaysAtOnceGiveEachRayItsOwnHit) {
         ExpectSameHit(grouped[r], single, normal);
       }
     });
-    EXPECT_GE(sphere_hits, 500);
+    // Without the floor, fewer mirror rays come back to a sphere.
+    EXPECT_GE(sphere_hits, boxes >= 0 ? 500 : 100);
     EXPECT_GE(leaving, 500);
   }
 }

@@ -3,8 +3,9 @@
 #include <cstddef>
 #include <new>
 #include <type_traits>
-#include <utility>
 #include <vector>
+
+#include "base/uninitialised.h"
 
 namespace lancer {
 
@@ -37,32 +38,11 @@ struct HugePageAllocator {
 template <class T>
 using LargeVector = std::vector<T, HugePageAllocator<T>>;
 
-// HugePageAllocator whose value-initialisation leaves an element as it is: resize(n) writes
-// nothing, so a fresh buffer's pages are first touched by whoever fills it (a frame's pixels,
-// each written once by a render thread: the kernel clears each page on that first touch
-// anyway, and clearing it once more beforehand, on one thread, cost an 800x600 render ~1 %).
-template <class T>
-struct UninitialisedAllocator : HugePageAllocator<T> {
-  template <class U>
-  struct rebind {
-    using other = UninitialisedAllocator<U>;
-  };
-  UninitialisedAllocator() = default;
-  template <class U>
-  UninitialisedAllocator(const UninitialisedAllocator<U>&) {}
-  template <class U>
-  void construct(U* p) noexcept(std::is_nothrow_default_constructible_v<U>) {
-    ::new (static_cast<void*>(p)) U;
-  }
-  template <class U, class... Args>
-  void construct(U* p, Args&&... args) {
-    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
-  }
-};
-
-// A LargeVector whose resize leaves the new elements uninitialised (trivial types only).
+// A LargeVector whose resize leaves the new elements uninitialised (trivial types only;
+// base/uninitialised.h): a frame's pixels, each written once by a render thread (clearing the
+// frame first, on one thread, cost an 800x600 render ~1 %).
 template <class T>
 requires std::is_trivially_default_constructible_v<T>
-using UninitialisedVector = std::vector<T, UninitialisedAllocator<T>>;
+using UninitialisedVector = std::vector<T, DefaultInitAllocator<HugePageAllocator<T>>>;
 
 }  // namespace lancer

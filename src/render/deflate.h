@@ -13,33 +13,15 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
-#include <utility>
 #include <vector>
+
+#include "base/uninitialised.h"
 
 namespace lancer::render {
 
-// An allocator whose resize leaves new bytes as they are: an output buffer sized once for what
-// will be written is not first cleared (on a fresh allocation, clearing is a page fault per
-// 4 KiB before the writes make the same faults).
-template <class T>
-struct UninitializedAllocator : std::allocator<T> {
-  template <class U>
-  struct rebind {
-    using other = UninitializedAllocator<U>;
-  };
-  UninitializedAllocator() = default;
-  template <class U>
-  UninitializedAllocator(const UninitializedAllocator<U>&) {}
-  template <class U>
-  void construct(U* p) {
-    ::new (static_cast<void*>(p)) U;
-  }
-  template <class U, class... Args>
-  void construct(U* p, Args&&... args) {
-    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
-  }
-};
-using ByteBuffer = std::vector<std::uint8_t, UninitializedAllocator<std::uint8_t>>;
+// An output buffer sized once for what will be written, not first cleared (base/uninitialised.h).
+using ByteBuffer =
+    std::vector<std::uint8_t, lancer::DefaultInitAllocator<std::allocator<std::uint8_t>>>;
 
 class RunLengthDeflater {
  public:
