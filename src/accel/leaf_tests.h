@@ -118,8 +118,9 @@ struct SkipSlot {
   explicit SkipSlot(std::uint32_t slot)
       : block(slot == kNoSurface ? kNoSurface : slot / kBlock),
         keep(slot == kNoSurface ? 0xf : 0xf & ~(1 << slot % kBlock)) {}
+  // Without a branch: which block a leaf is, against the skipped one, is data.
   int Lanes(std::uint32_t block_index, int lanes) const {
-    return block_index == block ? lanes & keep : lanes;
+    return lanes & (keep | -static_cast<int>(block_index != block));
   }
 };
 

@@ -10,9 +10,8 @@
 namespace lancer::accel {
 
 // std::nextafter(f, -infinity) and (f, +infinity), inline (the library call was 5 % of the
-// branches of a render), for f neither NaN nor the infinity it moves towards: RoundDown and
-// RoundUp only step away from a float beyond v, which is never that infinity. Checked against
-// std::nextafter on every other float.
+// branches of a render), for f neither NaN nor the infinity it moves towards (SlabOrigins
+// steps finite floats only).
 inline float NextDown(float f) {
   if (f == 0) return -std::numeric_limits<float>::denorm_min();
   std::uint32_t bits;
@@ -31,15 +30,34 @@ inline float NextUp(float f) {
   return f;
 }
 
-// The largest float <= v and the smallest float >= v.
+// The largest float <= v and the smallest float >= v: one step from the nearest float where it
+// lies beyond v, computed without a branch (whether the conversion rounded up or down is data,
+// taken each way about as often: as a branch, a third of its turns were mispredicted). A step
+// up is +1 on the bits of a float >= +0 and -1 on those of a negative one, a step down the
+// reverse; -0 is never stepped up (a v that converts to -0 is -0 or below it) nor +0 down (a v
+// that converts to +0 is +0 or above it), so the sign bit alone picks the direction, and +0 + 1
+// and -0 + 1 are the denormals next to zero. NaN and the infinities are never beyond v. Checked against
+// std::nextafter in rounding_test.cpp.
 inline float RoundDown(double v) {
   const float f = static_cast<float>(v);
-  return f > v ? NextDown(f) : f;
+  std::uint32_t bits;
+  std::memcpy(&bits, &f, sizeof bits);
+  const std::uint32_t step = f > v ? 1u : 0u;
+  bits += (bits >> 31) != 0 ? step : 0u - step;
+  float down;
+  std::memcpy(&down, &bits, sizeof down);
+  return down;
 }
 
 inline float RoundUp(double v) {
   const float f = static_cast<float>(v);
-  return f < v ? NextUp(f) : f;
+  std::uint32_t bits;
+  std::memcpy(&bits, &f, sizeof bits);
+  const std::uint32_t step = f < v ? 1u : 0u;
+  bits += (bits >> 31) != 0 ? 0u - step : step;
+  float up;
+  std::memcpy(&up, &bits, sizeof up);
+  return up;
 }
 
 // Double bounds rounded outward to float.
