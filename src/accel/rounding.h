@@ -36,8 +36,8 @@ inline float NextUp(float f) {
 // up is +1 on the bits of a float >= +0 and -1 on those of a negative one, a step down the
 // reverse; -0 is never stepped up (a v that converts to -0 is -0 or below it) nor +0 down (a v
 // that converts to +0 is +0 or above it), so the sign bit alone picks the direction, and +0 + 1
-// and -0 + 1 are the denormals next to zero. NaN and the infinities are never beyond v. Checked against
-// std::nextafter in rounding_test.cpp.
+// and -0 + 1 are the denormals next to zero. NaN and the infinities are never beyond v. Checked
+// against std::nextafter in rounding_test.cpp.
 inline float RoundDown(double v) {
   const float f = static_cast<float>(v);
   std::uint32_t bits;

@@ -64,10 +64,10 @@ TEST(Rounding, RoundDownAndUpAreTheNearestFloatsOnEachSide) {
   std::vector<std::uint32_t> patterns;
   for (std::uint64_t bits = 0; bits <= 0xffffffffu; bits += 4099)
     patterns.push_back(static_cast<std::uint32_t>(bits));
-  for (const std::uint32_t special : {0x00000000u, 0x00000001u, 0x00000002u, 0x007fffffu,
-                                      0x00800000u, 0x3f800000u, 0x7f7fffffu, 0x7f800000u,
-                                      0x80000000u, 0x80000001u, 0x807fffffu, 0x80800000u,
-                                      0xbf800000u, 0xff7fffffu, 0xff800000u, 0x7fc00000u})
+  for (const std::uint32_t special :
+       {0x00000000u, 0x00000001u, 0x00000002u, 0x007fffffu, 0x00800000u, 0x3f800000u, 0x7f7fffffu,
+        0x7f800000u, 0x80000000u, 0x80000001u, 0x807fffffu, 0x80800000u, 0xbf800000u, 0xff7fffffu,
+        0xff800000u, 0x7fc00000u})
     patterns.push_back(special);
   int compared = 0;
   for (const std::uint32_t bits : patterns) {
