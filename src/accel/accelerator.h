@@ -44,17 +44,21 @@ struct Leaving {
   ShapeKind kind = ShapeKind::kSphere;
   std::uint32_t surface = kNoSurface;
 
-  // The plane index, the sphere block slot not to test (kNoSurface for none).
-  std::uint32_t Plane() const { return kind == ShapeKind::kPlane ? surface : kNoSurface; }
-  std::uint32_t SphereSlot() const { return kind == ShapeKind::kSphere ? surface : kNoSurface; }
+  // The plane index, the sphere block slot not to test (kNoSurface for none). Without a
+  // branch (kNoSurface is all ones), as LeavingSurface: the kind a ray leaves is data.
+  std::uint32_t Plane() const { return surface | (0u - (kind != ShapeKind::kPlane)); }
+  std::uint32_t SphereSlot() const { return surface | (0u - (kind != ShapeKind::kSphere)); }
 };
 
 // The Leaving of a ray that starts at `hit` and goes to the side of its outward normal
 // (outer_side) or to the other side; Leaving{} where the surface could be met again.
 inline Leaving LeavingSurface(const Hit& hit, bool outer_side) {
-  if (hit.kind == ShapeKind::kPlane || (hit.kind == ShapeKind::kSphere && outer_side))
-    return {hit.kind, hit.surface};
-  return {};
+  const bool kept =
+      (hit.kind == ShapeKind::kPlane) | ((hit.kind == ShapeKind::kSphere) & outer_side);
+  Leaving leaving;
+  leaving.kind = kept ? hit.kind : ShapeKind::kSphere;
+  leaving.surface = hit.surface | (0u - !kept);
+  return leaving;
 }
 
 // All the shapes of a scene, ready for ray queries. The kinds with a fast path have their own

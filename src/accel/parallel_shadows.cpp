@@ -183,7 +183,8 @@ int ParallelShadows::Occluded(const Ray& ray, double t_min, double t_max,
       for (const Entry* e = entries_.data() + first_[cell]; e != end; ++e) {
         if (static_cast<double>(e->key) < behind) break;
         const double du = e->u - ou, dv = e->v - ov;
-        if (du * du + dv * dv > reach2 || e->id == skip) continue;
+        // One branch for both (the surface the ray leaves passes the first test every time).
+        if ((du * du + dv * dv > reach2) | (e->id == skip)) continue;
         if (shapes::Intersect(Unpack(Pack(spheres_[e->id])), ray, t_min, t_max) != kNoHit) return 1;
       }
     }
