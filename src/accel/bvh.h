@@ -129,9 +129,10 @@ inline bool StillOpen(float entry, float t_max) { return entry <= t_max * kSlabW
   const int others = hits & (hits - 1);
   if ((others & (others - 1)) == 0) {  // two children, the common case
     const int second = __builtin_ctz(others);
-    const bool swap = t[second] < t[first];
-    order[0] = swap ? second : first;
-    order[1] = swap ? first : second;
+    // Without a branch (which of two children is nearer is data): where swap, both flip.
+    const int flip = (first ^ second) & -static_cast<int>(t[second] < t[first]);
+    order[0] = first ^ flip;
+    order[1] = second ^ flip;
     return 2;
   }
   int n = 0;  // insertion sort by entry distance
