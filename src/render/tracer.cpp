@@ -141,10 +141,12 @@ void Tracer::ShadeSeedPacket(std::span<const Ray> rays, const accel::Hit* hits, 
                              Vec3* colours, int bounce) const {
   constexpr int kPacket = accel::Accelerator::kPacket;
   Scratch<SeedPoint, kPacket> points;
+  Scratch<const scene::Material*, kPacket> materials;  // each hit's, looked up once
   for (unsigned rest = seed; rest != 0; rest &= rest - 1) {
     const int i = __builtin_ctz(rest);
     SeedPointOf(rays[i], hits[i], &points[i]);
-    colours[i] = scene_.ambient * MaterialOf(hits[i]).color;
+    materials[i] = &MaterialOf(hits[i]);
+    colours[i] = scene_.ambient * materials[i]->color;
   }
   for (const scene::Light& light : scene_.lights) {
     const Vec3 to_light = -light.direction;
@@ -176,7 +178,7 @@ void Tracer::ShadeSeedPacket(std::span<const Ray> rays, const accel::Hit* hits, 
     for (int s = 0; s < n; ++s) {
       if ((occluded >> s & 1) != 0) continue;
       const int i = of[s];
-      colours[i] += LightContribution(MaterialOf(hits[i]), points[i].normal, to_light,
+      colours[i] += LightContribution(*materials[i], points[i].normal, to_light,
                                       -points[i].direction, light.intensity);
     }
   }
@@ -188,7 +190,7 @@ void Tracer::ShadeSeedPacket(std::span<const Ray> rays, const accel::Hit* hits, 
   int n = 0;
   for (unsigned rest = seed; rest != 0; rest &= rest - 1) {
     const int i = __builtin_ctz(rest);
-    if (SeedMirror(points[i], MaterialOf(hits[i]), depth, weights != nullptr ? weights[i] : 1.0,
+    if (SeedMirror(points[i], *materials[i], depth, weights != nullptr ? weights[i] : 1.0,
                    &mirrors[n], &mirror_weights[n])) {
       leaving[n] = points[i].leaving;
       of[n++] = i;
@@ -202,7 +204,7 @@ void Tracer::ShadeSeedPacket(std::span<const Ray> rays, const accel::Hit* hits, 
                depth - 1, rays_traced, seen.data(), bounce + 1);
   for (int m = 0; m < n; ++m) {
     const int i = of[m];
-    colours[i] = Saturate(colours[i] + seen[m] * MaterialOf(hits[i]).reflect);
+    colours[i] = Saturate(colours[i] + seen[m] * materials[i]->reflect);
   }
 }
 
