@@ -20,6 +20,11 @@
 //   build/release/bench/simd_bench --benchmark_filter=MeshLeaves
 //
 // MeshPackets: the same mesh's primary rays one by one against 8-ray packets (after / before).
+// RoundUp: accel::RoundUp (every walk's float bound after a hit) on doubles that round to float
+// either way about as often, with a branch on the way the conversion went (/0/*, as it was
+// before 2026-12-18) and without (/1/*, accel/rounding.h); independent (/*/0) or chained (/*/1).
+//
+//   taskset -c 1 build/release/bench/simd_bench --benchmark_filter=RoundUp
 //
 //   taskset -c 1 build/release/bench/simd_bench --benchmark_filter=MeshPackets
 #include <benchmark/benchmark.h>
@@ -34,6 +39,7 @@
 
 #include "accel/accelerator.h"
 #include "accel/parallel_shadows.h"
+#include "accel/rounding.h"
 #include "accel/wide_avx2.h"
 #include "mesh/icosphere.h"
 #include "render/camera.h"
@@ -536,6 +542,42 @@ void BM_Each(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(kEight));
 }
 BENCHMARK(BM_Each)->ArgsProduct({{0, 1}, {0, 1}, {0, 1}});
+
+// The smallest float >= v, as accel::RoundUp was: a branch on whether the conversion rounded
+// down (kept here as the baseline of BM_RoundUp).
+float RoundUpWithABranch(double v) {
+  const float f = static_cast<float>(v);
+  return f < v ? accel::NextUp(f) : f;
+}
+
+// Over 4096 distances in (0, 100) in random order; items = roundings. Second argument: each
+// rounding independent of the others (0; their sum kept), or each fed by the one before (1:
+// carry * 0 added to the next distance), so that a mispredicted branch is the cost in the
+// first and the operations' latency in the second, where a predicted branch lets the next
+// rounding start before the comparison is known. A walk has both: its bound after a hit is
+// its next slab tests' operand.
+void BM_RoundUp(benchmark::State& state) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> distance(0, 100);
+  std::vector<double> values(4096);
+  for (double& v : values) v = distance(rng);
+  const bool branchless = state.range(0) == 1, chained = state.range(1) == 1;
+  const auto round = [branchless](double v) {
+    return branchless ? accel::RoundUp(v) : RoundUpWithABranch(v);
+  };
+  for (auto _ : state) {
+    float carry = 0, sum = 0;
+    if (chained) {
+      for (const double v : values) carry = round(v + static_cast<double>(carry) * 0.0);
+    } else {
+      for (const double v : values) sum += round(v);
+    }
+    benchmark::DoNotOptimize(carry);
+    benchmark::DoNotOptimize(sum);
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(values.size()));
+}
+BENCHMARK(BM_RoundUp)->ArgsProduct({{0, 1}, {0, 1}});
 
 // Preparing a direction: the grid of the spheres across it; items = spheres.
 void BM_PrepareDirection(benchmark::State& state) {
