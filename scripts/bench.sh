@@ -265,8 +265,8 @@ else
 fi
 
 say ""
-say "## simd_bench (the BVH walks on each path, one thread: sse2 = /0, avx2 = /1; PacketWidth: avx2 8-ray packets = /0, avx512 16-ray = /1; ShadowPackets: shadow rays one by one = /0, in packets = /1; MirrorRays: mirror rays testing their own surface = /0, skipping it (Leaving) = /1; MirrorGroups: the mirror rays of 4x2 pixel blocks, each walking the sphere tree alone = /0, as a group = /1; ShadowRays: shadow rays toward a light at infinity through the sphere tree = /0, through the grid across the light = /1; PrepareDirection: that grid's build; FewSpheres: a few spheres, the 4-wide walk = /N/0, every block = /N/1)"
-"$BENCH/simd_bench" --benchmark_min_time=0.5 --benchmark_filter='Primary|Mesh|PacketWidth|ShadowPackets|MirrorRays|MirrorGroups|ShadowRays|PrepareDirection|FewSpheres' 2>&1 | grep -v '^\*\*\*' | tee -a "$WORK/bench.log"
+say "## simd_bench (the BVH walks on each path, one thread: sse2 = /0, avx2 = /1; PacketWidth: avx2 8-ray packets = /0, avx512 16-ray = /1; ShadowPackets: shadow rays one by one = /0, in packets = /1; MirrorRays: mirror rays testing their own surface = /0, skipping it (Leaving) = /1; MirrorGroups: the mirror rays of 4x2 pixel blocks, each walking the sphere tree alone = /0, as a group = /1; ShadowRays: shadow rays toward a light at infinity through the sphere tree = /0, through the grid across the light = /1; PrepareDirection: that grid's build; FewSpheres: a few spheres, the 4-wide walk = /N/0, every block = /N/1; Each: scattered rays eight at a time, mirror = /0, shadow = /1, one by one = /*/0, together = /*/1, the 10^3 grid over a floor = /*/*/0, Annex A's shapes = /*/*/1; RoundUp: the float bound after a hit with a branch = /0, without = /1, roundings independent = /*/0, chained = /*/1)"
+"$BENCH/simd_bench" --benchmark_min_time=0.5 --benchmark_filter='Primary|Mesh|PacketWidth|ShadowPackets|MirrorRays|MirrorGroups|ShadowRays|PrepareDirection|FewSpheres|Each|RoundUp' 2>&1 | grep -v '^\*\*\*' | tee -a "$WORK/bench.log"
 
 say ""
 say "## image_bench (writing an 800x600 PNG: the run-length compression, rle:1, against level 3, rle:0; EncodePng on 1 thread against 2)"
