@@ -157,11 +157,11 @@ void Tracer::ShadeSeedPacket(std::span<const Ray> rays, const accel::Hit* hits, 
     for (unsigned rest = seed; rest != 0; rest &= rest - 1) {
       const int i = __builtin_ctz(rest);
       // A light behind the surface is blocked by the surface itself: its ray is written but
-      // not counted (no branch: the side a light is on is data).
+      // not counted (no branch: the side a light is on is data; a NaN is counted, as before).
       shadow[n] = {points[i].origin, to_light};
       leaving[n] = points[i].leaving;
       of[n] = i;
-      n += Dot(points[i].normal, to_light) > 0 ? 1 : 0;
+      n += !(Dot(points[i].normal, to_light) <= 0) ? 1 : 0;
     }
     *rays_traced += static_cast<std::uint64_t>(n);
     // The shadow rays of a primary packet start from neighbouring points (their spheres walked
