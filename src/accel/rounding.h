@@ -30,25 +30,13 @@ inline float NextUp(float f) {
   return f;
 }
 
-// The largest float <= v and the smallest float >= v: one step from the nearest float where it
-// lies beyond v, computed without a branch (whether the conversion rounded up or down is data,
-// taken each way about as often: as a branch, a third of its turns were mispredicted). A step
-// up is +1 on the bits of a float >= +0 and -1 on those of a negative one, a step down the
-// reverse; -0 is never stepped up (a v that converts to -0 is -0 or below it) nor +0 down (a v
-// that converts to +0 is +0 or above it), so the sign bit alone picks the direction, and +0 + 1
-// and -0 + 1 are the denormals next to zero. NaN and the infinities are never beyond v. Checked
-// against std::nextafter in rounding_test.cpp.
-inline float RoundDown(double v) {
-  const float f = static_cast<float>(v);
-  std::uint32_t bits;
-  std::memcpy(&bits, &f, sizeof bits);
-  const std::uint32_t step = f > v ? 1u : 0u;
-  bits += (bits >> 31) != 0 ? step : 0u - step;
-  float down;
-  std::memcpy(&down, &bits, sizeof down);
-  return down;
-}
-
+// The smallest float >= v: one step up from the nearest float where it lies below v, computed
+// without a branch (whether the conversion rounded up or down is data, taken each way about
+// as often: as a branch, a third of its turns were mispredicted). A step up is +1 on the bits
+// of a float >= +0 and -1 on those of a negative one; -0 is never stepped (a v that converts
+// to -0 is -0 or below it), so the sign bit alone picks the direction, and +0 + 1 is the
+// denormal above zero. NaN and the infinities are never below v. Checked against
+// std::nextafter in rounding_test.cpp.
 inline float RoundUp(double v) {
   const float f = static_cast<float>(v);
   std::uint32_t bits;
@@ -59,6 +47,10 @@ inline float RoundUp(double v) {
   std::memcpy(&up, &bits, sizeof up);
   return up;
 }
+
+// The largest float <= v: RoundUp's mirror image (negation is exact, and the conversion
+// rounds -v to minus what it rounds v to).
+inline float RoundDown(double v) { return -RoundUp(-v); }
 
 // Double bounds rounded outward to float.
 inline Aabb ToAabb(const Bounds& b) {
