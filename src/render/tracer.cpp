@@ -102,19 +102,26 @@ void Tracer::ShadeHits(std::span<const Ray> rays, const accel::Hit* hits, unsign
                        int bounce) const {
   const std::size_t count = std::min<std::size_t>(rays.size(), accel::Accelerator::kPacket);
   *rays_traced += count;
-  // The seed's surfaces (SeedPath) are shaded together.
+  // The seed's surfaces (SeedPath) are shaded together, with their materials as looked up here.
+  Scratch<const scene::Material*, accel::Accelerator::kPacket> materials;
   unsigned seed = 0;
   for (std::size_t i = 0; i < count; ++i) {
     if ((found >> i & 1) == 0) {
       colours[i] = scene_.background;
-    } else if (SeedPath(MaterialOf(hits[i]))) {
+      continue;
+    }
+    const scene::Material& material = MaterialOf(hits[i]);
+    if (SeedPath(material)) {
+      materials[i] = &material;
       seed |= 1u << i;
     } else {
       colours[i] =
           Shade(rays[i], hits[i], depth, rays_traced, weights != nullptr ? weights[i] : 1.0);
     }
   }
-  if (seed != 0) ShadeSeedPacket(rays, hits, seed, weights, depth, rays_traced, colours, bounce);
+  if (seed != 0)
+    ShadeSeedPacket(rays, hits, materials.data(), seed, weights, depth, rays_traced, colours,
+                    bounce);
 }
 
 void Tracer::TraceMirrors(std::span<const Ray> rays, const accel::Leaving* leaving,
@@ -136,16 +143,15 @@ void Tracer::TraceMirrors(std::span<const Ray> rays, const accel::Leaving* leavi
   ShadeHits(rays, hits, found, weights, depth, rays_traced, colours, bounce);
 }
 
-void Tracer::ShadeSeedPacket(std::span<const Ray> rays, const accel::Hit* hits, unsigned seed,
+void Tracer::ShadeSeedPacket(std::span<const Ray> rays, const accel::Hit* hits,
+                             const scene::Material* const* materials, unsigned seed,
                              const double* weights, int depth, std::uint64_t* rays_traced,
                              Vec3* colours, int bounce) const {
   constexpr int kPacket = accel::Accelerator::kPacket;
   Scratch<SeedPoint, kPacket> points;
-  Scratch<const scene::Material*, kPacket> materials;  // each hit's, looked up once
   for (unsigned rest = seed; rest != 0; rest &= rest - 1) {
     const int i = __builtin_ctz(rest);
     SeedPointOf(rays[i], hits[i], &points[i]);
-    materials[i] = &MaterialOf(hits[i]);
     colours[i] = scene_.ambient * materials[i]->color;
   }
   for (const scene::Light& light : scene_.lights) {

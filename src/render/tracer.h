@@ -87,11 +87,13 @@ class Tracer {
   void ShadeHits(std::span<const Ray> rays, const accel::Hit* hits, unsigned found,
                  const double* weights, int depth, std::uint64_t* rays_traced, Vec3* colours,
                  int bounce) const;
-  // Shade for the rays of a packet in `seed` (all SeedPath), each of weight weights[i] (null:
-  // 1), `bounce` mirror bounces after a primary ray (0: primary rays): their shadow rays toward
-  // each light traced together (Accelerator::OccludedPacket) where they are primary, and their
-  // mirror rays together too (TraceMirrors): the same colours.
-  void ShadeSeedPacket(std::span<const Ray> rays, const accel::Hit* hits, unsigned seed,
+  // Shade for the rays of a packet in `seed` (all SeedPath, hit i's material materials[i]),
+  // each of weight weights[i] (null: 1), `bounce` mirror bounces after a primary ray (0:
+  // primary rays): their shadow rays toward each light traced together
+  // (Accelerator::OccludedPacket) where they are primary, and their mirror rays together too
+  // (TraceMirrors): the same colours.
+  void ShadeSeedPacket(std::span<const Ray> rays, const accel::Hit* hits,
+                       const scene::Material* const* materials, unsigned seed,
                        const double* weights, int depth, std::uint64_t* rays_traced, Vec3* colours,
                        int bounce) const;
   // Trace for each of up to accel::Accelerator::kPacket mirror rays of bounce `bounce` (1: off
