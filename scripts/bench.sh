@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # End-to-end benchmarks of Lancer against POV-Ray 3.7 and Embree 3; `make bench` runs this.
 #
-#   scripts/bench.sh            # BUILD=build/release RUNS=3 WIDTH=800 HEIGHT=600 THREADS=2 DEPTH=5
+#   scripts/bench.sh            # BUILD=build/release RUNS=5 WIDTH=800 HEIGHT=600 THREADS=2 DEPTH=5
 #
 # 1. installs povray (Debian package) if it is missing, with apt-get as root or through sudo;
 # 2. builds Lancer in Release into $BUILD;
@@ -31,7 +31,7 @@ set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 cd "$ROOT"
 BUILD=${BUILD:-build/release}
-RUNS=${RUNS:-3}
+RUNS=${RUNS:-5}
 WIDTH=${WIDTH:-800}
 HEIGHT=${HEIGHT:-600}
 THREADS=${THREADS:-2}
@@ -132,11 +132,17 @@ best() { cut -d' ' -f3- "$1" | jq -r ".$2" | sort -g | head -n 1; }
 
 # --- 4, 5. Both renderers, then the pixels -------------------------------------------------
 rm -f "$WORK"/*.runs
-for scene in "${SCENES[@]}"; do
-  for ((run = 0; run < RUNS; ++run)); do
+# Round by round, each round every scene once (Lancer, then POV-Ray): a scene's runs are spread
+# over the whole section, not taken back to back, so that a phase of the shared machine (on the
+# VM of docs/performance.md the second core's speed changes by the minute) slows one run of each
+# scene, which the median drops, rather than every run of one scene.
+for ((run = 0; run < RUNS; ++run)); do
+  for scene in "${SCENES[@]}"; do
     lancer_run "$scene" "$THREADS" "$scene.lancer"
     pov_run "$scene"
   done
+done
+for scene in "${SCENES[@]}"; do
   "$BENCH/image_compare" "$WORK/$scene.lancer.png" "$WORK/$scene.pov.png" \
     --tolerance "$TOLERANCE" --diff "$WORK/$scene.diff.png" >"$WORK/$scene.compare"
   log "compare $scene: $(cat "$WORK/$scene.compare")"
