@@ -67,13 +67,15 @@ class Interpreter {
   // and that takes at least `from_steps` steps runs its later iterations on a second thread
   // with a stack of `stack_bytes` (interpreter_parallel.cpp); the scene, its order and the
   // diagnostics are the same. That thread records at most about `record_bytes` of objects,
-  // and leaves the rest to this one.
+  // and leaves the rest to this one; with `takeover`, this one stops it once done with its
+  // own half, and runs what it had not reached.
   void set_parallel_loops(int threads, std::uint64_t from_steps, std::size_t stack_bytes,
-                          std::size_t record_bytes) {
+                          std::size_t record_bytes, bool takeover) {
     loop_threads_ = threads;
     parallel_loops_from_ = from_steps;
     loop_stack_bytes_ = stack_bytes;
     loop_record_bytes_ = record_bytes;
+    loop_takeover_ = takeover;
   }
   // How many loops ran so, and how many of their iterations the second thread ran.
   std::uint64_t parallel_loops() const { return parallel_loops_; }
@@ -194,6 +196,7 @@ class Interpreter {
   std::uint64_t parallel_loops_from_ = 0;
   std::size_t loop_stack_bytes_ = 0;
   std::size_t loop_record_bytes_ = 0;
+  bool loop_takeover_ = false;
   std::uint64_t parallel_loops_ = 0, second_thread_iterations_ = 0;
   bool in_parallel_loop_ = false;   // running the first part of a loop that has a second thread
   Recording* recording_ = nullptr;  // set on a loop's second thread

@@ -13,9 +13,11 @@
 // times the steps of the body, inner loops whose bounds are constants counted whole) runs so:
 // lets, puts, ifs and inner loops over arithmetic, built-in functions, vectors, blocks (neither
 // meshes nor images, which read files into the scene), transforms and CSG. The second thread
-// stops at the first iteration that fails (any run-time error), or when what it recorded
-// reaches its budget of bytes; what it recorded of the whole iterations before is placed, and
-// the first thread runs the rest itself, so that an error is found where one thread finds it.
+// stops at the first iteration that fails (any run-time error), when what it recorded reaches
+// its budget of bytes, or (LoadOptions::parallel_loop_takeover) when the first thread is done
+// with its half; what it recorded of the whole iterations before is placed, and the first
+// thread runs the rest itself, so that an error is found where one thread finds it, and a slow
+// second core holds the loop up by one iteration at most.
 // Should the two halves together run past the step limit, nothing recorded is used and the
 // first thread runs the second half itself.
 #include <algorithm>
@@ -45,7 +47,9 @@ struct Interpreter::Recording {
   // The iterations recorded whole end here, and took this many steps.
   std::uint64_t completed = 0;
   std::uint64_t steps = 0;
-  std::atomic<bool> cancel{false};  // the first half failed: the second is of no use
+  // The first half failed (the second is of no use), or is done and the first thread takes
+  // over: the second thread stops at the end of the iteration it is in.
+  std::atomic<bool> stop{false};
 
   std::size_t Bytes() const {
     return events.size() * sizeof(Event) + others.size() * sizeof(Object) +
@@ -213,7 +217,7 @@ bool Interpreter::RunLoopInParallel(const ForStmt& loop, const ForValues& values
       loop_stack_bytes_,
       [&] {
         for (std::uint64_t k = middle; k < values.count; ++k) {
-          if (recording.cancel.load(std::memory_order_relaxed) ||
+          if (recording.stop.load(std::memory_order_relaxed) ||
               recording.Bytes() >= loop_record_bytes_)
             return;
           const std::size_t events = recording.events.size(), others = recording.others.size(),
@@ -239,7 +243,7 @@ bool Interpreter::RunLoopInParallel(const ForStmt& loop, const ForValues& values
         in_parallel_loop_ = true;
         RunIterations(loop, values, 0, middle);
         in_parallel_loop_ = false;
-        if (failure_) recording.cancel.store(true, std::memory_order_relaxed);
+        if (failure_ || loop_takeover_) recording.stop.store(true, std::memory_order_relaxed);
       });
   if (!ran) return false;
   if (failure_) return true;

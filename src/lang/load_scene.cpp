@@ -61,7 +61,8 @@ class Loader {
     // The second thread of a loop calls nothing: its stack is for nesting alone.
     interpreter_.set_parallel_loops(threads_, options.parallel_loops_from,
                                     kBaseStack + limits.max_nesting * kStackPerNesting,
-                                    options.parallel_loop_record_bytes);
+                                    options.parallel_loop_record_bytes,
+                                    options.parallel_loop_takeover);
     checker_.SetFunctionEvaluator([this](const CallExpr& call, Value& result) {
       return interpreter_.EvaluateConstantCall(call, result);
     });

@@ -45,6 +45,11 @@ struct LoadOptions {
   // What that thread records before it leaves the rest of the loop to the first (about 10^6
   // spheres in 64 MiB).
   std::size_t parallel_loop_record_bytes = std::size_t{64} << 20;
+  // The first thread, done with its half, stops the second at the end of the iteration it is
+  // in and runs the rest itself (after placing what was recorded), rather than wait: the
+  // second core may be the slower one (on a shared machine, by the minute). Off, it waits, and
+  // the second thread's share depends on nothing but the loop (the tests that check the share).
+  bool parallel_loop_takeover = true;
   std::size_t scan_ahead_from = std::size_t{16} << 20;
   std::uint32_t scan_ahead_chunk = 48 << 10;
 };

@@ -13,12 +13,16 @@
 namespace lancer::lang {
 namespace {
 
+// Without the takeover (LoadOptions::parallel_loop_takeover) unless asked: the first thread
+// waits for the second, so that the second thread's share, which the tests check, depends on
+// the loop alone (with it, on how fast each core is at the time).
 LoadResult Load(const std::string& text, int threads, const Limits& limits = {},
-                std::size_t record_bytes = std::size_t{64} << 20) {
+                std::size_t record_bytes = std::size_t{64} << 20, bool takeover = false) {
   LoadOptions options;
   options.threads = threads;
   options.parallel_loops_from = 16;
   options.parallel_loop_record_bytes = record_bytes;
+  options.parallel_loop_takeover = takeover;
   return LoadScene(SourceFile("test.scn", text), limits, options);
 }
 
@@ -29,9 +33,10 @@ std::string Printed(const std::string& text, const LoadResult& result) {
 // Loads `text` on one thread and on two; expects the same diagnostics and scene, and returns
 // the two-thread load.
 LoadResult ExpectAsOneThread(const std::string& text, const Limits& limits = {},
-                             std::size_t record_bytes = std::size_t{64} << 20) {
+                             std::size_t record_bytes = std::size_t{64} << 20,
+                             bool takeover = false) {
   const LoadResult one = Load(text, 1, limits, record_bytes);
-  LoadResult two = Load(text, 2, limits, record_bytes);
+  LoadResult two = Load(text, 2, limits, record_bytes, takeover);
   EXPECT_EQ(one.parallel_loops, 0u);
   EXPECT_EQ(Printed(text, two), Printed(text, one));
   EXPECT_EQ(two.scene.has_value(), one.scene.has_value());
@@ -195,6 +200,56 @@ TEST(ParallelLoop, ALoopOfManyStepsByDefault) {
   ASSERT_TRUE(row.scene);
   EXPECT_EQ(row.parallel_loops, 0u);
   EXPECT_EQ(row.scene->spheres.size(), 1000u);
+}
+
+// With the takeover, the first thread stops the second once done with its own half and runs
+// the rest itself. The second half here takes ~10^3 times as long as the first (each of its
+// iterations runs an inner loop of 1,000 steps), so the second thread is stopped well short of
+// the end (it has tens of ms of work left when the first is done, after well under one); the
+// scene and the diagnostics are one thread's wherever it stopped, an error in the second half
+// included. The inner loops (2,000 steps each) are below the threshold, the outer one above.
+TEST(ParallelLoop, TheFirstThreadTakesOverOnceDone) {
+  const std::string body =
+      "  put sphere center i, 0, 50 radius 0.25 end\n"
+      "  if i >= 1000 then\n"
+      "    for j = 1 to 1000\n      let s = sin(i + j)\n    end\n"
+      "    put sphere center i, 1, 60 radius 0.25 end\n"
+      "  end\n";
+  const auto load = [](const std::string& text, int threads) {
+    LoadOptions options;
+    options.threads = threads;
+    options.parallel_loops_from = 100'000;
+    options.parallel_loop_takeover = true;
+    return LoadScene(SourceFile("test.scn", text), {}, options);
+  };
+  const std::string text = "camera angle 0.8 end\nfor i = 0 to 1999\n" + body + "end\n";
+  const LoadResult one = load(text, 1);
+  const LoadResult two = load(text, 2);
+  ASSERT_TRUE(one.scene && two.scene) << Printed(text, two);
+  EXPECT_EQ(scene::DumpScene(*two.scene), scene::DumpScene(*one.scene));
+  EXPECT_EQ(Printed(text, two), Printed(text, one));
+  EXPECT_EQ(two.parallel_loops, 1u);
+  // The second thread began at i = 1031 (the middle, 2000 / 2 + 2000 / 64) and was stopped.
+  EXPECT_LT(two.second_thread_iterations, 2000u - 1031u);
+  const scene::Scene& scene = *two.scene;
+  ASSERT_EQ(scene.spheres.size(), 3000u);
+  for (int k = 0; k < 1000; ++k) EXPECT_EQ(scene.spheres[k].center, (Vec3{1.0 * k, 0, 50}));
+  for (int k = 1000; k < 2000; ++k) {
+    const std::size_t first = 1000 + 2 * static_cast<std::size_t>(k - 1000);
+    EXPECT_EQ(scene.spheres[first].center, (Vec3{1.0 * k, 0, 50}));
+    EXPECT_EQ(scene.spheres[first + 1].center, (Vec3{1.0 * k, 1, 60}));
+  }
+  // An error late in the second half: found where one thread finds it, whether the second
+  // thread reached it or not.
+  const std::string failing = "for i = 0 to 1999\n" + body +
+                              "  if i == 1990 then put sphere center 0, 0, 1 / (i - 1990) radius "
+                              "1 end end\nend\n";
+  const LoadResult failed_one = load(failing, 1);
+  const LoadResult failed = load(failing, 2);
+  EXPECT_FALSE(failed.scene);
+  EXPECT_EQ(Printed(failing, failed), Printed(failing, failed_one));
+  ASSERT_FALSE(failed.diagnostics.empty());
+  EXPECT_EQ(failed.diagnostics[0].kind, DiagnosticKind::DivisionByZero);
 }
 
 // A body that calls a procedure or a function runs on one thread (the camera, the ambient
