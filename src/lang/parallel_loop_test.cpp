@@ -203,16 +203,16 @@ TEST(ParallelLoop, ALoopOfManyStepsByDefault) {
 }
 
 // With the takeover, the first thread stops the second once done with its own half and runs
-// the rest itself. The second half here takes ~10^3 times as long as the first (each of its
-// iterations runs an inner loop of 1,000 steps), so the second thread is stopped well short of
-// the end (it has tens of ms of work left when the first is done, after well under one); the
-// scene and the diagnostics are one thread's wherever it stopped, an error in the second half
-// included. The inner loops (2,000 steps each) are below the threshold, the outer one above.
+// the rest itself. The second half here takes hundreds of times as long as the first (each of
+// its iterations runs an inner loop of 500 steps), so the second thread is stopped well short
+// of the end (it has ms of work left when the first is done, after a few us); the scene and the
+// diagnostics are one thread's wherever it stopped, an error in the second half included. The
+// inner loops (1,000 steps each) are below the threshold, the outer one above.
 TEST(ParallelLoop, TheFirstThreadTakesOverOnceDone) {
   const std::string body =
       "  put sphere center i, 0, 50 radius 0.25 end\n"
       "  if i >= 1000 then\n"
-      "    for j = 1 to 1000\n      let s = sin(i + j)\n    end\n"
+      "    for j = 1 to 500\n      let s = sin(i + j)\n    end\n"
       "    put sphere center i, 1, 60 radius 0.25 end\n"
       "  end\n";
   const auto load = [](const std::string& text, int threads) {
