@@ -59,10 +59,9 @@ class Loader {
     scene_.spheres.reserve(std::min<std::size_t>(source.text().size() / 64, limits.max_objects));
     interpreter_.set_scene_file(source.name());
     // The second thread of a loop calls nothing: its stack is for nesting alone.
-    interpreter_.set_parallel_loops(threads_, options.parallel_loops_from,
-                                    kBaseStack + limits.max_nesting * kStackPerNesting,
-                                    options.parallel_loop_record_bytes,
-                                    options.parallel_loop_takeover);
+    interpreter_.set_parallel_loops(
+        threads_, options.parallel_loops_from, kBaseStack + limits.max_nesting * kStackPerNesting,
+        options.parallel_loop_record_bytes, options.parallel_loop_takeover);
     checker_.SetFunctionEvaluator([this](const CallExpr& call, Value& result) {
       return interpreter_.EvaluateConstantCall(call, result);
     });
