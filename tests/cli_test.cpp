@@ -225,6 +225,30 @@ TEST_F(Cli, CheckDumpPrintsTheEvaluatedSceneAfterTheOkLine) {
                          texture + "1 1 1\n");
 }
 
+// --threads sets the threads of the load: a loop of 10^4 puts (long enough for a second
+// thread) gives the same count, dump and warning on one thread as on two; 0 is refused.
+TEST_F(Cli, CheckThreadsLoadTheSameScene) {
+  const std::string scene =
+      Write("loop.scn", "for i = 0 to 9999\n  put sphere center i, 0, 5 radius 0.25 end\nend\n");
+  const Result one = Lancer({"check", "--dump", "--threads", "1", scene});
+  const Result two = Lancer({"check", "--dump", "--threads", "2", scene});
+  EXPECT_EQ(one.exit_code, 0);
+  EXPECT_EQ(two.exit_code, 0);
+  const std::string ok = scene + ": ok (10000 objects, 0 lights)\n";
+  ASSERT_EQ(one.out.compare(0, ok.size(), ok), 0) << one.out.substr(0, 200);
+  // The 10^4th sphere, the last line of the dump: center 9999 0 5.
+  const std::string last =
+      "sphere center 9999 0 5 radius 0.25 kd 1 ks 0 phong 1 reflect 0 color 1 1 1\n";
+  ASSERT_GE(one.out.size(), last.size());
+  EXPECT_EQ(one.out.substr(one.out.size() - last.size()), last);
+  EXPECT_EQ(two.out, one.out);
+  EXPECT_NE(one.err.find("warning: the scene has objects but no light"), std::string::npos);
+  EXPECT_EQ(two.err, one.err);
+  const Result zero = Lancer({"check", "--threads", "0", scene});
+  EXPECT_EQ(zero.exit_code, 2);
+  EXPECT_EQ(zero.err, "lancer check: --threads must be between 1 and 1024, found 0\n");
+}
+
 TEST_F(Cli, CheckDumpIsTextOnly) {
   const Result run = Lancer({"check", "--dump", "--format=json", Write("s.scn", kBall)});
   EXPECT_EQ(run.exit_code, 2);

@@ -22,6 +22,8 @@ constexpr const char* kCheckUsage =
     "  --color=auto|always|never\n"
     "                         colour the diagnostics (auto: on a terminal, unless NO_COLOR is "
     "set)\n"
+    "  --threads N            threads that load a file (from 2: long 'for' loops and large\n"
+    "                         files of literal puts use a second; default: all hardware)\n"
     "  -I DIR                 also look for included files in DIR (repeatable; after the\n"
     "                         including file's folder, before the standard library)\n"
     "  --set NAME=VALUE       replace the value of the top-level 'let NAME' (repeatable)\n"
@@ -48,6 +50,11 @@ int CheckCommand(const std::vector<std::string>& argument_list) {
     if (arguments.FrontEndOption(options)) continue;
     if (arguments.Flag("--dump")) {
       dump = true;
+      continue;
+    }
+    std::string value;
+    if (arguments.Option("--threads", &value)) {
+      options.load.threads = static_cast<int>(arguments.Integer("--threads", value, 1, 1024));
       continue;
     }
     if (arguments.Peek().size() > 1 && arguments.Peek()[0] == '-') {
