@@ -25,7 +25,7 @@
 #    against the tree walk).
 #
 # Everything it writes is under $BUILD/e2e (the 10^6 scene is ~90 MB; never commit it). The
-# full log, with every run, is $BUILD/e2e/bench.log. Takes ~3-5 minutes on 2 cores.
+# full log, with every run, is $BUILD/e2e/bench.log. Takes ~7 minutes on 2 cores (RUNS=5).
 set -euo pipefail
 
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
