@@ -4,6 +4,7 @@
 // may record.
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <string>
 
 #include "lang/diagnostic.h"
@@ -13,16 +14,23 @@
 namespace lancer::lang {
 namespace {
 
-// Without the takeover (LoadOptions::parallel_loop_takeover) unless asked: the first thread
-// waits for the second, so that the second thread's share, which the tests check, depends on
-// the loop alone (with it, on how fast each core is at the time).
+// The LoadOptions of a test's loops on two threads. Without the takeover
+// (LoadOptions::parallel_loop_takeover) unless asked: the first thread waits for the second, so
+// that the second thread's share, which the tests check, depends on the loop alone (with it, on
+// how fast each core is at the time).
+struct Parallel {
+  std::size_t record_bytes = std::size_t{64} << 20;
+  bool takeover = false;
+  std::uint64_t from_steps = 16;
+};
+
 LoadResult Load(const std::string& text, int threads, const Limits& limits = {},
-                std::size_t record_bytes = std::size_t{64} << 20, bool takeover = false) {
+                const Parallel& parallel = {}) {
   LoadOptions options;
   options.threads = threads;
-  options.parallel_loops_from = 16;
-  options.parallel_loop_record_bytes = record_bytes;
-  options.parallel_loop_takeover = takeover;
+  options.parallel_loops_from = parallel.from_steps;
+  options.parallel_loop_record_bytes = parallel.record_bytes;
+  options.parallel_loop_takeover = parallel.takeover;
   return LoadScene(SourceFile("test.scn", text), limits, options);
 }
 
@@ -33,10 +41,9 @@ std::string Printed(const std::string& text, const LoadResult& result) {
 // Loads `text` on one thread and on two; expects the same diagnostics and scene, and returns
 // the two-thread load.
 LoadResult ExpectAsOneThread(const std::string& text, const Limits& limits = {},
-                             std::size_t record_bytes = std::size_t{64} << 20,
-                             bool takeover = false) {
-  const LoadResult one = Load(text, 1, limits, record_bytes);
-  LoadResult two = Load(text, 2, limits, record_bytes, takeover);
+                             const Parallel& parallel = {}) {
+  const LoadResult one = Load(text, 1, limits, parallel);
+  LoadResult two = Load(text, 2, limits, parallel);
   EXPECT_EQ(one.parallel_loops, 0u);
   EXPECT_EQ(Printed(text, two), Printed(text, one));
   EXPECT_EQ(two.scene.has_value(), one.scene.has_value());
@@ -168,7 +175,7 @@ TEST(ParallelLoop, TheFirstThreadRunsWhatTheSecondCouldNotRecord) {
       "  put sphere center i, 0, 5 radius 0.5 end\n"
       "  if i - floor(i / 100) * 100 == 0 then put box center i, 0, 5 length 1, 1, 1 end end\n"
       "end\n";
-  const LoadResult two = ExpectAsOneThread(text, {}, /*record_bytes=*/4096);
+  const LoadResult two = ExpectAsOneThread(text, {}, {.record_bytes = 4096});
   ASSERT_TRUE(two.scene);
   EXPECT_EQ(two.parallel_loops, 1u);
   EXPECT_GT(two.second_thread_iterations, 0u);
@@ -215,19 +222,10 @@ TEST(ParallelLoop, TheFirstThreadTakesOverOnceDone) {
       "    for j = 1 to 500\n      let s = sin(i + j)\n    end\n"
       "    put sphere center i, 1, 60 radius 0.25 end\n"
       "  end\n";
-  const auto load = [](const std::string& text, int threads) {
-    LoadOptions options;
-    options.threads = threads;
-    options.parallel_loops_from = 100'000;
-    options.parallel_loop_takeover = true;
-    return LoadScene(SourceFile("test.scn", text), {}, options);
-  };
+  const Parallel takeover{.takeover = true, .from_steps = 100'000};
   const std::string text = "camera angle 0.8 end\nfor i = 0 to 1999\n" + body + "end\n";
-  const LoadResult one = load(text, 1);
-  const LoadResult two = load(text, 2);
-  ASSERT_TRUE(one.scene && two.scene) << Printed(text, two);
-  EXPECT_EQ(scene::DumpScene(*two.scene), scene::DumpScene(*one.scene));
-  EXPECT_EQ(Printed(text, two), Printed(text, one));
+  const LoadResult two = ExpectAsOneThread(text, {}, takeover);
+  ASSERT_TRUE(two.scene) << Printed(text, two);
   EXPECT_EQ(two.parallel_loops, 1u);
   // The second thread began at i = 1031 (the middle, 2000 / 2 + 2000 / 64) and was stopped.
   EXPECT_LT(two.second_thread_iterations, 2000u - 1031u);
@@ -244,10 +242,8 @@ TEST(ParallelLoop, TheFirstThreadTakesOverOnceDone) {
   const std::string failing = "for i = 0 to 1999\n" + body +
                               "  if i == 1990 then put sphere center 0, 0, 1 / (i - 1990) radius "
                               "1 end end\nend\n";
-  const LoadResult failed_one = load(failing, 1);
-  const LoadResult failed = load(failing, 2);
+  const LoadResult failed = ExpectAsOneThread(failing, {}, takeover);
   EXPECT_FALSE(failed.scene);
-  EXPECT_EQ(Printed(failing, failed), Printed(failing, failed_one));
   ASSERT_FALSE(failed.diagnostics.empty());
   EXPECT_EQ(failed.diagnostics[0].kind, DiagnosticKind::DivisionByZero);
 }
