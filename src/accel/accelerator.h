@@ -46,6 +46,7 @@ struct Leaving {
 
   // The plane index, the sphere block slot not to test (kNoSurface for none). Without a
   // branch (kNoSurface is all ones), as LeavingSurface: the kind a ray leaves is data.
+  static_assert(kNoSurface == ~std::uint32_t{0}, "Plane, SphereSlot, LeavingSurface OR it in");
   std::uint32_t Plane() const { return surface | (0u - (kind != ShapeKind::kPlane)); }
   std::uint32_t SphereSlot() const { return surface | (0u - (kind != ShapeKind::kSphere)); }
 };
