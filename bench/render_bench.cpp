@@ -1,4 +1,7 @@
-// Micro-benchmarks of the renderer half: shape kernels, BVH build, BVH traversal.
+// Micro-benchmarks of the renderer half: shape kernels, BVH build, BVH traversal, the tiles'
+// order.
+//
+//   build/release/bench/render_bench --benchmark_filter=TileBands
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -9,6 +12,7 @@
 #include "accel/bvh.h"
 #include "geometry/rotation.h"
 #include "render/lights.h"
+#include "render/renderer.h"
 #include "shapes/box.h"
 #include "shapes/plane.h"
 #include "shapes/sphere.h"
@@ -115,6 +119,60 @@ void BM_AnyHit(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_AnyHit)->Arg(1000)->Arg(100000)->Arg(1000000);
+
+// The layout of make bench's grid (bench/e2e/grid_scene): count spheres of radius 0.35 on a
+// cube of side s, spacing 1, its front face 1.1 s ahead, resting on a floor; one light at
+// infinity; mirrors (three textures where grid_scene has six).
+scene::Scene GridScene(int count) {
+  scene::Scene scene;
+  const int side = static_cast<int>(std::ceil(std::cbrt(static_cast<double>(count)) - 1e-9));
+  const double z0 = std::round(2.2 * side) / 2, floor_y = std::round(-0.44 * z0) / 2;
+  scene.ambient = {0.2, 0.2, 0.2};
+  scene.camera.angle = 0.8;
+  const auto mirror = [](double ks, double phong, double reflect, Vec3 colour) {
+    scene::Material material;
+    material.kd = 0.8;
+    material.ks = ks;
+    material.phong = phong;
+    material.reflect = reflect;
+    material.color = colour;
+    return material;
+  };
+  scene.materials.push_back(mirror(0.2, 5, 0.2, {0.8, 0.8, 0.8}));
+  for (const Vec3 colour : {Vec3{0.9, 0.3, 0.2}, Vec3{0.3, 0.8, 0.35}, Vec3{0.3, 0.55, 0.9}})
+    scene.materials.push_back(mirror(0.3, 20, 0.3, colour));
+  scene.lights.emplace_back(RotationXYZ({-0.6, 0, 0.4}) * Vec3{0, -1, 0}, Vec3{0.8, 0.8, 0.8});
+  scene.planes.push_back({{0, 1, 0}, floor_y, 0});
+  for (int i = 0; i < count; ++i) {
+    const int x = i % side, y = i / side % side, z = i / (side * side);
+    scene.spheres.push_back({{x - (side - 1) / 2.0, floor_y + 0.5 + y, z0 + z},
+                             0.35,
+                             static_cast<std::uint32_t>(1 + i % 3)});
+  }
+  return scene;
+}
+
+// An 800x600 frame of GridScene(count), 1 spp, depth 5, one thread, its tiles in bands of
+// `band` rows (render::TileAt; 1 = row after row, as before 2026-12-18). The same pixels.
+// Args: sphere count, band.
+void BM_TileBands(benchmark::State& state) {
+  const scene::Scene scene = GridScene(static_cast<int>(state.range(0)));
+  const render::RenderOptions options{.width = 800,
+                                      .height = 600,
+                                      .samples_per_pixel = 1,
+                                      .threads = 1,
+                                      .depth = 5,
+                                      .tile_band = static_cast<int>(state.range(1))};
+  const render::FrameRenderer renderer(scene, options);
+  std::vector<std::uint8_t> rgb(800 * 600 * 3);
+  std::uint64_t rays = 0;
+  for (auto _ : state) rays += renderer.RenderRect({0, 0, 800, 600}, rgb.data(), {}, nullptr);
+  state.SetItemsProcessed(static_cast<std::int64_t>(rays));
+}
+BENCHMARK(BM_TileBands)
+    ->ArgsProduct({{1000, 1000000}, {1, 4}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 

@@ -390,6 +390,56 @@ TEST(Renderer, ImageIsByteIdenticalForOneTwoAndThreeThreads) {
   }
 }
 
+TEST(Renderer, ImageIsByteIdenticalWhateverTheTileOrder) {
+  const scene::Scene scene = BusyScene();
+  RenderOptions options{
+      .width = 150, .height = 90, .samples_per_pixel = 2, .threads = 2, .depth = 3};
+  const Image bands = Render(scene, options, nullptr, {}, nullptr);
+  for (int band : {1, 3, 100}) {
+    options.tile_band = band;
+    EXPECT_EQ(Render(scene, options, nullptr, {}, nullptr).rgb, bands.rgb) << band;
+  }
+}
+
+// 3 x 5 tiles: a band of four rows taken column by column, then the fifth row alone.
+TEST(Renderer, TilesGoInBandsOfFourRowsColumnByColumn) {
+  static_assert(kTileBand == 4);
+  const std::vector<std::pair<int, int>> expected = {{0, 0}, {0, 1}, {0, 2}, {0, 3}, {1, 0},
+                                                     {1, 1}, {1, 2}, {1, 3}, {2, 0}, {2, 1},
+                                                     {2, 2}, {2, 3}, {0, 4}, {1, 4}, {2, 4}};
+  std::vector<std::pair<int, int>> taken;
+  for (int i = 0; i < 15; ++i) taken.emplace_back(TileAt(i, 3, 5).x, TileAt(i, 3, 5).y);
+  EXPECT_EQ(taken, expected);
+}
+
+TEST(Renderer, EveryTileIsTakenOnceAndTheNextIsANeighbour) {
+  for (int tiles_x = 1; tiles_x <= 9; ++tiles_x) {
+    for (int tiles_y = 1; tiles_y <= 13; ++tiles_y) {
+      SCOPED_TRACE(testing::Message() << tiles_x << " x " << tiles_y);
+      std::vector<int> times(static_cast<std::size_t>(tiles_x * tiles_y), 0);
+      TilePosition previous{};
+      for (int i = 0; i < tiles_x * tiles_y; ++i) {
+        // Bands of one row: row after row.
+        EXPECT_EQ(TileAt(i, tiles_x, tiles_y, 1).x, i % tiles_x);
+        EXPECT_EQ(TileAt(i, tiles_x, tiles_y, 1).y, i / tiles_x);
+      }
+      for (int i = 0; i < tiles_x * tiles_y; ++i) {
+        const TilePosition at = TileAt(i, tiles_x, tiles_y);
+        ASSERT_TRUE(at.x >= 0 && at.x < tiles_x && at.y >= 0 && at.y < tiles_y);
+        ++times[static_cast<std::size_t>(at.y * tiles_x + at.x)];
+        // Down the column, or the top of the band's next column, or the next band's first.
+        if (i > 0 && at.y % kTileBand != 0) {
+          EXPECT_TRUE(at.x == previous.x && at.y == previous.y + 1);
+        } else if (i > 0 && at.x > 0) {
+          EXPECT_TRUE(at.x == previous.x + 1 && at.y / kTileBand == previous.y / kTileBand);
+        }
+        previous = at;
+      }
+      EXPECT_EQ(times, std::vector<int>(times.size(), 1));
+    }
+  }
+}
+
 // What a distributed render relies on: any cut of the image into rectangles, each rendered
 // on its own with any thread count, gives back the whole image's bytes.
 TEST(Renderer, RectanglesRenderedApartAssembleIntoTheSameImage) {

@@ -158,6 +158,13 @@ void RenderTile(const FrameContext& frame, int x0, int y0, int x1, int y1, std::
 
 }  // namespace
 
+TilePosition TileAt(int index, int tiles_x, int tiles_y, int band) {
+  const int first = index / (band * tiles_x) * band;  // the band's top row
+  const int rows = std::min(band, tiles_y - first);   // the last band may be short
+  const int within = index - first * tiles_x;
+  return {within / rows, first + within % rows};
+}
+
 FrameRenderer::FrameRenderer(const scene::Scene& scene, const RenderOptions& options)
     : scene_(scene), options_(options) {
   options_.threads = options.threads > 0 ? options.threads : HardwareThreads();
@@ -193,6 +200,7 @@ std::uint64_t FrameRenderer::RenderRect(const PixelRect& rect, std::uint8_t* rgb
   std::vector<double> offsets(2 * static_cast<std::size_t>(samples));
   for (int s = 0; s < samples; ++s) SampleOffset(s, samples, &offsets[2 * s], &offsets[2 * s + 1]);
 
+  const int band = std::max(options_.tile_band, 1);
   const FrameContext context{tracer,  frame, offsets, width, height,
                              samples, depth, lens,    srgb,  scene_.background};
   RunOnThreads(std::min(options_.threads, tile_count), [&](int) {
@@ -202,8 +210,9 @@ std::uint64_t FrameRenderer::RenderRect(const PixelRect& rect, std::uint8_t* rgb
       if (cancel != nullptr && cancel->load(std::memory_order_relaxed)) break;
       const int tile = next_tile.fetch_add(1);
       if (tile >= tile_count) break;
-      const int x0 = rect.x0 + tile % tiles_x * kTileSize;
-      const int y0 = rect.y0 + tile / tiles_x * kTileSize;
+      const TilePosition at = TileAt(tile, tiles_x, tiles_y, band);
+      const int x0 = rect.x0 + at.x * kTileSize;
+      const int y0 = rect.y0 + at.y * kTileSize;
       const int x1 = std::min(x0 + kTileSize, rect.x1), y1 = std::min(y0 + kTileSize, rect.y1);
       const std::size_t stride = static_cast<std::size_t>(rect.width()) * 3;
       RenderTile(context, x0, y0, x1, y1,

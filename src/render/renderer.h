@@ -12,6 +12,19 @@
 
 namespace lancer::render {
 
+// The order a render takes the tiles of a rectangle in (tiles_x x tiles_y tiles): bands of
+// `band` rows of tiles, top band first, each band column by column from the left and each
+// column top to bottom (band 1: row after row). A band's consecutive tiles are neighbours, so
+// the rays of the last few tiles walk much the same part of the scene: on the 10^6-sphere grid
+// bands of 4 cut the render's simulated misses of a 512 KiB L2 by 24 % against row after row
+// (docs/performance.md).
+inline constexpr int kTileBand = 4;
+struct TilePosition {
+  int x = 0, y = 0;
+};
+// The index-th tile taken (0 first), for index < tiles_x * tiles_y and band >= 1.
+TilePosition TileAt(int index, int tiles_x, int tiles_y, int band = kTileBand);
+
 struct RenderOptions {
   int width = 800;
   int height = 600;
@@ -28,6 +41,8 @@ struct RenderOptions {
   // the light's direction (accel::ParallelShadows) rather than by walking the sphere tree
   // (also off with LANCER_SHADOW_GRID=off); the images are the same either way.
   bool shadow_grid = true;
+  // The tile order's bands (TileAt); the pixels do not depend on it.
+  int tile_band = kTileBand;
 };
 
 // The sRGB encoding of a linear value in [0,1].
