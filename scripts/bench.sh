@@ -21,7 +21,8 @@
 #    both again at 1 spp), simd_bench (the SSE2 and AVX2 walks; mesh rays one by one against
 #    packets; the AVX2 8-ray sphere packets against the AVX-512 16-ray ones; shadow rays one by
 #    one against packets; a few spheres walked or tested block by block),
-#    image_bench (PNG writing) and the front-end benchmark (the loop's arithmetic as programs
+#    render_bench TileBands (a frame with its tiles row after row against in bands), image_bench
+#    (PNG writing) and the front-end benchmark (the loop's arithmetic as programs
 #    against the tree walk).
 #
 # Everything it writes is under $BUILD/e2e (the 10^6 scene is ~90 MB; never commit it). The
@@ -64,7 +65,7 @@ done
 
 # --- 2. Release build ------------------------------------------------------------------------
 cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build "$BUILD" --target lancer grid_scene image_compare run_timed frontend_bench icosphere_obj simd_bench image_bench >/dev/null
+cmake --build "$BUILD" --target lancer grid_scene image_compare run_timed frontend_bench icosphere_obj simd_bench image_bench render_bench >/dev/null
 # embree_compare exists only when Embree 3 was found.
 cmake --build "$BUILD" --target embree_compare >/dev/null 2>&1 || true
 LANCER=$BUILD/lancer
@@ -273,6 +274,10 @@ fi
 say ""
 say "## simd_bench (the BVH walks on each path, one thread: sse2 = /0, avx2 = /1; PacketWidth: avx2 8-ray packets = /0, avx512 16-ray = /1; ShadowPackets: shadow rays one by one = /0, in packets = /1; MirrorRays: mirror rays testing their own surface = /0, skipping it (Leaving) = /1; MirrorGroups: the mirror rays of 4x2 pixel blocks, each walking the sphere tree alone = /0, as a group = /1; ShadowRays: shadow rays toward a light at infinity through the sphere tree = /0, through the grid across the light = /1; PrepareDirection: that grid's build; FewSpheres: a few spheres, the 4-wide walk = /N/0, every block = /N/1; Each: scattered rays eight at a time, mirror = /0, shadow = /1, one by one = /*/0, together = /*/1, the 10^3 grid over a floor = /*/*/0, Annex A's shapes = /*/*/1; RoundUp: the float bound after a hit with a branch = /0, without = /1, roundings independent = /*/0, chained = /*/1)"
 "$BENCH/simd_bench" --benchmark_min_time=0.5 --benchmark_filter='Primary|Mesh|PacketWidth|ShadowPackets|MirrorRays|MirrorGroups|ShadowRays|PrepareDirection|FewSpheres|Each|RoundUp' 2>&1 | grep -v '^\*\*\*' | tee -a "$WORK/bench.log"
+
+say ""
+say "## render_bench TileBands (a frame of the grid layout, one thread: its tiles row after row = /N/1, in bands of four rows column by column = /N/4)"
+"$BENCH/render_bench" --benchmark_filter=TileBands --benchmark_repetitions=3 --benchmark_enable_random_interleaving=true --benchmark_report_aggregates_only=true 2>&1 | grep -v '^\*\*\*' | tee -a "$WORK/bench.log"
 
 say ""
 say "## image_bench (writing an 800x600 PNG: the run-length compression, rle:1, against level 3, rle:0; EncodePng on 1 thread against 2)"
