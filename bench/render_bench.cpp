@@ -10,6 +10,7 @@
 
 #include "accel/accelerator.h"
 #include "accel/bvh.h"
+#include "e2e/grid_layout.h"
 #include "geometry/rotation.h"
 #include "render/lights.h"
 #include "render/renderer.h"
@@ -120,15 +121,13 @@ void BM_AnyHit(benchmark::State& state) {
 }
 BENCHMARK(BM_AnyHit)->Arg(1000)->Arg(100000)->Arg(1000000);
 
-// The layout of make bench's grid (bench/e2e/grid_scene): count spheres of radius 0.35 on a
-// cube of side s, spacing 1, its front face 1.1 s ahead, resting on a floor; one light at
-// infinity; mirrors (three textures where grid_scene has six).
+// make bench's grid (bench/e2e/grid_layout.h: the layout grid_scene writes), with three
+// mirror textures where grid_scene has six.
 scene::Scene GridScene(int count) {
+  const bench::GridLayout grid(count);
   scene::Scene scene;
-  const int side = static_cast<int>(std::ceil(std::cbrt(static_cast<double>(count)) - 1e-9));
-  const double z0 = std::round(2.2 * side) / 2, floor_y = std::round(-0.44 * z0) / 2;
-  scene.ambient = {0.2, 0.2, 0.2};
-  scene.camera.angle = 0.8;
+  scene.ambient = {bench::kGridAmbient, bench::kGridAmbient, bench::kGridAmbient};
+  scene.camera.angle = bench::kGridCameraAngle;
   const auto mirror = [](double ks, double phong, double reflect, Vec3 colour) {
     scene::Material material;
     material.kd = 0.8;
@@ -141,14 +140,14 @@ scene::Scene GridScene(int count) {
   scene.materials.push_back(mirror(0.2, 5, 0.2, {0.8, 0.8, 0.8}));
   for (const Vec3 colour : {Vec3{0.9, 0.3, 0.2}, Vec3{0.3, 0.8, 0.35}, Vec3{0.3, 0.55, 0.9}})
     scene.materials.push_back(mirror(0.3, 20, 0.3, colour));
-  scene.lights.emplace_back(RotationXYZ({-0.6, 0, 0.4}) * Vec3{0, -1, 0}, Vec3{0.8, 0.8, 0.8});
-  scene.planes.push_back({{0, 1, 0}, floor_y, 0});
-  for (int i = 0; i < count; ++i) {
-    const int x = i % side, y = i / side % side, z = i / (side * side);
-    scene.spheres.push_back({{x - (side - 1) / 2.0, floor_y + 0.5 + y, z0 + z},
-                             0.35,
-                             static_cast<std::uint32_t>(1 + i % 3)});
-  }
+  const double intensity = bench::kGridLightIntensity;
+  scene.lights.emplace_back(bench::GridLayout::LightDirection(),
+                            Vec3{intensity, intensity, intensity});
+  scene.planes.push_back({{0, 1, 0}, grid.floor_y, 0});
+  const int side = grid.side;
+  for (int n = 0; n < count; ++n)
+    scene.spheres.push_back({grid.Center(n % side, n / side % side, n / (side * side)),
+                             bench::kGridRadius, static_cast<std::uint32_t>(1 + n % 3)});
   return scene;
 }
 

@@ -4,6 +4,8 @@
 # Include with add_subdirectory(e2e) from bench/CMakeLists.txt.
 add_executable(grid_scene grid_scene.cpp)
 target_link_libraries(grid_scene PRIVATE lancer_geometry)
+# bench/ for the layout it shares with render_bench (e2e/grid_layout.h).
+target_include_directories(grid_scene PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 add_executable(image_compare image_compare.cpp)
 target_link_libraries(image_compare PRIVATE lancer_render)
 add_executable(run_timed run_timed.cpp)

@@ -20,6 +20,7 @@
 #include <numbers>
 #include <string>
 
+#include "e2e/grid_layout.h"
 #include "geometry/rotation.h"
 
 namespace {
@@ -29,11 +30,11 @@ struct Texture {
   double kd, ks, phong;
 };
 
-constexpr double kAmbient = 0.2;
-constexpr double kCameraAngle = 0.8;  // horizontal field of view, radians
-constexpr double kRadius = 0.35;
-constexpr lancer::Vec3 kLightRotation = {-0.6, 0, 0.4};  // from above, behind the eye, left
-constexpr double kLightIntensity = 0.8;
+using lancer::bench::kGridAmbient;
+using lancer::bench::kGridCameraAngle;
+using lancer::bench::kGridLightIntensity;
+using lancer::bench::kGridLightRotation;
+using lancer::bench::kGridRadius;
 constexpr Texture kSphereTextures[] = {{230, 80, 60, 0.8, 0.3, 20},  {240, 200, 60, 0.8, 0.3, 20},
                                        {80, 200, 90, 0.8, 0.3, 20},  {70, 140, 230, 0.8, 0.3, 20},
                                        {180, 90, 220, 0.8, 0.3, 20}, {230, 230, 230, 0.8, 0.3, 20}};
@@ -51,12 +52,9 @@ std::string PovTexture(const Texture& t) {
   std::snprintf(text, sizeof text,
                 "texture { pigment { color rgb <%d/255,%d/255,%d/255> } finish { ambient %g "
                 "diffuse %g phong %g phong_size %g reflection %g } }",
-                t.r, t.g, t.b, kAmbient, t.kd, t.ks, t.ks > 0 ? t.phong : 1, t.ks);
+                t.r, t.g, t.b, kGridAmbient, t.kd, t.ks, t.ks > 0 ? t.phong : 1, t.ks);
   return text;
 }
-
-// Rounds to a multiple of 0.5, so the coordinates print short and exact.
-double Half(double value) { return std::round(2 * value) / 2; }
 
 }  // namespace
 
@@ -67,12 +65,10 @@ int main(int argc, char** argv) {
   }
   const long count = std::atol(argv[1]);
   const std::string prefix = argv[2];
-  const int side = static_cast<int>(std::ceil(std::cbrt(static_cast<double>(count)) - 1e-9));
-  const double z0 = Half(1.1 * side);
-  const double floor_y = Half(-0.22 * z0);
-  const double x0 = -(side - 1) / 2.0, y0 = floor_y + 0.5;
-  const lancer::Vec3 light =
-      lancer::RotationXYZ(kLightRotation) * lancer::Vec3{0, -1, 0};  // direction of travel
+  const lancer::bench::GridLayout grid(count);
+  const int side = grid.side;
+  const double floor_y = grid.floor_y;
+  const lancer::Vec3 light = grid.LightDirection();
 
   std::FILE* scn = std::fopen((prefix + ".scn").c_str(), "w");
   std::FILE* pov = std::fopen((prefix + ".pov").c_str(), "w");
@@ -87,9 +83,9 @@ int main(int argc, char** argv) {
 
   std::fprintf(scn, "# %ld spheres on a %d^3 grid, a floor, one light (bench/e2e/grid_scene)\n",
                count, side);
-  std::fprintf(scn, "ambient %g\ncamera angle %g end\n", kAmbient, kCameraAngle);
-  std::fprintf(scn, "put light rotation %g,%g,%g intensity %g end\n", kLightRotation.x,
-               kLightRotation.y, kLightRotation.z, kLightIntensity);
+  std::fprintf(scn, "ambient %g\ncamera angle %g end\n", kGridAmbient, kGridCameraAngle);
+  std::fprintf(scn, "put light rotation %g,%g,%g intensity %g end\n", kGridLightRotation.x,
+               kGridLightRotation.y, kGridLightRotation.z, kGridLightIntensity);
   std::fprintf(scn, "put plane rotation 0,0,0 shift %g %s end\n", floor_y,
                ScnTexture(kFloorTexture).c_str());
 
@@ -102,9 +98,9 @@ int main(int argc, char** argv) {
   std::fprintf(pov,
                "camera { perspective location <0,0,0> direction <0,0,1> "
                "right x*image_width/image_height up y angle %.17g }\n",
-               kCameraAngle * 180 / std::numbers::pi);
+               kGridCameraAngle * 180 / std::numbers::pi);
   std::fprintf(pov, "light_source { <%.17g,%.17g,%.17g> color rgb %g parallel point_at <0,0,0> }\n",
-               -light.x * 1e4, -light.y * 1e4, -light.z * 1e4, kLightIntensity);
+               -light.x * 1e4, -light.y * 1e4, -light.z * 1e4, kGridLightIntensity);
   std::fprintf(pov, "plane { <0,1,0>, %g %s }\n", floor_y, PovTexture(kFloorTexture).c_str());
   constexpr int kTextures = sizeof kSphereTextures / sizeof kSphereTextures[0];
   for (int t = 0; t < kTextures; ++t)
@@ -114,11 +110,12 @@ int main(int argc, char** argv) {
   for (int k = 0; k < side && written < count; ++k)
     for (int j = 0; j < side && written < count; ++j)
       for (int i = 0; i < side && written < count; ++i, ++written) {
-        const double x = x0 + i, y = y0 + j, z = z0 + k;
+        const lancer::Vec3 c = grid.Center(i, j, k);
+        const double x = c.x, y = c.y, z = c.z;
         const int t = (i + 2 * j + 3 * k) % kTextures;
-        std::fprintf(scn, "put sphere center %g,%g,%g radius %g %s end\n", x, y, z, kRadius,
+        std::fprintf(scn, "put sphere center %g,%g,%g radius %g %s end\n", x, y, z, kGridRadius,
                      ScnTexture(kSphereTextures[t]).c_str());
-        std::fprintf(pov, "sphere { <%g,%g,%g>, %g texture { T%d } }\n", x, y, z, kRadius, t);
+        std::fprintf(pov, "sphere { <%g,%g,%g>, %g texture { T%d } }\n", x, y, z, kGridRadius, t);
       }
   const bool ok = std::fclose(scn) == 0 && std::fclose(pov) == 0;
   if (!ok) {
