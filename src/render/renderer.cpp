@@ -172,6 +172,7 @@ FrameRenderer::FrameRenderer(const scene::Scene& scene, const RenderOptions& opt
   options_.height = std::max(options.height, 1);
   options_.samples_per_pixel = std::max(options.samples_per_pixel, 1);
   options_.depth = std::max(options.depth, 0);
+  options_.tile_band = std::max(options.tile_band, 1);
   Stopwatch build_watch;
   tracer_ = std::make_unique<const Tracer>(scene, options_.threads,
                                            options_.shadow_grid && ShadowGridEnabled());
@@ -200,7 +201,6 @@ std::uint64_t FrameRenderer::RenderRect(const PixelRect& rect, std::uint8_t* rgb
   std::vector<double> offsets(2 * static_cast<std::size_t>(samples));
   for (int s = 0; s < samples; ++s) SampleOffset(s, samples, &offsets[2 * s], &offsets[2 * s + 1]);
 
-  const int band = std::max(options_.tile_band, 1);
   const FrameContext context{tracer,  frame, offsets, width, height,
                              samples, depth, lens,    srgb,  scene_.background};
   RunOnThreads(std::min(options_.threads, tile_count), [&](int) {
@@ -210,7 +210,7 @@ std::uint64_t FrameRenderer::RenderRect(const PixelRect& rect, std::uint8_t* rgb
       if (cancel != nullptr && cancel->load(std::memory_order_relaxed)) break;
       const int tile = next_tile.fetch_add(1);
       if (tile >= tile_count) break;
-      const TilePosition at = TileAt(tile, tiles_x, tiles_y, band);
+      const TilePosition at = TileAt(tile, tiles_x, tiles_y, options_.tile_band);
       const int x0 = rect.x0 + at.x * kTileSize;
       const int y0 = rect.y0 + at.y * kTileSize;
       const int x1 = std::min(x0 + kTileSize, rect.x1), y1 = std::min(y0 + kTileSize, rect.y1);
