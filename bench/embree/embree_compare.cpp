@@ -9,6 +9,10 @@
 // and prints build times, Mrays/s and the ratio Lancer / Embree. Each figure is the best of
 // several passes. Hits are cross-checked (same sphere for every ray).
 //
+// Embree's packets (e16_Mr/s, whole/e16): the same rays through rtcIntersect16, the 4x4 pixel
+// blocks of the image each one packet (coherent context, every lane valid), the issue's
+// moonshot; mismatch counts the rays where Lancer's hit differs from either of Embree's.
+//
 // The whole path (whole_Mr/s, whole/embree): the same spheres as a scene (one ambient-only
 // material, no light, so every ray is a primary ray) rendered by lancer::render::Render, what
 // `lancer render` runs: camera rays, traversal, shading, samples, film, tiles on the threads;
@@ -87,6 +91,92 @@ std::vector<Ray> PrimaryRays() {
   return rays;
 }
 
+// One Embree ray (and an empty hit) for `ray`, moved by -offset (into an instance's frame).
+void SetEmbreeRay(const Ray& ray, const Vec3& offset, RTCRayHit* rayhit) {
+  rayhit->ray.org_x = static_cast<float>(ray.origin.x - offset.x);
+  rayhit->ray.org_y = static_cast<float>(ray.origin.y - offset.y);
+  rayhit->ray.org_z = static_cast<float>(ray.origin.z - offset.z);
+  rayhit->ray.dir_x = static_cast<float>(ray.direction.x);
+  rayhit->ray.dir_y = static_cast<float>(ray.direction.y);
+  rayhit->ray.dir_z = static_cast<float>(ray.direction.z);
+  rayhit->ray.tnear = 0;
+  rayhit->ray.tfar = std::numeric_limits<float>::infinity();
+  rayhit->ray.time = 0;
+  rayhit->ray.mask = ~0u;
+  rayhit->ray.id = 0;
+  rayhit->ray.flags = 0;
+  rayhit->hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rayhit->hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+}
+
+// What one ray met: the primitive (~0u for nothing) and the distance (infinity for nothing).
+struct EmbreeHit {
+  std::uint32_t primitive = ~0u;
+  float t = std::numeric_limits<float>::infinity();
+};
+
+EmbreeHit Intersect1(RTCScene scene, RTCIntersectContext* context, const Ray& ray,
+                     const Vec3& offset) {
+  RTCRayHit rayhit;
+  SetEmbreeRay(ray, offset, &rayhit);
+  rtcIntersect1(scene, context, &rayhit);
+  if (rayhit.hit.geomID == RTC_INVALID_GEOMETRY_ID) return {};
+  return {rayhit.hit.primID, rayhit.ray.tfar};
+}
+
+constexpr int kPacket = 16, kBlockSide = 4;
+static_assert(kWidth % kBlockSide == 0 && kHeight % kBlockSide == 0);
+constexpr std::size_t kPackets =
+    static_cast<std::size_t>(kWidth / kBlockSide) * (kHeight / kBlockSide);
+
+// Traces Embree packets [first, last) with rtcIntersect16: packet p holds the rays of the 4x4
+// pixel block p (blocks row after row, the block's pixels row by row), so each packet's rays
+// are as coherent as a renderer's; each ray's hit goes to hits[its pixel].
+void Intersect16(RTCScene scene, const std::vector<Ray>& rays, const Vec3& offset,
+                 std::size_t first, std::size_t last, EmbreeHit* hits) {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  alignas(64) int valid[kPacket];
+  std::fill(valid, valid + kPacket, -1);
+  alignas(64) RTCRayHit16 packet;
+  std::uint32_t pixel[kPacket];
+  for (std::size_t p = first; p < last; ++p) {
+    const int bx = static_cast<int>(p % (kWidth / kBlockSide)) * kBlockSide;
+    const int by = static_cast<int>(p / (kWidth / kBlockSide)) * kBlockSide;
+    for (int lane = 0; lane < kPacket; ++lane) {
+      pixel[lane] = (by + lane / kBlockSide) * kWidth + bx + lane % kBlockSide;
+      RTCRayHit one;
+      SetEmbreeRay(rays[pixel[lane]], offset, &one);
+      packet.ray.org_x[lane] = one.ray.org_x;
+      packet.ray.org_y[lane] = one.ray.org_y;
+      packet.ray.org_z[lane] = one.ray.org_z;
+      packet.ray.dir_x[lane] = one.ray.dir_x;
+      packet.ray.dir_y[lane] = one.ray.dir_y;
+      packet.ray.dir_z[lane] = one.ray.dir_z;
+      packet.ray.tnear[lane] = one.ray.tnear;
+      packet.ray.tfar[lane] = one.ray.tfar;
+      packet.ray.time[lane] = one.ray.time;
+      packet.ray.mask[lane] = one.ray.mask;
+      packet.ray.id[lane] = one.ray.id;
+      packet.ray.flags[lane] = one.ray.flags;
+      packet.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
+      packet.hit.instID[0][lane] = RTC_INVALID_GEOMETRY_ID;
+    }
+    rtcIntersect16(valid, scene, &context, &packet);
+    for (int lane = 0; lane < kPacket; ++lane)
+      hits[pixel[lane]] = packet.hit.geomID[lane] == RTC_INVALID_GEOMETRY_ID
+                              ? EmbreeHit{}
+                              : EmbreeHit{packet.hit.primID[lane], packet.ray.tfar[lane]};
+  }
+}
+
+// Whether the device traces 16-ray packets natively (else Embree splits them).
+const char* NativeRay16(RTCDevice device) {
+  return rtcGetDeviceProperty(device, RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED) ? "native"
+                                                                                  : "emulated";
+}
+
 // Runs trace(first, last) over the rays on `threads` threads, in chunks handed out dynamically.
 template <class Trace>
 double TimePass(int threads, std::size_t ray_count, Trace&& trace) {
@@ -124,6 +214,16 @@ void BestMraysAlternated(int threads, std::size_t ray_count, int passes, TraceA&
   *b_mrays = ray_count / best_b / 1e6;
 }
 
+// The comparison tables' columns: Lancer's tree alone, Embree's single rays, the whole path,
+// then Embree's 16-ray packets.
+void PrintHeader(const char* what) {
+  std::printf("%9s %7s %12s %12s %12s %12s %7s %9s %12s %13s %10s %10s\n", what, "threads",
+              "lancer_build", "embree_build", "lancer_Mr/s", "embree_Mr/s", "ratio", "mismatch",
+              "whole_Mr/s", "whole/embree", "e16_Mr/s", "whole/e16");
+}
+constexpr const char* kRowFormat =
+    "%9zu %7d %11.3fs %11.3fs %12.2f %12.2f %7.2f %9zu %12.2f %13.2f %10.2f %10.2f\n";
+
 void CompareSpheres(const std::vector<Ray>& rays, int passes, int spp);
 bool CompareMesh(const std::vector<Ray>& rays, int passes, int spp, const std::string& obj);
 
@@ -143,6 +243,10 @@ int main(int argc, char** argv) {
   const int passes = quick ? 2 : 7;
   if (spp <= 0) spp = quick ? 4 : 16;
   const std::vector<Ray> rays = PrimaryRays();
+  RTCDevice device = rtcNewDevice(nullptr);
+  std::printf("Embree %s: 16-ray packets %s on this processor\n", RTC_VERSION_STRING,
+              NativeRay16(device));
+  rtcReleaseDevice(device);
   if (!mesh_only) CompareSpheres(rays, passes, spp);
   if (spheres_only) return 0;
   return CompareMesh(rays, passes, spp, obj) ? 0 : 1;
@@ -174,11 +278,10 @@ double WholePathMrays(lancer::scene::Scene scene, int threads, int passes, int s
 void CompareSpheres(const std::vector<Ray>& rays, int passes, int spp) {
   std::printf(
       "%zu primary rays (%dx%d), best of %d passes; whole path: lancer::render::Render of the "
-      "ambient-only spheres, %d samples per pixel, best of %d\n\n",
+      "ambient-only spheres, %d samples per pixel, best of %d; e16: rtcIntersect16 on the "
+      "same rays, a 4x4 pixel block a packet\n\n",
       rays.size(), kWidth, kHeight, passes, spp, std::max(1, passes / 2));
-  std::printf("%9s %7s %12s %12s %12s %12s %7s %9s %12s %13s\n", "spheres", "threads",
-              "lancer_build", "embree_build", "lancer_Mr/s", "embree_Mr/s", "ratio", "mismatch",
-              "whole_Mr/s", "whole/embree");
+  PrintHeader("spheres");
   for (int count : {1000, 100000, 1000000}) {
     const std::vector<Sphere> spheres = SphereGrid(count);
     for (int threads : {1, 2}) {
@@ -209,7 +312,7 @@ void CompareSpheres(const std::vector<Ray>& rays, int passes, int spp) {
       rtcCommitScene(scene);
       const double embree_build_seconds = embree_build.Seconds();
 
-      std::vector<std::uint32_t> lancer_hits(rays.size()), embree_hits(rays.size());
+      std::vector<std::uint32_t> lancer_hits(rays.size());
       const double lancer_mrays =
           BestMrays(threads, rays.size(), passes, [&](std::size_t first, std::size_t last) {
             for (std::size_t r = first; r < last; ++r) {
@@ -218,39 +321,29 @@ void CompareSpheres(const std::vector<Ray>& rays, int passes, int spp) {
                   accelerator.Intersect(rays[r], 0, lancer::kNoHit, &hit) ? hit.index : ~0u;
             }
           });
+      std::vector<EmbreeHit> embree_hits(rays.size()), packet_hits(rays.size());
       const double embree_mrays =
           BestMrays(threads, rays.size(), passes, [&](std::size_t first, std::size_t last) {
             RTCIntersectContext context;
             rtcInitIntersectContext(&context);
-            for (std::size_t r = first; r < last; ++r) {
-              RTCRayHit rayhit;
-              rayhit.ray.org_x = static_cast<float>(rays[r].origin.x);
-              rayhit.ray.org_y = static_cast<float>(rays[r].origin.y);
-              rayhit.ray.org_z = static_cast<float>(rays[r].origin.z);
-              rayhit.ray.dir_x = static_cast<float>(rays[r].direction.x);
-              rayhit.ray.dir_y = static_cast<float>(rays[r].direction.y);
-              rayhit.ray.dir_z = static_cast<float>(rays[r].direction.z);
-              rayhit.ray.tnear = 0;
-              rayhit.ray.tfar = std::numeric_limits<float>::infinity();
-              rayhit.ray.time = 0;
-              rayhit.ray.mask = ~0u;
-              rayhit.ray.id = 0;
-              rayhit.ray.flags = 0;
-              rayhit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-              rayhit.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-              rtcIntersect1(scene, &context, &rayhit);
-              embree_hits[r] =
-                  rayhit.hit.geomID == RTC_INVALID_GEOMETRY_ID ? ~0u : rayhit.hit.primID;
-            }
+            for (std::size_t r = first; r < last; ++r)
+              embree_hits[r] = Intersect1(scene, &context, rays[r], Vec3{});
+          });
+      const double packet_mrays =
+          kPacket * BestMrays(threads, kPackets, passes, [&](std::size_t first, std::size_t last) {
+            Intersect16(scene, rays, Vec3{}, first, last, packet_hits.data());
           });
       std::size_t mismatches = 0;
-      for (std::size_t r = 0; r < rays.size(); ++r) mismatches += lancer_hits[r] != embree_hits[r];
+      for (std::size_t r = 0; r < rays.size(); ++r)
+        mismatches += lancer_hits[r] != embree_hits[r].primitive ||
+                      lancer_hits[r] != packet_hits[r].primitive;
       lancer::scene::Scene whole;
       whole.spheres.assign(spheres.begin(), spheres.end());
       const double whole_mrays = WholePathMrays(std::move(whole), threads, passes, spp);
-      std::printf("%9d %7d %11.3fs %11.3fs %12.2f %12.2f %7.2f %9zu %12.2f %13.2f\n", count,
-                  threads, lancer_build_seconds, embree_build_seconds, lancer_mrays, embree_mrays,
-                  lancer_mrays / embree_mrays, mismatches, whole_mrays, whole_mrays / embree_mrays);
+      std::printf(kRowFormat, static_cast<std::size_t>(count), threads, lancer_build_seconds,
+                  embree_build_seconds, lancer_mrays, embree_mrays, lancer_mrays / embree_mrays,
+                  mismatches, whole_mrays, whole_mrays / embree_mrays, packet_mrays,
+                  whole_mrays / packet_mrays);
       std::fflush(stdout);
       rtcReleaseScene(scene);
       rtcReleaseDevice(device);
@@ -293,31 +386,6 @@ RTCScene EmbreeMesh(RTCDevice device, const lancer::shapes::Mesh& mesh) {
   return scene;
 }
 
-// The distance along `ray` (in the mesh's frame: the instance moved by `offset`) to the first
-// triangle Embree finds, or infinity.
-float EmbreeDistance(RTCScene scene, const Ray& ray, const Vec3& offset) {
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
-  RTCRayHit rayhit;
-  rayhit.ray.org_x = static_cast<float>(ray.origin.x - offset.x);
-  rayhit.ray.org_y = static_cast<float>(ray.origin.y - offset.y);
-  rayhit.ray.org_z = static_cast<float>(ray.origin.z - offset.z);
-  rayhit.ray.dir_x = static_cast<float>(ray.direction.x);
-  rayhit.ray.dir_y = static_cast<float>(ray.direction.y);
-  rayhit.ray.dir_z = static_cast<float>(ray.direction.z);
-  rayhit.ray.tnear = 0;
-  rayhit.ray.tfar = std::numeric_limits<float>::infinity();
-  rayhit.ray.time = 0;
-  rayhit.ray.mask = ~0u;
-  rayhit.ray.id = 0;
-  rayhit.ray.flags = 0;
-  rayhit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rayhit.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-  rtcIntersect1(scene, &context, &rayhit);
-  return rayhit.hit.geomID == RTC_INVALID_GEOMETRY_ID ? std::numeric_limits<float>::infinity()
-                                                      : rayhit.ray.tfar;
-}
-
 bool CompareMesh(const std::vector<Ray>& rays, int passes, int spp, const std::string& obj) {
   constexpr int kFrequency = 224;  // 20 * 224^2 = 1,003,520 triangles
   if (!lancer::bench::WriteObj(lancer::bench::MakeIcosphere(kFrequency), obj)) {
@@ -346,11 +414,10 @@ bool CompareMesh(const std::vector<Ray>& rays, int passes, int spp, const std::s
   std::printf(
       "lancer_Mr/s: Accelerator::Intersect ray by ray; whole_Mr/s: lancer::render::Render of "
       "the ambient-only instance, %d samples per pixel (primary rays in 8-ray packets); both "
-      "against embree_Mr/s, rtcIntersect1 on the pixel-centre rays\n\n",
+      "against embree_Mr/s, rtcIntersect1 on the pixel-centre rays, and e16_Mr/s, "
+      "rtcIntersect16 on the same rays in 4x4 pixel blocks\n\n",
       spp);
-  std::printf("%9s %7s %12s %12s %12s %12s %7s %9s %12s %13s\n", "triangles", "threads",
-              "lancer_build", "embree_build", "lancer_Mr/s", "embree_Mr/s", "ratio", "mismatch",
-              "whole_Mr/s", "whole/embree");
+  PrintHeader("triangles");
   const Vec3 offset{0, 0, 2.2};  // the sphere fills the 0.8 rad view
   lancer::shapes::ShapeSet shape_set;
   shape_set.instances.push_back({0, lancer::Similarity::Translation(offset), false, 0});
@@ -375,7 +442,8 @@ bool CompareMesh(const std::vector<Ray>& rays, int passes, int spp, const std::s
       rtcCommitScene(scene);
       embree_build_seconds = std::min(embree_build_seconds, build.Seconds());
     }
-    std::vector<float> lancer_t(rays.size()), embree_t(rays.size());
+    std::vector<float> lancer_t(rays.size());
+    std::vector<EmbreeHit> embree_hits(rays.size()), packet_hits(rays.size());
     double lancer_mrays = 0, embree_mrays = 0;
     BestMraysAlternated(
         threads, rays.size(), passes,
@@ -388,22 +456,28 @@ bool CompareMesh(const std::vector<Ray>& rays, int passes, int spp, const std::s
           }
         },
         [&](std::size_t first, std::size_t last) {
+          RTCIntersectContext context;
+          rtcInitIntersectContext(&context);
           for (std::size_t r = first; r < last; ++r)
-            embree_t[r] = EmbreeDistance(scene, rays[r], offset);
+            embree_hits[r] = Intersect1(scene, &context, rays[r], offset);
         },
         &lancer_mrays, &embree_mrays);
+    const double packet_mrays =
+        kPacket * BestMrays(threads, kPackets, passes, [&](std::size_t first, std::size_t last) {
+          Intersect16(scene, rays, offset, first, last, packet_hits.data());
+        });
+    const auto same = [](float a, float b) { return a == b || std::abs(a - b) <= 1e-4f * b; };
     std::size_t mismatches = 0;
     for (std::size_t r = 0; r < rays.size(); ++r)
-      mismatches += !(lancer_t[r] == embree_t[r] ||
-                      std::abs(lancer_t[r] - embree_t[r]) <= 1e-4f * embree_t[r]);
+      mismatches += !same(lancer_t[r], embree_hits[r].t) || !same(lancer_t[r], packet_hits[r].t);
     lancer::scene::Scene whole;
     whole.instances = shape_set.instances;
     whole.meshes = meshes;
     const double whole_mrays = WholePathMrays(std::move(whole), threads, passes, spp);
-    std::printf("%9zu %7d %11.3fs %11.3fs %12.2f %12.2f %7.2f %9zu %12.2f %13.2f\n",
-                mesh->TriangleCount(), threads, lancer_build_seconds, embree_build_seconds,
-                lancer_mrays, embree_mrays, lancer_mrays / embree_mrays, mismatches, whole_mrays,
-                whole_mrays / embree_mrays);
+    std::printf(kRowFormat, mesh->TriangleCount(), threads, lancer_build_seconds,
+                embree_build_seconds, lancer_mrays, embree_mrays, lancer_mrays / embree_mrays,
+                mismatches, whole_mrays, whole_mrays / embree_mrays, packet_mrays,
+                whole_mrays / packet_mrays);
     std::fflush(stdout);
     rtcReleaseScene(scene);
     rtcReleaseDevice(device);
