@@ -18,9 +18,10 @@
 #    scenes (a 10^6-triangle OBJ; 10^4 instances of a 10^5-triangle one against one copy: peak
 #    RSS), embree_compare (spheres: the BVH alone and the whole path of Render, ambient-only,
 #    against rtcIntersect1 and against rtcIntersect16, Embree's 16-ray packets of 4x4 pixels;
-#    then the 10^6-triangle mesh, one ray at a time and the whole path; both again at 1 spp), simd_bench (the SSE2 and AVX2 walks; mesh rays one by one against
-#    packets; the AVX2 8-ray sphere packets against the AVX-512 16-ray ones; shadow rays one by
-#    one against packets; a few spheres walked or tested block by block),
+#    then the 10^6-triangle mesh, one ray at a time and the whole path; both again at 1 spp),
+#    simd_bench (the SSE2 and AVX2 walks; mesh rays one by one against packets; the AVX2 8-ray
+#    sphere packets against the AVX-512 16-ray ones; shadow rays one by one against packets; a
+#    few spheres walked or tested block by block),
 #    render_bench TileBands (a frame with its tiles row after row against in bands), image_bench
 #    (PNG writing) and the front-end benchmark (the loop's arithmetic as programs
 #    against the tree walk).

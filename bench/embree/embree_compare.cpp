@@ -36,6 +36,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstddef>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -91,23 +92,30 @@ std::vector<Ray> PrimaryRays() {
   return rays;
 }
 
-// One Embree ray (and an empty hit) for `ray`, moved by -offset (into an instance's frame).
-void SetEmbreeRay(const Ray& ray, const Vec3& offset, RTCRayHit* rayhit) {
-  rayhit->ray.org_x = static_cast<float>(ray.origin.x - offset.x);
-  rayhit->ray.org_y = static_cast<float>(ray.origin.y - offset.y);
-  rayhit->ray.org_z = static_cast<float>(ray.origin.z - offset.z);
-  rayhit->ray.dir_x = static_cast<float>(ray.direction.x);
-  rayhit->ray.dir_y = static_cast<float>(ray.direction.y);
-  rayhit->ray.dir_z = static_cast<float>(ray.direction.z);
-  rayhit->ray.tnear = 0;
-  rayhit->ray.tfar = std::numeric_limits<float>::infinity();
-  rayhit->ray.time = 0;
-  rayhit->ray.mask = ~0u;
-  rayhit->ray.id = 0;
-  rayhit->ray.flags = 0;
-  rayhit->hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rayhit->hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+// Lane i of an N-wide Embree ray and hit (N = 1: an RTCRayHit, which has that layout): `ray`,
+// moved by -offset (into an instance's frame), with an empty hit.
+void SetEmbreeRay(const Ray& ray, const Vec3& offset, RTCRayHitN* rayhit, unsigned n, unsigned i) {
+  RTCRayN* r = RTCRayHitN_RayN(rayhit, n);
+  RTCRayN_org_x(r, n, i) = static_cast<float>(ray.origin.x - offset.x);
+  RTCRayN_org_y(r, n, i) = static_cast<float>(ray.origin.y - offset.y);
+  RTCRayN_org_z(r, n, i) = static_cast<float>(ray.origin.z - offset.z);
+  RTCRayN_dir_x(r, n, i) = static_cast<float>(ray.direction.x);
+  RTCRayN_dir_y(r, n, i) = static_cast<float>(ray.direction.y);
+  RTCRayN_dir_z(r, n, i) = static_cast<float>(ray.direction.z);
+  RTCRayN_tnear(r, n, i) = 0;
+  RTCRayN_tfar(r, n, i) = std::numeric_limits<float>::infinity();
+  RTCRayN_time(r, n, i) = 0;
+  RTCRayN_mask(r, n, i) = ~0u;
+  RTCRayN_id(r, n, i) = 0;
+  RTCRayN_flags(r, n, i) = 0;
+  RTCHitN* h = RTCRayHitN_HitN(rayhit, n);
+  RTCHitN_geomID(h, n, i) = RTC_INVALID_GEOMETRY_ID;
+  RTCHitN_instID(h, n, i, 0) = RTC_INVALID_GEOMETRY_ID;
 }
+
+static_assert(offsetof(RTCRayHit, hit) == 12 * sizeof(float) &&
+                  sizeof(RTCRay) == 12 * sizeof(float),
+              "an RTCRayHit is the N = 1 layout of RTCRayHitN");
 
 // What one ray met: the primitive (~0u for nothing) and the distance (infinity for nothing).
 struct EmbreeHit {
@@ -118,7 +126,7 @@ struct EmbreeHit {
 EmbreeHit Intersect1(RTCScene scene, RTCIntersectContext* context, const Ray& ray,
                      const Vec3& offset) {
   RTCRayHit rayhit;
-  SetEmbreeRay(ray, offset, &rayhit);
+  SetEmbreeRay(ray, offset, reinterpret_cast<RTCRayHitN*>(&rayhit), 1, 0);
   rtcIntersect1(scene, context, &rayhit);
   if (rayhit.hit.geomID == RTC_INVALID_GEOMETRY_ID) return {};
   return {rayhit.hit.primID, rayhit.ray.tfar};
@@ -146,22 +154,8 @@ void Intersect16(RTCScene scene, const std::vector<Ray>& rays, const Vec3& offse
     const int by = static_cast<int>(p / (kWidth / kBlockSide)) * kBlockSide;
     for (int lane = 0; lane < kPacket; ++lane) {
       pixel[lane] = (by + lane / kBlockSide) * kWidth + bx + lane % kBlockSide;
-      RTCRayHit one;
-      SetEmbreeRay(rays[pixel[lane]], offset, &one);
-      packet.ray.org_x[lane] = one.ray.org_x;
-      packet.ray.org_y[lane] = one.ray.org_y;
-      packet.ray.org_z[lane] = one.ray.org_z;
-      packet.ray.dir_x[lane] = one.ray.dir_x;
-      packet.ray.dir_y[lane] = one.ray.dir_y;
-      packet.ray.dir_z[lane] = one.ray.dir_z;
-      packet.ray.tnear[lane] = one.ray.tnear;
-      packet.ray.tfar[lane] = one.ray.tfar;
-      packet.ray.time[lane] = one.ray.time;
-      packet.ray.mask[lane] = one.ray.mask;
-      packet.ray.id[lane] = one.ray.id;
-      packet.ray.flags[lane] = one.ray.flags;
-      packet.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
-      packet.hit.instID[0][lane] = RTC_INVALID_GEOMETRY_ID;
+      SetEmbreeRay(rays[pixel[lane]], offset, reinterpret_cast<RTCRayHitN*>(&packet), kPacket,
+                   lane);
     }
     rtcIntersect16(valid, scene, &context, &packet);
     for (int lane = 0; lane < kPacket; ++lane)
